@@ -1,0 +1,43 @@
+# heli3dof: the two README commands (`make derive`, `make test`) set up
+# everything themselves: a virtual environment in .venv with the project
+# installed in editable mode, then their job.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed-stamp
+
+.PHONY: derive check test bench figures clean-venv
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $@
+
+venv: $(STAMP)
+
+## make derive: re-derive the paper, emit generated/ (C, Python, report)
+derive: $(STAMP)
+	$(PY) -m derive
+
+## make check: fail with a diff when generated/ is stale
+check: $(STAMP)
+	$(PY) -m derive --check
+
+## make test: drift check, then the whole test suite
+test: $(STAMP)
+	$(PY) -m derive --check
+	$(PY) -m pytest -q -ra
+
+## make bench: instruction counts (callgrind) of generated vs hand-written C, Python timings
+bench: $(STAMP)
+	$(PY) -m bench
+
+## make figures: closed-loop simulations of the paper's scenarios into docs/figures/
+figures: $(STAMP)
+	$(PY) -m sim figures --out docs/figures
+
+clean-venv:
+	rm -rf $(VENV)
+
+-include firmware/firmware.mk
