@@ -1,0 +1,74 @@
+"""The Lie-derivative chain of the slow subsystem and the law for ``u_d`` (Eqs. 27-31).
+
+Slow state ``z = (psib, psib', phi, phi')`` with the pitch commands carried as
+an exosystem (``thb_c'' -> thb_c''' -> thb_c''''``). With ``h = psib`` the
+chain ``L_f^k h`` gives Eqs. 25, 27 and 28; ``L_g L_f^k h = 0`` for ``k < 3``
+and ``L_g L_f^3 h != 0`` is relative degree 4 (Remark 2), and solving
+``psib'''' = v2`` for ``u_d`` gives Eq. 29.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from derive.calculus import lie, merge, simplify
+from derive.flat_outputs import PSIB, PSIB_D, FlatOutputs
+from derive.model import Plant
+from derive.symbols import K, PSIB_C, THB_C, V2, exosystem
+from derive.two_timescale import TwoTimescale
+
+S_VAR = sp.Symbol("s")
+
+
+@dataclass(frozen=True)
+class LieChain:
+    """Results of Eqs. 25-31.
+
+    Attributes:
+        z: Slow state symbols ``(psib, psib', phi, phi')``.
+        drift: Slow drift field ``f`` (with the exosystem).
+        input_field: Slow input field ``g`` (``u_d`` direction).
+        lf: ``[h, L_f h, ..., L_f^4 h]``: Eqs. 25 (k=2) and 27 (k=3).
+        lglf: ``[L_g L_f^k h for k = 0..3]``.
+        relative_degree: First ``k + 1`` with ``L_g L_f^k h != 0``.
+        psib_4: Eq. 28, ``psib''''`` as a function of ``z`` and ``u_d``.
+        u_d: Eq. 29, ``u_d`` in terms of ``v2``.
+        v2: Eq. 30, the linear law in terms of ``z`` and commands.
+        char_poly: Eq. 31.
+    """
+
+    z: tuple[sp.Symbol, ...]
+    drift: dict[sp.Symbol, sp.Expr]
+    input_field: dict[sp.Symbol, sp.Expr]
+    lf: list[sp.Expr]
+    lglf: list[sp.Expr]
+    relative_degree: int
+    psib_4: sp.Expr
+    u_d: sp.Expr
+    v2: sp.Expr
+    char_poly: sp.Expr
+
+
+def derive_lie_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChain:
+    """Differentiate the slow output until ``u_d`` appears and solve for it."""
+    phi, phi_d, u_d = plant.roll, plant.f[plant.roll], plant.u[1]
+    slow = {PSIB: PSIB_D, PSIB_D: tt.slow_psib_dd, phi: phi_d, phi_d: tt.phi_dd}
+    drift = merge({k: v.subs(u_d, 0) for k, v in slow.items()}, exosystem(THB_C))
+    g = {k: sp.diff(v, u_d) for k, v in slow.items()}
+    lf = [PSIB]
+    for _ in range(4):
+        lf.append(simplify(lie(lf[-1], drift)))
+    lglf = [simplify(lie(h, g)) for h in lf[:4]]
+    rel = next(k + 1 for k, v in enumerate(lglf) if v != 0)
+    if rel != 4:
+        raise ValueError(f"slow subsystem has relative degree {rel}, Eq. 29 needs 4")
+    psib_4 = lf[4] + lglf[3] * u_d                                               # Eq. 28
+    u_d_law = simplify((V2 - lf[4]) / lglf[3])                                   # Eq. 29
+    k3, k4, k5, k6 = K[2:]
+    z_err = [lf[k] - PSIB_C[k] for k in range(4)]                                # Eqs. 32-35
+    v2_law = PSIB_C[4] - k6 * z_err[3] - k5 * z_err[2] - k4 * z_err[1] - k3 * z_err[0]  # Eq. 30
+    companion = sp.Matrix([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [-k3, -k4, -k5, -k6]])
+    char_poly = (S_VAR * sp.eye(4) - companion).det().expand()                   # Eq. 31
+    return LieChain((PSIB, PSIB_D, phi, phi_d), drift, g, lf, lglf, rel,
+                    psib_4, u_d_law, v2_law, char_poly)

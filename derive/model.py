@@ -1,0 +1,95 @@
+"""The plant as data (Eqs. 1-3): states, inputs, vector field, parameters.
+
+Every later step of the derivation receives a :class:`Plant` and computes its
+results from the vector field alone, so a changed plant re-derives without
+editing the derivation. Two plants are provided: the paper's model
+(:func:`paper_plant`, the default) and the variant with the roll stiffness
+``omega^2`` that the paper defines under Eq. 3 but drops
+(:func:`roll_stiffness_plant`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from derive.symbols import (EPS, OMEGA2, OMEGA2_ROLL, PHI, PHI_D, PSI, PSI_D,
+                            THETA, THETA_D, U_D, U_S)
+
+
+@dataclass(frozen=True)
+class Plant:
+    """A second-order mechanical plant ``q'' = qdd(q, q', u)``.
+
+    Attributes:
+        name: Short identifier used in the report.
+        q: Generalized coordinates ``(psi, theta, phi)``: yaw, pitch, roll.
+        qd: Their rates, same order.
+        u: Inputs ``(u_s, u_d)``: collective and differential thrust.
+        qdd: Accelerations, same order as ``q`` (Eqs. 1-3 for the paper).
+        params: Physical parameters appearing in ``qdd``.
+    """
+
+    name: str
+    q: tuple[sp.Symbol, ...]
+    qd: tuple[sp.Symbol, ...]
+    u: tuple[sp.Symbol, ...]
+    qdd: tuple[sp.Expr, ...]
+    params: tuple[sp.Symbol, ...]
+
+    @property
+    def x(self) -> tuple[sp.Symbol, ...]:
+        """State in the contract order ``(psi, psi', theta, theta', phi, phi')``."""
+        return tuple(v for pair in zip(self.q, self.qd) for v in pair)
+
+    @property
+    def f(self) -> dict[sp.Symbol, sp.Expr]:
+        """The vector field ``x' = f(x, u)`` as a map state -> derivative."""
+        field = dict(zip(self.q, self.qd))
+        field.update(zip(self.qd, self.qdd))
+        return field
+
+    def acc(self, coordinate: sp.Symbol) -> sp.Expr:
+        """Acceleration of one generalized coordinate."""
+        return self.qdd[self.q.index(coordinate)]
+
+    def subs(self, values: dict[sp.Symbol, float | sp.Expr]) -> "Plant":
+        """The same plant with some parameters given values."""
+        return Plant(self.name, self.q, self.qd, self.u,
+                     tuple(sp.sympify(a).subs(values) for a in self.qdd),
+                     tuple(p for p in self.params if p not in values))
+
+    @property
+    def outputs(self) -> tuple[sp.Symbol, sp.Symbol]:
+        """Tracked outputs ``(psi, theta)`` (control objectives 1 and 2)."""
+        return (self.q[0], self.q[1])
+
+    @property
+    def roll(self) -> sp.Symbol:
+        """The internal coordinate ``phi``."""
+        return self.q[2]
+
+
+def paper_plant() -> Plant:
+    """Eqs. 1-3: the 3DOF helicopter with the planar-VTOL structure."""
+    return Plant(
+        name="paper",
+        q=(PSI, THETA, PHI), qd=(PSI_D, THETA_D, PHI_D), u=(U_S, U_D),
+        qdd=(-U_S * sp.sin(PHI) + EPS * U_D * sp.cos(PHI),            # Eq. 2
+             U_S * sp.cos(PHI) + EPS * U_D * sp.sin(PHI) - OMEGA2,    # Eq. 1
+             U_D),                                                    # Eq. 3
+        params=(EPS, OMEGA2),
+    )
+
+
+def roll_stiffness_plant() -> Plant:
+    """Eqs. 1-2 with Eq. 3 replaced by ``phi'' = u_d - omega^2 sin(phi)``.
+
+    The paper defines ``omega^2 = 2 m_r g h / I_phiphi`` under Eq. 3 (the
+    pendulum stiffness of a rotor bar whose centre of mass hangs ``h`` below
+    the roll axis) and then drops it.
+    """
+    base = paper_plant()
+    return Plant(name="roll_stiffness", q=base.q, qd=base.qd, u=base.u,
+                 qdd=base.qdd[:2] + (U_D - OMEGA2_ROLL * sp.sin(PHI),),
+                 params=base.params + (OMEGA2_ROLL,))

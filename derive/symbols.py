@@ -1,0 +1,43 @@
+"""SymPy symbols shared by every step, named after the paper's notation."""
+from __future__ import annotations
+
+import sympy as sp
+
+# State (contract order: psi, psi', theta, theta', phi, phi').
+PSI, PSI_D, THETA, THETA_D, PHI, PHI_D = sp.symbols(
+    "psi psi_dot theta theta_dot phi phi_dot", real=True)
+# Inputs u_s (collective) and u_d (differential), Eqs. 1-3.
+U_S, U_D = sp.symbols("u_s u_d", real=True)
+# Physical parameters: epsilon, Omega^2 (Eq. 1) and the roll stiffness omega^2.
+EPS = sp.Symbol("epsilon", real=True)
+OMEGA2 = sp.Symbol("Omega2", real=True)
+OMEGA2_ROLL = sp.Symbol("omega2", real=True)
+# Controller design constants: timescale eps1 (Eq. 18) and gains k1..k6.
+EPS1 = sp.Symbol("varepsilon_1", positive=True)
+K = sp.symbols("k1:7", real=True)
+# New inputs of the feedback transformations (Eqs. 5 and 18/30).
+V1, V2 = sp.symbols("v1 v2", real=True)
+
+
+def command(name: str, order: int = 5) -> tuple[sp.Symbol, ...]:
+    """Symbols for a command signal and its time derivatives 0..order.
+
+    Commands are carried as an exosystem: d/dt of entry k is entry k+1, the
+    last entry is an exogenous signal.
+
+    Args:
+        name: LaTeX-friendly base name, e.g. ``"\\bar{\\psi}_c"``.
+        order: Highest derivative that gets a symbol.
+    """
+    return tuple(sp.Symbol(f"{name}^{{({k})}}", real=True) for k in range(order + 1))
+
+
+PSI_C = command(r"\psi_c")            # original-output commands (Eqs. 4-6)
+THETA_C = command(r"\theta_c")
+PSIB_C = command(r"\bar{\psi}_c")     # flat-output commands (Eqs. 18, 30)
+THB_C = command(r"\bar{\theta}_c")
+
+
+def exosystem(*signals: tuple[sp.Symbol, ...]) -> dict[sp.Symbol, sp.Symbol]:
+    """The chain-of-integrators field d/dt s_k = s_{k+1} of command signals."""
+    return {s[k]: s[k + 1] for s in signals for k in range(len(s) - 1)}

@@ -1,0 +1,64 @@
+"""Two-timescale feedback linearization: fast pitch loop and slow subsystem (Eqs. 17-26).
+
+The fast loop linearizes ``thb'' = v1`` through ``ubar_s`` (Eq. 17) with the
+high-gain ``v1`` of Eq. 18; in the scaled errors of Eqs. 19-20 the closed
+loop is the boundary-layer system of Eqs. 21-22, and setting
+``varepsilon_1 = 0`` leaves the slow subsystem of Eqs. 25-26.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from derive.calculus import lie, merge, simplify
+from derive.flat_outputs import UBAR_S, FlatOutputs
+from derive.model import Plant
+from derive.symbols import EPS1, K, THB_C, V1, exosystem
+
+EB1, EB2 = sp.symbols("ebar1 ebar2", real=True)
+
+
+@dataclass(frozen=True)
+class TwoTimescale:
+    """Results of Eqs. 17-26.
+
+    Attributes:
+        ubar_s: Eq. 17, ``ubar_s`` in terms of ``v1`` and the state.
+        v1: Eq. 18, the fast-loop law in terms of the state and commands.
+        ebar: Eqs. 19-20, the scaled pitch errors.
+        u_s: Eq. 55, the plant input ``u_s`` of the closed fast loop.
+        fast: Eqs. 21-22, ``varepsilon_1 * ebar_k'`` in terms of ``ebar``.
+        psib_dd: Eq. 23, ``psib''`` of the closed fast loop in terms of ``ebar``.
+        phi_dd: Eq. 24, the roll dynamics of the closed fast loop.
+        slow_psib_dd: Eq. 25, ``psib''`` with ``ebar = 0``.
+    """
+
+    ubar_s: sp.Expr
+    v1: sp.Expr
+    ebar: tuple[sp.Expr, sp.Expr]
+    u_s: sp.Expr
+    fast: tuple[sp.Expr, sp.Expr]
+    psib_dd: sp.Expr
+    phi_dd: sp.Expr
+    slow_psib_dd: sp.Expr
+
+
+def derive_two_timescale(plant: Plant, fo: FlatOutputs) -> TwoTimescale:
+    """Close the fast pitch loop on ``plant`` and extract the slow subsystem."""
+    k1, k2 = K[0], K[1]
+    ubar_of_v1 = sp.solve(sp.Eq(fo.thb_dd, V1), UBAR_S)[0]                       # Eq. 17
+    v1_law = THB_C[2] - k2 / EPS1 * (fo.thb_d - THB_C[1]) - k1 / EPS1**2 * (fo.thb - THB_C[0])
+    ebar = ((fo.thb - THB_C[0]) / EPS1**2, (fo.thb_d - THB_C[1]) / EPS1)       # Eqs. 19-20
+    u_s = fo.u_s_of_ubar.subs(UBAR_S, ubar_of_v1.subs(V1, v1_law))             # Eq. 55
+    field = merge({k: v.subs(plant.u[0], u_s) for k, v in plant.f.items()}, exosystem(THB_C))
+    # Express the state through ebar: theta and theta' from Eqs. 19-20.
+    theta, theta_d = plant.outputs[1], plant.f[plant.outputs[1]]
+    to_ebar = {theta: sp.solve(sp.Eq(ebar[0], EB1), theta)[0]}
+    to_ebar[theta_d] = sp.solve(sp.Eq(ebar[1], EB2).subs(to_ebar), theta_d)[0]
+    fast = tuple(simplify((EPS1 * lie(e, field)).subs(to_ebar)) for e in ebar)  # Eqs. 21-22
+    v1_ebar = THB_C[2] - k2 * EB2 - k1 * EB1                                    # Eq. 57
+    psib_dd = simplify(fo.psib_dd.subs(UBAR_S, ubar_of_v1.subs(V1, v1_ebar)))  # Eq. 23
+    phi_dd = simplify(plant.acc(plant.roll).subs(plant.u[0], u_s))             # Eq. 24
+    slow = simplify(psib_dd.subs({EB1: 0, EB2: 0}))                             # Eq. 25
+    return TwoTimescale(ubar_of_v1, v1_law, ebar, u_s, fast, psib_dd, phi_dd, slow)

@@ -1,0 +1,103 @@
+"""Zero dynamics (Eq. 10) and the epsilon = 0 case.
+
+The outputs are held at their commands (``e = 0``, hence ``v = 0``) with
+constant-velocity commands (``psi_c'' = theta_c'' = 0``); what remains of
+Eq. 9 is the zero dynamics, linearized at the origin and classified by sign
+of ``epsilon``. For ``epsilon = 0`` the decoupling matrix is singular and the
+dynamic extension ``u_s'' = w`` gives relative degree 4 + 4 = 8, the full
+extended state dimension: no zero dynamics remain.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from derive.calculus import lie, merge, simplify
+from derive.model import Plant
+from derive.normal_form import E_SYMS, ETA_SYMS, NormalForm
+from derive.symbols import EPS, OMEGA2, PSI_C, THETA_C, V1, V2
+
+
+@dataclass(frozen=True)
+class ZeroDynamics:
+    """Eq. 10 and its linearization.
+
+    Attributes:
+        field: ``(eta1', eta2')`` with the outputs constrained.
+        eta1_dd: Eq. 10, ``eta1''`` (equivalently ``phi''``).
+        jacobian: Linearization at ``eta = 0``.
+        eigenvalues: Eigenvalues of the linearization.
+        classification: Equilibrium type for ``epsilon > 0`` and ``epsilon < 0``.
+    """
+
+    field: dict[sp.Symbol, sp.Expr]
+    eta1_dd: sp.Expr
+    jacobian: sp.Matrix
+    eigenvalues: tuple[sp.Expr, ...]
+    classification: dict[str, str]
+
+
+def _classify(eigs: tuple[sp.Expr, ...]) -> str:
+    """Name the planar equilibrium type from two eigenvalues."""
+    re = [sp.re(l) for l in eigs]
+    im = [sp.im(l) for l in eigs]
+    if all(i == 0 for i in im) and sp.Mul(*re).is_negative:
+        return "saddle (real eigenvalues of opposite sign): unstable"
+    if all(r == 0 for r in re) and any(i != 0 for i in im):
+        return "center (eigenvalues on the j-omega axis): not asymptotically stable"
+    return "undetermined"
+
+
+def derive_zero_dynamics(nf: NormalForm) -> ZeroDynamics:
+    """Constrain the outputs of the normal form and analyse what remains."""
+    hold = {**{e: 0 for e in E_SYMS}, V1: 0, V2: 0, PSI_C[2]: 0, THETA_C[2]: 0}
+    field = {s: simplify(nf.dynamics[s].subs(hold)) for s in ETA_SYMS}
+    eta1_dd = simplify(lie(field[ETA_SYMS[0]], field))
+    jac = sp.Matrix([[sp.diff(field[a], b) for b in ETA_SYMS] for a in ETA_SYMS])
+    jac = jac.subs({s: 0 for s in ETA_SYMS})
+    eigs = tuple(jac.eigenvals(multiple=True))
+    cases = {}
+    for label, sign in (("epsilon > 0", 1), ("epsilon < 0", -1)):
+        pos = sp.Symbol("a", positive=True)
+        om = sp.Symbol("W", positive=True)     # Omega^2 > 0: gravity pulls down
+        cases[label] = _classify(tuple(sp.simplify(l.subs({EPS: sign * pos, OMEGA2: om}))
+                                       for l in eigs))
+    return ZeroDynamics(field, eta1_dd, jac, eigs, cases)
+
+
+@dataclass(frozen=True)
+class DynamicExtension:
+    """The ``epsilon = 0`` plant with ``u_s`` behind two integrators.
+
+    Attributes:
+        decoupling_eps0: Decoupling matrix of ``(psi, theta)`` at ``epsilon = 0``.
+        decoupling_extended: Decoupling matrix of ``(psi'''', theta'''')`` w.r.t. ``(w, u_d)``.
+        determinant: Its determinant (``u_s`` for the paper's plant).
+        relative_degree: Total relative degree of the extended system.
+        dimension: Dimension of the extended state.
+    """
+
+    decoupling_eps0: sp.Matrix
+    decoupling_extended: sp.Matrix
+    determinant: sp.Expr
+    relative_degree: int
+    dimension: int
+
+
+def derive_dynamic_extension(plant: Plant) -> DynamicExtension:
+    """Show that ``epsilon = 0`` leaves no zero dynamics (dynamic extension)."""
+    p0 = plant.subs({EPS: 0})
+    us, ud = p0.u
+    xi1, xi2, w = sp.symbols("xi1 xi2 w", real=True)   # u_s, u_s', u_s''
+    field = merge({k: v.subs(us, xi1) for k, v in p0.f.items()}, {xi1: xi2, xi2: w})
+    ys = p0.outputs
+    b0 = sp.Matrix([[sp.diff(p0.acc(y), ui) for ui in p0.u] for y in ys])
+    chains = [[y] for y in ys]
+    for c in chains:
+        while not any(sp.diff(c[-1], i) != 0 for i in (w, ud)) and len(c) < 9:
+            c.append(simplify(lie(c[-1], field)))
+    bext = sp.Matrix([[sp.diff(c[-1], i) for i in (w, ud)] for c in chains])
+    det = simplify(bext.det()).subs(xi1, us)
+    return DynamicExtension(b0, bext.applyfunc(simplify), det,
+                            sum(len(c) - 1 for c in chains), len(field))

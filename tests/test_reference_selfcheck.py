@@ -1,0 +1,112 @@
+"""Self-check of the hand-written references: NumPy (ref_numpy) against C (ref_controller.c)."""
+import ctypes
+
+import numpy as np
+import pytest
+
+from tests.reference import ref_numpy as rn
+from tests.reference.cbuild import load_reference
+from tests.reference.sampling import random_inputs
+
+N = 10_000
+STRICT_FLOAT = ("-Wdouble-promotion", "-Wfloat-conversion")
+
+
+@pytest.fixture(scope="module")
+def lib(tmp_path_factory):
+    return load_reference(tmp_path_factory.mktemp("ref_c"), STRICT_FLOAT)
+
+
+def call_c(fn, nout, *inputs, dtype=np.float64):
+    """Calls a C reference function row by row; returns (outputs (N, nout), status (N,))."""
+    ctype = ctypes.c_double if dtype == np.float64 else ctypes.c_float
+    rows = [np.ascontiguousarray(np.atleast_2d(a), dtype=dtype) for a in inputs]
+    out = np.zeros((rows[0].shape[0], nout), dtype=dtype)
+    status = np.zeros(rows[0].shape[0], dtype=np.int64)
+    for i in range(out.shape[0]):
+        args = [r[i].ctypes.data_as(ctypes.POINTER(ctype)) for r in rows]
+        status[i] = fn(*args, out[i].ctypes.data_as(ctypes.POINTER(ctype)))
+    return out, status
+
+
+def assert_rel_close(a, b, tol):
+    err = np.abs(a - b) / np.maximum(1.0, np.abs(b))
+    assert err.max() <= tol, f"max relative error {err.max():.3g} > {tol:g}"
+
+
+def test_controller_numpy_matches_c(lib):
+    x, ref, p = random_inputs(np.random.default_rng(0), N)
+    u_c, st_c = call_c(lib.ref_controller, 2, x, ref, p)
+    assert (st_c == 0).all() and (rn.controller_status(x, ref, p) == 0).all()
+    assert_rel_close(rn.controller(x, ref, p), u_c, 1e-12)
+
+
+def test_plant_numpy_matches_c(lib):
+    rng = np.random.default_rng(1)
+    x, _, p = random_inputs(rng, N)
+    u = rng.uniform(-20.0, 20.0, (N, 2))
+    xd_c, st_c = call_c(lib.ref_plant, 6, x, u, p)
+    assert (st_c == 0).all()
+    assert_rel_close(rn.plant(x, u, p), xd_c, 1e-12)
+
+
+def test_float_versions_track_double(lib):
+    x, ref, p = random_inputs(np.random.default_rng(2), 1000)
+    u, _ = call_c(lib.ref_controller, 2, x, ref, p)
+    u32, st32 = call_c(lib.ref_f32_controller, 2, x, ref, p, dtype=np.float32)
+    assert (st32 == 0).all()
+    assert_rel_close(u32.astype(float), u, 2e-4)
+    xd, _ = call_c(lib.ref_plant, 6, x, u, p)
+    xd32, _ = call_c(lib.ref_f32_plant, 6, x, u, p, dtype=np.float32)
+    assert_rel_close(xd32.astype(float), xd, 1e-5)
+
+
+def _case(**changes):
+    x, ref, p = (a[0].copy() for a in random_inputs(np.random.default_rng(3), 1))
+    for name, (idx, value) in changes.items():
+        {"x": x, "ref": ref, "p": p}[name][idx] = value
+    return x, ref, p
+
+
+@pytest.mark.parametrize("case, expected", [
+    (_case(x=(2, np.nan)), 1),
+    (_case(p=(8, np.inf), x=(4, np.pi / 2)), 1),      # non-finite wins over the guards
+    (_case(x=(4, np.pi / 2)), 2),                     # cos phi = 0 -> c_safe
+    (_case(ref=(7, -20.0)), 4),                       # tb2 + Om2 < 0 -> a_safe
+    (_case(x=(4, -np.pi / 2), ref=(7, -20.0)), 6),
+    (_case(p=(2, 0.0)), 8),                           # eps1 = 0
+    (_case(p=(2, -0.5), x=(4, np.pi / 2)), 8),
+    (_case(ref=(0, 1e308), p=(5, 10.0)), 16),         # k3 e3 overflows
+])
+def test_status_bits(lib, case, expected):
+    u_c, st_c = call_c(lib.ref_controller, 2, *case)
+    assert st_c[0] == expected == rn.controller_status(*case)
+    u_np = rn.controller(*case)
+    assert np.isfinite(u_c).all() and np.isfinite(u_np).all()
+    if expected & (1 | 8 | 16):
+        assert (u_c == 0).all() and (u_np == 0).all()
+    else:
+        assert_rel_close(u_np, u_c[0], 1e-12)
+
+
+def test_controller_hover_equilibrium(lib):
+    p = np.array([0.1, 4.0, 0.2, 1, 2, 3, 4, 5, 6])
+    ref = np.zeros(10)
+    ref[5] = p[0]  # thb = theta + eps cos(0) = eps
+    np.testing.assert_allclose(rn.controller(np.zeros(6), ref, p), [4.0, 0.0], atol=1e-15)
+    np.testing.assert_allclose(call_c(lib.ref_controller, 2, np.zeros(6), ref, p)[0][0],
+                               [4.0, 0.0], atol=1e-15)
+
+
+def test_plant_hand_values(lib):
+    p = np.array([0.2, 9.0, 0.5, 1, 1, 1, 1, 1, 1])
+    x0 = np.array([0.3, 1.0, -0.4, 2.0, 0.0, -3.0])
+    want0 = [1.0, 0.2 * 7.0, 2.0, 5.0 - 9.0, -3.0, 7.0]   # phi = 0: xdot[3] = u_s - Om2
+    x90 = x0.copy()
+    x90[4] = np.pi / 2
+    want90 = [1.0, -5.0, 2.0, 0.2 * 7.0 - 9.0, -3.0, 7.0]  # phi = pi/2: xdot[1] = -u_s
+    for x, want in ((x0, want0), (x90, want90)):
+        np.testing.assert_allclose(rn.plant(x, [5.0, 7.0], p), want, atol=1e-14)
+        xd_c = call_c(lib.ref_plant, 6, x, [5.0, 7.0], p)[0][0]
+        np.testing.assert_allclose(xd_c, want, atol=1e-14)
+    assert call_c(lib.ref_plant, 6, x0, [np.nan, 0.0], p)[1][0] == 1
