@@ -13,7 +13,7 @@ EPS = sp.Symbol("epsilon", real=True)
 OMEGA2 = sp.Symbol("Omega2", real=True)
 OMEGA2_ROLL = sp.Symbol("omega2", real=True)
 # Controller design constants: timescale eps1 (Eq. 18) and gains k1..k6.
-EPS1 = sp.Symbol("varepsilon_1", positive=True)
+EPS1 = sp.Symbol("varepsilon_1", real=True)
 K = sp.symbols("k1:7", real=True)
 # New inputs of the feedback transformations (Eqs. 5 and 18/30).
 V1, V2 = sp.symbols("v1 v2", real=True)

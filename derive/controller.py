@@ -1,0 +1,91 @@
+"""The main-result controller (Eqs. 55-65) assembled from the derived steps.
+
+The law is kept as the paper writes it, a short sequence of named
+intermediate quantities (flat outputs, ``ebar1..ebar6``, ``v1``, ``v2``), so
+that the emitted code evaluates one sin and one cos and shares every
+subexpression. :func:`assemble_controller` returns that sequence in the
+contract orders of DESIGN.md; :meth:`Controller.u` gives the closed-form
+SymPy expressions for checks.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import sympy as sp
+
+from derive.closed_loop import EB
+from derive.flat_outputs import PSIB, PSIB_D, THB, THB_D, UBAR_S, FlatOutputs
+from derive.lie_chain import LieChain
+from derive.model import Plant
+from derive.symbols import EPS, EPS1, K, OMEGA2, PSIB_C, THB_C, U_D, U_S, V1, V2
+from derive.two_timescale import EB1, EB2, TwoTimescale
+
+REF = PSIB_C[:5] + THB_C[:5]          # contract order of ``ref``
+P = (EPS, OMEGA2, EPS1) + K          # contract order of ``p``
+
+# Placeholders of the singular-state guard: every division by cos(phi) and by
+# thb_c'' + G in the law goes through them (see derive.emit.functions).
+C_SAFE = sp.Symbol("c_safe", real=True)
+A_SAFE = sp.Symbol("a_safe", real=True)
+
+
+@dataclass(frozen=True)
+class Controller:
+    """Eqs. 55-65 as ordered assignments.
+
+    Attributes:
+        x, ref, p: Input symbols in contract order.
+        steps: ``(symbol, expression)`` pairs, each using earlier symbols.
+        outputs: ``(u_s, u_d)`` symbols, the last two assigned.
+        gravity: ``G`` of the flat-output model (``Omega^2`` for the paper).
+    """
+
+    x: tuple[sp.Symbol, ...]
+    ref: tuple[sp.Symbol, ...]
+    p: tuple[sp.Symbol, ...]
+    steps: tuple[tuple[sp.Symbol, sp.Expr], ...]
+    outputs: tuple[sp.Symbol, sp.Symbol]
+    gravity: sp.Expr
+
+    def u(self) -> tuple[sp.Expr, sp.Expr]:
+        """Closed-form ``(u_s, u_d)`` in terms of ``x, ref, p`` (no guard)."""
+        env: dict[sp.Symbol, sp.Expr] = {}
+        for sym, expr in self.steps:
+            env[sym] = expr.subs(env)
+        return tuple(env[o] for o in self.outputs)
+
+    def guarded_steps(self) -> tuple[tuple[sp.Symbol, sp.Expr], ...]:
+        """The steps with the law's ``cos(phi)`` -> ``C_SAFE`` and ``thb_c'' + G`` -> ``A_SAFE``.
+
+        The flat outputs (Eqs. 53-54) keep the true ``cos(phi)``: only the
+        divisions of Eqs. 56 and 58-65 are protected.
+        """
+        phi = self.x[4]
+        law = {sp.tan(phi): sp.sin(phi) / C_SAFE, sp.cos(phi): C_SAFE}
+        slow = {THB_C[2]: A_SAFE - self.gravity}
+        out = []
+        for sym, expr in self.steps:
+            if sym not in (PSIB, PSIB_D, THB, THB_D):
+                expr = sp.expand_trig(expr).subs(law)
+            if sym in EB[2:] + (U_D,):
+                expr = expr.subs(slow)
+            out.append((sym, expr))
+        return tuple(out)
+
+
+def assemble_controller(plant: Plant, fo: FlatOutputs, tt: TwoTimescale,
+                        lc: LieChain) -> Controller:
+    """Assemble Eqs. 55-65 from the derived flat outputs, fast loop and Lie chain."""
+    k1, k2, k3, k4, k5, k6 = K
+    steps = [
+        (PSIB, fo.psib), (PSIB_D, fo.psib_d),                              # Eq. 53 (and d/dt)
+        (THB, fo.thb), (THB_D, fo.thb_d),                                  # Eq. 54 (and d/dt)
+        (EB1, (THB - THB_C[0]) / EPS1**2), (EB2, (THB_D - THB_C[1]) / EPS1),  # Eqs. 60-61
+        (V1, THB_C[2] - k2 * EB2 - k1 * EB1),                              # Eq. 57
+        (UBAR_S, tt.ubar_s),                                               # Eq. 56
+        (U_S, fo.u_s_of_ubar),                                         # Eq. 55
+    ]
+    steps += [(e, lc.lf[k] - PSIB_C[k]) for k, e in enumerate(EB)]          # Eqs. 62-65
+    steps += [(V2, PSIB_C[4] - k6 * EB[3] - k5 * EB[2] - k4 * EB[1] - k3 * EB[0]),  # Eq. 59
+              (U_D, (V2 - lc.lf[4]) / lc.lglf[3])]                                          # Eq. 58
+    return Controller(plant.x, REF, P, tuple(steps), (U_S, U_D), fo.gravity)

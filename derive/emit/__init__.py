@@ -1,0 +1,1 @@
+"""Emission: derived SymPy expressions -> CasADi functions -> files in generated/."""

@@ -1,0 +1,62 @@
+"""C backends: double precision through CasADi's code generator, single precision
+through the float printer. Both get the same jinja2 API wrapper and header.
+
+Each function goes to its own source file so firmware links only what it calls.
+"""
+from __future__ import annotations
+
+import casadi as ca
+
+from derive.emit.functions import A_MIN, COS_PHI_MIN, STATUS, FunctionSpec
+from derive.emit.printers import c_float_literal, c_float_printer, render
+from derive.emit.render import render_template
+
+#: The two C configs: type, name prefix, header and literal style.
+C_CONFIGS = {
+    "double": {"real": "double", "prefix": "heli3dof_", "header": "heli3dof.h",
+               "literal": lambda v: repr(float(v)), "guard": "HELI3DOF_H",
+               "math": "fabs, sin, cos, fmax, copysign"},
+    "float": {"real": "float", "prefix": "heli3dof_f32_", "header": "heli3dof_f32.h",
+              "literal": c_float_literal, "guard": "HELI3DOF_F32_H",
+              "math": "fabsf, sinf, cosf, fmaxf, copysignf"},
+}
+
+
+def _signature(spec: FunctionSpec, cfg: dict) -> dict:
+    """Names and sizes the templates need for one function."""
+    return {"name": cfg["prefix"] + spec.name, "summary": spec.summary,
+            "inputs": [{"name": n, "size": len(s), "entries": [str(v) for v in s]}
+                       for n, s in spec.inputs],
+            "output": {"name": spec.output[0], "size": len(spec.output[1]),
+                       "entries": list(spec.output[1])}}
+
+
+def _casadi_core(f: ca.Function, core: str) -> tuple[str, dict]:
+    """CasADi's C for ``f`` renamed ``core`` and its work-array sizes."""
+    cg = ca.CodeGenerator(core + ".c", {"with_header": False, "casadi_int": "int",
+                                         "prefix": core + "_", "with_export": False})
+    cg.add(ca.Function(core, f.sx_in(), f.call(f.sx_in()), f.name_in(), f.name_out(),
+                       {"cse": True}))
+    sizes = {"arg": f.sz_arg(), "res": f.sz_res(), "iw": f.sz_iw(), "w": f.sz_w()}
+    return cg.dump(), sizes
+
+
+def emit_c(specs: list[FunctionSpec], functions: list[ca.Function]) -> dict[str, str]:
+    """All C files: ``{relative path: text}``."""
+    files: dict[str, str] = {}
+    for kind, cfg in C_CONFIGS.items():
+        sigs = [_signature(s, cfg) for s in specs]
+        common = {"cfg": cfg, "kind": kind, "status": STATUS,
+                  "cos_phi_min": cfg["literal"](COS_PHI_MIN), "a_min": cfg["literal"](A_MIN)}
+        files[f"c/{cfg['header']}"] = render_template("c_header.h.j2", functions=sigs, **common)
+        for spec, f, sig in zip(specs, functions, sigs):
+            if kind == "double":
+                core, sizes = _casadi_core(f, sig["name"] + "_casadi")
+                body = {"casadi": core, "sizes": sizes, "core": sig["name"] + "_casadi"}
+            else:
+                names = [n for n, _ in spec.inputs]
+                lines, slots = render(f, c_float_printer(names, "res_"))
+                body = {"lines": lines, "slots": slots}
+            files[f"c/{sig['name']}.c"] = render_template(
+                "c_function.c.j2", fn=sig, body=body, **common)
+    return files

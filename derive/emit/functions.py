@@ -1,0 +1,115 @@
+"""The emitted functions: contract names, argument orders, guards and status flags.
+
+Each :class:`FunctionSpec` is built from derivation results only and turned
+into a CasADi function ``name(inputs...) -> (result, flags)`` by the one
+translator. ``flags`` carries the law-specific status bits; the backends add
+the non-finite checks around it.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import sympy as sp
+
+from derive.controller import A_SAFE, C_SAFE, P, Controller
+from derive.emit.translate import CopySign, to_casadi
+from derive.model import Plant
+from derive.normal_form import NormalForm
+from derive.flat_outputs import FlatOutputs
+from derive.symbols import EPS, EPS1, K, PSI_C, THB_C, THETA_C, V1, V2
+
+#: Status bits, shared by every backend (C macros HELI3DOF_E_*, Python constants).
+STATUS = {"OK": 0, "E_NONFINITE": 1, "E_COS_PHI": 2, "E_THRUST": 4, "E_PARAM": 8,
+          "E_OVERFLOW": 16}
+#: |cos(phi)| below this is singular for Eqs. 56-58: the law uses +-COS_PHI_MIN instead.
+COS_PHI_MIN = 1e-2
+#: thb_c'' + Omega^2 below this (rad/s^2) is singular for Eq. 58: the law uses A_MIN instead.
+A_MIN = 1e-2
+CMD = PSI_C[:3] + THETA_C[:3]       # original-output command (psi_c, psi_c', psi_c'', theta_c, ...)
+
+
+@dataclass(frozen=True)
+class FunctionSpec:
+    """One emitted function.
+
+    Attributes:
+        name: Contract name without prefix (``controller`` -> ``heli3dof_controller``).
+        summary: One line for docstrings and the header, citing the paper.
+        inputs: ``(argument name, symbols)`` in call order.
+        output: ``(argument name, entry names)``.
+        steps: Ordered ``(symbol, expression)`` assignments.
+        result: Output expressions in terms of inputs and step symbols.
+        flags: ``(status bit, condition)`` pairs: the bit is set where the condition holds.
+        param_rule: What ``E_PARAM`` means for this function (error messages, docs).
+    """
+
+    name: str
+    summary: str
+    inputs: tuple[tuple[str, tuple[sp.Symbol, ...]], ...]
+    output: tuple[str, tuple[str, ...]]
+    steps: tuple[tuple[sp.Symbol, sp.Expr], ...]
+    result: tuple[sp.Expr, ...]
+    flags: tuple[tuple[int, sp.Basic], ...] = ()
+    param_rule: str = ""
+
+    def to_casadi(self) -> ca.Function:
+        """``name(inputs...) -> (result, flags)`` as a CasADi SX function with CSE."""
+        args = [ca.SX.sym(n, len(s)) for n, s in self.inputs]
+        env = {sym: a[i] for (_, syms), a in zip(self.inputs, args) for i, sym in enumerate(syms)}
+        memo: dict = {}
+        for sym, expr in self.steps:
+            env[sym] = to_casadi(expr, env, memo)
+        res = ca.vertcat(*[to_casadi(e, env, memo) for e in self.result])
+        flags = ca.SX(0)
+        for bit, cond in self.flags:
+            flags = flags + bit * to_casadi(cond, env, memo)
+        return ca.Function(self.name, args, [res, flags],
+                           [n for n, _ in self.inputs], [self.output[0], "flags"], {"cse": True})
+
+
+def controller_spec(ctl: Controller) -> FunctionSpec:
+    """Eqs. 55-65 with the singular-state guard (see :data:`COS_PHI_MIN`, :data:`A_MIN`)."""
+    c, a = sp.cos(ctl.x[4]), THB_C[2] + ctl.gravity
+    guard = ((C_SAFE, CopySign(sp.Max(sp.Abs(c), COS_PHI_MIN), c)), (A_SAFE, sp.Max(a, A_MIN)))
+    return FunctionSpec(
+        "controller", "Two-timescale tracking law u = (u_s, u_d) of Eqs. 55-65",
+        (("x", ctl.x), ("ref", ctl.ref), ("p", ctl.p)), ("u", ("u_s", "u_d")),
+        guard + ctl.guarded_steps(), ctl.outputs,
+        ((STATUS["E_COS_PHI"], sp.Abs(c) < COS_PHI_MIN), (STATUS["E_THRUST"], a < A_MIN),
+         (STATUS["E_PARAM"], sp.Le(EPS1, 0))), "p[2] (eps1) must be > 0")
+
+
+def plant_spec(plant: Plant) -> FunctionSpec:
+    """Eqs. 1-3 as ``x' = f(x, u)``."""
+    f = plant.f
+    return FunctionSpec("plant", "Plant vector field x' = f(x, u) of Eqs. 1-3",
+                        (("x", plant.x), ("u", plant.u), ("p", P)),
+                        ("xdot", tuple(f"d_{s}" for s in plant.x)), (), tuple(f[s] for s in plant.x))
+
+
+def flat_outputs_spec(plant: Plant, fo: FlatOutputs) -> FunctionSpec:
+    """Eqs. 11-12 and their time derivatives."""
+    return FunctionSpec("flat_outputs", "Flat outputs (psib, psib', thb, thb') of Eqs. 11-12",
+                        (("x", plant.x), ("p", P)), ("y", ("psib", "psib_dot", "thb", "thb_dot")),
+                        (), (fo.psib, fo.psib_d, fo.thb, fo.thb_d))
+
+
+def normal_form_spec(plant: Plant, nf: NormalForm) -> FunctionSpec:
+    """Eq. 4, defined for epsilon != 0."""
+    return FunctionSpec("normal_form", "Normal-form coordinates (e1..e4, eta1, eta2) of Eq. 4",
+                        (("x", plant.x), ("cmd", CMD), ("p", P)),
+                        ("z", ("e1", "e2", "e3", "e4", "eta1", "eta2")), (), nf.coords,
+                        ((STATUS["E_PARAM"], sp.Eq(EPS, 0)),), "p[0] (epsilon) must be nonzero")
+
+
+def baseline_spec(plant: Plant, nf: NormalForm) -> FunctionSpec:
+    """Eq. 5 with PD outer loops (the nonminimum-phase baseline, unstable roll for eps > 0)."""
+    k1, k2 = K[0], K[1]
+    e = nf.coords
+    pd = ((V1, -k1 / EPS1**2 * e[0] - k2 / EPS1 * e[1]), (V2, -k1 / EPS1**2 * e[2] - k2 / EPS1 * e[3]))
+    return FunctionSpec("baseline", "Exact input-output linearization of (psi, theta), Eq. 5",
+                        (("x", plant.x), ("cmd", CMD), ("p", P)), ("u", ("u_s", "u_d")),
+                        pd, nf.u_of_v,
+                        ((STATUS["E_PARAM"], sp.Eq(EPS, 0)), (STATUS["E_PARAM"], sp.Le(EPS1, 0))),
+                        "p[0] (epsilon) must be nonzero and p[2] (eps1) > 0")

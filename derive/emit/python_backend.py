@@ -1,0 +1,34 @@
+"""Python backend: the SX algorithms as standalone NumPy, batched over rows.
+
+The emitted package imports neither CasADi nor SymPy; CasADi users get the
+same functions serialized next to it (``generated/casadi/*.casadi``).
+"""
+from __future__ import annotations
+
+import casadi as ca
+
+from derive.emit.functions import A_MIN, COS_PHI_MIN, STATUS, FunctionSpec
+from derive.emit.printers import numpy_printer, render
+from derive.emit.render import render_template
+
+
+def emit_python(specs: list[FunctionSpec], functions: list[ca.Function]) -> dict[str, str]:
+    """``generated/__init__.py``: validated API over the rendered kernels."""
+    fns = []
+    for spec, f in zip(specs, functions):
+        names = [n for n, _ in spec.inputs]
+        lines, _ = render(f, numpy_printer(names))
+        fns.append({"name": spec.name, "summary": spec.summary, "lines": lines,
+                    "inputs": [{"name": n, "size": len(s), "entries": [str(v) for v in s]}
+                               for n, s in spec.inputs],
+                    "output": {"name": spec.output[0], "size": len(spec.output[1]),
+                               "entries": list(spec.output[1])},
+                    "param_rule": spec.param_rule})
+    text = render_template("python_module.py.j2", functions=fns, status=STATUS,
+                           cos_phi_min=repr(COS_PHI_MIN), a_min=repr(A_MIN))
+    return {"__init__.py": text}
+
+
+def serialize_casadi(functions: list[ca.Function]) -> dict[str, bytes]:
+    """CasADi-serialized functions, one file each (load with ``casadi.Function.load``)."""
+    return {f"casadi/{f.name()}.casadi": f.serialize().encode() for f in functions}

@@ -1,0 +1,102 @@
+"""The one translator from SymPy expressions to CasADi SX.
+
+Every emitted function passes through :func:`to_casadi`; no expression is
+typed twice. Quotients stay quotients (``a/b`` is one division) and small
+integer powers become products, so CasADi's ``pow`` is never called.
+"""
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import casadi as ca
+import sympy as sp
+
+
+class CopySign(sp.Function):
+    """``copysign(magnitude, sign_source)``, as in C99 (used by the guards)."""
+
+    nargs = 2
+
+
+_UNARY = {sp.sin: ca.sin, sp.cos: ca.cos, sp.tan: ca.tan, sp.atan: ca.atan,
+          sp.Abs: ca.fabs}
+_RELATIONAL = {sp.StrictLessThan: lambda a, b: a < b, sp.LessThan: lambda a, b: a <= b,
+               sp.Equality: lambda a, b: a == b}
+
+
+def _power(base: ca.SX, n: int) -> ca.SX:
+    """``base**n`` for a positive integer ``n`` by repeated squaring."""
+    if n == 1:
+        return base
+    half = _power(base, n // 2)
+    sq = half * half
+    return sq * base if n % 2 else sq
+
+
+def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
+              memo: dict[sp.Basic, ca.SX] | None = None) -> ca.SX:
+    """Translate ``expr`` with symbols bound by ``env``.
+
+    Raises:
+        KeyError: A free symbol has no binding (names it).
+        NotImplementedError: The expression uses a function with no CasADi mapping.
+    """
+    memo = {} if memo is None else memo
+    if expr in memo:
+        return memo[expr]
+    tr = lambda e: to_casadi(e, env, memo)  # noqa: E731
+    if isinstance(expr, sp.Symbol):
+        if expr not in env:
+            raise KeyError(f"symbol {expr} has no binding in the emitted function")
+        out = env[expr]
+    elif expr.is_Number:
+        out = ca.SX(float(expr))
+    elif isinstance(expr, sp.Add):
+        terms = [tr(a) for a in expr.args]
+        out = terms[0]
+        for t in terms[1:]:
+            out = out + t
+    elif isinstance(expr, sp.Mul):
+        num, den = sp.fraction(expr)
+        num_f, den_f = sp.Mul.make_args(num), sp.Mul.make_args(den)
+        out = _product([tr(a) for a in num_f])
+        if den != 1:
+            out = out / _product([tr(a) for a in den_f])
+    elif isinstance(expr, sp.Pow):
+        base, ex = expr.args
+        if ex == sp.Rational(1, 2):
+            out = ca.sqrt(tr(base))
+        elif ex.is_Integer and ex > 0:
+            out = _power(tr(base), int(ex))
+        elif ex.is_Integer:
+            out = 1 / _power(tr(base), int(-ex))
+        else:
+            raise NotImplementedError(f"non-integer power in emitted code: {expr}")
+    elif expr.func in _UNARY:
+        out = _UNARY[expr.func](tr(expr.args[0]))
+    elif isinstance(expr, sp.Max):
+        out = _fold(ca.fmax, [tr(a) for a in expr.args])
+    elif isinstance(expr, sp.Min):
+        out = _fold(ca.fmin, [tr(a) for a in expr.args])
+    elif isinstance(expr, CopySign):
+        out = ca.copysign(tr(expr.args[0]), tr(expr.args[1]))
+    elif type(expr) in _RELATIONAL:
+        out = _RELATIONAL[type(expr)](tr(expr.lhs), tr(expr.rhs))
+    else:
+        raise NotImplementedError(f"no CasADi translation for {expr.func}: {expr}")
+    memo[expr] = out
+    return out
+
+
+def _product(factors: list[ca.SX]) -> ca.SX:
+    out = factors[0]
+    for f in factors[1:]:
+        out = out * f
+    return out
+
+
+def _fold(op, args: list[ca.SX]) -> ca.SX:
+    out = args[0]
+    for a in args[1:]:
+        out = op(out, a)
+    return out

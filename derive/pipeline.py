@@ -1,0 +1,57 @@
+"""The derivation run: every step in paper order, each timed."""
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from derive.closed_loop import ClosedLoop, derive_closed_loop
+from derive.controller import Controller, assemble_controller
+from derive.flat_outputs import FlatOutputs, derive_flat_outputs
+from derive.lie_chain import LieChain, derive_lie_chain
+from derive.model import Plant, paper_plant
+from derive.normal_form import NormalForm, derive_normal_form
+from derive.two_timescale import TwoTimescale, derive_two_timescale
+from derive.zero_dynamics import (DynamicExtension, ZeroDynamics, derive_dynamic_extension,
+                                  derive_zero_dynamics)
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """All results for one plant, in paper order."""
+
+    plant: Plant
+    nf: NormalForm
+    zd: ZeroDynamics
+    de: DynamicExtension
+    fo: FlatOutputs
+    tt: TwoTimescale
+    lc: LieChain
+    cl: ClosedLoop
+    ctl: Controller
+
+
+def timed(label: str, fn: Callable, log: Callable[[str], None] | None):
+    """Run ``fn()``; report ``label`` and its wall time through ``log``."""
+    t0 = time.perf_counter()
+    out = fn()
+    if log:
+        log(f"  {label:<58s} {time.perf_counter() - t0:6.2f} s")
+    return out
+
+
+def run_derivation(plant: Plant | None = None,
+                   log: Callable[[str], None] | None = None) -> Derivation:
+    """Derive Eqs. 4-65 for ``plant`` (default: the paper's Eqs. 1-3)."""
+    pl = plant or paper_plant()
+    nf = timed("normal form (Eqs. 4-9)", lambda: derive_normal_form(pl), log)
+    zd = timed("zero dynamics (Eq. 10)", lambda: derive_zero_dynamics(nf), log)
+    de = timed("epsilon = 0: dynamic extension", lambda: derive_dynamic_extension(pl), log)
+    fo = timed("flat outputs, minimum-phase model (Eqs. 11-16)", lambda: derive_flat_outputs(pl), log)
+    tt = timed("two-timescale law, slow subsystem (Eqs. 17-26)",
+               lambda: derive_two_timescale(pl, fo), log)
+    lc = timed("Lie chain and u_d (Eqs. 27-31)", lambda: derive_lie_chain(pl, fo, tt), log)
+    cl = timed("closed loop, Lemma 1, Remark 3 (Eqs. 32-49)", lambda: derive_closed_loop(lc, fo), log)
+    ctl = timed("main-result controller (Eqs. 55-65)",
+                lambda: assemble_controller(pl, fo, tt, lc), log)
+    return Derivation(pl, nf, zd, de, fo, tt, lc, cl, ctl)
