@@ -41,3 +41,38 @@ THB_C = command(r"\bar{\theta}_c")
 def exosystem(*signals: tuple[sp.Symbol, ...]) -> dict[sp.Symbol, sp.Symbol]:
     """The chain-of-integrators field d/dt s_k = s_{k+1} of command signals."""
     return {s[k]: s[k + 1] for s in signals for k in range(len(s) - 1)}
+
+
+def _command_names(syms: tuple[sp.Symbol, ...], plain: str, tex: str) -> dict[sp.Symbol, tuple[str, str]]:
+    dots = {1: r"\dot", 2: r"\ddot", 3: r"\dddot"}
+    out = {}
+    for k, s in enumerate(syms):
+        latex = rf"{dots[k]}{{{tex}}}_c" if k in dots else (rf"{tex}_c" if k == 0 else rf"{tex}_c^{{({k})}}")
+        out[s] = (plain + "_c" + "'" * k, latex)
+    return out
+
+
+#: Symbol -> (plain name for code comments, LaTeX for the report).
+NAMES: dict[sp.Symbol, tuple[str, str]] = {
+    PSI_D: ("psi_dot", r"\dot\psi"), THETA_D: ("theta_dot", r"\dot\theta"),
+    PHI_D: ("phi_dot", r"\dot\phi"), OMEGA2: ("Omega2", r"\Omega^2"),
+    OMEGA2_ROLL: ("omega2", r"\omega^2"), EPS1: ("eps1", r"\varepsilon_1"),
+    **_command_names(PSI_C, "psi", r"\psi"), **_command_names(THETA_C, "theta", r"\theta"),
+    **_command_names(PSIB_C, "psib", r"\bar\psi"), **_command_names(THB_C, "thb", r"\bar\theta"),
+}
+
+
+def plain_name(sym: sp.Symbol) -> str:
+    """Name of ``sym`` for generated code and its documentation."""
+    return NAMES.get(sym, (str(sym), ""))[0]
+
+
+def latex(expr: sp.Basic) -> str:
+    """LaTeX of ``expr`` in the paper's notation."""
+    extra = {sp.Symbol(n, real=True): t for n, t in
+             (("psibar", r"\bar\psi"), ("psibar_dot", r"\dot{\bar\psi}"), ("thetabar", r"\bar\theta"),
+              ("thetabar_dot", r"\dot{\bar\theta}"), ("ubar_s", r"\bar u_s"))}
+    names = {s: t for s, (_, t) in NAMES.items()} | extra
+    names |= {sp.Symbol(f"ebar{k}", real=True): rf"\bar e_{k}" for k in range(1, 7)}
+    names |= {sp.Symbol(f"eta{k}", real=True): rf"\eta_{k}" for k in (1, 2)}
+    return sp.latex(expr, symbol_names=names)

@@ -10,6 +10,7 @@ import casadi as ca
 from derive.emit.functions import A_MIN, COS_PHI_MIN, STATUS, FunctionSpec
 from derive.emit.printers import c_float_literal, c_float_printer, render
 from derive.emit.render import render_template
+from derive.symbols import plain_name
 
 #: The two C configs: type, name prefix, header and literal style.
 C_CONFIGS = {
@@ -25,7 +26,7 @@ C_CONFIGS = {
 def _signature(spec: FunctionSpec, cfg: dict) -> dict:
     """Names and sizes the templates need for one function."""
     return {"name": cfg["prefix"] + spec.name, "summary": spec.summary,
-            "inputs": [{"name": n, "size": len(s), "entries": [str(v) for v in s]}
+            "inputs": [{"name": n, "size": len(s), "entries": [plain_name(v) for v in s]}
                        for n, s in spec.inputs],
             "output": {"name": spec.output[0], "size": len(spec.output[1]),
                        "entries": list(spec.output[1])}}

@@ -10,6 +10,7 @@ import casadi as ca
 from derive.emit.functions import A_MIN, COS_PHI_MIN, STATUS, FunctionSpec
 from derive.emit.printers import numpy_printer, render
 from derive.emit.render import render_template
+from derive.symbols import plain_name
 
 
 def emit_python(specs: list[FunctionSpec], functions: list[ca.Function]) -> dict[str, str]:
@@ -19,7 +20,7 @@ def emit_python(specs: list[FunctionSpec], functions: list[ca.Function]) -> dict
         names = [n for n, _ in spec.inputs]
         lines, _ = render(f, numpy_printer(names))
         fns.append({"name": spec.name, "summary": spec.summary, "lines": lines,
-                    "inputs": [{"name": n, "size": len(s), "entries": [str(v) for v in s]}
+                    "inputs": [{"name": n, "size": len(s), "entries": [plain_name(v) for v in s]}
                                for n, s in spec.inputs],
                     "output": {"name": spec.output[0], "size": len(spec.output[1]),
                                "entries": list(spec.output[1])},

@@ -1,0 +1,40 @@
+"""Everything under generated/ from one derivation: C, Python, CasADi files, report."""
+from __future__ import annotations
+
+from derive.emit.c_backend import emit_c
+from derive.emit.files import Files
+from derive.emit.functions import (baseline_spec, controller_spec, flat_outputs_spec,
+                                   normal_form_spec, plant_spec)
+from derive.emit.python_backend import emit_python, serialize_casadi
+from derive.emit.render import render_template
+from derive.pipeline import Derivation, timed
+from derive.report import build_report
+from derive.symbols import latex
+
+
+def specs_for(d: Derivation):
+    """The contract's functions, in header order."""
+    return [controller_spec(d.ctl), plant_spec(d.plant), flat_outputs_spec(d.plant, d.fo),
+            normal_form_spec(d.plant, d.nf), baseline_spec(d.plant, d.nf)]
+
+
+def report_text(d: Derivation) -> str:
+    """generated/DERIVATION.md."""
+    return render_template(
+        "DERIVATION.md.j2", plant=d.plant.name, entries=build_report(d),
+        zd_eigs=", ".join(latex(v) for v in d.zd.eigenvalues), zd_cases=d.zd.classification,
+        de_b0=latex(d.de.decoupling_eps0), de_det=latex(d.de.determinant),
+        de_rel=d.de.relative_degree, de_dim=d.de.dimension,
+        lglf=[latex(v) for v in d.lc.lglf], rel=d.lc.relative_degree)
+
+
+def emit_all(d: Derivation, log=None) -> Files:
+    """``{path relative to generated/: content}`` for every generated file."""
+    specs = specs_for(d)
+    funcs = timed("CasADi SX functions (one translator)", lambda: [s.to_casadi() for s in specs], log)
+    files: Files = {}
+    files.update(timed("C double (CasADi codegen) + float (printer)", lambda: emit_c(specs, funcs), log))
+    files.update(timed("Python NumPy module", lambda: emit_python(specs, funcs), log))
+    files.update(timed("CasADi serialized functions", lambda: serialize_casadi(funcs), log))
+    files["DERIVATION.md"] = timed("derivation report", lambda: report_text(d), log)
+    return files

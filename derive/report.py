@@ -1,0 +1,129 @@
+"""The derivation report: each derived result beside the printed equation, with a verdict.
+
+Verdicts: ``same`` (the residual against the printed equation simplifies to
+zero), ``same after OCR repair`` (the scan is garbled, the repaired reading
+agrees), ``differs (paper error)`` (a residual survives the repair; the note
+says why the derived form is right), ``definition`` / ``restatement``.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import sympy as sp
+
+from derive.calculus import at_angle, is_zero
+from derive.controller import V2
+from derive.normal_form import E_SYMS, ETA_SYMS
+from derive.pipeline import Derivation
+from derive.printed import PRINTED, Printed
+from derive.symbols import PHI, V1, latex
+
+Getter = Callable[[Derivation], sp.Basic]
+
+
+def _v2_step(d: Derivation) -> sp.Expr:
+    return dict(d.ctl.steps)[V2]
+
+
+#: Eq. label -> (left-hand side in LaTeX, derived result).
+DERIVED: dict[str, tuple[str, Getter]] = {
+    "1": (r"\ddot\theta", lambda d: d.plant.acc(d.plant.outputs[1])),
+    "2": (r"\ddot\psi", lambda d: d.plant.acc(d.plant.outputs[0])),
+    "3": (r"\ddot\phi", lambda d: d.plant.acc(d.plant.roll)),
+    "4": (r"\eta_2", lambda d: d.nf.coords[5]),
+    "5": (r"u_s", lambda d: d.nf.u_of_v[0]),
+    "6": (r"v_2", lambda d: d.nf.v_of_u[1]),
+    "7-8": (r"(\dot e_1, \dot e_2, \dot e_3, \dot e_4)", lambda d: sp.Matrix([d.nf.dynamics[e] for e in E_SYMS])),
+    "9a": (r"\dot\eta_1", lambda d: d.nf.dynamics[ETA_SYMS[0]]),
+    "9b": (r"\dot\eta_2", lambda d: d.nf.dynamics[ETA_SYMS[1]]),
+    "10": (r"\ddot\eta_1", lambda d: d.zd.eta1_dd),
+    "11": (r"\bar\psi", lambda d: d.fo.psib),
+    "12": (r"\bar\theta", lambda d: d.fo.thb),
+    "13": (r"\bar u_s", lambda d: d.fo.ubar_s),
+    "14": (r"\ddot{\bar\theta}", lambda d: d.fo.thb_dd),
+    "15": (r"\ddot{\bar\psi}", lambda d: d.fo.psib_dd),
+    "16": (r"\ddot\phi", lambda d: d.fo.phi_dd),
+    "17": (r"\bar u_s", lambda d: d.tt.ubar_s),
+    "18-20": (r"v_1", lambda d: d.tt.v1),
+    "21-22": (r"(\varepsilon_1\dot{\bar e}_1, \varepsilon_1\dot{\bar e}_2)", lambda d: sp.Matrix(d.tt.fast)),
+    "23": (r"\ddot{\bar\psi}", lambda d: d.tt.psib_dd),
+    "25": (r"\ddot{\bar\psi}", lambda d: d.tt.slow_psib_dd),
+    "24, 26": (r"\ddot\phi", lambda d: d.tt.phi_dd),
+    "27": (r"\dddot{\bar\psi} = L_f^3 h", lambda d: d.lc.lf[3]),
+    "28": (r"\bar\psi^{(4)} = L_f^4 h + L_g L_f^3 h\, u_d", lambda d: d.lc.psib_4),
+    "29": (r"u_d", lambda d: d.lc.u_d),
+    "30": (r"v_2", _v2_step),
+    "31": (r"\det(sI - A_{cl})", lambda d: d.lc.char_poly),
+    "32-35": (r"(\bar e_3, \ldots, \bar e_6)", lambda d: sp.Matrix(d.cl.errors)),
+    "36-39": (r"(\dot{\bar e}_3, \ldots, \dot{\bar e}_6)", lambda d: sp.Matrix(d.cl.dynamics)),
+    "40-41": (r"(\bar e_3, \bar e_4)", lambda d: sp.Matrix(d.cl.errors[:2])),
+    "42": (r"\bar e_5", lambda d: d.cl.errors[2]),
+    "43": (r"\bar e_6", lambda d: d.cl.errors[3]),
+    "44": (r"u_d", lambda d: d.lc.u_d),
+    "45": (r"v_2", _v2_step),
+    "46-47": (r"(\bar\psi, \dot{\bar\psi})", lambda d: sp.Matrix([d.cl.inverse[z] for z in d.lc.z[:2]])),
+    "48": (r"\phi", lambda d: d.cl.inverse[d.lc.z[2]]),
+    "49": (r"\dot\phi", lambda d: d.cl.inverse[d.lc.z[3]]),
+    "R3": (r"\phi_{ss}", lambda d: d.cl.phi_ss),
+    "50-54": (r"\text{plant and flat outputs}", lambda d: sp.Matrix([d.fo.psib, d.fo.thb])),
+    "55": (r"u_s", lambda d: d.fo.u_s_of_ubar),
+    "56": (r"\bar u_s", lambda d: d.tt.ubar_s),
+    "57": (r"v_1", lambda d: dict(d.ctl.steps)[V1]),
+    "58": (r"u_d", lambda d: d.lc.u_d),
+    "59": (r"v_2", _v2_step),
+    "60-65": (r"(\bar e_1, \bar e_2)", lambda d: sp.Matrix(d.tt.ebar)),
+    "66-71": (r"(\varepsilon_1\dot{\bar e}_1, \varepsilon_1\dot{\bar e}_2)", lambda d: sp.Matrix(d.tt.fast)),
+}
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One row of the report."""
+
+    eq: str
+    lhs: str
+    derived: str
+    printed: str
+    verdict: str
+    residual: str
+    note: str
+
+
+def _residual(derived: sp.Basic, printed: sp.Basic, d: Derivation, eq: str) -> sp.Basic:
+    res = sp.Matrix(derived) - sp.Matrix(printed) if isinstance(derived, sp.MatrixBase) \
+        else derived - printed
+    if eq == "49":      # printed in terms of phi: evaluate at the derived Eq. 48
+        res = at_angle(res, PHI, sp.tan(d.cl.inverse[d.lc.z[2]]))
+    return res
+
+
+def _zero(res: sp.Basic) -> bool:
+    return all(is_zero(r) for r in (res if isinstance(res, sp.MatrixBase) else [res]))
+
+
+def compare(p: Printed, d: Derivation) -> Entry:
+    """Compare one printed equation with its derived counterpart."""
+    lhs, get = DERIVED[p.eq]
+    derived = get(d)
+    residual = ""
+    if p.same_as:
+        verdict = "restatement"
+    elif p.as_read is not None and _zero(_residual(derived, p.as_read, d, p.eq)):
+        verdict = "same"
+    elif p.repaired is not None:
+        res = _residual(derived, p.repaired, d, p.eq)
+        verdict = "same after OCR repair" if _zero(res) else "differs (paper error)"
+        residual = "" if _zero(res) else latex(sp.simplify(res))
+    elif p.as_read is not None:
+        res = _residual(derived, p.as_read, d, p.eq)
+        verdict, residual = "differs (paper error)", latex(sp.simplify(res))
+    else:
+        verdict = "definition" if "definition" in p.note or "design" in p.note else "input"
+    return Entry(p.eq, lhs, latex(derived), p.latex, verdict, residual, p.note)
+
+
+def build_report(d: Derivation) -> list[Entry]:
+    """All rows, in paper order."""
+    return [compare(p, d) for p in PRINTED]
+
