@@ -58,7 +58,7 @@ def derive_zero_dynamics(nf: NormalForm) -> ZeroDynamics:
     jac = jac.subs({s: 0 for s in ETA_SYMS})
     eigs = tuple(jac.eigenvals(multiple=True))
     cases = {}
-    for label, sign in (("epsilon > 0", 1), ("epsilon < 0", -1)):
+    for label, sign in ((r"\epsilon > 0", 1), (r"\epsilon < 0", -1)):
         pos = sp.Symbol("a", positive=True)
         om = sp.Symbol("W", positive=True)     # Omega^2 > 0: gravity pulls down
         cases[label] = _classify(tuple(sp.simplify(l.subs({EPS: sign * pos, OMEGA2: om}))

@@ -1,0 +1,38 @@
+/* Precision layer of the closed-loop scenario in loop.c.
+ *
+ * loop.c is compiled three ways from this one source:
+ *   - float on the Cortex-M4F (PIL), calling heli3dof_f32_* from heli3dof_f32.h;
+ *   - float on the host under AddressSanitizer + UndefinedBehaviorSanitizer;
+ *   - double on the host (-DPIL_DOUBLE), calling heli3dof_* from heli3dof.h:
+ *     the reference the float runs are compared with (pil_compare.py).
+ */
+#ifndef PIL_LOOP_H
+#define PIL_LOOP_H
+
+#include <math.h>
+
+#ifdef PIL_DOUBLE
+#include "heli3dof.h"
+typedef double real;
+#define R(c) c
+#define R_SIN sin
+#define R_COS cos
+#define PIL_CONTROLLER heli3dof_controller
+#define PIL_PLANT heli3dof_plant
+#define PIL_PRECISION "double"
+#else
+#include "heli3dof_f32.h"
+typedef float real;
+#define R(c) c##f
+#define R_SIN sinf
+#define R_COS cosf
+#define PIL_CONTROLLER heli3dof_f32_controller
+#define PIL_PLANT heli3dof_f32_plant
+#define PIL_PRECISION "float"
+#endif
+
+/* Runs the whole scenario and prints its samples on stdout; returns the OR
+ * of every status the controller and plant returned (0 when all were OK). */
+int pil_run(void);
+
+#endif

@@ -1,0 +1,15 @@
+"""Closed-loop simulation and figures of the heli3dof two-timescale law.
+
+Driven only by the generated NumPy functions (``from generated import ...``).
+"""
+from .gains import DEFAULT_GAINS, Gains, design_gains
+from .integrate import simulate
+from .result import SimResult, SimulationError
+from .params import LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL, PlantParams, get_params
+from .scenarios import SCENARIOS, Scenario, get_scenario
+
+__all__ = [
+    "DEFAULT_GAINS", "Gains", "design_gains", "SimResult", "SimulationError", "simulate",
+    "LAB_HELICOPTER_DEFAULTS", "PLANAR_VTOL", "PlantParams", "get_params",
+    "SCENARIOS", "Scenario", "get_scenario",
+]

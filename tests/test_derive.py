@@ -1,0 +1,175 @@
+"""Every derived result against an independent hand entry, symbolically and numerically.
+
+Each check is made twice: the residual must simplify to 0, and it must be
+below 1e-12 (relative to the size of the terms) at 50 random points, so a
+weakness of ``simplify`` can neither hide an error nor fake a pass.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import sympy as sp
+
+import hand_entries as H
+from derive.calculus import is_zero
+from derive.model import paper_plant, roll_stiffness_plant
+from derive.normal_form import E_SYMS, ETA_SYMS, derive_normal_form
+from derive.pipeline import run_derivation
+from derive.symbols import EPS, K, OMEGA2, OMEGA2_ROLL, PHI, PSI_C, PSIB_C, THB_C, THETA_C, U_S, V2
+
+RNG = np.random.default_rng(2026)
+
+
+def _sample(sym: sp.Symbol) -> float:
+    name = str(sym)
+    if name in ("phi", "eta1", "phi_ss"):
+        return RNG.uniform(-1.2, 1.2)
+    if sym in (OMEGA2,):
+        return RNG.uniform(2.0, 10.0)
+    if sym == THB_C[2]:
+        return RNG.uniform(-1.0, 1.0)          # keeps thb_c'' + Omega^2 > 1
+    if sym == EPS:
+        return RNG.choice([-1, 1]) * RNG.uniform(0.05, 0.5)
+    if sym == OMEGA2_ROLL:
+        return RNG.uniform(0.0, 2.0)
+    return RNG.uniform(-2.0, 2.0)
+
+
+def _column(v) -> sp.Matrix:
+    return sp.Matrix(list(v)) if isinstance(v, (list, tuple, sp.MatrixBase)) else sp.Matrix([v])
+
+
+def assert_same(derived, hand) -> None:
+    """Residual simplifies to zero and is < 1e-12 (relative) at random points."""
+    d, h = _column(derived), _column(hand)
+    res = d - h
+    assert all(is_zero(r) for r in res), f"symbolic residual: {sp.simplify(res)}"
+    syms = sorted(res.free_symbols | d.free_symbols | h.free_symbols, key=str)
+    f_res = sp.lambdify(syms, res, "numpy")  # complex: eigenvalues for epsilon < 0
+    f_ref = sp.lambdify(syms, h, "numpy")
+    for _ in range(50):
+        vals = [complex(_sample(s)) for s in syms]
+        r = np.abs(np.asarray(f_res(*vals), dtype=complex))
+        scale = np.maximum(1.0, np.abs(np.asarray(f_ref(*vals), dtype=complex)))
+        assert np.all(r <= 1e-12 * scale), f"numeric residual {r.max():.3e} at {dict(zip(syms, vals))}"
+
+
+@pytest.fixture(scope="module", params=["paper", "roll_stiffness"])
+def case(request):
+    plant = paper_plant() if request.param == "paper" else roll_stiffness_plant()
+    return request.param == "roll_stiffness", run_derivation(plant)
+
+
+def test_normal_form(case):
+    variant, d = case
+    assert_same(d.nf.coords[5], H.ETA2_OF_X)                                  # Eq. 4
+    assert_same(d.nf.u_of_v, (H.U_S_OF_V, H.U_D_OF_V))                         # Eq. 5
+    assert_same(d.nf.v_of_u, H.V_OF_U)                                        # Eq. 6
+    assert_same([d.nf.dynamics[e] for e in E_SYMS], (H.E2, H.V1, H.E4, H.V2))  # Eqs. 7-8
+    assert_same([d.nf.dynamics[e] for e in ETA_SYMS], H.eta_dynamics(variant))  # Eq. 9
+
+
+def test_normal_form_rejects_epsilon_zero():
+    with pytest.raises(ValueError, match="decoupling matrix"):
+        derive_normal_form(paper_plant().subs({EPS: 0}))
+
+
+def test_zero_dynamics(case):
+    variant, d = case
+    assert_same(d.zd.eta1_dd, H.zero_dynamics(variant))                      # Eq. 10
+    lam = sp.sqrt(H.gravity(variant) / EPS)
+    assert_same(sorted(d.zd.eigenvalues, key=str), sorted((lam, -lam), key=str))
+    if not variant:
+        assert d.zd.classification[r"\epsilon > 0"].startswith("saddle")
+        assert d.zd.classification[r"\epsilon < 0"].startswith("center")
+
+
+def test_epsilon_zero_has_no_zero_dynamics(case):
+    _, d = case
+    assert d.de.decoupling_eps0.det() == 0
+    assert d.de.determinant == U_S
+    assert d.de.relative_degree == d.de.dimension == 8
+
+
+def test_flat_outputs(case):
+    variant, d = case
+    assert_same((d.fo.psib, d.fo.thb), (H.PSIB_OF_X, H.THB_OF_X))             # Eqs. 11-12
+    assert_same((d.fo.psib_d, d.fo.thb_d), (H.PSIB_D_OF_X, H.THB_D_OF_X))
+    assert_same(d.fo.ubar_s, H.ubar_of_u(variant))                           # Eq. 13
+    assert_same(d.fo.gravity, H.gravity(variant))
+    assert_same(d.fo.thb_dd, H.UBAR * H.c - H.gravity(variant))              # Eq. 14
+    assert_same(d.fo.psib_dd, -H.UBAR * H.s)                                 # Eq. 15
+    assert_same(d.fo.phi_dd, H.phi_dd(variant))                              # Eq. 16
+
+
+def test_two_timescale(case):
+    variant, d = case
+    assert_same(d.tt.ubar_s, H.ubar_of_v1(variant))                          # Eq. 17
+    assert_same(d.tt.fast, H.FAST)                                           # Eqs. 21-22
+    assert_same(d.tt.psib_dd, H.psib_dd_closed(variant))                     # Eq. 23
+    assert_same(d.tt.slow_psib_dd, H.psib_dd_closed(variant).subs({H.EB1: 0, H.EB2: 0}))  # Eq. 25
+
+
+def test_lie_chain_relative_degree_and_u_d(case):
+    variant, d = case
+    lf, lglf3, u_d = H.lie_chain(variant)
+    assert_same(d.lc.lf, lf)                                                 # Eqs. 25, 27, 28
+    assert d.lc.lglf[:3] == [0, 0, 0] and not is_zero(d.lc.lglf[3])
+    assert d.lc.relative_degree == 4                                         # Remark 2
+    assert_same(d.lc.lglf[3], lglf3)
+    assert_same(d.lc.u_d, u_d)                                               # Eq. 29
+    s = sp.Symbol("s")
+    k3, k4, k5, k6 = K[2:]
+    assert sp.expand(d.lc.char_poly - (s**4 + k6 * s**3 + k5 * s**2 + k4 * s + k3)) == 0  # Eq. 31
+
+
+def test_u_d_is_derived_not_transcribed():
+    """The printed Eq. 29 (dots restored) has +2 phi'^2 tan(phi); the derivation must not."""
+    from derive.printed import PRINTED
+    d = run_derivation()
+    printed29 = next(p for p in PRINTED if p.eq == "29").repaired
+    assert_same(d.lc.u_d, H.u_d_paper_form())
+    assert not is_zero(d.lc.u_d - printed29)
+    # The printed law does not linearize: psib'''' = v2 fails by 4 a phi'^2 tan(phi)/cos^2(phi).
+    gap = sp.simplify((d.lc.psib_4.subs(sp.Symbol("u_d", real=True), printed29) - V2))
+    assert not is_zero(gap)
+
+
+def test_closed_loop_is_linear(case):
+    """Eqs. 36-39 for both plants: the same code derives the linear error chain."""
+    _, d = case
+    k3, k4, k5, k6 = K[2:]
+    assert_same(d.cl.dynamics, (H.EB4, H.EB5, H.EB6,
+                                -k6 * H.EB6 - k5 * H.EB5 - k4 * H.EB4 - k3 * H.EB3))
+
+
+def test_state_inverse_lemma_1(case):
+    variant, d = case
+    phi_h, phid_h = H.inverse(variant)
+    assert_same((d.cl.inverse[d.lc.z[2]], d.cl.inverse[d.lc.z[3]]), (phi_h, phid_h))  # Eqs. 48-49
+    assert all(r == 0 for r in d.cl.identity_residual)
+    # inverse(forward(z)) = z numerically on |phi| < pi/2 (Lemma 1, other direction).
+    z, eb = list(d.lc.z), [H.EB3, H.EB4, H.EB5, H.EB6]
+    inv = [d.cl.inverse[v] for v in z]
+    rest = sorted(set().union(*[e.free_symbols for e in list(d.cl.errors) + inv]) - set(z) - set(eb),
+                  key=str)
+    fwd = sp.lambdify(z + rest, list(d.cl.errors), "numpy")
+    back = sp.lambdify(eb + rest, inv, "numpy")
+    for _ in range(50):
+        zv, rv = [_sample(v) for v in z], [_sample(v) for v in rest]
+        np.testing.assert_allclose(back(*fwd(*zv, *rv), *rv), zv, rtol=1e-12, atol=1e-12)
+
+
+def test_remark_3(case):
+    variant, d = case
+    a = THB_C[2] + H.gravity(variant)
+    phi_ss = sp.atan(-PSIB_C[2] / a)
+    assert_same(d.cl.phi_ss, phi_ss)
+    assert_same(d.cl.flat_commands, (PSI_C[0] - EPS * sp.sin(phi_ss), THETA_C[0] + EPS * sp.cos(phi_ss)))
+    assert_same([e.subs(PSIB_C[2], 0) for e in d.cl.flat_commands], (PSI_C[0], THETA_C[0] + EPS))
+
+
+def test_controller_closed_form():
+    d = run_derivation()
+    assert_same(d.ctl.u(), H.controller_closed_form())                      # Eqs. 55-65
+    assert PHI in d.ctl.x

@@ -1,0 +1,261 @@
+"""Closed-loop simulation (package sim): the paper's scenarios, baseline, RK4, errors.
+
+Runs are cached per module; the whole file takes about 20 s on 2 cores.
+Angles in rad unless a name says deg.
+"""
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+from sim import (
+    DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL, PlantParams, SimulationError,
+    design_gains, get_params, get_scenario, simulate,
+)
+from sim.cli import main
+from sim.commands import Sine, SmoothStep, Step
+from sim.remark3 import flat_commands
+
+TIGHT = {"rtol": 1e-10, "atol": 1e-12}
+PARAMS = [LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL]
+DEG = math.pi / 180
+
+
+@pytest.fixture(scope="module", params=PARAMS, ids=lambda p: p.name)
+def sine_run(request):
+    """Figs. 4-6 scenario, adaptive integrator, tight tolerances, up to t = 40 s."""
+    return simulate(get_scenario("sine", t_final=40.0), request.param, **TIGHT)
+
+
+@pytest.fixture(scope="module", params=PARAMS, ids=lambda p: p.name)
+def step_run(request):
+    """Figs. 2-3 scenario (raw steps), 20 s."""
+    return simulate(get_scenario("step"), request.param, **TIGHT)
+
+
+def settling_time(t: np.ndarray, e: np.ndarray, tol: float) -> float:
+    """Last time |e| exceeds tol."""
+    above = np.nonzero(np.abs(e) > tol)[0]
+    return float(t[above[-1]]) if above.size else 0.0
+
+
+# --- paper scenarios ---------------------------------------------------------------------
+
+def test_sine_flat_errors_below_1e_6_at_40_s(sine_run):
+    assert sine_run.t[-1] == pytest.approx(40.0)
+    assert np.all(np.abs(sine_run.flat_error[-1]) < 1e-6)
+
+
+def test_sine_states_and_inputs_bounded(sine_run):
+    x, u = sine_run.x, sine_run.u
+    assert np.all(np.isfinite(x)) and np.all(np.isfinite(u))
+    assert np.max(np.abs(x[:, 4])) < 10 * DEG  # roll
+    assert np.max(np.abs(x[:, [0, 2]])) < 100 * DEG and np.max(np.abs(x[:, [1, 3, 5]])) < 2.0
+    assert np.max(np.abs(u)) < 30.0
+    assert not np.any(sine_run.status)  # no c_safe / a_safe fallback used
+
+
+def test_sine_pitch_converges_faster_than_yaw(sine_run):
+    t, e = sine_run.t, sine_run.flat_error
+    for tol in (1e-3, 1e-6):
+        t_yaw, t_pitch = settling_time(t, e[:, 0], tol), settling_time(t, e[:, 1], tol)
+        assert t_pitch < 0.5 * t_yaw, (tol, t_pitch, t_yaw)
+
+
+def test_step_converges_with_roll_inside_90_deg(step_run):
+    e, x, u = step_run.flat_error, step_run.x, step_run.u
+    assert np.all(np.abs(e[-1]) < 1e-4)  # quadruple pole at -1: ~7e-6 left at 20 s
+    assert np.max(np.abs(x[:, 4])) < 90 * DEG
+    assert np.max(np.abs(u)) < 30.0 and np.all(np.isfinite(u))
+
+
+def test_smooth_step_needs_less_thrust_than_raw_step():
+    raw = simulate(get_scenario("step", t_final=10.0), rtol=1e-8, atol=1e-10)
+    smooth = simulate(get_scenario("smooth-step", t_final=10.0), rtol=1e-8, atol=1e-10)
+    assert np.max(np.abs(smooth.u[:, 0])) < 0.25 * np.max(np.abs(raw.u[:, 0]))
+    assert np.max(np.abs(smooth.x[:, 4])) < 90 * DEG
+
+
+# --- baseline of Eq. 5 -------------------------------------------------------------------
+
+@pytest.mark.parametrize("params", PARAMS, ids=lambda p: p.name)
+def test_baseline_roll_runs_away_for_positive_epsilon(params):
+    sc = get_scenario("sine", t_final=5.0)
+    base = simulate(sc, params, law="baseline", rtol=1e-9, atol=1e-11)
+    two = simulate(sc, params, rtol=1e-9, atol=1e-11)
+    assert np.max(np.abs(base.x[:, 4])) > 180 * DEG  # roll past the stated bound of 180 deg
+    assert np.all(np.abs(base.output_error[-1]) < 1e-6)  # while psi, theta are tracked
+    assert np.max(np.abs(two.x[:, 4])) < 10 * DEG  # same run, two-timescale law: bounded
+    assert np.all(np.isfinite(two.u)) and np.max(np.abs(two.u)) < 30.0
+
+
+def test_baseline_roll_oscillates_undamped_for_negative_epsilon():
+    neg = PlantParams("vtol-neg", -PLANAR_VTOL.epsilon, PLANAR_VTOL.omega2)
+    r = simulate(get_scenario("sine", t_final=10.0), neg, law="baseline", rtol=1e-9, atol=1e-11)
+    phi = r.x[:, 4]
+    early, late = np.abs(phi[(r.t > 1) & (r.t < 3)]).max(), np.abs(phi[r.t > 8]).max()
+    assert late > 0.8 * early > 5 * DEG  # no damping of the oscillation
+    assert np.max(np.abs(phi)) < 90 * DEG
+
+
+def test_baseline_needs_nonzero_epsilon():
+    with pytest.raises(ValueError, match="epsilon"):
+        simulate(get_scenario("step"), PlantParams("zero", 0.0, 1.0), law="baseline")
+
+
+# --- RK4 ------------------------------------------------------------------------------
+
+def test_rk4_1khz_agrees_with_adaptive():
+    sc = get_scenario("step", t_final=2.0)  # the hardest transient: raw steps
+    ref = simulate(sc, rtol=1e-12, atol=1e-13)
+    rk4 = simulate(sc, integrator="rk4", rate=1000.0)
+    assert np.max(np.abs(rk4.x - ref.x)) < 1e-9  # observed ~3e-11
+    held = simulate(sc, integrator="rk4", rate=1000.0, hold=True)  # sampled-data firmware
+    assert np.max(np.abs(held.x[:, [0, 2, 4]] - ref.x[:, [0, 2, 4]])) < 2e-3  # rad, observed 7e-4
+    assert np.max(np.abs(held.x[:, [1, 3, 5]] - ref.x[:, [1, 3, 5]])) < 1e-2  # rad/s, observed 3e-3
+
+
+# --- Remark 3 ---------------------------------------------------------------------------
+
+def test_remark3_constant_commands_reduce_to_offset():
+    t = np.linspace(0.0, 3.0, 4)
+    psib, thb, phi = flat_commands(Step(1.0).derivatives(t, 8), Step(0.3).derivatives(t, 8),
+                                   0.05, 9.81, iterations=1)
+    np.testing.assert_allclose(psib[0], 1.0)
+    np.testing.assert_allclose(thb[0], 0.3 + 0.05)
+    np.testing.assert_allclose(phi, 0.0)
+
+
+def test_remark3_fixed_point_and_derivatives():
+    psi, theta, eps, om2 = Sine(0.0, 1.5, 0.4), Sine(0.3, 0.3, 0.2), 0.05, 9.81
+    t, h = np.linspace(0.0, 20.0, 11), 1e-4
+
+    def f(s):
+        return flat_commands(psi.derivatives(s, 12), theta.derivatives(s, 12), eps, om2, 2)
+
+    psib, thb, phi = f(t)
+    np.testing.assert_allclose(phi, np.arctan2(-psib[2], thb[2] + om2), atol=1e-12)
+    np.testing.assert_allclose(psib[0], psi.derivatives(t, 0)[0] - eps * np.sin(phi), atol=1e-12)
+    (pp, tp, _), (pm, tm, _) = f(t + h), f(t - h)
+    np.testing.assert_allclose((pp[:4] - pm[:4]) / (2 * h), psib[1:], atol=1e-6)
+    np.testing.assert_allclose((tp[:4] - tm[:4]) / (2 * h), thb[1:], atol=1e-6)
+
+
+def test_remark3_removes_original_output_error():
+    kw = {"rtol": 1e-10, "atol": 1e-12}
+    plain = simulate(get_scenario("smooth-step"), PLANAR_VTOL, **kw)
+    conv = simulate(get_scenario("smooth-step", original=True), PLANAR_VTOL, **kw)
+    assert abs(plain.output_error[-1, 1]) == pytest.approx(PLANAR_VTOL.epsilon, rel=1e-3)
+    assert np.all(np.abs(conv.output_error[-1]) < 1e-5)
+
+
+# --- commands, gains ------------------------------------------------------------------
+
+def test_smooth_step_is_c4_with_consistent_derivatives():
+    s = SmoothStep(2.0, duration=3.0, t0=1.0)
+    ends = s.derivatives(np.array([1.0, 4.0]), 4)
+    np.testing.assert_allclose(ends[0], [0.0, 2.0])
+    np.testing.assert_allclose(ends[1:], 0.0, atol=1e-9)  # derivatives 1..4 vanish at both ends
+    t, h = np.linspace(1.2, 3.8, 9), 1e-5
+    d, dp, dm = s.derivatives(t, 4), s.derivatives(t + h, 4), s.derivatives(t - h, 4)
+    np.testing.assert_allclose((dp[:4] - dm[:4]) / (2 * h), d[1:], rtol=1e-6, atol=1e-5)
+
+
+def test_default_gains_from_pole_placement():
+    g = DEFAULT_GAINS
+    assert (g.eps1, g.k1, g.k2, g.k3, g.k4, g.k5, g.k6) == pytest.approx((0.2, 1, 2, 1, 4, 6, 4))
+    np.testing.assert_allclose(g.vector(LAB_HELICOPTER_DEFAULTS)[:3], [0.0081, 1.33, 0.2])
+    fast, slow = [-3.0 + 1.0j, -3.0 - 1.0j], [-1.0, -1.5, -0.5 + 0.5j, -0.5 - 0.5j]
+    placed = design_gains(fast, slow, eps1=0.3).poles()
+    np.testing.assert_allclose(np.sort_complex(placed[0]), np.sort_complex(fast), atol=1e-9)
+    np.testing.assert_allclose(np.sort_complex(placed[1]), np.sort_complex(slow), atol=1e-6)
+
+
+@pytest.mark.parametrize("fast, slow, eps1, match", [
+    ((-5.0, 1.0), (-1,) * 4, None, "not in the open left half-plane"),
+    ((-5.0, -5.0), (-1, -1, -1, 0.0), None, "Hurwitz"),
+    ((-5.0, -5.0), (-1, -1, 0.1 + 1j, 0.1 - 1j), None, "Hurwitz"),
+    ((-5.0,), (-1,) * 4, None, "expected 2 poles"),
+    ((-5.0, -5.0), (-1, -1, -1 + 1j, -1 + 2j), None, "conjugate pairs"),
+    ((-5.0, -5.0), (-1,) * 4, -0.1, "eps1"),
+])
+def test_design_gains_rejects_bad_choices(fast, slow, eps1, match):
+    with pytest.raises(ValueError, match=match):
+        design_gains(fast, slow, eps1=eps1)
+
+
+def test_design_gains_warns_without_timescale_separation():
+    with pytest.warns(UserWarning, match="timescale separation"):
+        design_gains((-1.0, -1.0), (-2.0,) * 4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        design_gains()
+
+
+# --- argument errors ------------------------------------------------------------------
+
+@pytest.mark.parametrize("call, match", [
+    (lambda: get_scenario("ramp"), "unknown scenario 'ramp'"),
+    (lambda: get_scenario("sine", t_final=-1.0), "t_final"),
+    (lambda: get_scenario("sine", original=True, iterations=-1), "iterations"),
+    (lambda: get_params("mars"), "unknown parameter set 'mars'"),
+    (lambda: simulate(get_scenario("step"), law="pid"), "unknown law 'pid'"),
+    (lambda: simulate(get_scenario("step"), integrator="euler"), "unknown integrator 'euler'"),
+    (lambda: simulate(get_scenario("step"), integrator="rk4", rate=0.0), "rate"),
+    (lambda: SmoothStep(1.0, duration=0.0), "duration"),
+    (lambda: PlantParams("bad", 0.01, -1.0), "omega2"),
+])
+def test_bad_arguments_raise_clear_errors(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["simulate", "--scenario", "ramp"], "invalid choice: 'ramp'"),
+    (["simulate", "--scenario", "step", "--params", "mars"], "invalid choice: 'mars'"),
+    (["simulate", "--scenario", "step", "--integrator", "rk4", "--rate", "-5"], "positive"),
+    (["simulate", "--scenario", "step", "--rate", "100"], "rk4 only"),
+    (["simulate"], "--scenario"),
+    (["figures", "--workers", "0"], "--workers"),
+])
+def test_cli_rejects_bad_arguments(argv, message, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    assert message in capsys.readouterr().err
+
+
+def test_cli_simulate_prints_summary(capsys):
+    assert main(["simulate", "--scenario", "step", "--params", "vtol", "--t-final", "1",
+                 "--integrator", "rk4", "--rate", "200"]) == 0
+    out = capsys.readouterr().out
+    assert "max |roll|" in out and "planar VTOL" in out
+
+
+def test_simulation_error_is_a_runtime_error():
+    assert issubclass(SimulationError, RuntimeError)
+
+
+def test_sim_imports_only_generated_and_numeric_stack():
+    """sim is driven by the generated functions alone: no derive, SymPy, CasADi or tests."""
+    import ast
+    import sys
+    from pathlib import Path
+
+    import sim
+
+    allowed = {"generated", "numpy", "scipy", "matplotlib", "__future__"}
+    allowed |= set(sys.stdlib_module_names)
+    for path in Path(sim.__file__).parent.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                names = [node.module or ""]
+            else:
+                continue
+            for name in names:
+                assert name.split(".")[0] in allowed, f"{path.name} imports {name}"
