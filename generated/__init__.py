@@ -20,7 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "COS_PHI_MIN", "A_MIN"]
+__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "COS_PHI_MIN", "A_MIN",
+           "LAB_HELICOPTER"]
 
 OK = 0
 E_NONFINITE = 1
@@ -30,6 +31,8 @@ E_PARAM = 8
 E_OVERFLOW = 16
 COS_PHI_MIN = 0.01
 A_MIN = 0.01
+#: Plant parameters of the documented lab helicopter (derive/physical.py, DERIVATION.md).
+LAB_HELICOPTER = { "Omega2": 0.5272083870967741, "epsilon": 0.007217058501913614, "omega2": 1.2535 }
 
 
 def _prepare(fname, args):
@@ -48,10 +51,10 @@ def _prepare(fname, args):
     return arrays, rows, batched
 
 
-def _finite(fname, arrays, names):
-    """Row mask of finite inputs; raise naming the first bad argument if ``strict``."""
+def _finite_rows(arrays):
+    """Row mask: True where every argument's row is finite."""
     ok = np.ones(max(a.shape[0] for a in arrays), dtype=bool)
-    for a, name in zip(arrays, names):
+    for a in arrays:
         ok &= np.all(np.isfinite(a), axis=1)
     return ok
 
@@ -210,7 +213,7 @@ def controller_status(x, ref, p):
     """C status bits of :func:`controller` per row (int array, or int for one vector)."""
     names = ("x", "ref", "p", )
     arrays, rows, batched = _prepare("controller_status", zip(names, (x, ref, p), (6, 10, 9, )))
-    finite = _finite("controller", arrays, names)
+    finite = _finite_rows(arrays)
     with np.errstate(all="ignore"):
         out, flags = _controller_kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
     status = flags.astype(int)
@@ -286,7 +289,7 @@ def plant_status(x, u, p):
     """C status bits of :func:`plant` per row (int array, or int for one vector)."""
     names = ("x", "u", "p", )
     arrays, rows, batched = _prepare("plant_status", zip(names, (x, u, p), (6, 2, 9, )))
-    finite = _finite("plant", arrays, names)
+    finite = _finite_rows(arrays)
     with np.errstate(all="ignore"):
         out, flags = _plant_kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
     status = flags.astype(int)
@@ -359,7 +362,7 @@ def flat_outputs_status(x, p):
     """C status bits of :func:`flat_outputs` per row (int array, or int for one vector)."""
     names = ("x", "p", )
     arrays, rows, batched = _prepare("flat_outputs_status", zip(names, (x, p), (6, 9, )))
-    finite = _finite("flat_outputs", arrays, names)
+    finite = _finite_rows(arrays)
     with np.errstate(all="ignore"):
         out, flags = _flat_outputs_kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
     status = flags.astype(int)
@@ -446,7 +449,7 @@ def normal_form_status(x, cmd, p):
     """C status bits of :func:`normal_form` per row (int array, or int for one vector)."""
     names = ("x", "cmd", "p", )
     arrays, rows, batched = _prepare("normal_form_status", zip(names, (x, cmd, p), (6, 6, 9, )))
-    finite = _finite("normal_form", arrays, names)
+    finite = _finite_rows(arrays)
     with np.errstate(all="ignore"):
         out, flags = _normal_form_kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
     status = flags.astype(int)
@@ -558,7 +561,7 @@ def baseline_status(x, cmd, p):
     """C status bits of :func:`baseline` per row (int array, or int for one vector)."""
     names = ("x", "cmd", "p", )
     arrays, rows, batched = _prepare("baseline_status", zip(names, (x, cmd, p), (6, 6, 9, )))
-    finite = _finite("baseline", arrays, names)
+    finite = _finite_rows(arrays)
     with np.errstate(all="ignore"):
         out, flags = _baseline_kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
     status = flags.astype(int)

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from generated import LAB_HELICOPTER
+
 
 @dataclass(frozen=True)
 class PlantParams:
@@ -34,13 +36,14 @@ class PlantParams:
             raise ValueError(f"epsilon must be finite (got {self.epsilon!r})")
 
 
-# Lab-helicopter defaults of the derivation step. The lead may replace these two
-# numbers by an import of the documented derivation defaults; keep the name.
+# Lab-helicopter defaults of the derivation step (derive/physical.py, emitted
+# into the generated package and documented in generated/DERIVATION.md).
 LAB_HELICOPTER_DEFAULTS = PlantParams(
     name="lab",
-    epsilon=0.0081,
-    omega2=1.33,
-    description="lab 3DOF helicopter (epsilon = 0.0081, Omega^2 = 1.33 rad/s^2)",
+    epsilon=LAB_HELICOPTER["epsilon"],
+    omega2=LAB_HELICOPTER["Omega2"],
+    description=f"lab 3DOF helicopter (epsilon = {LAB_HELICOPTER['epsilon']:.4g}, "
+                f"Omega^2 = {LAB_HELICOPTER['Omega2']:.4g} rad/s^2)",
 )
 
 # Planar VTOL aircraft: Omega^2 = g, epsilon of the order of the literature's 0.05.

@@ -7,6 +7,7 @@ from derive.emit.functions import (baseline_spec, controller_spec, flat_outputs_
                                    normal_form_spec, plant_spec)
 from derive.emit.python_backend import emit_python, serialize_casadi
 from derive.emit.render import render_template
+from derive.physical import DEFINITIONS, INPUTS, LAB_HELICOPTER, plant_parameters, thrusts
 from derive.pipeline import Derivation, timed
 from derive.report import build_report
 from derive.symbols import latex
@@ -25,7 +26,11 @@ def report_text(d: Derivation) -> str:
         zd_eigs=", ".join(latex(v) for v in d.zd.eigenvalues), zd_cases=d.zd.classification,
         de_b0=latex(d.de.decoupling_eps0), de_det=latex(d.de.determinant),
         de_rel=d.de.relative_degree, de_dim=d.de.dimension,
-        lglf=[latex(v) for v in d.lc.lglf], rel=d.lc.relative_degree)
+        lglf=[latex(v) for v in d.lc.lglf], rel=d.lc.relative_degree,
+        physical=[(latex(k), latex(v)) for k, v in (INPUTS | DEFINITIONS).items()],
+        thrusts=[(latex(k), latex(v)) for k, v in thrusts().items()],
+        lab=[(latex(k), f"{v:.6g}") for k, v in LAB_HELICOPTER.items()],
+        lab_plant={k: f"{v:.6g}" for k, v in plant_parameters().items()})
 
 
 def emit_all(d: Derivation, log=None) -> Files:
@@ -34,7 +39,8 @@ def emit_all(d: Derivation, log=None) -> Files:
     funcs = timed("CasADi SX functions (one translator)", lambda: [s.to_casadi() for s in specs], log)
     files: Files = {}
     files.update(timed("C double (CasADi codegen) + float (printer)", lambda: emit_c(specs, funcs), log))
-    files.update(timed("Python NumPy module", lambda: emit_python(specs, funcs), log))
+    defaults = plant_parameters()
+    files.update(timed("Python NumPy module", lambda: emit_python(specs, funcs, defaults), log))
     files.update(timed("CasADi serialized functions", lambda: serialize_casadi(funcs), log))
     files["DERIVATION.md"] = timed("derivation report", lambda: report_text(d), log)
     return files

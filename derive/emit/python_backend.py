@@ -13,8 +13,15 @@ from derive.emit.render import render_template
 from derive.symbols import plain_name
 
 
-def emit_python(specs: list[FunctionSpec], functions: list[ca.Function]) -> dict[str, str]:
-    """``generated/__init__.py``: validated API over the rendered kernels."""
+def emit_python(specs: list[FunctionSpec], functions: list[ca.Function],
+                defaults: dict[str, float]) -> dict[str, str]:
+    """``generated/__init__.py``: validated API over the rendered kernels.
+
+    Args:
+        specs: The emitted functions.
+        functions: Their CasADi form, same order.
+        defaults: Plant parameters of the documented lab helicopter (derive.physical).
+    """
     fns = []
     for spec, f in zip(specs, functions):
         names = [n for n, _ in spec.inputs]
@@ -26,7 +33,8 @@ def emit_python(specs: list[FunctionSpec], functions: list[ca.Function]) -> dict
                                "entries": list(spec.output[1])},
                     "param_rule": spec.param_rule})
     text = render_template("python_module.py.j2", functions=fns, status=STATUS,
-                           cos_phi_min=repr(COS_PHI_MIN), a_min=repr(A_MIN))
+                           cos_phi_min=repr(COS_PHI_MIN), a_min=repr(A_MIN),
+                           defaults={k: repr(v) for k, v in sorted(defaults.items())})
     return {"__init__.py": text}
 
 

@@ -1,0 +1,340 @@
+"""Generated C (generated/c/) compiled with gcc, against the hand-written C and NumPy references.
+
+Everything is built once per module into a tmp directory: the double library from
+heli3dof_*.c (not f32), the float library from heli3dof_f32_*.c with the strict float
+warnings, separate objects for the symbol checks, and tests/reference/ref_controller.c.
+"""
+import ctypes
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+import generated as gen
+from tests.conftest import REPO
+from tests.reference import ref_numpy as rn
+from tests.reference.cbuild import BASE_FLAGS, build_shared, load_reference
+from tests.reference.sampling import random_inputs
+
+N = 10_000
+CDIR = REPO / "generated" / "c"
+DOUBLE_SOURCES = sorted(p for p in CDIR.glob("heli3dof_*.c") if not p.name.startswith("heli3dof_f32_"))
+FLOAT_SOURCES = sorted(CDIR.glob("heli3dof_f32_*.c"))
+STRICT_FLOAT = ("-Wdouble-promotion", "-Wfloat-conversion")
+OBJ_FLAGS = tuple(f for f in BASE_FLAGS if f != "-shared")  # -std=c99 -O2 -fPIC -Wall ... -c
+
+# name -> (input sizes, output size)
+FUNCS = {"controller": ((6, 10, 9), 2), "plant": ((6, 2, 9), 6), "flat_outputs": ((6, 9), 4),
+         "normal_form": ((6, 6, 9), 6), "baseline": ((6, 6, 9), 2)}
+
+# Same double tolerance as tests/test_codegen_python.py (see the argument there): relative
+# error with floor max(1, |ref|), roundoff 1.1e-16 times a condition <= ~1e4 in the
+# sampled region; measured max 3.6e-14 (controller), 2.3e-13 (baseline).
+TOL = 1e-12
+
+# Float tolerance. The float code runs in IEEE single (unit roundoff u = 2^-24 = 6e-8).
+# The double reference is evaluated at the same float-rounded inputs, so only the
+# arithmetic counts. Its condition: theta + eps cos phi - thb_c (|theta| <= 2 pi) is
+# rounded to ~u * 2 pi = 4e-7 absolute and then multiplied by k1 / eps1^2 / cos phi
+# <= 10 / 0.05^2 / 0.36 = 1.1e4, so a single row can lose up to ~4e-3 absolute, while
+# for most rows the gain is far smaller (median eps1 ~ 0.5 gives 1/eps1^2 ~ 4). Measured
+# max over 10^4 rows (relative, floor max(1, |ref|)): 1.7e-5 for the controller (the
+# hand-written float reference loses as much, 1.6e-5), 2.4e-7 for the plant; the
+# tolerances are ~10x the measured values.
+TOL_F32 = {"controller": 2e-4, "plant": 3e-6, "flat_outputs": 3e-6, "normal_form": 3e-6,
+           "baseline": 2e-4}
+
+
+def declare(lib, prefix):
+    for name, (sizes, _) in FUNCS.items():
+        fn = getattr(lib, f"{prefix}{name}")
+        fn.argtypes, fn.restype = [ctypes.c_void_p] * (len(sizes) + 1), ctypes.c_int
+    return lib
+
+
+@pytest.fixture(scope="module")
+def build(tmp_path_factory):
+    """The three shared libraries, loaded: generated double, generated float, reference."""
+    out = tmp_path_factory.mktemp("codegen_c")
+    dbl = declare(build_shared(DOUBLE_SOURCES, out / "libheli3dof.so"), "heli3dof_")
+    flt = declare(build_shared(FLOAT_SOURCES, out / "libheli3dof_f32.so", STRICT_FLOAT), "heli3dof_f32_")
+    ref = load_reference(out, STRICT_FLOAT)
+    for name in ("ref_controller", "ref_plant", "ref_f32_controller", "ref_f32_plant"):
+        getattr(ref, name).argtypes = [ctypes.c_void_p] * 4
+    return dict(dbl=dbl, flt=flt, ref=ref)
+
+
+@pytest.fixture(scope="module")
+def objects(tmp_path_factory):
+    """Every generated source compiled -c separately (float ones with the strict float flags)."""
+    out = tmp_path_factory.mktemp("codegen_obj")
+    objs = {}
+    for src in DOUBLE_SOURCES + FLOAT_SOURCES:
+        extra = STRICT_FLOAT if src in FLOAT_SOURCES else ()
+        obj = out / (src.stem + ".o")
+        cmd = ["gcc", *OBJ_FLAGS, *extra, f"-I{CDIR}", "-c", str(src), "-o", str(obj)]
+        res = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        objs[src.name] = (obj, res)
+    return objs
+
+
+def call_c(fn, nout, *inputs, dtype=np.float64):
+    """Calls a C function row by row; returns (outputs (N, nout), status (N,)).
+
+    Outputs are pre-filled with NaN so that an output the function fails to write is caught.
+    """
+    rows = [np.atleast_2d(np.asarray(a, dtype=dtype)) for a in inputs]
+    n = max(r.shape[0] for r in rows)
+    rows = [np.ascontiguousarray(np.broadcast_to(r, (n, r.shape[1]))) for r in rows]
+    out = np.full((n, nout), np.nan, dtype=dtype)
+    status = np.empty(n, dtype=np.int64)
+    size = np.dtype(dtype).itemsize
+    bases = [(r.ctypes.data, r.shape[1] * size) for r in rows] + [(out.ctypes.data, nout * size)]
+    for i in range(n):
+        status[i] = fn(*[base + i * stride for base, stride in bases])
+    return out, status
+
+
+def rel_err(got, ref):
+    got, ref = np.asarray(got, float), np.asarray(ref, float)
+    return np.abs(got - ref) / np.maximum(1.0, np.abs(ref))
+
+
+def assert_close(got, ref, tol):
+    assert np.all(np.isfinite(got))
+    err = rel_err(got, ref)
+    assert err.max() <= tol, f"max relative error {err.max():.3g} > {tol:g}"
+    return err.max()
+
+
+@pytest.fixture(scope="module")
+def data():
+    rng = np.random.default_rng(7)
+    x, ref, p = random_inputs(rng, N)
+    u = rng.uniform(-20.0, 20.0, (N, 2))
+    cmd = rng.uniform(-1.0, 1.0, (N, 6))
+    p_eps = p.copy()  # |eps| in (0.05, 0.3) for the normal form and the baseline (1/eps)
+    p_eps[:, 0] = rng.choice([-1.0, 1.0], N) * rng.uniform(0.05, 0.3, N)
+    return {"controller": (x, ref, p), "plant": (x, u, p), "flat_outputs": (x, p),
+            "normal_form": (x, cmd, p_eps), "baseline": (x, cmd, p_eps)}
+
+
+# ---------------------------------------------------------------- compilation
+
+def test_float_sources_compile_warning_free_with_strict_float_flags(objects):
+    for src in FLOAT_SOURCES:
+        obj, res = objects[src.name]
+        assert res.returncode == 0 and res.stderr == "", f"{src.name}:\n{res.stderr}"
+        assert obj.stat().st_size > 0
+
+
+def test_double_sources_compile_warning_free(objects):
+    for src in DOUBLE_SOURCES:
+        _, res = objects[src.name]
+        assert res.returncode == 0 and res.stderr == "", f"{src.name}:\n{res.stderr}"
+
+
+def _nm(obj, *flags):
+    res = subprocess.run(["nm", *flags, str(obj)], capture_output=True, text=True, check=True)
+    return [line.split() for line in res.stdout.splitlines() if line.strip()]
+
+
+FLOAT_MATH = {"sinf", "cosf", "sincosf", "tanf", "fabsf", "fmaxf", "fminf", "copysignf",
+              "sqrtf", "powf", "expf", "logf", "atan2f", "floorf", "ceilf"}
+DOUBLE_MATH = {"sin", "cos", "sincos", "tan", "fabs", "fmax", "fmin", "copysign", "sqrt", "pow",
+               "exp", "log", "atan2", "floor", "ceil"}
+
+
+def test_float_objects_reference_no_double_math(objects, tmp_path):
+    """nm -u: only f-suffixed math; checked on the -O2 objects and at -O0 -fno-builtin,
+    where gcc cannot fold fabsf/copysignf into instructions (so every call is visible)."""
+    seen = set()
+    for src in FLOAT_SOURCES:
+        obj, res = objects[src.name]
+        assert res.returncode == 0, res.stderr
+        plain = tmp_path / (src.stem + "_O0.o")
+        subprocess.run(["gcc", *OBJ_FLAGS, *STRICT_FLOAT, "-O0", "-fno-builtin", f"-I{CDIR}", "-c",
+                        str(src), "-o", str(plain)], check=True, capture_output=True)
+        for o in (obj, plain):
+            undefined = {fields[-1] for fields in _nm(o, "-u")}
+            assert not undefined & DOUBLE_MATH, f"{o.name} calls double math {undefined & DOUBLE_MATH}"
+            assert undefined <= FLOAT_MATH, f"{o.name} references {undefined - FLOAT_MATH}"
+            seen |= undefined
+    assert {"sinf", "cosf", "fabsf", "fmaxf", "copysignf"} <= seen  # the check saw the calls
+
+
+def test_float_sources_have_no_double_literals_or_types():
+    literal = re.compile(r"(?<![\w.])(\d+\.\d*|\.\d+)(?:[eE][+-]?\d+)?(?![\w.])")  # no f suffix
+    for src in FLOAT_SOURCES:
+        code = re.sub(r"/\*.*?\*/", "", src.read_text(), flags=re.S)
+        assert not re.search(r"\bdouble\b", code), src.name
+        assert not literal.findall(code), f"{src.name}: double literals {literal.findall(code)[:5]}"
+
+
+def test_objects_have_no_mutable_globals(objects):
+    """Re-entrant: no data/bss symbols (only text and read-only data)."""
+    for name, (obj, res) in objects.items():
+        assert res.returncode == 0, res.stderr
+        writable = [f for f in _nm(obj, "--defined-only") if f[-2] in "BbDdCcGgSs"]
+        assert not writable, f"{name} defines mutable data {writable}"
+
+
+def test_header_status_codes_match_python_package():
+    py = {"OK": gen.OK, **{k: getattr(gen, k) for k in dir(gen) if k.startswith("E_")}}
+    for header in ("heli3dof.h", "heli3dof_f32.h"):
+        text = (CDIR / header).read_text()
+        codes = dict(re.findall(r"#define\s+HELI3DOF_(OK|E_\w+)\s+(\d+)", text))
+        assert {k: int(v) for k, v in codes.items()} == py, header
+        consts = dict(re.findall(r"#define\s+HELI3DOF_(?:F32_)?(COS_PHI_MIN|A_MIN)\s+([0-9.eE+-]+)f?\b", text))
+        assert {k: float(v) for k, v in consts.items()} == {"COS_PHI_MIN": gen.COS_PHI_MIN,
+                                                             "A_MIN": gen.A_MIN}, header
+    # and both equal the hand-written contract
+    assert (gen.OK, gen.E_NONFINITE, gen.E_COS_PHI, gen.E_THRUST, gen.E_PARAM, gen.E_OVERFLOW) == \
+        (rn.OK, rn.E_NONFINITE, rn.E_COS_PHI, rn.E_THRUST, rn.E_PARAM, rn.E_OVERFLOW) == (0, 1, 2, 4, 8, 16)
+
+
+# ---------------------------------------------------------------- values, double
+
+@pytest.mark.parametrize("name", list(FUNCS))
+def test_double_c_matches_references_and_python(name, build, data):
+    args = data[name]
+    got, status = call_c(getattr(build["dbl"], f"heli3dof_{name}"), FUNCS[name][1], *args)
+    assert np.all(status == 0)
+    assert_close(got, getattr(rn, name)(*args), TOL)
+    assert_close(got, getattr(gen, name)(*args), TOL)
+    if name in ("controller", "plant"):  # the hand-written C reference has these two
+        ref_out, ref_status = call_c(getattr(build["ref"], f"ref_{name}"), FUNCS[name][1], *args)
+        assert np.all(ref_status == 0)
+        assert_close(got, ref_out, TOL)
+
+
+# ---------------------------------------------------------------- values, float
+
+@pytest.mark.parametrize("name", list(FUNCS))
+def test_float_c_tracks_double_reference(name, build, data):
+    args32 = [a.astype(np.float32) for a in data[name]]
+    got, status = call_c(getattr(build["flt"], f"heli3dof_f32_{name}"), FUNCS[name][1], *args32,
+                         dtype=np.float32)
+    assert got.dtype == np.float32 and np.all(status == 0)
+    exact = getattr(rn, name)(*[a.astype(np.float64) for a in args32])  # same inputs, in double
+    err = assert_close(got, exact, TOL_F32[name])
+    assert err > 1e-9  # it really ran in float (a double evaluation would be ~1e-13)
+    if name in ("controller", "plant"):  # no worse than the hand-written float reference
+        ref32, _ = call_c(getattr(build["ref"], f"ref_f32_{name}"), FUNCS[name][1], *args32,
+                          dtype=np.float32)
+        assert err <= 10 * rel_err(ref32, exact).max()
+
+
+# ---------------------------------------------------------------- status codes and bad inputs
+
+def bad_batch(dtype=np.float64):
+    """Rows covering every status code; returns x, ref, p, expected status."""
+    huge = 1e308 if dtype == np.float64 else 3e38  # finite, but k3 * e3 overflows
+    x0, ref0, p0 = (a[0] for a in random_inputs(np.random.default_rng(11), 1))
+    rows, expected = [], []
+
+    def add(status, x=(), ref=(), p=()):
+        x1, ref1, p1 = x0.copy(), ref0.copy(), p0.copy()
+        for arr, changes in ((x1, x), (ref1, ref), (p1, p)):
+            for i, v in changes:
+                arr[i] = v
+        rows.append((x1, ref1, p1))
+        expected.append(status)
+
+    add(0)
+    for bad in (np.nan, np.inf, -np.inf):
+        for i in range(6):
+            add(1, x=[(i, bad)])
+        for i in range(10):
+            add(1, ref=[(i, bad)])
+        for i in range(9):
+            add(1, p=[(i, bad)])
+    add(1, x=[(4, np.pi / 2)], p=[(2, 0.0), (8, np.nan)])   # non-finite is checked first
+    add(2, x=[(4, np.pi / 2)])                              # cos phi = 0
+    add(2, x=[(4, -np.pi / 2)])
+    add(2, x=[(4, np.pi / 2 + 5e-3)])                       # |cos phi| < COS_PHI_MIN
+    add(4, ref=[(7, -p0[1])])                               # tb2 + Om2 = 0 < A_MIN
+    add(4, ref=[(7, -p0[1] - 20.0)])
+    add(6, x=[(4, -np.pi / 2)], ref=[(7, -p0[1] - 1.0)])
+    add(8, p=[(2, 0.0)])                                    # eps1 = 0
+    add(8, p=[(2, -0.5)], x=[(4, np.pi / 2)])               # eps1 < 0 wins over the guards
+    add(16, x=[(0, huge)], p=[(5, 10.0)])                   # huge finite input overflows
+    add(16, ref=[(4, -huge)], p=[(5, 10.0)], x=[(0, huge)])
+    add(18, x=[(0, huge), (4, np.pi / 2)], p=[(5, 10.0)])
+    x, ref, p = (np.array(a, dtype=dtype) for a in zip(*rows))
+    return x, ref, p, np.array(expected)
+
+
+@pytest.mark.parametrize("prec", ["double", "float"])
+def test_controller_status_codes_and_outputs(prec, build):
+    dtype = np.float64 if prec == "double" else np.float32
+    lib, fn = (build["dbl"], "heli3dof_controller") if prec == "double" else (build["flt"], "heli3dof_f32_controller")
+    x, ref, p, expected = bad_batch(dtype)
+    u, status = call_c(getattr(lib, fn), 2, x, ref, p, dtype=dtype)
+    np.testing.assert_array_equal(status, expected)
+    zero = (expected & (gen.E_NONFINITE | gen.E_PARAM | gen.E_OVERFLOW)) != 0
+    assert np.all(u[zero] == 0.0), "outputs must be set to 0 for status bits 1, 8, 16"
+    assert np.all(np.isfinite(u)), "outputs must always be finite"
+    # the hand-written C gives the same status and, where valid, the same fallback values
+    ref_fn = "ref_controller" if prec == "double" else "ref_f32_controller"
+    u_ref, status_ref = call_c(getattr(build["ref"], ref_fn), 2, x, ref, p, dtype=dtype)
+    np.testing.assert_array_equal(status_ref, expected)
+    tol = 1e-9 if prec == "double" else 1e-3  # guarded rows: see TOL_GUARDED in test_codegen_python
+    assert_close(u[~zero], u_ref[~zero].astype(float), tol)
+    if prec == "double":  # C status == generated Python status, row by row, same batch
+        np.testing.assert_array_equal(status, gen.controller_status(x, ref, p))
+        np.testing.assert_array_equal(status, rn.controller_status(x, ref, p))
+        assert_close(u[~zero], gen.controller(x[~zero], ref[~zero], p[~zero]), 1e-9)
+
+
+@pytest.mark.parametrize("prec", ["double", "float"])
+def test_plant_status_codes_and_outputs(prec, build):
+    dtype = np.float64 if prec == "double" else np.float32
+    lib, fn = (build["dbl"], "heli3dof_plant") if prec == "double" else (build["flt"], "heli3dof_f32_plant")
+    big = 1.7e308 if prec == "double" else 3.4e38
+    x0, _, p0 = (a[0] for a in random_inputs(np.random.default_rng(12), 1))
+    u0 = np.array([3.0, -1.0])
+    rows, expected = [(x0, u0, p0)], [0]
+    for arg in range(3):
+        for i in range(len(rows[0][arg])):
+            for bad in (np.nan, np.inf, -np.inf):
+                row = [v.copy() for v in rows[0]]
+                row[arg][i] = bad
+                rows.append(row), expected.append(1)
+    row = [v.copy() for v in rows[0]]
+    row[0][4], row[1][:], row[2][1] = 0.0, (big, 0.0), -big  # u_s cos phi - Om2 = 2 big
+    rows.append(row), expected.append(16)
+    x, u, p = zip(*rows)
+    x, u, p = (np.array(a, dtype=dtype) for a in (x, u, p))
+    xdot, status = call_c(getattr(lib, fn), 6, x, u, p, dtype=dtype)
+    np.testing.assert_array_equal(status, expected)
+    assert np.all(xdot[np.array(expected) != 0] == 0.0) and np.all(np.isfinite(xdot))
+    if prec == "double":
+        np.testing.assert_array_equal(status, gen.plant_status(x, u, p))
+
+
+@pytest.mark.parametrize("prec", ["double", "float"])
+def test_other_functions_reject_nonfinite_and_bad_eps(prec, build):
+    dtype = np.float64 if prec == "double" else np.float32
+    lib, pre = (build["dbl"], "heli3dof_") if prec == "double" else (build["flt"], "heli3dof_f32_")
+    x0, _, p0 = (a[0] for a in random_inputs(np.random.default_rng(13), 1))
+    cmd0 = np.linspace(-0.5, 0.5, 6)
+    for name, args, eps_zero_status in (("flat_outputs", (x0, p0), 0), ("normal_form", (x0, cmd0, p0), 8),
+                                        ("baseline", (x0, cmd0, p0), 8)):
+        fn, m = getattr(lib, pre + name), FUNCS[name][1]
+        cases, expected = [list(args)], [0]
+        for a in range(len(args)):
+            for bad in (np.nan, np.inf):
+                case = [v.copy() for v in args]
+                case[a][-1] = bad
+                cases.append(case), expected.append(1)
+        case = [v.copy() for v in args]
+        case[-1][0] = 0.0  # epsilon = 0
+        cases.append(case), expected.append(eps_zero_status)
+        batch = [np.array(col, dtype=dtype) for col in zip(*cases)]
+        out, status = call_c(fn, m, *batch, dtype=dtype)
+        np.testing.assert_array_equal(status, expected, err_msg=name)
+        assert np.all(np.isfinite(out)) and np.all(out[np.array(expected) != 0] == 0.0), name
+        if prec == "double":
+            np.testing.assert_array_equal(status, getattr(gen, f"{name}_status")(*batch), err_msg=name)

@@ -1,0 +1,281 @@
+"""Generated NumPy package (generated/__init__.py) against the hand-written reference.
+
+The reference (tests/reference/ref_numpy.py) is written from the paper by hand, with a
+different operation order than the CasADi instruction list the package is emitted from,
+so agreement to roundoff is evidence that the derivation and the emitter are right.
+"""
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import generated as gen
+from tests.conftest import REPO
+from tests.reference import ref_numpy as rn
+from tests.reference.sampling import random_inputs
+
+N = 10_000
+
+# Tolerance of the double-precision comparisons, relative with floor max(1, |ref|).
+# Both sides are IEEE double (unit roundoff 1.1e-16) evaluating the same law in a
+# different order. The error is roundoff times the condition of the law: inside the
+# sampled region (|cos phi| > 0.36, eps1 >= 0.05, gains <= 10, |angles| <= 2 pi) the
+# largest amplifications are 1/cos^2 phi <= 7.7 and k/eps1^2 <= 4e3 acting on angle
+# differences of size <= 10, i.e. intermediate terms <= ~1e5 times the floor, so
+# ~1e5 * 1e-16 = 1e-11 in the very worst cancellation and ~1e-14 typically (measured
+# max 3.6e-14 for the controller, 2.3e-13 for the baseline, whose u_d carries an extra
+# 1/eps with |eps| >= 0.05). 1e-12 is well above roundoff and far below any real
+# error (a wrong sign or coefficient gives O(1)).
+TOL = 1e-12
+
+# Tolerance when the guards are active (|cos phi| -> COS_PHI_MIN, a -> A_MIN): the law
+# then has 1/c_safe^2 <= 1e4 and Om2/a_safe <= 10/1e-2 = 1e3 amplification on top, and
+# the generated u_d is arranged over a common denominator c_safe^3 (the reference is
+# not), so roundoff can grow to ~1e-16 * 1e4 * 1e3 = 1e-9 (measured: 1e-11 over 1e5
+# random states with arbitrary phi and thb_c'' + Om2 down to -7).
+TOL_GUARDED = 1e-9
+
+
+def rel_err(got, ref):
+    """Entry-wise |got - ref| / max(1, |ref|)."""
+    got, ref = np.asarray(got, float), np.asarray(ref, float)
+    return np.abs(got - ref) / np.maximum(1.0, np.abs(ref))
+
+
+def assert_close(got, ref, tol=TOL):
+    assert got.shape == ref.shape
+    err = rel_err(got, ref)
+    assert np.all(np.isfinite(got)), "non-finite entries in the generated result"
+    assert err.max() <= tol, f"max relative error {err.max():.3g} > {tol:g} at {np.unravel_index(err.argmax(), err.shape)}"
+
+
+@pytest.fixture(scope="module")
+def data():
+    """10^4 random states in the valid region, plus inputs u, commands cmd, eps away from 0."""
+    rng = np.random.default_rng(20240611)
+    x, ref, p = random_inputs(rng, N)
+    u = rng.uniform(-20.0, 20.0, (N, 2))
+    cmd = rng.uniform(-1.0, 1.0, (N, 6))
+    p_eps = p.copy()  # |eps| in (0.05, 0.3): u_d of the baseline divides by eps
+    p_eps[:, 0] = rng.choice([-1.0, 1.0], N) * rng.uniform(0.05, 0.3, N)
+    return dict(x=x, ref=ref, p=p, u=u, cmd=cmd, p_eps=p_eps)
+
+
+# name -> (arguments as keys of `data`, output size); argument names as in the package
+FUNCS = {
+    "controller": ((("x", "x"), ("ref", "ref"), ("p", "p")), 2),
+    "plant": ((("x", "x"), ("u", "u"), ("p", "p")), 6),
+    "flat_outputs": ((("x", "x"), ("p", "p")), 4),
+    "normal_form": ((("x", "x"), ("cmd", "cmd"), ("p", "p_eps")), 6),
+    "baseline": ((("x", "x"), ("cmd", "cmd"), ("p", "p_eps")), 2),
+}
+
+
+def args_of(name, data):
+    return [data[key] for _, key in FUNCS[name][0]]
+
+
+# ---------------------------------------------------------------- values at 10^4 states
+
+@pytest.mark.parametrize("name", list(FUNCS))
+def test_matches_reference_at_random_states(name, data):
+    args = args_of(name, data)
+    got = getattr(gen, name)(*args)
+    assert got.shape == (N, FUNCS[name][1])
+    assert_close(got, getattr(rn, name)(*args))
+    assert np.all(getattr(gen, f"{name}_status")(*args) == gen.OK)
+
+
+def test_controller_status_is_ok_in_valid_region(data):
+    st_gen = gen.controller_status(data["x"], data["ref"], data["p"])
+    assert st_gen.shape == (N,) and np.issubdtype(st_gen.dtype, np.integer)
+    assert np.all(st_gen == 0)
+    assert np.array_equal(st_gen, rn.controller_status(data["x"], data["ref"], data["p"]))
+
+
+# ---------------------------------------------------------------- shapes and broadcasting
+
+@pytest.mark.parametrize("name", list(FUNCS))
+def test_single_vector_and_batched_shapes(name, data):
+    fn, (spec, m) = getattr(gen, name), FUNCS[name]
+    n = 7
+    args = [a[:n] for a in args_of(name, data)]
+    batch = fn(*args)
+    assert batch.shape == (n, m)
+    # single vectors (k,) -> (m,), equal to the batch row
+    for i in range(n):
+        one = fn(*[a[i] for a in args])
+        assert one.shape == (m,)
+        np.testing.assert_array_equal(one, batch[i])
+    # p (9,) broadcast over (N, k) rows == p tiled to (N, 9)
+    p0 = args[-1][0]
+    bcast = fn(*args[:-1], p0)
+    tiled = fn(*args[:-1], np.tile(p0, (n, 1)))
+    assert bcast.shape == tiled.shape == (n, m)
+    np.testing.assert_array_equal(bcast, tiled)
+    assert_close(bcast, getattr(rn, name)(*args[:-1], p0))
+    # lists are accepted like arrays
+    np.testing.assert_array_equal(fn(*[a[0].tolist() for a in args]), batch[0])
+
+
+def test_controller_mixed_single_and_batched_arguments(data):
+    x, ref, p = data["x"][:5], data["ref"][:5], data["p"][:5]
+    got = gen.controller(x[0], ref, p)  # x (6,) broadcast against (5, 10) and (5, 9)
+    assert got.shape == (5, 2)
+    assert_close(got, rn.controller(np.tile(x[0], (5, 1)), ref, p))
+
+
+# ---------------------------------------------------------------- argument errors
+
+ARG_SIZES = {"x": 6, "ref": 10, "p": 9, "u": 2, "cmd": 6}
+
+
+def valid_args(name, data, n=None):
+    args = args_of(name, data)
+    return [a[0].copy() if n is None else a[:n].copy() for a in args]
+
+
+@pytest.mark.parametrize("name", list(FUNCS))
+def test_wrong_shape_raises_naming_the_argument(name, data):
+    fn, spec = getattr(gen, name), FUNCS[name][0]
+    for i, (arg, _) in enumerate(spec):
+        k = ARG_SIZES[arg]
+        for bad in (np.zeros(k - 1), np.zeros(k + 1), np.zeros((3, k - 1)), np.zeros((2, 3, k)),
+                    np.float64(1.0)):
+            args = valid_args(name, data)
+            args[i] = bad
+            with pytest.raises(ValueError, match=f"'{arg}'"):
+                fn(*args)
+
+
+@pytest.mark.parametrize("name", list(FUNCS))
+def test_mismatched_rows_raise_naming_the_argument(name, data):
+    fn, spec = getattr(gen, name), FUNCS[name][0]
+    for i, (arg, _) in enumerate(spec[1:], start=1):
+        args = valid_args(name, data, n=5)
+        args[i] = args[i][:4]
+        with pytest.raises(ValueError, match=f"'{arg}'"):
+            fn(*args)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
+@pytest.mark.parametrize("name", list(FUNCS))
+def test_nonfinite_entry_raises_naming_the_argument(name, bad, data):
+    fn, spec = getattr(gen, name), FUNCS[name][0]
+    for i, (arg, _) in enumerate(spec):
+        for j in (0, ARG_SIZES[arg] - 1):
+            args = valid_args(name, data)  # single vectors
+            args[i][j] = bad
+            with pytest.raises(ValueError, match=f"'{arg}'"):
+                fn(*args)
+            args = valid_args(name, data, n=4)  # batched, bad entry in row 2
+            args[i][2, j] = bad
+            with pytest.raises(ValueError, match=f"'{arg}'.*\\(2, {j}\\)"):
+                fn(*args)
+            status = getattr(gen, f"{name}_status")(*args)
+            np.testing.assert_array_equal(status, [0, 0, gen.E_NONFINITE, 0])
+
+
+@pytest.mark.parametrize("eps1", [0.0, -0.0, -0.5])
+def test_controller_rejects_eps1_not_positive(eps1, data):
+    x, ref, p = valid_args("controller", data)
+    p[2] = eps1
+    with pytest.raises(ValueError, match="eps1"):
+        gen.controller(x, ref, p)
+    assert gen.controller_status(x, ref, p) == gen.E_PARAM == rn.controller_status(x, ref, p)
+    np.testing.assert_array_equal(rn.controller(x, ref, p), [0.0, 0.0])
+
+
+def test_baseline_rejects_eps_zero(data):
+    x, cmd, p = valid_args("baseline", data)
+    p[0] = 0.0
+    with pytest.raises(ValueError, match="epsilon"):
+        gen.baseline(x, cmd, p)
+    assert gen.baseline_status(x, cmd, p) == gen.E_PARAM
+
+
+def test_controller_overflow_raises_and_sets_status(data):
+    x, ref, p = valid_args("controller", data)
+    x[0], p[5] = 1e308, 10.0  # k3 * e3 overflows
+    with pytest.raises(ValueError, match="overflow"):
+        gen.controller(x, ref, p)
+    assert gen.controller_status(x, ref, p) == gen.E_OVERFLOW == rn.controller_status(x, ref, p)
+
+
+# ---------------------------------------------------------------- singular states
+
+def singular_batch(data):
+    """Rows at cos phi = 0 (bit 2), tb2 + Om2 < A_MIN (bit 4) and both (bits 2|4)."""
+    x, ref, p = (a[:40].copy() for a in (data["x"], data["ref"], data["p"]))
+    x[0:10, 4] = np.pi / 2 * np.array([1, -1] * 5)                     # cos phi ~ 6e-17
+    x[10:15, 4] = [np.pi / 2 + 1e-3, np.pi / 2 - 5e-3, -np.pi / 2 + 9.9e-3,  # 0 < |cos| < 1e-2
+                   -np.pi / 2 - 2e-3, 3 * np.pi / 2 - 4e-3]
+    ref[15:25, 7] = -p[15:25, 1] + np.linspace(-3.0, 0.0099, 10)       # a = tb2 + Om2 < 1e-2
+    x[25:35, 4] = np.pi / 2 * np.array([1, -1] * 5)
+    ref[25:35, 7] = -p[25:35, 1] - np.linspace(0.0, 5.0, 10)
+    expected = np.zeros(40, int)
+    expected[0:15], expected[15:25], expected[25:35] = 2, 4, 6
+    return x, ref, p, expected
+
+
+def test_singular_states_use_documented_fallback(data):
+    x, ref, p, expected = singular_batch(data)
+    assert np.all(np.abs(np.cos(x[expected & 2 > 0, 4])) < gen.COS_PHI_MIN)
+    st_gen = gen.controller_status(x, ref, p)
+    np.testing.assert_array_equal(st_gen, expected)
+    np.testing.assert_array_equal(st_gen, rn.controller_status(x, ref, p))
+    u = gen.controller(x, ref, p)  # does not raise: the guards are a documented fallback
+    assert np.all(np.isfinite(u))
+    assert_close(u, rn.controller(x, ref, p), TOL_GUARDED)
+    # the fallback is continuous: cos phi = 0 gives the law at |cos phi| = COS_PHI_MIN
+    i = 0
+    phi_edge = np.arccos(gen.COS_PHI_MIN) * np.sign(x[i, 4])
+    x_edge = x[i].copy()
+    x_edge[4] = phi_edge
+    s, s_edge = np.sin(x[i, 4]), np.sin(phi_edge)
+    assert abs(s - s_edge) < 1e-4  # sin phi barely moves, so u barely moves
+    np.testing.assert_allclose(gen.controller(x[i], ref[i], p[i]),
+                               gen.controller(x_edge, ref[i], p[i]), rtol=1e-2)
+
+
+# ---------------------------------------------------------------- property test
+
+def _floats(lo, hi):
+    return st.floats(lo, hi, allow_nan=False, allow_infinity=False)
+
+
+state = st.tuples(_floats(-2 * np.pi, 2 * np.pi), _floats(-2, 2), _floats(-2 * np.pi, 2 * np.pi),
+                  _floats(-2, 2), _floats(-2 * np.pi, 2 * np.pi), _floats(-2, 2))
+command = st.tuples(*[_floats(-1, 1)] * 7, _floats(-12, 5), *[_floats(-1, 1)] * 2)
+params = st.tuples(_floats(-0.3, 0.3), _floats(0.5, 10), _floats(0.05, 1), *[_floats(0.1, 10)] * 6)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(x=state, ref=command, p=params)
+def test_property_controller_finite_and_equal_to_reference(x, ref, p):
+    """Any finite state in range (including cos phi ~ 0 and thrust below A_MIN)."""
+    x, ref, p = np.array(x), np.array(ref), np.array(p)
+    status = gen.controller_status(x, ref, p)
+    assert status == rn.controller_status(x, ref, p)
+    assert status & ~(gen.E_COS_PHI | gen.E_THRUST) == 0
+    u = gen.controller(x, ref, p)
+    assert u.shape == (2,) and np.all(np.isfinite(u))
+    assert_close(u, rn.controller(x, ref, p), TOL_GUARDED if status else TOL)
+
+
+# ---------------------------------------------------------------- run-time dependencies
+
+def test_generated_package_imports_neither_casadi_nor_sympy():
+    code = ("import sys, numpy as np, generated\n"
+            "generated.controller(np.zeros(6), np.r_[np.zeros(7), 1.0, 0, 0], np.r_[0.1, 1, 0.5, np.ones(6)])\n"
+            "print(generated.__file__)\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('casadi', 'sympy', 'jinja2', 'derive')))\n")
+    res = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True, text=True,
+                         check=False, timeout=60)
+    assert res.returncode == 0, res.stderr
+    path, mods = res.stdout.splitlines()
+    assert path == str(REPO / "generated" / "__init__.py")
+    assert mods == "[]", f"generated pulls in {mods}"
