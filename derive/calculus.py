@@ -31,8 +31,27 @@ def simplify(expr: sp.Expr) -> sp.Expr:
 
 
 def is_zero(expr: sp.Expr) -> bool:
-    """True when ``expr`` simplifies to exactly zero."""
-    return sp.simplify(sp.expand_trig(expr)) == 0
+    """True when ``expr`` is identically zero.
+
+    Fast path: with ``sin a -> S``, ``cos a -> C`` the numerator is a polynomial
+    that must vanish modulo ``S^2 + C^2 - 1``; otherwise fall back to ``simplify``.
+    """
+    e = sp.expand_trig(sp.sympify(expr))
+    if e == 0:
+        return True
+    subs, relations = {}, []
+    for k, angle in enumerate(sorted({f.args[0] for f in e.atoms(sp.sin, sp.cos, sp.tan)}, key=str)):
+        s_k, c_k = sp.Dummy(f"s{k}"), sp.Dummy(f"c{k}")
+        subs.update({sp.sin(angle): s_k, sp.cos(angle): c_k, sp.tan(angle): s_k / c_k})
+        relations.append((s_k, s_k**2 + c_k**2 - 1))
+    num = sp.numer(sp.cancel(sp.together(e.subs(subs))))
+    for s_k, rel in relations:
+        num = sp.rem(sp.Poly(num, s_k), sp.Poly(rel, s_k)).as_expr()
+    if e.has(sp.atan, sp.asin, sp.acos) or any(isinstance(a, sp.Pow) and not a.exp.is_Integer
+                                               for a in e.atoms(sp.Pow)):
+        return sp.simplify(e) == 0
+    # a(C) + b(C) S is canonical on the circle: zero iff both polynomials vanish.
+    return sp.expand(num) == 0
 
 
 def merge(*fields: Field) -> dict[sp.Symbol, sp.Expr]:

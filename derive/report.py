@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.calculus import at_angle, is_zero
+from derive.calculus import at_angle, is_zero, simplify
 from derive.controller import V2
 from derive.normal_form import E_SYMS, ETA_SYMS
 from derive.pipeline import Derivation
@@ -114,10 +114,10 @@ def compare(p: Printed, d: Derivation) -> Entry:
     elif p.repaired is not None:
         res = _residual(derived, p.repaired, d, p.eq)
         verdict = "same after OCR repair" if _zero(res) else "differs (paper error)"
-        residual = "" if _zero(res) else latex(sp.simplify(res))
+        residual = "" if _zero(res) else latex(simplify(res))
     elif p.as_read is not None:
         res = _residual(derived, p.as_read, d, p.eq)
-        verdict, residual = "differs (paper error)", latex(sp.simplify(res))
+        verdict, residual = "differs (paper error)", latex(simplify(res))
     else:
         verdict = "definition" if "definition" in p.note or "design" in p.note else "input"
     return Entry(p.eq, lhs, latex(derived), p.latex, verdict, residual, p.note)
