@@ -9,6 +9,8 @@ SymPy expressions for checks.
 """
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import sympy as sp
@@ -53,6 +55,22 @@ class Controller:
         for sym, expr in self.steps:
             env[sym] = expr.subs(env)
         return tuple(env[o] for o in self.outputs)
+
+    def at_parameters(self, values: Sequence[float]) -> tuple[sp.Expr, sp.Expr]:
+        """Closed-form ``(u_s, u_d)`` with the parameter vector ``p`` substituted.
+
+        Raises:
+            ValueError: If ``values`` is not 9 finite numbers or ``eps1 <= 0``
+                (Eqs. 18-20 divide by ``eps1``; the fast loop needs ``eps1 > 0``).
+        """
+        vals = [float(v) for v in values]
+        if len(vals) != len(self.p) or not all(math.isfinite(v) for v in vals):
+            raise ValueError(f"p must be {len(self.p)} finite numbers "
+                             f"({', '.join(map(str, self.p))}), got {values!r}")
+        if vals[2] <= 0:
+            raise ValueError(f"eps1 = p[2] = {vals[2]} must be > 0: Eqs. 18-20 divide by eps1")
+        sub = dict(zip(self.p, vals))
+        return tuple(e.subs(sub) for e in self.u())
 
     def guarded_steps(self) -> tuple[tuple[sp.Symbol, sp.Expr], ...]:
         """The steps with the law's ``cos(phi)`` -> ``C_SAFE`` and ``thb_c'' + G`` -> ``A_SAFE``.

@@ -54,10 +54,19 @@ def assert_same(derived, hand) -> None:
         assert np.all(r <= 1e-12 * scale), f"numeric residual {r.max():.3e} at {dict(zip(syms, vals))}"
 
 
+_CACHE: dict[str, object] = {}
+
+
+def derived(name: str):
+    """One derivation per plant per test session (each takes a few seconds)."""
+    if name not in _CACHE:
+        _CACHE[name] = run_derivation(paper_plant() if name == "paper" else roll_stiffness_plant())
+    return _CACHE[name]
+
+
 @pytest.fixture(scope="module", params=["paper", "roll_stiffness"])
 def case(request):
-    plant = paper_plant() if request.param == "paper" else roll_stiffness_plant()
-    return request.param == "roll_stiffness", run_derivation(plant)
+    return request.param == "roll_stiffness", derived(request.param)
 
 
 def test_normal_form(case):
@@ -126,7 +135,7 @@ def test_lie_chain_relative_degree_and_u_d(case):
 def test_u_d_is_derived_not_transcribed():
     """The printed Eq. 29 (dots restored) has +2 phi'^2 tan(phi); the derivation must not."""
     from derive.printed import PRINTED
-    d = run_derivation()
+    d = derived("paper")
     printed29 = next(p for p in PRINTED if p.eq == "29").repaired
     assert_same(d.lc.u_d, H.u_d_paper_form())
     assert not is_zero(d.lc.u_d - printed29)
@@ -170,6 +179,17 @@ def test_remark_3(case):
 
 
 def test_controller_closed_form():
-    d = run_derivation()
+    d = derived("paper")
     assert_same(d.ctl.u(), H.controller_closed_form())                      # Eqs. 55-65
     assert PHI in d.ctl.x
+
+
+def test_controller_rejects_bad_parameters():
+    d = derived("paper")
+    p = [0.05, 1.3, 0.1, 1, 2, 1, 4, 6, 4]
+    u_s, u_d = d.ctl.at_parameters(p)
+    assert u_s.free_symbols <= set(d.ctl.x) | set(d.ctl.ref)
+    with pytest.raises(ValueError, match="eps1"):
+        d.ctl.at_parameters(p[:2] + [0.0] + p[3:])
+    with pytest.raises(ValueError, match="9 finite numbers"):
+        d.ctl.at_parameters(p[:8])
