@@ -75,6 +75,7 @@ def parse(out_file: Path) -> tuple[int, int]:
 
 
 def _run(exe: Path, name: str, calls: int, out_dir: Path) -> tuple[int, int]:
+    """One callgrind run of `exe name calls`; returns parse() of its output."""
     out = out_dir / f"callgrind.{name}.{calls}.out"
     cmd = [require_valgrind(), "--tool=callgrind", f"--callgrind-out-file={out}",
            "--collect-atstart=no", f"--toggle-collect={name}", str(exe), name, str(calls)]

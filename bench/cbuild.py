@@ -76,6 +76,7 @@ def build_driver(out_dir: Path) -> Path:
 
 
 def _gcc(args: list[str]) -> None:
+    """Runs gcc with `args`; raises BuildError with its stderr on failure."""
     cmd = ["gcc", *args]
     try:
         res = subprocess.run(cmd, capture_output=True, text=True, check=False)

@@ -30,20 +30,23 @@ FUNCS = {"controller": ((6, 10, 9), 2), "plant": ((6, 2, 9), 6), "flat_outputs":
 
 # Same double tolerance as tests/test_codegen_python.py (see the argument there): relative
 # error with floor max(1, |ref|), roundoff 1.1e-16 times a condition <= ~1e4 in the
-# sampled region; measured max 3.6e-14 (controller), 2.3e-13 (baseline).
+# sampled region. Measured on these 10^4 rows: controller 3.4e-14 against ref_numpy and
+# 2.9e-14 against ref_controller.c, baseline 9.6e-14, the others <= 1e-15; generated C
+# and generated Python agree bit for bit (same instruction list, no FMA under -std=c99).
 TOL = 1e-12
 
 # Float tolerance. The float code runs in IEEE single (unit roundoff u = 2^-24 = 6e-8).
-# The double reference is evaluated at the same float-rounded inputs, so only the
-# arithmetic counts. Its condition: theta + eps cos phi - thb_c (|theta| <= 2 pi) is
-# rounded to ~u * 2 pi = 4e-7 absolute and then multiplied by k1 / eps1^2 / cos phi
-# <= 10 / 0.05^2 / 0.36 = 1.1e4, so a single row can lose up to ~4e-3 absolute, while
-# for most rows the gain is far smaller (median eps1 ~ 0.5 gives 1/eps1^2 ~ 4). Measured
-# max over 10^4 rows (relative, floor max(1, |ref|)): 1.7e-5 for the controller (the
-# hand-written float reference loses as much, 1.6e-5), 2.4e-7 for the plant; the
-# tolerances are ~10x the measured values.
-TOL_F32 = {"controller": 2e-4, "plant": 3e-6, "flat_outputs": 3e-6, "normal_form": 3e-6,
-           "baseline": 2e-4}
+# The double reference is evaluated at the same float-rounded inputs, so only the float
+# arithmetic is measured. Condition of the law: theta + eps cos phi - thb_c (|theta| up
+# to 2 pi) is rounded to ~u * 2 pi = 4e-7 absolute and then multiplied by
+# k1 / eps1^2 / |cos phi| <= 10 / 0.05^2 / 0.36 = 1.1e4, so the a-priori worst row can
+# lose ~4e-3 absolute (relative to max(1, |u|)), the median row ~u (gain ~1).
+# Measured max (relative, floor max(1, |ref|)) over these 10^4 rows; tolerance ~10x:
+#   controller   2.0e-5 (median row 1.2e-7; the hand-written float reference: 5.5e-6)
+#   plant        9.0e-7    flat_outputs 9.9e-8    normal_form 2.2e-7
+#   baseline     3.3e-5 (u_d carries 1/eps and the same k1/eps1^2 gain)
+TOL_F32 = {"controller": 2e-4, "plant": 1e-5, "flat_outputs": 1e-6, "normal_form": 2e-6,
+           "baseline": 3e-4}
 
 
 def declare(lib, prefix):
@@ -280,7 +283,9 @@ def test_controller_status_codes_and_outputs(prec, build):
     ref_fn = "ref_controller" if prec == "double" else "ref_f32_controller"
     u_ref, status_ref = call_c(getattr(build["ref"], ref_fn), 2, x, ref, p, dtype=dtype)
     np.testing.assert_array_equal(status_ref, expected)
-    tol = 1e-9 if prec == "double" else 1e-3  # guarded rows: see TOL_GUARDED in test_codegen_python
+    # guarded rows (c_safe = 1e-2, a_safe = 1e-2) amplify roundoff by up to ~1e7 (see
+    # TOL_GUARDED in test_codegen_python.py); measured 3.4e-15 (double), 3.6e-6 (float)
+    tol = 1e-9 if prec == "double" else 1e-4
     assert_close(u[~zero], u_ref[~zero].astype(float), tol)
     if prec == "double":  # C status == generated Python status, row by row, same batch
         np.testing.assert_array_equal(status, gen.controller_status(x, ref, p))

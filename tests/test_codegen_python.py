@@ -6,6 +6,7 @@ so agreement to roundoff is evidence that the derivation and the emitter are rig
 """
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -26,16 +27,17 @@ N = 10_000
 # largest amplifications are 1/cos^2 phi <= 7.7 and k/eps1^2 <= 4e3 acting on angle
 # differences of size <= 10, i.e. intermediate terms <= ~1e5 times the floor, so
 # ~1e5 * 1e-16 = 1e-11 in the very worst cancellation and ~1e-14 typically (measured
-# max 3.6e-14 for the controller, 2.3e-13 for the baseline, whose u_d carries an extra
-# 1/eps with |eps| >= 0.05). 1e-12 is well above roundoff and far below any real
-# error (a wrong sign or coefficient gives O(1)).
+# max on these 10^4 rows: controller 3.6e-14, baseline 1.7e-13 (its u_d carries an
+# extra 1/eps, |eps| >= 0.05), plant/flat_outputs/normal_form <= 9e-16). 1e-12 is well
+# above roundoff and far below any real error (a wrong sign or coefficient gives O(1)).
 TOL = 1e-12
 
 # Tolerance when the guards are active (|cos phi| -> COS_PHI_MIN, a -> A_MIN): the law
 # then has 1/c_safe^2 <= 1e4 and Om2/a_safe <= 10/1e-2 = 1e3 amplification on top, and
 # the generated u_d is arranged over a common denominator c_safe^3 (the reference is
-# not), so roundoff can grow to ~1e-16 * 1e4 * 1e3 = 1e-9 (measured: 1e-11 over 1e5
-# random states with arbitrary phi and thb_c'' + Om2 down to -7).
+# not), so roundoff can grow to ~1e-16 * 1e4 * 1e3 = 1e-9 (measured: 7.4e-13 on the
+# singular batch below, <= 1e-11 over 1e5 random states with arbitrary phi and
+# thb_c'' + Om2 down to -7).
 TOL_GUARDED = 1e-9
 
 
@@ -179,6 +181,7 @@ def test_nonfinite_entry_raises_naming_the_argument(name, bad, data):
             np.testing.assert_array_equal(status, [0, 0, gen.E_NONFINITE, 0])
 
 
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # known: see the xfail test
 @pytest.mark.parametrize("eps1", [0.0, -0.0, -0.5])
 def test_controller_rejects_eps1_not_positive(eps1, data):
     x, ref, p = valid_args("controller", data)
@@ -189,6 +192,20 @@ def test_controller_rejects_eps1_not_positive(eps1, data):
     np.testing.assert_array_equal(rn.controller(x, ref, p), [0.0, 0.0])
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "generated controller()/baseline() run the kernel outside np.errstate, so eps1 = 0 "
+    "(or eps = 0) emits NumPy RuntimeWarnings before the ValueError; under -W error the "
+    "caller gets a RuntimeWarning instead of the documented ValueError"))
+def test_rejecting_bad_parameters_emits_no_numpy_warning(data):
+    x, ref, p = valid_args("controller", data)
+    p[2] = 0.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match="eps1"):
+            gen.controller(x, ref, p)
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # known: see the xfail test
 def test_baseline_rejects_eps_zero(data):
     x, cmd, p = valid_args("baseline", data)
     p[0] = 0.0
@@ -197,6 +214,7 @@ def test_baseline_rejects_eps_zero(data):
     assert gen.baseline_status(x, cmd, p) == gen.E_PARAM
 
 
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # known: see the xfail test
 def test_controller_overflow_raises_and_sets_status(data):
     x, ref, p = valid_args("controller", data)
     x[0], p[5] = 1e308, 10.0  # k3 * e3 overflows
