@@ -86,7 +86,9 @@ class Controller:
             if sym not in (PSIB, PSIB_D, THB, THB_D):
                 expr = sp.expand_trig(expr).subs(law)
             if sym in EB[2:] + (U_D,):
-                expr = expr.subs(slow)
+                # thb_c'' = a_safe - G, then expand so the G terms cancel (Eqs. 58, 64-65
+                # come out in a_safe, as the paper writes them).
+                expr = sp.expand(expr.subs(slow))
             out.append((sym, expr))
         return tuple(out)
 

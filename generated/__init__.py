@@ -29,6 +29,7 @@ E_COS_PHI = 2
 E_THRUST = 4
 E_PARAM = 8
 E_OVERFLOW = 16
+E_NULL = 32
 COS_PHI_MIN = 0.01
 A_MIN = 0.01
 #: Plant parameters of the documented lab helicopter (derive/physical.py, DERIVATION.md).
@@ -73,8 +74,9 @@ def _controller_kernel(x, ref, p, rows):
     w6 = ref[:, 5]
     w2 = (w2-w6)
     w6 = p[:, 2]
-    w7 = (w6*w6)
-    w2 = (w2/w7)
+    w7 = (1.0/w6)
+    w7 = (w7*w7)
+    w2 = (w2*w7)
     w7 = p[:, 3]
     w2 = (w2*w7)
     w2 = (w1-w2)
@@ -91,91 +93,90 @@ def _controller_kernel(x, ref, p, rows):
     w7 = (w7*w10)
     w2 = (w2-w7)
     w2 = (w0+w2)
-    w7 = 0.01
-    w10 = np.abs(w5)
-    w11 = np.maximum(w7, w10)
-    w11 = np.copysign(w11, w5)
+    w7 = np.abs(w5)
+    w10 = 0.01
+    w7 = np.where(w7 < w10, 1.0, 0.0)
+    w11 = np.copysign(w10, w5)
+    w11 = np.where(w7 != 0.0, w11, 0.0)
+    w12 = np.where(w7 != 0.0, 0.0, 1.0)
+    w12 = np.where(w12 != 0.0, w5, 0.0)
+    w11 = (w11+w12)
     w2 = (w2/w11)
     w12 = (w8*w8)
     w13 = (w3*w12)
     w2 = (w2+w13)
     out[:, 0] = w2
-    w2 = (w11*w11)
-    w13 = ref[:, 4]
-    w14 = x[:, 0]
+    w2 = -2.0
+    w13 = ref[:, 8]
+    w14 = (w2*w13)
+    w14 = (w14*w8)
+    w0 = (w0+w1)
+    w1 = np.where(w0 < w10, 1.0, 0.0)
+    w10 = np.where(w1 != 0.0, w10, 0.0)
+    w15 = np.where(w1 != 0.0, 0.0, 1.0)
+    w15 = np.where(w15 != 0.0, w0, 0.0)
+    w10 = (w10+w15)
+    w14 = (w14/w10)
+    w15 = ref[:, 4]
+    w0 = x[:, 0]
     w3 = (w3*w4)
-    w14 = (w14-w3)
+    w0 = (w0-w3)
     w3 = ref[:, 0]
-    w14 = (w14-w3)
+    w0 = (w0-w3)
     w3 = p[:, 5]
-    w14 = (w14*w3)
-    w13 = (w13-w14)
-    w14 = x[:, 1]
+    w0 = (w0*w3)
+    w15 = (w15-w0)
+    w0 = x[:, 1]
     w9 = (w9*w5)
-    w14 = (w14-w9)
+    w0 = (w0-w9)
     w9 = ref[:, 1]
-    w14 = (w14-w9)
+    w0 = (w0-w9)
     w9 = p[:, 6]
-    w14 = (w14*w9)
-    w13 = (w13-w14)
-    w14 = ref[:, 2]
-    w1 = (w0+w1)
-    w9 = np.maximum(w7, w1)
-    w5 = (w9*w4)
-    w5 = (w5/w11)
-    w14 = (w14+w5)
-    w5 = p[:, 7]
-    w14 = (w14*w5)
-    w13 = (w13+w14)
-    w14 = ref[:, 3]
-    w5 = (w0*w8)
-    w5 = (w5/w2)
-    w14 = (w14+w5)
-    w5 = ref[:, 8]
-    w3 = (w5*w4)
-    w3 = (w3/w11)
-    w14 = (w14+w3)
-    w3 = (w9-w0)
-    w15 = (w8*w3)
-    w15 = (w15/w2)
-    w14 = (w14+w15)
-    w15 = p[:, 8]
-    w14 = (w14*w15)
-    w13 = (w13+w14)
-    w14 = ref[:, 9]
-    w14 = (w14*w2)
-    w14 = (w14*w4)
-    w0 = (w0+w0)
-    w0 = (w0*w12)
-    w0 = (w0*w4)
-    w14 = (w14+w0)
-    w5 = (w5+w5)
-    w5 = (w5*w11)
-    w5 = (w5*w8)
-    w14 = (w14+w5)
-    w12 = (w12+w12)
-    w12 = (w12*w3)
-    w12 = (w12*w4)
-    w14 = (w14+w12)
-    w11 = (w2*w11)
-    w14 = (w14/w11)
-    w13 = (w13+w14)
-    w2 = (w2*w13)
-    w2 = (w2/w9)
-    w2 = (-w2)
-    out[:, 1] = w2
-    w10 = np.where(w10 < w7, 1.0, 0.0)
-    w10 = (w10+w10)
-    w2 = 4.0
-    w1 = np.where(w1 < w7, 1.0, 0.0)
-    w2 = (w2*w1)
-    w10 = (w10+w2)
-    w2 = 8.0
+    w0 = (w0*w9)
+    w15 = (w15-w0)
+    w0 = ref[:, 2]
+    w9 = (w10*w4)
+    w9 = (w9/w11)
+    w0 = (w0+w9)
+    w9 = p[:, 7]
+    w0 = (w0*w9)
+    w15 = (w15+w0)
+    w0 = ref[:, 3]
+    w13 = (w13*w4)
+    w13 = (w13/w11)
+    w0 = (w0+w13)
+    w8 = (w10*w8)
+    w13 = (1.0/w11)
+    w13 = (w13*w13)
+    w8 = (w8*w13)
+    w0 = (w0+w8)
+    w8 = p[:, 8]
+    w0 = (w0*w8)
+    w15 = (w15+w0)
+    w0 = (w11*w11)
+    w15 = (w15*w0)
+    w15 = (w15/w10)
+    w14 = (w14-w15)
+    w2 = (w2*w12)
+    w2 = (w2*w4)
+    w2 = (w2/w11)
+    w14 = (w14+w2)
+    w2 = ref[:, 9]
+    w2 = (w2*w11)
+    w2 = (w2*w4)
+    w2 = (w2/w10)
+    w14 = (w14-w2)
+    out[:, 1] = w14
+    w7 = (w7+w7)
+    w14 = 4.0
+    w14 = (w14*w1)
+    w7 = (w7+w14)
+    w14 = 8.0
     w1 = 0.0
     w6 = np.where(w6 <= w1, 1.0, 0.0)
-    w2 = (w2*w6)
-    w10 = (w10+w2)
-    flags = w10
+    w14 = (w14*w6)
+    w7 = (w7+w14)
+    flags = w7
     return out, np.broadcast_to(np.asarray(flags, dtype=float), (rows,))
 
 
@@ -200,7 +201,8 @@ def controller(x, ref, p):
         if bad.size:
             raise ValueError(f"controller: argument '{name}' has a non-finite entry at "
                              f"(row, index) {tuple(int(v) for v in bad[0])}")
-    out, flags = _controller_kernel(*arrays, rows)
+    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
+        out, flags = _controller_kernel(*arrays, rows)
     if np.any(flags.astype(int) & E_PARAM):
         raise ValueError("controller: invalid parameter: p[2] (eps1) must be > 0")
     if not np.all(np.isfinite(out)):
@@ -276,7 +278,8 @@ def plant(x, u, p):
         if bad.size:
             raise ValueError(f"plant: argument '{name}' has a non-finite entry at "
                              f"(row, index) {tuple(int(v) for v in bad[0])}")
-    out, flags = _plant_kernel(*arrays, rows)
+    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
+        out, flags = _plant_kernel(*arrays, rows)
     if np.any(flags.astype(int) & E_PARAM):
         raise ValueError("plant: invalid parameter: ")
     if not np.all(np.isfinite(out)):
@@ -349,7 +352,8 @@ def flat_outputs(x, p):
         if bad.size:
             raise ValueError(f"flat_outputs: argument '{name}' has a non-finite entry at "
                              f"(row, index) {tuple(int(v) for v in bad[0])}")
-    out, flags = _flat_outputs_kernel(*arrays, rows)
+    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
+        out, flags = _flat_outputs_kernel(*arrays, rows)
     if np.any(flags.astype(int) & E_PARAM):
         raise ValueError("flat_outputs: invalid parameter: ")
     if not np.all(np.isfinite(out)):
@@ -436,7 +440,8 @@ def normal_form(x, cmd, p):
         if bad.size:
             raise ValueError(f"normal_form: argument '{name}' has a non-finite entry at "
                              f"(row, index) {tuple(int(v) for v in bad[0])}")
-    out, flags = _normal_form_kernel(*arrays, rows)
+    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
+        out, flags = _normal_form_kernel(*arrays, rows)
     if np.any(flags.astype(int) & E_PARAM):
         raise ValueError("normal_form: invalid parameter: p[0] (epsilon) must be nonzero")
     if not np.all(np.isfinite(out)):
@@ -475,8 +480,9 @@ def _baseline_kernel(x, cmd, p, rows):
     w6 = (w6-w7)
     w6 = (w5*w6)
     w7 = p[:, 2]
-    w8 = (w7*w7)
-    w6 = (w6/w8)
+    w8 = (1.0/w7)
+    w8 = (w8*w8)
+    w6 = (w6*w8)
     w9 = p[:, 4]
     w10 = x[:, 3]
     w11 = cmd[:, 4]
@@ -494,7 +500,7 @@ def _baseline_kernel(x, cmd, p, rows):
     w12 = cmd[:, 0]
     w11 = (w11-w12)
     w5 = (w5*w11)
-    w5 = (w5/w8)
+    w5 = (w5*w8)
     w8 = x[:, 1]
     w11 = cmd[:, 1]
     w8 = (w8-w11)
@@ -548,7 +554,8 @@ def baseline(x, cmd, p):
         if bad.size:
             raise ValueError(f"baseline: argument '{name}' has a non-finite entry at "
                              f"(row, index) {tuple(int(v) for v in bad[0])}")
-    out, flags = _baseline_kernel(*arrays, rows)
+    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
+        out, flags = _baseline_kernel(*arrays, rows)
     if np.any(flags.astype(int) & E_PARAM):
         raise ValueError("baseline: invalid parameter: p[0] (epsilon) must be nonzero and p[2] (eps1) > 0")
     if not np.all(np.isfinite(out)):

@@ -164,7 +164,7 @@ def test_float_objects_reference_no_double_math(objects, tmp_path):
             assert not undefined & DOUBLE_MATH, f"{o.name} calls double math {undefined & DOUBLE_MATH}"
             assert undefined <= FLOAT_MATH, f"{o.name} references {undefined - FLOAT_MATH}"
             seen |= undefined
-    assert {"sinf", "cosf", "fabsf", "fmaxf", "copysignf"} <= seen  # the check saw the calls
+    assert {"sinf", "cosf", "fabsf", "copysignf"} <= seen  # the check saw the calls
 
 
 def test_float_sources_have_no_double_literals_or_types():

@@ -181,7 +181,6 @@ def test_nonfinite_entry_raises_naming_the_argument(name, bad, data):
             np.testing.assert_array_equal(status, [0, 0, gen.E_NONFINITE, 0])
 
 
-@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # known: see the xfail test
 @pytest.mark.parametrize("eps1", [0.0, -0.0, -0.5])
 def test_controller_rejects_eps1_not_positive(eps1, data):
     x, ref, p = valid_args("controller", data)
@@ -192,20 +191,24 @@ def test_controller_rejects_eps1_not_positive(eps1, data):
     np.testing.assert_array_equal(rn.controller(x, ref, p), [0.0, 0.0])
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "generated controller()/baseline() run the kernel outside np.errstate, so eps1 = 0 "
-    "(or eps = 0) emits NumPy RuntimeWarnings before the ValueError; under -W error the "
-    "caller gets a RuntimeWarning instead of the documented ValueError"))
-def test_rejecting_bad_parameters_emits_no_numpy_warning(data):
+def test_rejecting_bad_input_emits_no_numpy_warning(data):
+    """Only the documented ValueError reaches the caller, also under -W error."""
     x, ref, p = valid_args("controller", data)
-    p[2] = 0.0
+    bad_p, huge_x = p.copy(), x.copy()
+    bad_p[2] = 0.0
+    huge_x[0] = 1e308
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         with pytest.raises(ValueError, match="eps1"):
-            gen.controller(x, ref, p)
+            gen.controller(x, ref, bad_p)
+        with pytest.raises(ValueError, match="overflow"):
+            gen.controller(huge_x, ref, np.r_[p[:5], 10.0, p[6:]])
+        xb, cmd, pb = valid_args("baseline", data)
+        pb[0] = 0.0
+        with pytest.raises(ValueError, match="epsilon"):
+            gen.baseline(xb, cmd, pb)
 
 
-@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # known: see the xfail test
 def test_baseline_rejects_eps_zero(data):
     x, cmd, p = valid_args("baseline", data)
     p[0] = 0.0
@@ -214,7 +217,6 @@ def test_baseline_rejects_eps_zero(data):
     assert gen.baseline_status(x, cmd, p) == gen.E_PARAM
 
 
-@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # known: see the xfail test
 def test_controller_overflow_raises_and_sets_status(data):
     x, ref, p = valid_args("controller", data)
     x[0], p[5] = 1e308, 10.0  # k3 * e3 overflows

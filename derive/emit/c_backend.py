@@ -35,7 +35,7 @@ def _signature(spec: FunctionSpec, cfg: dict) -> dict:
 def _casadi_core(f: ca.Function, core: str) -> tuple[str, dict]:
     """CasADi's C for ``f`` renamed ``core`` and its work-array sizes."""
     cg = ca.CodeGenerator(core + ".c", {"with_header": False, "casadi_int": "int",
-                                         "prefix": core + "_", "with_export": False})
+                                         "prefix": core + "_"})
     cg.add(ca.Function(core, f.sx_in(), f.call(f.sx_in()), f.name_in(), f.name_out(),
                        {"cse": True}))
     sizes = {"arg": f.sz_arg(), "res": f.sz_res(), "iw": f.sz_iw(), "w": f.sz_w()}

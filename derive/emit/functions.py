@@ -21,7 +21,7 @@ from derive.symbols import EPS, EPS1, K, PSI_C, THB_C, THETA_C, V1, V2
 
 #: Status bits, shared by every backend (C macros HELI3DOF_E_*, Python constants).
 STATUS = {"OK": 0, "E_NONFINITE": 1, "E_COS_PHI": 2, "E_THRUST": 4, "E_PARAM": 8,
-          "E_OVERFLOW": 16}
+          "E_OVERFLOW": 16, "E_NULL": 32}
 #: |cos(phi)| below this is singular for Eqs. 56-58: the law uses +-COS_PHI_MIN instead.
 COS_PHI_MIN = 1e-2
 #: thb_c'' + Omega^2 below this (rad/s^2) is singular for Eq. 58: the law uses A_MIN instead.
@@ -71,7 +71,8 @@ class FunctionSpec:
 def controller_spec(ctl: Controller) -> FunctionSpec:
     """Eqs. 55-65 with the singular-state guard (see :data:`COS_PHI_MIN`, :data:`A_MIN`)."""
     c, a = sp.cos(ctl.x[4]), THB_C[2] + ctl.gravity
-    guard = ((C_SAFE, CopySign(sp.Max(sp.Abs(c), COS_PHI_MIN), c)), (A_SAFE, sp.Max(a, A_MIN)))
+    guard = ((C_SAFE, sp.Piecewise((CopySign(COS_PHI_MIN, c), sp.Abs(c) < COS_PHI_MIN), (c, True))),
+             (A_SAFE, sp.Piecewise((A_MIN, a < A_MIN), (a, True))))
     return FunctionSpec(
         "controller", "Two-timescale tracking law u = (u_s, u_d) of Eqs. 55-65",
         (("x", ctl.x), ("ref", ctl.ref), ("p", ctl.p)), ("u", ("u_s", "u_d")),

@@ -21,6 +21,7 @@ _FUNCS = {ca.OP_SIN: "sin", ca.OP_COS: "cos", ca.OP_TAN: "tan", ca.OP_ATAN: "ata
           ca.OP_SQRT: "sqrt", ca.OP_FABS: "fabs", ca.OP_FMAX: "fmax", ca.OP_FMIN: "fmin",
           ca.OP_COPYSIGN: "copysign"}
 _COMPARE = {ca.OP_LT: "<", ca.OP_LE: "<=", ca.OP_EQ: "==", ca.OP_NE: "!="}
+_SELECT = {ca.OP_IF_ELSE_ZERO: ("{0}", "{1}", "{zero}"), ca.OP_NOT: ("{0}", "{zero}", "{one}")}
 
 
 @dataclass(frozen=True)
@@ -34,6 +35,7 @@ class Printer:
         const: Literal for a constant.
         func: Name of a math function (``sin`` -> ``sinf``, ``np.sin``...).
         compare: Expression for a comparison giving 1 or 0.
+        select: ``cond ? a : b`` where ``cond`` is a 0/1 value (``if_else``).
         statement: Full statement from target and expression.
     """
 
@@ -43,6 +45,7 @@ class Printer:
     const: Callable[[float], str]
     func: Callable[[str], str]
     compare: Callable[[str, str, str], str]
+    select: Callable[[str, str, str], str]
     statement: Callable[[str, str], str]
 
 
@@ -74,6 +77,9 @@ def render(f: ca.Function, pr: Printer) -> tuple[list[str], int]:
             expr = f"{pr.func(_FUNCS[op])}({', '.join(args)})"
         elif op in _COMPARE:
             expr = pr.compare(args[0], _COMPARE[op], args[1])
+        elif op in _SELECT:
+            parts = [p.format(*args, zero=pr.const(0.0), one=one) for p in _SELECT[op]]
+            expr = pr.select(*parts)
         else:
             raise NotImplementedError(f"CasADi operation {op} in {f.name()} has no printer")
         lines.append(pr.statement(target, expr))
@@ -95,6 +101,7 @@ def c_float_printer(arg_names: list[str], out_name: str) -> Printer:
         output=lambda i, j: f"{out_name}[{j}]" if i == 0 else "flags",
         const=c_float_literal, func=lambda n: n + "f",
         compare=lambda a, op, b: f"(({a}{op}{b}) ? 1.0f : 0.0f)",
+        select=lambda c, a, b: f"(({c} != 0.0f) ? {a} : {b})",
         statement=lambda t, e: f"{t} = {e};")
 
 
@@ -107,4 +114,5 @@ def numpy_printer(arg_names: list[str]) -> Printer:
         output=lambda i, j: f"out[:, {j}]" if i == 0 else "flags",
         const=lambda v: repr(float(v)), func=lambda n: np_funcs.get(n, "np." + n),
         compare=lambda a, op, b: f"np.where({a} {op} {b}, 1.0, 0.0)",
+        select=lambda c, a, b: f"np.where({c} != 0.0, {a}, {b})",
         statement=lambda t, e: f"{t} = {e}")

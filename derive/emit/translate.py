@@ -58,10 +58,10 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
             out = out + t
     elif isinstance(expr, sp.Mul):
         num, den = sp.fraction(expr)
-        num_f, den_f = sp.Mul.make_args(num), sp.Mul.make_args(den)
-        out = _product([tr(a) for a in num_f])
-        if den != 1:
-            out = out / _product([tr(a) for a in den_f])
+        out = _product([tr(a) for a in sp.Mul.make_args(num)])
+        for factor in ([] if den == 1 else sp.Mul.make_args(den)):
+            base, ex = factor.as_base_exp()
+            out = out * _power(_reciprocal(base, tr, memo), int(ex))
     elif isinstance(expr, sp.Pow):
         base, ex = expr.args
         if ex == sp.Rational(1, 2):
@@ -69,7 +69,7 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
         elif ex.is_Integer and ex > 0:
             out = _power(tr(base), int(ex))
         elif ex.is_Integer:
-            out = 1 / _power(tr(base), int(-ex))
+            out = _power(_reciprocal(base, tr, memo), int(-ex))
         else:
             raise NotImplementedError(f"non-integer power in emitted code: {expr}")
     elif expr.func in _UNARY:
@@ -78,6 +78,11 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
         out = _fold(ca.fmax, [tr(a) for a in expr.args])
     elif isinstance(expr, sp.Min):
         out = _fold(ca.fmin, [tr(a) for a in expr.args])
+    elif isinstance(expr, sp.Piecewise):
+        (then, cond), (other, default) = expr.args
+        if default is not sp.true:
+            raise NotImplementedError(f"only two-piece Piecewise with a default: {expr}")
+        out = ca.if_else(tr(cond), tr(then), tr(other))
     elif isinstance(expr, CopySign):
         out = ca.copysign(tr(expr.args[0]), tr(expr.args[1]))
     elif type(expr) in _RELATIONAL:
@@ -86,6 +91,14 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
         raise NotImplementedError(f"no CasADi translation for {expr.func}: {expr}")
     memo[expr] = out
     return out
+
+
+def _reciprocal(base: sp.Expr, tr, memo: dict) -> ca.SX:
+    """``1/base``, computed once per function and shared (one division per denominator)."""
+    key = ("reciprocal", base)
+    if key not in memo:
+        memo[key] = 1 / tr(base)
+    return memo[key]
 
 
 def _product(factors: list[ca.SX]) -> ca.SX:

@@ -4,10 +4,15 @@
 
 #include "heli3dof.h"
 
-/* ---- CasADi code generator output, verbatim. Its standard signature passes
-   work arrays and a memory index that this function does not use. ---- */
+/* ---- CasADi code generator output, verbatim. Its entry points are made
+   file-local through CasADi's own CASADI_SYMBOL_EXPORT hook, so the compiler
+   inlines the algorithm below and drops the NULL checks on its argument
+   arrays; its standard signature passes work arrays and a memory index that
+   this function does not use. ---- */
+#define CASADI_SYMBOL_EXPORT static
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wunused-function"
 /* How to prefix internal symbols */
 #ifdef CASADI_CODEGEN_PREFIX
   #define CASADI_NAMESPACE_CONCAT(NS, ID) _CASADI_NAMESPACE_CONCAT(NS, ID)
@@ -30,13 +35,27 @@
 /* Add prefix to internal symbols */
 #define casadi_f0 CASADI_PREFIX(f0)
 #define casadi_fabs CASADI_PREFIX(fabs)
-#define casadi_fmax CASADI_PREFIX(fmax)
 #define casadi_s0 CASADI_PREFIX(s0)
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
 #define casadi_s3 CASADI_PREFIX(s3)
 #define casadi_s4 CASADI_PREFIX(s4)
 #define casadi_sq CASADI_PREFIX(sq)
+
+/* Symbol visibility in DLLs */
+#ifndef CASADI_SYMBOL_EXPORT
+  #if defined(_WIN32) || defined(__WIN32__) || defined(__CYGWIN__)
+    #if defined(STATIC_LINKED)
+      #define CASADI_SYMBOL_EXPORT
+    #else
+      #define CASADI_SYMBOL_EXPORT __declspec(dllexport)
+    #endif
+  #elif defined(__GNUC__) && defined(GCC_HASCLASSVISIBILITY)
+    #define CASADI_SYMBOL_EXPORT __attribute__ ((visibility ("default")))
+  #else
+    #define CASADI_SYMBOL_EXPORT
+  #endif
+#endif
 
 casadi_real casadi_sq(casadi_real x) { return x*x;}
 
@@ -49,23 +68,14 @@ casadi_real casadi_fabs(casadi_real x) {
 #endif
 }
 
-casadi_real casadi_fmax(casadi_real x, casadi_real y) {
-/* Pre-c99 compatibility */
-#if __STDC_VERSION__ < 199901L
-  return x>y ? x : y;
-#else
-  return fmax(x, y);
-#endif
-}
-
 /* Configuration this file was compiled with */
-void heli3dof_controller_casadi__casadi_version(int* major, int* minor, int* patch) {
+CASADI_SYMBOL_EXPORT void heli3dof_controller_casadi__casadi_version(int* major, int* minor, int* patch) {
   *major = 3;
   *minor = 8;
   *patch = 2;
 }
-int heli3dof_controller_casadi__casadi_int_size(void) { return (int) sizeof(casadi_int); }
-int heli3dof_controller_casadi__casadi_real_size(void) { return (int) sizeof(casadi_real); }
+CASADI_SYMBOL_EXPORT int heli3dof_controller_casadi__casadi_int_size(void) { return (int) sizeof(casadi_int); }
+CASADI_SYMBOL_EXPORT int heli3dof_controller_casadi__casadi_real_size(void) { return (int) sizeof(casadi_real); }
 
 static const casadi_int casadi_s0[3] = {6, 1, 1};
 static const casadi_int casadi_s1[3] = {10, 1, 1};
@@ -88,8 +98,9 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a06=arg[1]? arg[1][5] : 0;
   a02=(a02-a06);
   a06=arg[2]? arg[2][2] : 0;
-  a07=casadi_sq(a06);
-  a02=(a02/a07);
+  a07=(1./a06);
+  a07=casadi_sq(a07);
+  a02=(a02*a07);
   a07=arg[2]? arg[2][3] : 0;
   a02=(a02*a07);
   a02=(a01-a02);
@@ -106,122 +117,121 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a07=(a07*a10);
   a02=(a02-a07);
   a02=(a00+a02);
-  a07=1.0000000000000000e-02;
-  a10=casadi_fabs(a05);
-  a11=casadi_fmax(a07,a10);
-  a11=copysign(a11,a05);
+  a07=casadi_fabs(a05);
+  a10=1.0000000000000000e-02;
+  a07=(a07<a10);
+  a11=copysign(a10,a05);
+  a11=(a07?a11:0);
+  a12=(!a07);
+  a12=(a12?a05:0);
+  a11=(a11+a12);
   a02=(a02/a11);
   a12=casadi_sq(a08);
   a13=(a03*a12);
   a02=(a02+a13);
   if (res[0]!=0) res[0][0]=a02;
-  a02=casadi_sq(a11);
-  a13=arg[1]? arg[1][4] : 0;
-  a14=arg[0]? arg[0][0] : 0;
+  a02=-2.;
+  a13=arg[1]? arg[1][8] : 0;
+  a14=(a02*a13);
+  a14=(a14*a08);
+  a00=(a00+a01);
+  a01=(a00<a10);
+  a10=(a01?a10:0);
+  a15=(!a01);
+  a15=(a15?a00:0);
+  a10=(a10+a15);
+  a14=(a14/a10);
+  a15=arg[1]? arg[1][4] : 0;
+  a00=arg[0]? arg[0][0] : 0;
   a03=(a03*a04);
-  a14=(a14-a03);
+  a00=(a00-a03);
   a03=arg[1]? arg[1][0] : 0;
-  a14=(a14-a03);
+  a00=(a00-a03);
   a03=arg[2]? arg[2][5] : 0;
-  a14=(a14*a03);
-  a13=(a13-a14);
-  a14=arg[0]? arg[0][1] : 0;
+  a00=(a00*a03);
+  a15=(a15-a00);
+  a00=arg[0]? arg[0][1] : 0;
   a09=(a09*a05);
-  a14=(a14-a09);
+  a00=(a00-a09);
   a09=arg[1]? arg[1][1] : 0;
-  a14=(a14-a09);
+  a00=(a00-a09);
   a09=arg[2]? arg[2][6] : 0;
-  a14=(a14*a09);
-  a13=(a13-a14);
-  a14=arg[1]? arg[1][2] : 0;
-  a01=(a00+a01);
-  a09=casadi_fmax(a07,a01);
-  a05=(a09*a04);
-  a05=(a05/a11);
-  a14=(a14+a05);
-  a05=arg[2]? arg[2][7] : 0;
-  a14=(a14*a05);
-  a13=(a13+a14);
-  a14=arg[1]? arg[1][3] : 0;
-  a05=(a00*a08);
-  a05=(a05/a02);
-  a14=(a14+a05);
-  a05=arg[1]? arg[1][8] : 0;
-  a03=(a05*a04);
-  a03=(a03/a11);
-  a14=(a14+a03);
-  a03=(a09-a00);
-  a15=(a08*a03);
-  a15=(a15/a02);
-  a14=(a14+a15);
-  a15=arg[2]? arg[2][8] : 0;
-  a14=(a14*a15);
-  a13=(a13+a14);
-  a14=arg[1]? arg[1][9] : 0;
-  a14=(a14*a02);
-  a14=(a14*a04);
-  a00=(2.*a00);
-  a00=(a00*a12);
-  a00=(a00*a04);
-  a14=(a14+a00);
-  a05=(2.*a05);
-  a05=(a05*a11);
-  a05=(a05*a08);
-  a14=(a14+a05);
-  a12=(2.*a12);
-  a12=(a12*a03);
-  a12=(a12*a04);
-  a14=(a14+a12);
-  a11=(a02*a11);
-  a14=(a14/a11);
-  a13=(a13+a14);
-  a02=(a02*a13);
-  a02=(a02/a09);
-  a02=(-a02);
-  if (res[0]!=0) res[0][1]=a02;
-  a10=(a10<a07);
-  a10=(2.*a10);
-  a02=4.;
-  a01=(a01<a07);
-  a02=(a02*a01);
-  a10=(a10+a02);
-  a02=8.;
+  a00=(a00*a09);
+  a15=(a15-a00);
+  a00=arg[1]? arg[1][2] : 0;
+  a09=(a10*a04);
+  a09=(a09/a11);
+  a00=(a00+a09);
+  a09=arg[2]? arg[2][7] : 0;
+  a00=(a00*a09);
+  a15=(a15+a00);
+  a00=arg[1]? arg[1][3] : 0;
+  a13=(a13*a04);
+  a13=(a13/a11);
+  a00=(a00+a13);
+  a08=(a10*a08);
+  a13=(1./a11);
+  a13=casadi_sq(a13);
+  a08=(a08*a13);
+  a00=(a00+a08);
+  a08=arg[2]? arg[2][8] : 0;
+  a00=(a00*a08);
+  a15=(a15+a00);
+  a00=casadi_sq(a11);
+  a15=(a15*a00);
+  a15=(a15/a10);
+  a14=(a14-a15);
+  a02=(a02*a12);
+  a02=(a02*a04);
+  a02=(a02/a11);
+  a14=(a14+a02);
+  a02=arg[1]? arg[1][9] : 0;
+  a02=(a02*a11);
+  a02=(a02*a04);
+  a02=(a02/a10);
+  a14=(a14-a02);
+  if (res[0]!=0) res[0][1]=a14;
+  a07=(2.*a07);
+  a14=4.;
+  a14=(a14*a01);
+  a07=(a07+a14);
+  a14=8.;
   a01=0.;
   a06=(a06<=a01);
-  a02=(a02*a06);
-  a10=(a10+a02);
-  if (res[1]!=0) res[1][0]=a10;
+  a14=(a14*a06);
+  a07=(a07+a14);
+  if (res[1]!=0) res[1][0]=a07;
   return 0;
 }
 
-int heli3dof_controller_casadi(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+CASADI_SYMBOL_EXPORT int heli3dof_controller_casadi(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
   return casadi_f0(arg, res, iw, w, mem);
 }
 
-int heli3dof_controller_casadi_checkout(void) {
+CASADI_SYMBOL_EXPORT int heli3dof_controller_casadi_checkout(void) {
   return 0;
 }
 
-void heli3dof_controller_casadi_release(int mem) {
+CASADI_SYMBOL_EXPORT void heli3dof_controller_casadi_release(int mem) {
 }
 
-void heli3dof_controller_casadi_incref(void) {
+CASADI_SYMBOL_EXPORT void heli3dof_controller_casadi_incref(void) {
 }
 
-void heli3dof_controller_casadi_decref(void) {
+CASADI_SYMBOL_EXPORT void heli3dof_controller_casadi_decref(void) {
 }
 
-casadi_int heli3dof_controller_casadi_n_in(void) { return 3;}
+CASADI_SYMBOL_EXPORT casadi_int heli3dof_controller_casadi_n_in(void) { return 3;}
 
-casadi_int heli3dof_controller_casadi_n_out(void) { return 2;}
+CASADI_SYMBOL_EXPORT casadi_int heli3dof_controller_casadi_n_out(void) { return 2;}
 
-casadi_real heli3dof_controller_casadi_default_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT casadi_real heli3dof_controller_casadi_default_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
 
-const char* heli3dof_controller_casadi_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* heli3dof_controller_casadi_name_in(casadi_int i) {
   switch (i) {
     case 0: return "x";
     case 1: return "ref";
@@ -230,7 +240,7 @@ const char* heli3dof_controller_casadi_name_in(casadi_int i) {
   }
 }
 
-const char* heli3dof_controller_casadi_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* heli3dof_controller_casadi_name_out(casadi_int i) {
   switch (i) {
     case 0: return "u";
     case 1: return "flags";
@@ -238,7 +248,7 @@ const char* heli3dof_controller_casadi_name_out(casadi_int i) {
   }
 }
 
-const casadi_int* heli3dof_controller_casadi_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* heli3dof_controller_casadi_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s1;
@@ -247,7 +257,7 @@ const casadi_int* heli3dof_controller_casadi_sparsity_in(casadi_int i) {
   }
 }
 
-const casadi_int* heli3dof_controller_casadi_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* heli3dof_controller_casadi_sparsity_out(casadi_int i) {
   switch (i) {
     case 0: return casadi_s3;
     case 1: return casadi_s4;
@@ -255,7 +265,7 @@ const casadi_int* heli3dof_controller_casadi_sparsity_out(casadi_int i) {
   }
 }
 
-int heli3dof_controller_casadi_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int heli3dof_controller_casadi_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3;
   if (sz_res) *sz_res = 2;
   if (sz_iw) *sz_iw = 0;
@@ -263,7 +273,7 @@ int heli3dof_controller_casadi_work(casadi_int *sz_arg, casadi_int* sz_res, casa
   return 0;
 }
 
-int heli3dof_controller_casadi_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int heli3dof_controller_casadi_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 2*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
@@ -278,20 +288,19 @@ int heli3dof_controller_casadi_work_bytes(casadi_int *sz_arg, casadi_int* sz_res
 int heli3dof_controller(const double x[6], const double ref[10], const double p[9], double u[2])
 {
   double res_[2];
-  double flags = 0.0;
+  double flags = 0.0, probe = 0.0;
   int i, status;
   const double* arg[3];
   double* res[2];
   double w[16];
-  for (i = 0; i < 6; ++i) {
-    if (!isfinite(x[i])) goto nonfinite;
-  }
-  for (i = 0; i < 10; ++i) {
-    if (!isfinite(ref[i])) goto nonfinite;
-  }
-  for (i = 0; i < 9; ++i) {
-    if (!isfinite(p[i])) goto nonfinite;
-  }
+  if (!x || !ref || !p || !u) return HELI3DOF_E_NULL;
+  /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
+     entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
+  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
+  if (probe != 0.0) goto nonfinite;
+  /* The NULL test above lets the compiler drop CasADi's own NULL checks. */
   arg[0] = x;
   arg[1] = ref;
   arg[2] = p;

@@ -7,18 +7,16 @@
 int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9], float u[2])
 {
   float res_[2];
-  float flags = 0.0f;
+  float flags = 0.0f, probe = 0.0f;
   int i, status;
   float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12;
-  for (i = 0; i < 6; ++i) {
-    if (!isfinite(x[i])) goto nonfinite;
-  }
-  for (i = 0; i < 6; ++i) {
-    if (!isfinite(cmd[i])) goto nonfinite;
-  }
-  for (i = 0; i < 9; ++i) {
-    if (!isfinite(p[i])) goto nonfinite;
-  }
+  if (!x || !cmd || !p || !u) return HELI3DOF_E_NULL;
+  /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
+     entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
+  for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0f;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
+  if (probe != 0.0f) goto nonfinite;
   w0 = p[1];
   w1 = x[4];
   w2 = cosf(w1);
@@ -32,8 +30,9 @@ int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9]
   w6 = (w6-w7);
   w6 = (w5*w6);
   w7 = p[2];
-  w8 = (w7*w7);
-  w6 = (w6/w8);
+  w8 = (1.0f/w7);
+  w8 = (w8*w8);
+  w6 = (w6*w8);
   w9 = p[4];
   w10 = x[3];
   w11 = cmd[4];
@@ -51,7 +50,7 @@ int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9]
   w12 = cmd[0];
   w11 = (w11-w12);
   w5 = (w5*w11);
-  w5 = (w5/w8);
+  w5 = (w5*w8);
   w8 = x[1];
   w11 = cmd[1];
   w8 = (w8-w11);

@@ -7,18 +7,16 @@
 int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p[9], float z[6])
 {
   float res_[6];
-  float flags = 0.0f;
+  float flags = 0.0f, probe = 0.0f;
   int i, status;
   float w0, w1, w2, w3, w4, w5, w6;
-  for (i = 0; i < 6; ++i) {
-    if (!isfinite(x[i])) goto nonfinite;
-  }
-  for (i = 0; i < 6; ++i) {
-    if (!isfinite(cmd[i])) goto nonfinite;
-  }
-  for (i = 0; i < 9; ++i) {
-    if (!isfinite(p[i])) goto nonfinite;
-  }
+  if (!x || !cmd || !p || !z) return HELI3DOF_E_NULL;
+  /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
+     entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
+  for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0f;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
+  if (probe != 0.0f) goto nonfinite;
   w0 = x[0];
   w1 = cmd[0];
   w0 = (w0-w1);

@@ -7,18 +7,16 @@
 int heli3dof_f32_plant(const float x[6], const float u[2], const float p[9], float xdot[6])
 {
   float res_[6];
-  float flags = 0.0f;
+  float flags = 0.0f, probe = 0.0f;
   int i, status;
   float w0, w1, w2, w3, w4, w5, w6;
-  for (i = 0; i < 6; ++i) {
-    if (!isfinite(x[i])) goto nonfinite;
-  }
-  for (i = 0; i < 2; ++i) {
-    if (!isfinite(u[i])) goto nonfinite;
-  }
-  for (i = 0; i < 9; ++i) {
-    if (!isfinite(p[i])) goto nonfinite;
-  }
+  if (!x || !u || !p || !xdot) return HELI3DOF_E_NULL;
+  /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
+     entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
+  for (i = 0; i < 2; ++i) probe += u[i] * 0.0f;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
+  if (probe != 0.0f) goto nonfinite;
   w0 = x[1];
   res_[0] = w0;
   w0 = p[0];

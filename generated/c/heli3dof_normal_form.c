@@ -4,10 +4,15 @@
 
 #include "heli3dof.h"
 
-/* ---- CasADi code generator output, verbatim. Its standard signature passes
-   work arrays and a memory index that this function does not use. ---- */
+/* ---- CasADi code generator output, verbatim. Its entry points are made
+   file-local through CasADi's own CASADI_SYMBOL_EXPORT hook, so the compiler
+   inlines the algorithm below and drops the NULL checks on its argument
+   arrays; its standard signature passes work arrays and a memory index that
+   this function does not use. ---- */
+#define CASADI_SYMBOL_EXPORT static
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wunused-function"
 /* How to prefix internal symbols */
 #ifdef CASADI_CODEGEN_PREFIX
   #define CASADI_NAMESPACE_CONCAT(NS, ID) _CASADI_NAMESPACE_CONCAT(NS, ID)
@@ -33,14 +38,29 @@
 #define casadi_s1 CASADI_PREFIX(s1)
 #define casadi_s2 CASADI_PREFIX(s2)
 
+/* Symbol visibility in DLLs */
+#ifndef CASADI_SYMBOL_EXPORT
+  #if defined(_WIN32) || defined(__WIN32__) || defined(__CYGWIN__)
+    #if defined(STATIC_LINKED)
+      #define CASADI_SYMBOL_EXPORT
+    #else
+      #define CASADI_SYMBOL_EXPORT __declspec(dllexport)
+    #endif
+  #elif defined(__GNUC__) && defined(GCC_HASCLASSVISIBILITY)
+    #define CASADI_SYMBOL_EXPORT __attribute__ ((visibility ("default")))
+  #else
+    #define CASADI_SYMBOL_EXPORT
+  #endif
+#endif
+
 /* Configuration this file was compiled with */
-void heli3dof_normal_form_casadi__casadi_version(int* major, int* minor, int* patch) {
+CASADI_SYMBOL_EXPORT void heli3dof_normal_form_casadi__casadi_version(int* major, int* minor, int* patch) {
   *major = 3;
   *minor = 8;
   *patch = 2;
 }
-int heli3dof_normal_form_casadi__casadi_int_size(void) { return (int) sizeof(casadi_int); }
-int heli3dof_normal_form_casadi__casadi_real_size(void) { return (int) sizeof(casadi_real); }
+CASADI_SYMBOL_EXPORT int heli3dof_normal_form_casadi__casadi_int_size(void) { return (int) sizeof(casadi_int); }
+CASADI_SYMBOL_EXPORT int heli3dof_normal_form_casadi__casadi_real_size(void) { return (int) sizeof(casadi_real); }
 
 static const casadi_int casadi_s0[3] = {6, 1, 1};
 static const casadi_int casadi_s1[3] = {9, 1, 1};
@@ -89,34 +109,34 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   return 0;
 }
 
-int heli3dof_normal_form_casadi(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
+CASADI_SYMBOL_EXPORT int heli3dof_normal_form_casadi(const casadi_real** arg, casadi_real** res, casadi_int* iw, casadi_real* w, int mem){
   return casadi_f0(arg, res, iw, w, mem);
 }
 
-int heli3dof_normal_form_casadi_checkout(void) {
+CASADI_SYMBOL_EXPORT int heli3dof_normal_form_casadi_checkout(void) {
   return 0;
 }
 
-void heli3dof_normal_form_casadi_release(int mem) {
+CASADI_SYMBOL_EXPORT void heli3dof_normal_form_casadi_release(int mem) {
 }
 
-void heli3dof_normal_form_casadi_incref(void) {
+CASADI_SYMBOL_EXPORT void heli3dof_normal_form_casadi_incref(void) {
 }
 
-void heli3dof_normal_form_casadi_decref(void) {
+CASADI_SYMBOL_EXPORT void heli3dof_normal_form_casadi_decref(void) {
 }
 
-casadi_int heli3dof_normal_form_casadi_n_in(void) { return 3;}
+CASADI_SYMBOL_EXPORT casadi_int heli3dof_normal_form_casadi_n_in(void) { return 3;}
 
-casadi_int heli3dof_normal_form_casadi_n_out(void) { return 2;}
+CASADI_SYMBOL_EXPORT casadi_int heli3dof_normal_form_casadi_n_out(void) { return 2;}
 
-casadi_real heli3dof_normal_form_casadi_default_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT casadi_real heli3dof_normal_form_casadi_default_in(casadi_int i) {
   switch (i) {
     default: return 0;
   }
 }
 
-const char* heli3dof_normal_form_casadi_name_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* heli3dof_normal_form_casadi_name_in(casadi_int i) {
   switch (i) {
     case 0: return "x";
     case 1: return "cmd";
@@ -125,7 +145,7 @@ const char* heli3dof_normal_form_casadi_name_in(casadi_int i) {
   }
 }
 
-const char* heli3dof_normal_form_casadi_name_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const char* heli3dof_normal_form_casadi_name_out(casadi_int i) {
   switch (i) {
     case 0: return "z";
     case 1: return "flags";
@@ -133,7 +153,7 @@ const char* heli3dof_normal_form_casadi_name_out(casadi_int i) {
   }
 }
 
-const casadi_int* heli3dof_normal_form_casadi_sparsity_in(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* heli3dof_normal_form_casadi_sparsity_in(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s0;
@@ -142,7 +162,7 @@ const casadi_int* heli3dof_normal_form_casadi_sparsity_in(casadi_int i) {
   }
 }
 
-const casadi_int* heli3dof_normal_form_casadi_sparsity_out(casadi_int i) {
+CASADI_SYMBOL_EXPORT const casadi_int* heli3dof_normal_form_casadi_sparsity_out(casadi_int i) {
   switch (i) {
     case 0: return casadi_s0;
     case 1: return casadi_s2;
@@ -150,7 +170,7 @@ const casadi_int* heli3dof_normal_form_casadi_sparsity_out(casadi_int i) {
   }
 }
 
-int heli3dof_normal_form_casadi_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int heli3dof_normal_form_casadi_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3;
   if (sz_res) *sz_res = 2;
   if (sz_iw) *sz_iw = 0;
@@ -158,7 +178,7 @@ int heli3dof_normal_form_casadi_work(casadi_int *sz_arg, casadi_int* sz_res, cas
   return 0;
 }
 
-int heli3dof_normal_form_casadi_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
+CASADI_SYMBOL_EXPORT int heli3dof_normal_form_casadi_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w) {
   if (sz_arg) *sz_arg = 3*sizeof(const casadi_real*);
   if (sz_res) *sz_res = 2*sizeof(casadi_real*);
   if (sz_iw) *sz_iw = 0*sizeof(casadi_int);
@@ -173,20 +193,19 @@ int heli3dof_normal_form_casadi_work_bytes(casadi_int *sz_arg, casadi_int* sz_re
 int heli3dof_normal_form(const double x[6], const double cmd[6], const double p[9], double z[6])
 {
   double res_[6];
-  double flags = 0.0;
+  double flags = 0.0, probe = 0.0;
   int i, status;
   const double* arg[3];
   double* res[2];
   double w[7];
-  for (i = 0; i < 6; ++i) {
-    if (!isfinite(x[i])) goto nonfinite;
-  }
-  for (i = 0; i < 6; ++i) {
-    if (!isfinite(cmd[i])) goto nonfinite;
-  }
-  for (i = 0; i < 9; ++i) {
-    if (!isfinite(p[i])) goto nonfinite;
-  }
+  if (!x || !cmd || !p || !z) return HELI3DOF_E_NULL;
+  /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
+     entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
+  for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
+  if (probe != 0.0) goto nonfinite;
+  /* The NULL test above lets the compiler drop CasADi's own NULL checks. */
   arg[0] = x;
   arg[1] = cmd;
   arg[2] = p;
