@@ -38,6 +38,14 @@ def emit_python(specs: list[FunctionSpec], functions: list[ca.Function],
     return {"__init__.py": text}
 
 
-def serialize_casadi(functions: list[ca.Function]) -> dict[str, bytes]:
-    """CasADi-serialized functions, one file each (load with ``casadi.Function.load``)."""
-    return {f"casadi/{f.name()}.casadi": f.serialize().encode() for f in functions}
+def serialize_casadi(functions: list[ca.Function]) -> dict[str, str | bytes]:
+    """CasADi-serialized functions, one file each (``casadi.Function.load``), and their index."""
+    files: dict[str, str | bytes] = {f"casadi/{f.name()}.casadi": f.serialize().encode()
+                                     for f in functions}
+    rows = [{"name": f.name(),
+             "inputs": ", ".join(f"{f.name_in(i)}[{f.size1_in(i)}]" for i in range(f.n_in())),
+             "outputs": ", ".join(f"{f.name_out(i)}[{f.size1_out(i)}]" for i in range(f.n_out()))}
+            for f in functions]
+    files["casadi/README.md"] = render_template("casadi_README.md.j2", functions=rows,
+                                                casadi_version=ca.__version__)
+    return files
