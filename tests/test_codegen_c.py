@@ -343,3 +343,19 @@ def test_other_functions_reject_nonfinite_and_bad_eps(prec, build):
         assert np.all(np.isfinite(out)) and np.all(out[np.array(expected) != 0] == 0.0), name
         if prec == "double":
             np.testing.assert_array_equal(status, getattr(gen, f"{name}_status")(*batch), err_msg=name)
+
+
+@pytest.mark.parametrize("prec", ["dbl", "flt"])
+def test_null_argument_gives_status_and_writes_nothing(prec, build):
+    """Every function tests its pointers first: NULL anywhere -> HELI3DOF_E_NULL, no crash."""
+    dtype = np.float64 if prec == "dbl" else np.float32
+    prefix = "heli3dof_" if prec == "dbl" else "heli3dof_f32_"
+    for name, (sizes, nout) in FUNCS.items():
+        fn = getattr(build[prec], prefix + name)
+        bufs = [np.ones(k, dtype=dtype) for k in sizes]
+        out = np.full(nout, 7.0, dtype=dtype)
+        ptrs = [b.ctypes.data for b in bufs] + [out.ctypes.data]
+        for k in range(len(ptrs)):
+            args = ptrs[:k] + [None] + ptrs[k + 1:]
+            assert fn(*args) == gen.E_NULL == 32, (name, k)
+        np.testing.assert_array_equal(out, 7.0)

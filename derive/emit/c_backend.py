@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-from derive.emit.functions import A_MIN, COS_PHI_MIN, STATUS, FunctionSpec
+from derive.emit.functions import A_MIN, COS_PHI_MIN, STATUS, STATUS_DOC, FunctionSpec
 from derive.emit.printers import c_float_literal, c_float_printer, render
 from derive.emit.render import render_template
 from derive.symbols import plain_name
@@ -15,11 +15,9 @@ from derive.symbols import plain_name
 #: The two C configs: type, name prefix, header and literal style.
 C_CONFIGS = {
     "double": {"real": "double", "prefix": "heli3dof_", "header": "heli3dof.h",
-               "literal": lambda v: repr(float(v)), "guard": "HELI3DOF_H",
-               "math": "fabs, sin, cos, fmax, copysign"},
+               "literal": lambda v: repr(float(v)), "guard": "HELI3DOF_H"},
     "float": {"real": "float", "prefix": "heli3dof_f32_", "header": "heli3dof_f32.h",
-              "literal": c_float_literal, "guard": "HELI3DOF_F32_H",
-              "math": "fabsf, sinf, cosf, fmaxf, copysignf"},
+              "literal": c_float_literal, "guard": "HELI3DOF_F32_H"},
 }
 
 
@@ -47,7 +45,7 @@ def emit_c(specs: list[FunctionSpec], functions: list[ca.Function]) -> dict[str,
     files: dict[str, str] = {}
     for kind, cfg in C_CONFIGS.items():
         sigs = [_signature(s, cfg) for s in specs]
-        common = {"cfg": cfg, "kind": kind, "status": STATUS,
+        common = {"cfg": cfg, "kind": kind, "status": STATUS, "status_doc": STATUS_DOC,
                   "cos_phi_min": cfg["literal"](COS_PHI_MIN), "a_min": cfg["literal"](A_MIN)}
         files[f"c/{cfg['header']}"] = render_template("c_header.h.j2", functions=sigs, **common)
         for spec, f, sig in zip(specs, functions, sigs):

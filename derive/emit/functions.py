@@ -22,6 +22,16 @@ from derive.symbols import EPS, EPS1, K, PSI_C, THB_C, THETA_C, V1, V2
 #: Status bits, shared by every backend (C macros HELI3DOF_E_*, Python constants).
 STATUS = {"OK": 0, "E_NONFINITE": 1, "E_COS_PHI": 2, "E_THRUST": 4, "E_PARAM": 8,
           "E_OVERFLOW": 16, "E_NULL": 32}
+STATUS_DOC = {
+    "OK": "valid result",
+    "E_NONFINITE": "an input is NaN or Inf (returned alone); outputs set to 0",
+    "E_COS_PHI": "|cos phi| < COS_PHI_MIN; law evaluated with cos phi = +-COS_PHI_MIN",
+    "E_THRUST": "thb_c'' + Omega2 < A_MIN; law evaluated with A_MIN",
+    "E_PARAM": "invalid parameter (eps1 <= 0, or epsilon = 0 where Eqs. 4-5 need it; "
+               "returned alone); outputs set to 0",
+    "E_OVERFLOW": "the result overflowed; outputs set to 0",
+    "E_NULL": "an argument pointer is NULL (returned alone); nothing is read or written",
+}
 #: |cos(phi)| below this is singular for Eqs. 56-58: the law uses +-COS_PHI_MIN instead.
 COS_PHI_MIN = 1e-2
 #: thb_c'' + Omega^2 below this (rad/s^2) is singular for Eq. 58: the law uses A_MIN instead.

@@ -25,13 +25,13 @@ extern "C" {
 #endif
 
 #ifndef HELI3DOF_OK
-#define HELI3DOF_OK 0           /**< valid result */
-#define HELI3DOF_E_NONFINITE 1  /**< an input is NaN or Inf; outputs set to 0 */
-#define HELI3DOF_E_COS_PHI 2    /**< |cos phi| < COS_PHI_MIN; law evaluated with cos phi = +-COS_PHI_MIN */
-#define HELI3DOF_E_THRUST 4     /**< thb_c'' + Omega2 < A_MIN; law evaluated with A_MIN */
-#define HELI3DOF_E_PARAM 8      /**< invalid parameter (eps1 <= 0, or epsilon = 0 where Eqs. 4-5 need it); outputs set to 0 */
+#define HELI3DOF_OK 0  /**< valid result */
+#define HELI3DOF_E_NONFINITE 1  /**< an input is NaN or Inf (returned alone); outputs set to 0 */
+#define HELI3DOF_E_COS_PHI 2  /**< |cos phi| < COS_PHI_MIN; law evaluated with cos phi = +-COS_PHI_MIN */
+#define HELI3DOF_E_THRUST 4  /**< thb_c'' + Omega2 < A_MIN; law evaluated with A_MIN */
+#define HELI3DOF_E_PARAM 8  /**< invalid parameter (eps1 <= 0, or epsilon = 0 where Eqs. 4-5 need it; returned alone); outputs set to 0 */
 #define HELI3DOF_E_OVERFLOW 16  /**< the result overflowed; outputs set to 0 */
-#define HELI3DOF_E_NULL 32      /**< an argument pointer is NULL; nothing is read or written */
+#define HELI3DOF_E_NULL 32  /**< an argument pointer is NULL (returned alone); nothing is read or written */
 #endif
 
 /** Singular-state thresholds of the controller (see HELI3DOF_E_COS_PHI / _E_THRUST). */
