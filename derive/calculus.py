@@ -85,4 +85,6 @@ def at_angle(expr: sp.Expr, angle: sp.Symbol, tan_value: sp.Expr) -> sp.Expr:
     num, den = sp.fraction(sp.cancel(e))
     rel = r**2 - 1 - t**2
     num, den = (sp.rem(sp.Poly(p, r), sp.Poly(rel, r)).as_expr() for p in (num, den))
+    if (num / den).has(r):
+        raise ValueError(f"{expr} has odd powers of cos({angle}): not a function of tan({angle})")
     return sp.factor(sp.cancel((num / den).subs(t, tan_value)))

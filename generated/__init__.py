@@ -525,11 +525,10 @@ def _baseline_kernel(x, cmd, p, rows):
     w0 = 8.0
     w1 = 0.0
     w6 = np.where(w6 == w1, 1.0, 0.0)
-    w6 = (w0*w6)
     w7 = np.where(w7 <= w1, 1.0, 0.0)
-    w0 = (w0*w7)
-    w6 = (w6+w0)
-    flags = w6
+    w6 = np.where(np.logical_or(w6 != 0.0, w7 != 0.0), 1.0, 0.0)
+    w0 = (w0*w6)
+    flags = w0
     return out, np.broadcast_to(np.asarray(flags, dtype=float), (rows,))
 
 

@@ -347,7 +347,8 @@ def test_other_functions_reject_nonfinite_and_bad_eps(prec, build):
 
 @pytest.mark.parametrize("prec", ["dbl", "flt"])
 def test_null_argument_gives_status_and_writes_nothing(prec, build):
-    """Every function tests its pointers first: NULL anywhere -> HELI3DOF_E_NULL, no crash."""
+    """Every function tests its pointers first: NULL anywhere -> HELI3DOF_E_NULL, no crash;
+    a valid output array is zeroed (outputs are always finite), a NULL one is not touched."""
     dtype = np.float64 if prec == "dbl" else np.float32
     prefix = "heli3dof_" if prec == "dbl" else "heli3dof_f32_"
     for name, (sizes, nout) in FUNCS.items():
@@ -356,6 +357,7 @@ def test_null_argument_gives_status_and_writes_nothing(prec, build):
         out = np.full(nout, 7.0, dtype=dtype)
         ptrs = [b.ctypes.data for b in bufs] + [out.ctypes.data]
         for k in range(len(ptrs)):
+            out[:] = 7.0
             args = ptrs[:k] + [None] + ptrs[k + 1:]
             assert fn(*args) == gen.E_NULL == 32, (name, k)
-        np.testing.assert_array_equal(out, 7.0)
+            np.testing.assert_array_equal(out, 7.0 if k == len(sizes) else 0.0)

@@ -299,3 +299,12 @@ def test_generated_package_imports_neither_casadi_nor_sympy():
     path, mods = res.stdout.splitlines()
     assert path == str(REPO / "generated" / "__init__.py")
     assert mods == "[]", f"generated pulls in {mods}"
+
+
+def test_baseline_with_both_parameters_bad_reports_param(data):
+    """epsilon = 0 and eps1 <= 0 together: still E_PARAM (bits are OR-ed, never added)."""
+    x, cmd, p = valid_args("baseline", data)
+    p[0], p[2] = 0.0, -1.0
+    assert gen.baseline_status(x, cmd, p) == gen.E_PARAM
+    with pytest.raises(ValueError, match="epsilon"):
+        gen.baseline(x, cmd, p)

@@ -5,6 +5,8 @@ Each function goes to its own source file so firmware links only what it calls.
 """
 from __future__ import annotations
 
+import re
+
 import casadi as ca
 
 from derive.emit.functions import A_MIN, COS_PHI_MIN, STATUS, STATUS_DOC, FunctionSpec
@@ -32,12 +34,17 @@ def _signature(spec: FunctionSpec, cfg: dict) -> dict:
 
 def _casadi_core(f: ca.Function, core: str) -> tuple[str, dict]:
     """CasADi's C for ``f`` renamed ``core`` and its work-array sizes."""
+    named = ca.Function(core, f.sx_in(), f.call(f.sx_in()), f.name_in(), f.name_out(),
+                        {"cse": True})
     cg = ca.CodeGenerator(core + ".c", {"with_header": False, "casadi_int": "int",
                                          "prefix": core + "_"})
-    cg.add(ca.Function(core, f.sx_in(), f.call(f.sx_in()), f.name_in(), f.name_out(),
-                       {"cse": True}))
-    sizes = {"arg": f.sz_arg(), "res": f.sz_res(), "iw": f.sz_iw(), "w": f.sz_w()}
-    return cg.dump(), sizes
+    cg.add(named)
+    code = cg.dump()
+    # The work sizes the generated C itself declares (its *_work function): the
+    # emitted algorithm keeps scalars in locals, so it may need less than the VM.
+    sizes = {k: int(re.search(rf"if \(sz_{k}\) \*sz_{k} = (\d+);", code).group(1))
+             for k in ("arg", "res", "iw", "w")}
+    return code, sizes
 
 
 def emit_c(specs: list[FunctionSpec], functions: list[ca.Function]) -> dict[str, str]:

@@ -30,13 +30,17 @@ def diff_files(files: Files, root: Path) -> str:
     for rel in sorted(set(files) | on_disk):
         path = root / rel
         new = files.get(rel)
-        if isinstance(new, bytes):
-            if not path.exists() or path.read_bytes() != new:
-                out.append(f"Binary file generated/{rel} differs\n")
+        old = path.read_bytes() if path.exists() else b""
+        new_bytes = new.encode() if isinstance(new, str) else (new or b"")
+        if old == new_bytes:
             continue
-        old_text = path.read_text(encoding="utf-8") if path.exists() else ""
-        new_text = new if new is not None else ""
-        if old_text != new_text:
-            out.extend(difflib.unified_diff(old_text.splitlines(True), new_text.splitlines(True),
-                                            f"a/generated/{rel}", f"b/generated/{rel}"))
+        try:
+            old_text, new_text = old.decode("utf-8"), new_bytes.decode("utf-8")
+        except UnicodeDecodeError:
+            out.append(f"Binary file generated/{rel} differs\n")
+            continue
+        if not path.exists() or new is None:
+            out.append(f"{'Only on disk' if new is None else 'Missing'}: generated/{rel}\n")
+        out.extend(difflib.unified_diff(old_text.splitlines(True), new_text.splitlines(True),
+                                        f"a/generated/{rel}", f"b/generated/{rel}"))
     return "".join(out)

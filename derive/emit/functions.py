@@ -30,7 +30,7 @@ STATUS_DOC = {
     "E_PARAM": "invalid parameter (eps1 <= 0, or epsilon = 0 where Eqs. 4-5 need it; "
                "returned alone); outputs set to 0",
     "E_OVERFLOW": "the result overflowed; outputs set to 0",
-    "E_NULL": "an argument pointer is NULL (returned alone); nothing is read or written",
+    "E_NULL": "an argument pointer is NULL (returned alone); a non-NULL output is set to 0",
 }
 #: |cos(phi)| below this is singular for Eqs. 56-58: the law uses +-COS_PHI_MIN instead.
 COS_PHI_MIN = 1e-2
@@ -72,7 +72,8 @@ class FunctionSpec:
             env[sym] = to_casadi(expr, env, memo)
         res = ca.vertcat(*[to_casadi(e, env, memo) for e in self.result])
         flags = ca.SX(0)
-        for bit, cond in self.flags:
+        for bit in sorted({b for b, _ in self.flags}):     # each bit once, its conditions OR-ed
+            cond = sp.Or(*[c for b, c in self.flags if b == bit])
             flags = flags + bit * to_casadi(cond, env, memo)
         return ca.Function(self.name, args, [res, flags],
                            [n for n, _ in self.inputs], [self.output[0], "flags"], {"cse": True})

@@ -21,6 +21,7 @@ _FUNCS = {ca.OP_SIN: "sin", ca.OP_COS: "cos", ca.OP_TAN: "tan", ca.OP_ATAN: "ata
           ca.OP_SQRT: "sqrt", ca.OP_FABS: "fabs", ca.OP_FMAX: "fmax", ca.OP_FMIN: "fmin",
           ca.OP_COPYSIGN: "copysign"}
 _COMPARE = {ca.OP_LT: "<", ca.OP_LE: "<=", ca.OP_EQ: "==", ca.OP_NE: "!="}
+_LOGIC = {ca.OP_OR: "or", ca.OP_AND: "and"}
 _SELECT = {ca.OP_IF_ELSE_ZERO: ("{0}", "{1}", "{zero}"), ca.OP_NOT: ("{0}", "{zero}", "{one}")}
 
 
@@ -36,6 +37,7 @@ class Printer:
         func: Name of a math function (``sin`` -> ``sinf``, ``np.sin``...).
         compare: Expression for a comparison giving 1 or 0.
         select: ``cond ? a : b`` where ``cond`` is a 0/1 value (``if_else``).
+        logic: ``a or b`` / ``a and b`` of two 0/1 values, giving 1 or 0.
         statement: Full statement from target and expression.
     """
 
@@ -46,6 +48,7 @@ class Printer:
     func: Callable[[str], str]
     compare: Callable[[str, str, str], str]
     select: Callable[[str, str, str], str]
+    logic: Callable[[str, str, str], str]
     statement: Callable[[str, str], str]
 
 
@@ -77,6 +80,8 @@ def render(f: ca.Function, pr: Printer) -> tuple[list[str], int]:
             expr = f"{pr.func(_FUNCS[op])}({', '.join(args)})"
         elif op in _COMPARE:
             expr = pr.compare(args[0], _COMPARE[op], args[1])
+        elif op in _LOGIC:
+            expr = pr.logic(args[0], _LOGIC[op], args[1])
         elif op in _SELECT:
             parts = [p.format(*args, zero=pr.const(0.0), one=one) for p in _SELECT[op]]
             expr = pr.select(*parts)
@@ -102,6 +107,7 @@ def c_float_printer(arg_names: list[str], out_name: str) -> Printer:
         const=c_float_literal, func=lambda n: n + "f",
         compare=lambda a, op, b: f"(({a}{op}{b}) ? 1.0f : 0.0f)",
         select=lambda c, a, b: f"(({c} != 0.0f) ? {a} : {b})",
+        logic=lambda a, op, b: f"((({a} != 0.0f) {'||' if op == 'or' else '&&'} ({b} != 0.0f)) ? 1.0f : 0.0f)",
         statement=lambda t, e: f"{t} = {e};")
 
 
@@ -115,4 +121,5 @@ def numpy_printer(arg_names: list[str]) -> Printer:
         const=lambda v: repr(float(v)), func=lambda n: np_funcs.get(n, "np." + n),
         compare=lambda a, op, b: f"np.where({a} {op} {b}, 1.0, 0.0)",
         select=lambda c, a, b: f"np.where({c} != 0.0, {a}, {b})",
+        logic=lambda a, op, b: f"np.where(np.logical_{op}({a} != 0.0, {b} != 0.0), 1.0, 0.0)",
         statement=lambda t, e: f"{t} = {e}")

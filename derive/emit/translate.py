@@ -6,7 +6,7 @@ integer powers become products, so CasADi's ``pow`` is never called.
 """
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 
 import casadi as ca
 import sympy as sp
@@ -22,6 +22,7 @@ _UNARY = {sp.sin: ca.sin, sp.cos: ca.cos, sp.tan: ca.tan, sp.atan: ca.atan,
           sp.Abs: ca.fabs}
 _RELATIONAL = {sp.StrictLessThan: lambda a, b: a < b, sp.LessThan: lambda a, b: a <= b,
                sp.Equality: lambda a, b: a == b}
+_LOGIC = {sp.Or: ca.logic_or, sp.And: ca.logic_and}
 
 
 def _power(base: ca.SX, n: int) -> ca.SX:
@@ -74,10 +75,11 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
             raise NotImplementedError(f"non-integer power in emitted code: {expr}")
     elif expr.func in _UNARY:
         out = _UNARY[expr.func](tr(expr.args[0]))
-    elif isinstance(expr, sp.Max):
-        out = _fold(ca.fmax, [tr(a) for a in expr.args])
-    elif isinstance(expr, sp.Min):
-        out = _fold(ca.fmin, [tr(a) for a in expr.args])
+    elif type(expr) in _LOGIC:
+        args = [tr(a) for a in expr.args]
+        out = args[0]
+        for a in args[1:]:
+            out = _LOGIC[type(expr)](out, a)
     elif isinstance(expr, sp.Piecewise):
         (then, cond), (other, default) = expr.args
         if default is not sp.true:
@@ -93,7 +95,7 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
     return out
 
 
-def _reciprocal(base: sp.Expr, tr, memo: dict) -> ca.SX:
+def _reciprocal(base: sp.Expr, tr: Callable[[sp.Basic], ca.SX], memo: dict) -> ca.SX:
     """``1/base``, computed once per function and shared (one division per denominator)."""
     key = ("reciprocal", base)
     if key not in memo:
@@ -102,14 +104,9 @@ def _reciprocal(base: sp.Expr, tr, memo: dict) -> ca.SX:
 
 
 def _product(factors: list[ca.SX]) -> ca.SX:
+    """Left-to-right product of translated factors."""
     out = factors[0]
     for f in factors[1:]:
         out = out * f
     return out
 
-
-def _fold(op, args: list[ca.SX]) -> ca.SX:
-    out = args[0]
-    for a in args[1:]:
-        out = op(out, a)
-    return out

@@ -133,11 +133,10 @@ static int casadi_f0(const casadi_real** arg, casadi_real** res, casadi_int* iw,
   a00=8.;
   a01=0.;
   a06=(a06==a01);
-  a06=(a00*a06);
   a07=(a07<=a01);
-  a00=(a00*a07);
-  a06=(a06+a00);
-  if (res[1]!=0) res[1][0]=a06;
+  a06=(a06||a07);
+  a00=(a00*a06);
+  if (res[1]!=0) res[1][0]=a00;
   return 0;
 }
 
@@ -229,8 +228,11 @@ int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9],
   int i, status;
   const double* arg[3];
   double* res[2];
-  double w[13];
-  if (!x || !cmd || !p || !u) return HELI3DOF_E_NULL;
+  if (!u) return HELI3DOF_E_NULL;
+  if (!x || !cmd || !p) {
+    status = HELI3DOF_E_NULL;
+    goto zero;
+  }
   /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
      entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
@@ -243,7 +245,7 @@ int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9],
   arg[2] = p;
   res[0] = res_;
   res[1] = &flags;
-  (void) heli3dof_baseline_casadi(arg, res, 0, w, 0);
+  (void) heli3dof_baseline_casadi(arg, res, 0, 0, 0);
   status = (int) flags;
   if (status & HELI3DOF_E_PARAM) {
     status = HELI3DOF_E_PARAM;

@@ -292,8 +292,11 @@ int heli3dof_controller(const double x[6], const double ref[10], const double p[
   int i, status;
   const double* arg[3];
   double* res[2];
-  double w[16];
-  if (!x || !ref || !p || !u) return HELI3DOF_E_NULL;
+  if (!u) return HELI3DOF_E_NULL;
+  if (!x || !ref || !p) {
+    status = HELI3DOF_E_NULL;
+    goto zero;
+  }
   /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
      entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
@@ -306,7 +309,7 @@ int heli3dof_controller(const double x[6], const double ref[10], const double p[
   arg[2] = p;
   res[0] = res_;
   res[1] = &flags;
-  (void) heli3dof_controller_casadi(arg, res, 0, w, 0);
+  (void) heli3dof_controller_casadi(arg, res, 0, 0, 0);
   status = (int) flags;
   if (status & HELI3DOF_E_PARAM) {
     status = HELI3DOF_E_PARAM;

@@ -31,7 +31,7 @@ extern "C" {
 #define HELI3DOF_E_THRUST 4  /**< thb_c'' + Omega2 < A_MIN; law evaluated with A_MIN */
 #define HELI3DOF_E_PARAM 8  /**< invalid parameter (eps1 <= 0, or epsilon = 0 where Eqs. 4-5 need it; returned alone); outputs set to 0 */
 #define HELI3DOF_E_OVERFLOW 16  /**< the result overflowed; outputs set to 0 */
-#define HELI3DOF_E_NULL 32  /**< an argument pointer is NULL (returned alone); nothing is read or written */
+#define HELI3DOF_E_NULL 32  /**< an argument pointer is NULL (returned alone); a non-NULL output is set to 0 */
 #endif
 
 /** Singular-state thresholds of the controller (see HELI3DOF_E_COS_PHI / _E_THRUST). */

@@ -10,7 +10,11 @@ int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9]
   float flags = 0.0f, probe = 0.0f;
   int i, status;
   float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12;
-  if (!x || !cmd || !p || !u) return HELI3DOF_E_NULL;
+  if (!u) return HELI3DOF_E_NULL;
+  if (!x || !cmd || !p) {
+    status = HELI3DOF_E_NULL;
+    goto zero;
+  }
   /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
      entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
@@ -75,11 +79,10 @@ int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9]
   w0 = 8.0f;
   w1 = 0.0f;
   w6 = ((w6==w1) ? 1.0f : 0.0f);
-  w6 = (w0*w6);
   w7 = ((w7<=w1) ? 1.0f : 0.0f);
-  w0 = (w0*w7);
-  w6 = (w6+w0);
-  flags = w6;
+  w6 = (((w6 != 0.0f) || (w7 != 0.0f)) ? 1.0f : 0.0f);
+  w0 = (w0*w6);
+  flags = w0;
   status = (int) flags;
   if (status & HELI3DOF_E_PARAM) {
     status = HELI3DOF_E_PARAM;

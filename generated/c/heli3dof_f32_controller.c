@@ -10,7 +10,11 @@ int heli3dof_f32_controller(const float x[6], const float ref[10], const float p
   float flags = 0.0f, probe = 0.0f;
   int i, status;
   float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15;
-  if (!x || !ref || !p || !u) return HELI3DOF_E_NULL;
+  if (!u) return HELI3DOF_E_NULL;
+  if (!x || !ref || !p) {
+    status = HELI3DOF_E_NULL;
+    goto zero;
+  }
   /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
      entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;

@@ -10,7 +10,11 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
   float flags = 0.0f, probe = 0.0f;
   int i, status;
   float w0, w1, w2, w3, w4, w5, w6;
-  if (!x || !cmd || !p || !z) return HELI3DOF_E_NULL;
+  if (!z) return HELI3DOF_E_NULL;
+  if (!x || !cmd || !p) {
+    status = HELI3DOF_E_NULL;
+    goto zero;
+  }
   /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
      entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;

@@ -10,7 +10,11 @@ int heli3dof_f32_plant(const float x[6], const float u[2], const float p[9], flo
   float flags = 0.0f, probe = 0.0f;
   int i, status;
   float w0, w1, w2, w3, w4, w5, w6;
-  if (!x || !u || !p || !xdot) return HELI3DOF_E_NULL;
+  if (!xdot) return HELI3DOF_E_NULL;
+  if (!x || !u || !p) {
+    status = HELI3DOF_E_NULL;
+    goto zero;
+  }
   /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
      entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;

@@ -184,8 +184,11 @@ int heli3dof_flat_outputs(const double x[6], const double p[9], double y[4])
   int i, status;
   const double* arg[2];
   double* res[2];
-  double w[6];
-  if (!x || !p || !y) return HELI3DOF_E_NULL;
+  if (!y) return HELI3DOF_E_NULL;
+  if (!x || !p) {
+    status = HELI3DOF_E_NULL;
+    goto zero;
+  }
   /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
      entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
@@ -196,7 +199,7 @@ int heli3dof_flat_outputs(const double x[6], const double p[9], double y[4])
   arg[1] = p;
   res[0] = res_;
   res[1] = &flags;
-  (void) heli3dof_flat_outputs_casadi(arg, res, 0, w, 0);
+  (void) heli3dof_flat_outputs_casadi(arg, res, 0, 0, 0);
   status = (int) flags;
   if (status & HELI3DOF_E_PARAM) {
     status = HELI3DOF_E_PARAM;

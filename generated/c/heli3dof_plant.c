@@ -188,8 +188,11 @@ int heli3dof_plant(const double x[6], const double u[2], const double p[9], doub
   int i, status;
   const double* arg[3];
   double* res[2];
-  double w[7];
-  if (!x || !u || !p || !xdot) return HELI3DOF_E_NULL;
+  if (!xdot) return HELI3DOF_E_NULL;
+  if (!x || !u || !p) {
+    status = HELI3DOF_E_NULL;
+    goto zero;
+  }
   /* v * 0 is +-0 for finite v and NaN for NaN or +-Inf: one multiply-add per
      entry, no branch, and the sum is nonzero exactly when an entry is not finite. */
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
@@ -202,7 +205,7 @@ int heli3dof_plant(const double x[6], const double u[2], const double p[9], doub
   arg[2] = p;
   res[0] = res_;
   res[1] = &flags;
-  (void) heli3dof_plant_casadi(arg, res, 0, w, 0);
+  (void) heli3dof_plant_casadi(arg, res, 0, 0, 0);
   status = (int) flags;
   if (status & HELI3DOF_E_PARAM) {
     status = HELI3DOF_E_PARAM;
