@@ -4,28 +4,38 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from pathlib import Path
 
 from derive.emit.emitter import emit_all
 from derive.emit.files import diff_files, write_files
 from derive.emit.render import ROOT
+from derive.model import paper_plant, roll_stiffness_plant
 from derive.pipeline import run_derivation
 
 GENERATED = ROOT / "generated"
+PLANTS = {"paper": paper_plant, "roll_stiffness": roll_stiffness_plant}
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the derivation and write (or, with ``--check``, compare) generated/."""
     ap = argparse.ArgumentParser(prog="python -m derive", description=__doc__)
     ap.add_argument("--check", action="store_true",
-                    help="regenerate in memory; fail with a unified diff if generated/ is stale")
+                    help="regenerate in memory; fail with a unified diff if the output is stale")
+    ap.add_argument("--plant", choices=sorted(PLANTS), default="paper",
+                    help="plant to derive (default: the paper's Eqs. 1-3, the contract's model)")
+    ap.add_argument("--out", type=Path, default=GENERATED,
+                    help="output folder (default generated/; use another one for a non-default plant)")
     args = ap.parse_args(argv)
+    if args.plant != "paper" and args.out.resolve() == GENERATED.resolve():
+        ap.error("generated/ holds the contract's model (the paper's plant): give --out for "
+                 f"plant '{args.plant}'")
     t0 = time.perf_counter()
-    print("derive: Eqs. 1-3 -> Eqs. 4-65")
-    d = run_derivation(log=print)
+    print(f"derive: Eqs. 1-3 -> Eqs. 4-65 (plant '{args.plant}')")
+    d = run_derivation(PLANTS[args.plant](), log=print)
     print("emit: generated/")
     files = emit_all(d, log=print)
     if args.check:
-        diff = diff_files(files, GENERATED)
+        diff = diff_files(files, args.out)
         if diff:
             sys.stdout.write(diff)
             print("derive --check: generated/ is stale; run `make derive` and commit it")
@@ -33,8 +43,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"derive --check: generated/ is up to date ({len(files)} files, "
               f"{time.perf_counter() - t0:.1f} s)")
         return 0
-    write_files(files, GENERATED)
-    print(f"derive: wrote {len(files)} files to generated/ in {time.perf_counter() - t0:.1f} s")
+    args.out.mkdir(parents=True, exist_ok=True)
+    write_files(files, args.out)
+    print(f"derive: wrote {len(files)} files to {args.out} in {time.perf_counter() - t0:.1f} s")
     return 0
 
 

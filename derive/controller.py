@@ -19,11 +19,18 @@ from derive.closed_loop import EB
 from derive.flat_outputs import PSIB, PSIB_D, THB, THB_D, UBAR_S, FlatOutputs
 from derive.lie_chain import LieChain
 from derive.model import Plant
-from derive.symbols import EPS, EPS1, K, OMEGA2, PSIB_C, THB_C, U_D, U_S, V1, V2
+from derive.symbols import EPS1, K, PSIB_C, THB_C, U_D, U_S, V1, V2
 from derive.two_timescale import EB1, EB2, TwoTimescale
 
 REF = PSIB_C[:5] + THB_C[:5]          # contract order of ``ref``
-P = (EPS, OMEGA2, EPS1) + K          # contract order of ``p``
+
+
+def parameters(plant: Plant) -> tuple[sp.Symbol, ...]:
+    """The parameter vector ``p``: the plant's parameters, then ``eps1, k1..k6``.
+
+    For the paper's plant this is the contract order ``(epsilon, Omega2, eps1, k1..k6)``.
+    """
+    return plant.params + (EPS1,) + K
 
 # Placeholders of the singular-state guard: every division by cos(phi) and by
 # thb_c'' + G in the law goes through them (see derive.emit.functions).
@@ -108,4 +115,4 @@ def assemble_controller(plant: Plant, fo: FlatOutputs, tt: TwoTimescale,
     steps += [(e, lc.lf[k] - PSIB_C[k]) for k, e in enumerate(EB)]          # Eqs. 62-65
     steps += [(V2, PSIB_C[4] - k6 * EB[3] - k5 * EB[2] - k4 * EB[1] - k3 * EB[0]),  # Eq. 59
               (U_D, (V2 - lc.lf[4]) / lc.lglf[3])]                                          # Eq. 58
-    return Controller(plant.x, REF, P, tuple(steps), (U_S, U_D), fo.gravity)
+    return Controller(plant.x, REF, parameters(plant), tuple(steps), (U_S, U_D), fo.gravity)

@@ -280,8 +280,6 @@ def plant(x, u, p):
                              f"(row, index) {tuple(int(v) for v in bad[0])}")
     with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
         out, flags = _plant_kernel(*arrays, rows)
-    if np.any(flags.astype(int) & E_PARAM):
-        raise ValueError("plant: invalid parameter: ")
     if not np.all(np.isfinite(out)):
         raise ValueError("plant: result overflowed (inputs too large) at rows "
                          f"{np.flatnonzero(~np.all(np.isfinite(out), axis=1))[:5].tolist()}")
@@ -354,8 +352,6 @@ def flat_outputs(x, p):
                              f"(row, index) {tuple(int(v) for v in bad[0])}")
     with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
         out, flags = _flat_outputs_kernel(*arrays, rows)
-    if np.any(flags.astype(int) & E_PARAM):
-        raise ValueError("flat_outputs: invalid parameter: ")
     if not np.all(np.isfinite(out)):
         raise ValueError("flat_outputs: result overflowed (inputs too large) at rows "
                          f"{np.flatnonzero(~np.all(np.isfinite(out), axis=1))[:5].tolist()}")

@@ -178,10 +178,31 @@ def test_remark_3(case):
     assert_same([e.subs(PSIB_C[2], 0) for e in d.cl.flat_commands], (PSI_C[0], THETA_C[0] + EPS))
 
 
+def test_changed_plant_emits_working_code():
+    """The roll-stiffness plant goes through the same emit step: its generated NumPy
+    controller (p has omega2 after Omega2) equals its own closed-form law."""
+    import types
+
+    from derive.emit.emitter import specs_for
+    from derive.emit.python_backend import emit_python
+
+    d = derived("roll_stiffness")
+    specs = specs_for(d)
+    text = emit_python(specs, [s.to_casadi() for s in specs], {})["__init__.py"]
+    mod = types.ModuleType("variant")
+    exec(compile(text, "variant", "exec"), mod.__dict__)
+    u_closed = sp.lambdify([d.ctl.x, d.ctl.ref, d.ctl.p], list(d.ctl.u()), "numpy")
+    for _ in range(20):
+        x = [RNG.uniform(-1, 1) for _ in range(6)]
+        ref = [RNG.uniform(-1, 1) for _ in range(10)]
+        p = [0.05, 2.0, 0.5, 0.3, 1, 2, 1, 4, 6, 4]        # epsilon, Omega2, omega2, eps1, k1..k6
+        np.testing.assert_allclose(mod.controller(x, ref, p), u_closed(x, ref, p), rtol=1e-12)
+    assert len(d.ctl.p) == 10
+
+
 def test_controller_closed_form():
     d = derived("paper")
     assert_same(d.ctl.u(), H.controller_closed_form())                      # Eqs. 55-65
-    assert PHI in d.ctl.x
 
 
 def test_controller_rejects_bad_parameters():

@@ -24,8 +24,12 @@ C_CONFIGS = {
 
 
 def _signature(spec: FunctionSpec, cfg: dict) -> dict:
-    """Names and sizes the templates need for one function."""
+    """Names, sizes and possible status codes the templates need for one function."""
+    bits = sorted({b for b, _ in spec.flags})
+    names = {v: k for k, v in STATUS.items()}
+    statuses = ["E_NULL", "E_NONFINITE"] + [names[b] for b in bits] + ["E_OVERFLOW"]
     return {"name": cfg["prefix"] + spec.name, "summary": spec.summary,
+            "statuses": [f"HELI3DOF_{s}" for s in statuses],
             "inputs": [{"name": n, "size": len(s), "entries": [plain_name(v) for v in s]}
                        for n, s in spec.inputs],
             "output": {"name": spec.output[0], "size": len(spec.output[1]),

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import casadi as ca
 import sympy as sp
 
-from derive.controller import A_SAFE, C_SAFE, P, Controller
+from derive.controller import A_SAFE, C_SAFE, Controller, parameters
 from derive.emit.translate import CopySign, to_casadi
 from derive.model import Plant
 from derive.normal_form import NormalForm
@@ -96,21 +96,22 @@ def plant_spec(plant: Plant) -> FunctionSpec:
     """Eqs. 1-3 as ``x' = f(x, u)``."""
     f = plant.f
     return FunctionSpec("plant", "Plant vector field x' = f(x, u) of Eqs. 1-3",
-                        (("x", plant.x), ("u", plant.u), ("p", P)),
+                        (("x", plant.x), ("u", plant.u), ("p", parameters(plant))),
                         ("xdot", tuple(f"d_{s}" for s in plant.x)), (), tuple(f[s] for s in plant.x))
 
 
 def flat_outputs_spec(plant: Plant, fo: FlatOutputs) -> FunctionSpec:
     """Eqs. 11-12 and their time derivatives."""
     return FunctionSpec("flat_outputs", "Flat outputs (psib, psib', thb, thb') of Eqs. 11-12",
-                        (("x", plant.x), ("p", P)), ("y", ("psib", "psib_dot", "thb", "thb_dot")),
+                        (("x", plant.x), ("p", parameters(plant))),
+                        ("y", ("psib", "psib_dot", "thb", "thb_dot")),
                         (), (fo.psib, fo.psib_d, fo.thb, fo.thb_d))
 
 
 def normal_form_spec(plant: Plant, nf: NormalForm) -> FunctionSpec:
     """Eq. 4, defined for epsilon != 0."""
     return FunctionSpec("normal_form", "Normal-form coordinates (e1..e4, eta1, eta2) of Eq. 4",
-                        (("x", plant.x), ("cmd", CMD), ("p", P)),
+                        (("x", plant.x), ("cmd", CMD), ("p", parameters(plant))),
                         ("z", ("e1", "e2", "e3", "e4", "eta1", "eta2")), (), nf.coords,
                         ((STATUS["E_PARAM"], sp.Eq(EPS, 0)),), "p[0] (epsilon) must be nonzero")
 
@@ -121,7 +122,8 @@ def baseline_spec(plant: Plant, nf: NormalForm) -> FunctionSpec:
     e = nf.coords
     pd = ((V1, -k1 / EPS1**2 * e[0] - k2 / EPS1 * e[1]), (V2, -k1 / EPS1**2 * e[2] - k2 / EPS1 * e[3]))
     return FunctionSpec("baseline", "Exact input-output linearization of (psi, theta), Eq. 5",
-                        (("x", plant.x), ("cmd", CMD), ("p", P)), ("u", ("u_s", "u_d")),
+                        (("x", plant.x), ("cmd", CMD), ("p", parameters(plant))),
+                        ("u", ("u_s", "u_d")),
                         pd, nf.u_of_v,
                         ((STATUS["E_PARAM"], sp.Eq(EPS, 0)), (STATUS["E_PARAM"], sp.Le(EPS1, 0))),
                         "p[0] (epsilon) must be nonzero and p[2] (eps1) > 0")

@@ -10,11 +10,14 @@
  *           (flat-output commands, Eqs. 11-12)
  *   cmd[6]  psi_c, psi_c', psi_c'', theta_c, theta_c', theta_c'' (original outputs)
  *   p[9]    epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
- *   u[2]    u_s, u_d (collective and differential input, Eqs. 1-3)
+ *           (epsilon: -, Omega2: rad/s^2, eps1: s, k1..k6: -)
+ *   u[2]    u_s, u_d (collective and differential input, Eqs. 1-3; rad/s^2: the
+ *           thrusts scaled by l1/I_thetatheta and d/I_phiphi, see DERIVATION.md)
  *
  * Every function is re-entrant: no heap, no mutable global or static state;
  * it reads its inputs, writes its output array and returns a status.
- * Outputs are always finite. Status codes are bit flags:
+ * Outputs are always finite. Status codes are bit flags (HELI3DOF_E_*, below);
+ * each function's documentation says which it can return.
  */
 #ifndef HELI3DOF_H
 #define HELI3DOF_H
@@ -43,7 +46,7 @@ extern "C" {
  * @param ref [10] psib_c, psib_c', psib_c'', psib_c''', psib_c'''', thb_c, thb_c', thb_c'', thb_c''', thb_c''''
  * @param p [9] epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
  * @param u [out, 2] u_s, u_d
- * @return HELI3DOF_OK or a combination of HELI3DOF_E_* bits.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_COS_PHI, HELI3DOF_E_THRUST, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_controller(const double x[6], const double ref[10], const double p[9], double u[2]);
 
@@ -53,7 +56,7 @@ int heli3dof_controller(const double x[6], const double ref[10], const double p[
  * @param u [2] u_s, u_d
  * @param p [9] epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
  * @param xdot [out, 6] d_psi, d_psi_dot, d_theta, d_theta_dot, d_phi, d_phi_dot
- * @return HELI3DOF_OK or a combination of HELI3DOF_E_* bits.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_plant(const double x[6], const double u[2], const double p[9], double xdot[6]);
 
@@ -62,7 +65,7 @@ int heli3dof_plant(const double x[6], const double u[2], const double p[9], doub
  * @param x [6] psi, psi_dot, theta, theta_dot, phi, phi_dot
  * @param p [9] epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
  * @param y [out, 4] psib, psib_dot, thb, thb_dot
- * @return HELI3DOF_OK or a combination of HELI3DOF_E_* bits.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_flat_outputs(const double x[6], const double p[9], double y[4]);
 
@@ -72,7 +75,7 @@ int heli3dof_flat_outputs(const double x[6], const double p[9], double y[4]);
  * @param cmd [6] psi_c, psi_c', psi_c'', theta_c, theta_c', theta_c''
  * @param p [9] epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
  * @param z [out, 6] e1, e2, e3, e4, eta1, eta2
- * @return HELI3DOF_OK or a combination of HELI3DOF_E_* bits.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_normal_form(const double x[6], const double cmd[6], const double p[9], double z[6]);
 
@@ -82,7 +85,7 @@ int heli3dof_normal_form(const double x[6], const double cmd[6], const double p[
  * @param cmd [6] psi_c, psi_c', psi_c'', theta_c, theta_c', theta_c''
  * @param p [9] epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
  * @param u [out, 2] u_s, u_d
- * @return HELI3DOF_OK or a combination of HELI3DOF_E_* bits.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9], double u[2]);
 

@@ -11,11 +11,14 @@
  *           (flat-output commands, Eqs. 11-12)
  *   cmd[6]  psi_c, psi_c', psi_c'', theta_c, theta_c', theta_c'' (original outputs)
  *   p[9]    epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
- *   u[2]    u_s, u_d (collective and differential input, Eqs. 1-3)
+ *           (epsilon: -, Omega2: rad/s^2, eps1: s, k1..k6: -)
+ *   u[2]    u_s, u_d (collective and differential input, Eqs. 1-3; rad/s^2: the
+ *           thrusts scaled by l1/I_thetatheta and d/I_phiphi, see DERIVATION.md)
  *
  * Every function is re-entrant: no heap, no mutable global or static state;
  * it reads its inputs, writes its output array and returns a status.
- * Outputs are always finite. Status codes are bit flags:
+ * Outputs are always finite. Status codes are bit flags (HELI3DOF_E_*, below);
+ * each function's documentation says which it can return.
  */
 #ifndef HELI3DOF_F32_H
 #define HELI3DOF_F32_H
@@ -44,7 +47,7 @@ extern "C" {
  * @param ref [10] psib_c, psib_c', psib_c'', psib_c''', psib_c'''', thb_c, thb_c', thb_c'', thb_c''', thb_c''''
  * @param p [9] epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
  * @param u [out, 2] u_s, u_d
- * @return HELI3DOF_OK or a combination of HELI3DOF_E_* bits.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_COS_PHI, HELI3DOF_E_THRUST, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_f32_controller(const float x[6], const float ref[10], const float p[9], float u[2]);
 
@@ -54,7 +57,7 @@ int heli3dof_f32_controller(const float x[6], const float ref[10], const float p
  * @param u [2] u_s, u_d
  * @param p [9] epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
  * @param xdot [out, 6] d_psi, d_psi_dot, d_theta, d_theta_dot, d_phi, d_phi_dot
- * @return HELI3DOF_OK or a combination of HELI3DOF_E_* bits.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_f32_plant(const float x[6], const float u[2], const float p[9], float xdot[6]);
 
@@ -63,7 +66,7 @@ int heli3dof_f32_plant(const float x[6], const float u[2], const float p[9], flo
  * @param x [6] psi, psi_dot, theta, theta_dot, phi, phi_dot
  * @param p [9] epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
  * @param y [out, 4] psib, psib_dot, thb, thb_dot
- * @return HELI3DOF_OK or a combination of HELI3DOF_E_* bits.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_f32_flat_outputs(const float x[6], const float p[9], float y[4]);
 
@@ -73,7 +76,7 @@ int heli3dof_f32_flat_outputs(const float x[6], const float p[9], float y[4]);
  * @param cmd [6] psi_c, psi_c', psi_c'', theta_c, theta_c', theta_c''
  * @param p [9] epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
  * @param z [out, 6] e1, e2, e3, e4, eta1, eta2
- * @return HELI3DOF_OK or a combination of HELI3DOF_E_* bits.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p[9], float z[6]);
 
@@ -83,7 +86,7 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
  * @param cmd [6] psi_c, psi_c', psi_c'', theta_c, theta_c', theta_c''
  * @param p [9] epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6
  * @param u [out, 2] u_s, u_d
- * @return HELI3DOF_OK or a combination of HELI3DOF_E_* bits.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9], float u[2]);
 
