@@ -56,12 +56,18 @@ PRINTED: tuple[Printed, ...] = (
     Printed("1", r"\ddot\theta = u_s\cos\phi + \epsilon u_d\sin\phi - \Omega^2", note="plant (input data)"),
     Printed("2", r"\ddot\psi = -u_s\sin\phi + \epsilon u_d\cos\phi", note="plant (input data)"),
     Printed("3", r"\ddot{b} = u_d", None, U_D, note="the scan prints b for phi; read as phi'' = u_d"),
-    Printed("4", r"\epsilon\dot\phi - (\dot\psi-\dot\psi_c)\cos\phi - (\dot\theta-\dot\theta_c)\sin\phi",
-            EPS * PHI_D - (PSI_D - PSI_C[1]) * C - (THETA_D - THETA_C[1]) * sp.sin(PHI)),
-    Printed("5", r"u_s = (\upsilon_2+\ddot\theta_c+\Omega^2)\cos\phi - (\upsilon_1+\ddot\psi_c)\sin\phi",
-            (V2 + THETA_C[2] + OMEGA2) * C - (V1 + PSI_C[2]) * sp.sin(PHI)),
-    Printed("6", r"v_2 = \epsilon u_d\sin\phi + u_s\cos\phi - (\ddot\theta_c+\Omega^2)",
-            EPS * U_D * sp.sin(PHI) + U_S * C - (THETA_C[2] + OMEGA2)),
+    Printed("4", r"(\psi-\psi_c,\ \dot\psi-\dot\psi_c,\ \theta-\theta_c,\ \dot\theta-\dot\theta_c,\ \phi,\ "
+            r"\epsilon\dot\phi - (\dot\psi-\dot\psi_c)\cos\phi - (\dot\theta-\dot\theta_c)\sin\phi)",
+            sp.Matrix([PSI - PSI_C[0], PSI_D - PSI_C[1], THETA - THETA_C[0], THETA_D - THETA_C[1], PHI,
+                       EPS * PHI_D - (PSI_D - PSI_C[1]) * C - (THETA_D - THETA_C[1]) * sp.sin(PHI)])),
+    Printed("5", r"\left((\upsilon_2+\ddot\theta_c+\Omega^2)\cos\phi - (\upsilon_1+\ddot\psi_c)\sin\phi,\ "
+            r"\tfrac{1}{\epsilon}[(\upsilon_2+\ddot\theta_c+\Omega^2)\sin\phi + (\upsilon_1+\ddot\psi_c)\cos\phi]\right)",
+            sp.Matrix([(V2 + THETA_C[2] + OMEGA2) * C - (V1 + PSI_C[2]) * sp.sin(PHI),
+                       ((V2 + THETA_C[2] + OMEGA2) * sp.sin(PHI) + (V1 + PSI_C[2]) * C) / EPS])),
+    Printed("6", r"\left(\epsilon u_d\cos\phi - u_s\sin\phi - \ddot\psi_c,\ "
+            r"\epsilon u_d\sin\phi + u_s\cos\phi - (\ddot\theta_c+\Omega^2)\right)",
+            sp.Matrix([EPS * U_D * C - U_S * sp.sin(PHI) - PSI_C[2],
+                       EPS * U_D * sp.sin(PHI) + U_S * C - (THETA_C[2] + OMEGA2)])),
     Printed("7-8", r"\dot e_1 = e_2,\ \dot e_2 = v_1,\ \dot e_3 = e_4,\ \dot e_4 = v_2",
             sp.Matrix([E[1], V1, E[3], V2])),
     Printed("9a", r"\frac{1}{\epsilon}[\eta_2 + e_2\cos\eta_1 + e_4\sin\eta_1]",
@@ -104,7 +110,7 @@ PRINTED: tuple[Printed, ...] = (
             None, _UD_PRINTED,
             note="follows from the sign error of Eq. 28: solving the derived psib'''' = v2 gives "
                  "-2 phi'^2 tan(phi); the printed +2 phi'^2 tan(phi) does not linearize "
-                 "(its closed loop leaves a residual 4 a phi'^2 tan(phi)/cos^2(phi) in ebar6')"),
+                 "(with it, psib'''' - v2 = -4 a phi'^2 tan(phi)/cos^2(phi), a = thb_c'' + Omega^2)"),
     Printed("30", r"\ddot{\bar\psi}_c - k_6(\ddot{\bar\psi}-\ddot{\bar\psi}_c) - k_5(\ddot{\bar\psi}"
             r"-\ddot{\bar\psi}_c) - k_4(\dot{\bar\psi}-\dot{\bar\psi}_c) - k_3(\bar\psi-\bar\psi_c)",
             None, _V2, note=_DOTS + "; read psib_c'''' - k6 ebar6 - k5 ebar5 - k4 ebar4 - k3 ebar3"),
@@ -120,7 +126,7 @@ PRINTED: tuple[Printed, ...] = (
     Printed("42", r"-[\ddot{\bar\theta}_c + \Omega^2]\tan\phi - \ddot{\bar\psi}_c", -A * T - PSIB_C[2]),
     Printed("43", r"-\ddot{\bar\theta}_c\tan\phi - [\ddot{\bar\theta}_c+\Omega^2]\frac{\dot\phi}{\cos^2\phi}"
             r" - \ddot{\bar\psi}_c", _E6_AS_READ, _E6, note=_DOTS + " (also Eqs. 35 and 65)"),
-    Printed("44", r"\text{(as Eq. 29, fraction garbled)}", None, _UD_PRINTED, same_as="29",
+    Printed("44", r"\text{(as Eq. 29, fraction garbled)}", None, _UD_PRINTED,
             note="same as Eq. 29: sign error of the paper"),
     Printed("45", r"\ddot\psi_c - k_6\bar e_6 - k_5\bar e_5 - k_4\bar e_4 - k_3\bar e_3",
             None, _V2, note=_DOTS + "; read psib_c''''"),

@@ -102,7 +102,7 @@ def test_controller_status_is_ok_in_valid_region(data):
 
 @pytest.mark.parametrize("name", list(FUNCS))
 def test_single_vector_and_batched_shapes(name, data):
-    fn, (spec, m) = getattr(gen, name), FUNCS[name]
+    fn, (_, m) = getattr(gen, name), FUNCS[name]
     n = 7
     args = [a[:n] for a in args_of(name, data)]
     batch = fn(*args)

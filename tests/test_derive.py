@@ -15,7 +15,7 @@ from derive.calculus import is_zero
 from derive.model import paper_plant, roll_stiffness_plant
 from derive.normal_form import E_SYMS, ETA_SYMS, derive_normal_form
 from derive.pipeline import run_derivation
-from derive.symbols import EPS, K, OMEGA2, OMEGA2_ROLL, PHI, PSI_C, PSIB_C, THB_C, THETA_C, U_S, V2
+from derive.symbols import EPS, K, OMEGA2, OMEGA2_ROLL, PSI_C, PSIB_C, THB_C, THETA_C, U_S, V2
 
 RNG = np.random.default_rng(2026)
 
@@ -140,8 +140,9 @@ def test_u_d_is_derived_not_transcribed():
     assert_same(d.lc.u_d, H.u_d_paper_form())
     assert not is_zero(d.lc.u_d - printed29)
     # The printed law does not linearize: psib'''' = v2 fails by 4 a phi'^2 tan(phi)/cos^2(phi).
-    gap = sp.simplify((d.lc.psib_4.subs(sp.Symbol("u_d", real=True), printed29) - V2))
+    gap = d.lc.psib_4.subs(sp.Symbol("u_d", real=True), printed29) - V2
     assert not is_zero(gap)
+    assert_same(gap, -4 * (THB_C[2] + OMEGA2) * H.PHI_D**2 * H.t / H.c**2)
 
 
 def test_closed_loop_is_linear(case):
