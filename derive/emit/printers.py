@@ -10,8 +10,9 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+import struct
+
 import casadi as ca
-import numpy as np
 
 _BINARY = {ca.OP_ADD: "({0}+{1})", ca.OP_SUB: "({0}-{1})", ca.OP_MUL: "({0}*{1})",
            ca.OP_DIV: "({0}/{1})"}
@@ -92,11 +93,18 @@ def render(f: ca.Function, pr: Printer) -> tuple[list[str], int]:
 
 
 def c_float_literal(value: float) -> str:
-    """Exact single-precision literal (``1.5f``) of the float nearest ``value``."""
-    v = np.float32(value)
-    text = np.format_float_positional(v, unique=True, trim="0") if abs(v) >= 1e-4 or v == 0 \
-        else np.format_float_scientific(v, unique=True, trim="0")
-    return (text + "0" if text.endswith(".") else text) + "f"
+    """Shortest C literal (``1.5f``) that parses to the float nearest ``value``.
+
+    Pure Python (no NumPy: the text of generated files depends only on pinned packages).
+    """
+    f32 = struct.unpack("f", struct.pack("f", value))[0]
+    for digits in range(1, 10):
+        text = f"{f32:.{digits}g}"
+        if struct.unpack("f", struct.pack("f", float(text)))[0] == f32:
+            break
+    if "e" not in text and "." not in text and "inf" not in text and "nan" not in text:
+        text += ".0"
+    return text + "f"
 
 
 def c_float_printer(arg_names: list[str], out_name: str) -> Printer:
