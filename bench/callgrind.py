@@ -23,7 +23,7 @@ class Count:
     Attributes:
         name: C function name (the --toggle-collect target).
         per_call: Instructions per call, inclusive of everything it calls.
-        libm_per_call: The part executed inside libm (sin, cos, sincos, fmax, ...).
+        libm_per_call: The part executed inside libm (sin, cos, sincos, ...).
         once: One-time instructions of the first calls (lazy PLT binding),
             excluded from per_call.
     """

@@ -7,7 +7,7 @@
  *
  * <impl> is the C function name (heli3dof_controller, ref_controller, ...).
  * The table (random valid states, tests/reference/sampling.py) is written by
- * bench/callgrind.py into bench_tables.h; the same table feeds every function.
+ * bench/cbuild.py into bench_tables.h; the same table feeds every function.
  * Nothing but the call and a cheap sink touches the loop, and each function
  * lives in its own translation unit (no LTO), so nothing is inlined into it. */
 #include <math.h>

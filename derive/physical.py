@@ -29,7 +29,8 @@ DEFINITIONS = {OMEGA2: G / I_TT * (M * L0 - MC * LC + 2 * MR * L1),
 #: I_thetatheta = 0.93 kg m^2, I_phiphi = 0.036 kg m^2. The same table gives a pitch
 #: pendulum of 0.014 m on the 3.57 kg rig, a net mass moment of 0.04998 kg m: with the
 #: beam centred on the pivot (l0 = 0) that fixes the counterweight moment M_c l_c =
-#: 2 m_r l1 - 0.04998 (M_c = 1.5 kg assumed). kappa = 0.05 rad (2.9 deg) is an assumed
+#: 2 m_r l1 - 0.04998 (M_c = 1.5 kg assumed; M = 3.57 - 1.15 - 1.5 kg is the rest of the rig,
+#: irrelevant with l0 = 0). kappa = 0.05 rad (2.9 deg) is an assumed
 #: small thrust misalignment.
 LAB_HELICOPTER = {L1: 0.66, D: 0.177, H: 0.004, MR: 0.575, I_TT: 0.93, I_PP: 0.036,
                   M: 0.92, L0: 0.0, MC: 1.5, LC: (2 * 0.575 * 0.66 - 0.04998) / 1.5,

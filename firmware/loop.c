@@ -5,7 +5,9 @@
  *   with their analytic derivatives up to 4th order as the flat-output command ref[10];
  *   p = (epsilon, Omega2, eps1, k1, k2, k3, k4, k5, k6)
  *     = (0.05, 1.3 rad/s^2, 0.1, 1, 2, 1, 4, 6, 4):
- *   fast poles s^2 + k2 s + k1 = (s + 1)^2 on the timescale eps1 (Eqs. 57, 66-67),
+ *   epsilon = 0.05 is the planar-VTOL order of magnitude (larger than the lab rig's
+ *   0.0072, so the roll coupling the law must handle is stronger), Omega2 = 1.3 rad/s^2
+ *   a light rig; fast poles s^2 + k2 s + k1 = (s + 1)^2 on the timescale eps1 (Eqs. 57, 66-67),
  *   slow poles s^4 + k6 s^3 + k5 s^2 + k4 s + k3 = (s + 1)^4 (Eqs. 59, 62-65).
  * Initial state: at rest, psi = phi = 0 and theta = 20 deg - epsilon, so that the
  * flat outputs start on their command (psib(0) = psib_c(0) = 0, thb(0) = thb_c(0)).

@@ -131,7 +131,7 @@ def test_host_float_loop_under_asan_ubsan(tmp_path):
     need("gcc")
     problem = sanitizer_problem(tmp_path)
     if problem:
-        pytest.skip(f"firmware: gcc -fsanitize=address,undefined {problem}")
+        unavailable(f"firmware: gcc -fsanitize=address,undefined {problem}")
     rc, line, out = make("firmware-san")
     assert rc == 0 and line, out
     check_loop_summary(line)
