@@ -12,7 +12,7 @@ from .integrate import INTEGRATORS, LAWS, SimulationError, simulate
 from .params import PARAM_SETS, get_params
 from .scenarios import SCENARIOS, get_scenario
 
-DEG = 180.0 / np.pi
+RAD2DEG = 180.0 / np.pi
 
 
 def _positive(text: str) -> float:
@@ -58,14 +58,14 @@ def _simulate(args: argparse.Namespace, parser: argparse.ArgumentParser) -> int:
     except SimulationError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
-    flat, orig = np.abs(r.flat_error[-1]) * DEG, np.abs(r.output_error[-1]) * DEG
+    flat, orig = np.abs(r.flat_error[-1]) * RAD2DEG, np.abs(r.output_error[-1]) * RAD2DEG
     print(f"{scenario.name} / {r.law} / {r.plant.description} / {r.integrator}, "
           f"t = 0..{r.t[-1]:g} s, {r.wall_time:.2f} s wall")
     print(f"final flat-output error  |psib - psib_c| = {flat[0]:.3e} deg, "
           f"|thb - thb_c| = {flat[1]:.3e} deg")
     print(f"final output error       |psi - psi_c|   = {orig[0]:.3e} deg, "
           f"|theta - theta_c| = {orig[1]:.3e} deg")
-    print(f"max |roll| = {np.max(np.abs(r.x[:, 4])) * DEG:.4g} deg, "
+    print(f"max |roll| = {np.max(np.abs(r.x[:, 4])) * RAD2DEG:.4g} deg, "
           f"max |u_s| = {np.max(np.abs(r.u[:, 0])):.4g}, "
           f"max |u_d| = {np.max(np.abs(r.u[:, 1])):.4g}")
     if np.any(r.status):

@@ -14,7 +14,7 @@ from generated import flat_outputs  # noqa: E402
 
 from .result import SimResult  # noqa: E402
 
-DEG = 180.0 / np.pi
+RAD2DEG = 180.0 / np.pi
 FIGSIZE = (10.0, 7.0)
 DPI = 100
 _TINY = 1e-16  # floor of log-scale error plots
@@ -44,21 +44,21 @@ def plot_run(r: SimResult, path: str | Path, title: str | None = None) -> Path:
     names = (r"$\bar\psi$", r"$\bar\theta$") if flat else (r"$\psi$", r"$\theta$")
     a = ax[0, 0]
     for k, (col, nm) in enumerate(zip(("C0", "C1"), names)):
-        a.plot(r.t, y[:, k] * DEG, col, label=f"{nm} (yaw)" if k == 0 else f"{nm} (pitch)")
-        a.plot(r.t, c[:, k] * DEG, "k", ls="--", lw=1.0, dashes=(4, 2 + 2 * k),
+        a.plot(r.t, y[:, k] * RAD2DEG, col, label=f"{nm} (yaw)" if k == 0 else f"{nm} (pitch)")
+        a.plot(r.t, c[:, k] * RAD2DEG, "k", ls="--", lw=1.0, dashes=(4, 2 + 2 * k),
                label=f"{nm}$_c$ command")
     a.set(ylabel="angle [deg]", title="outputs vs commands")
     a.legend(fontsize=8)
     a = ax[0, 1]
-    a.plot(r.t, r.x[:, 4] * DEG, "C2", label=r"roll $\phi$")
-    a.plot(r.t, r.scenario.roll_ss(r.t, r.plant) * DEG, "k", ls="--", lw=0.8,
+    a.plot(r.t, r.x[:, 4] * RAD2DEG, "C2", label=r"roll $\phi$")
+    a.plot(r.t, r.scenario.roll_ss(r.t, r.plant) * RAD2DEG, "k", ls="--", lw=0.8,
            label=r"$\phi_{ss}$ (Remark 3)")
     a.set(ylabel="roll angle [deg]", title="roll angle")
     a.legend(fontsize=8)
     a = ax[1, 0]
     err = r.flat_error if flat else r.output_error
     for k, (col, nm) in enumerate(zip(("C0", "C1"), names)):
-        a.semilogy(r.t, np.maximum(np.abs(err[:, k]) * DEG, _TINY), col,
+        a.semilogy(r.t, np.maximum(np.abs(err[:, k]) * RAD2DEG, _TINY), col,
                    label=f"|{nm} - {nm}$_c$|")
     a.set(ylabel="|tracking error| [deg]", xlabel="time t [s]", title="tracking errors (log)")
     a.legend(fontsize=8)
@@ -79,13 +79,13 @@ def plot_baseline_comparison(runs: Sequence[tuple[str, SimResult]], path: str | 
     for j, (label, r) in enumerate(runs):
         top, bottom = ax[0, j], ax[1, j]
         for k, (i, col, nm) in enumerate(((0, "C0", r"\psi"), (2, "C1", r"\theta"))):
-            top.plot(r.t, r.x[:, i] * DEG, col, label=f"${nm}$")
-            top.plot(r.t, r.cmd[:, 3 * k] * DEG, "k", ls="--", lw=1.0, dashes=(4, 2 + 2 * k),
+            top.plot(r.t, r.x[:, i] * RAD2DEG, col, label=f"${nm}$")
+            top.plot(r.t, r.cmd[:, 3 * k] * RAD2DEG, "k", ls="--", lw=1.0, dashes=(4, 2 + 2 * k),
                      label=f"${nm}_c$")
         top.set(title=label, ylabel="original outputs [deg]")
         top.legend(fontsize=8)
-        peak = np.max(np.abs(r.x[:, 4])) * DEG
-        bottom.plot(r.t, r.x[:, 4] * DEG, "C2",
+        peak = np.max(np.abs(r.x[:, 4])) * RAD2DEG
+        bottom.plot(r.t, r.x[:, 4] * RAD2DEG, "C2",
                     label=rf"roll $\phi$, max $|\phi|$ = {peak:.3g} deg")
         bottom.set(xlabel="time t [s]", ylabel="roll angle [deg]")
         bottom.legend(fontsize=8)
@@ -99,7 +99,7 @@ def plot_remark3(runs: Sequence[tuple[str, SimResult]], path: str | Path) -> Pat
     """Original-output errors |psi - psi_c|, |theta - theta_c| with and without Remark 3."""
     fig, ax = plt.subplots(1, 2, figsize=(10.0, 4.0), sharey=True)
     for label, r in runs:
-        e = np.maximum(np.abs(r.output_error) * DEG, _TINY)
+        e = np.maximum(np.abs(r.output_error) * RAD2DEG, _TINY)
         for k in range(2):
             ax[k].semilogy(r.t, e[:, k], label=label)
     for a, nm in zip(ax, (r"|\psi - \psi_c|", r"|\theta - \theta_c|")):

@@ -7,6 +7,7 @@ once per step and held (zero-order hold) while the plant is integrated.
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from typing import Callable
@@ -47,7 +48,7 @@ def _rk4(law: _Law, p: np.ndarray, x0: np.ndarray, t_final: float, rate: float,
          hold: bool) -> tuple[np.ndarray, np.ndarray]:
     """Classic RK4 at ``rate`` Hz; the commands are precomputed at the half steps."""
     h = 1.0 / rate
-    n = int(round(t_final * rate))
+    n = int(math.ceil(t_final * rate - 1e-9))  # the grid reaches t_final (never stops short)
     t = np.arange(n + 1) * h
     cmd = law.command(np.arange(2 * n + 1) * (h / 2))  # index 2k: t_k, 2k + 1: t_k + h/2
     xs = np.empty((n + 1, 6))

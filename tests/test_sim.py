@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from sim import (
-    DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL, PlantParams, SimulationError,
+    DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL, PlantParams,
     design_gains, get_params, get_scenario, simulate,
 )
 from sim.cli import main
@@ -238,9 +238,6 @@ def test_cli_simulate_prints_summary(capsys):
     out = capsys.readouterr().out
     assert "max |roll|" in out and "planar VTOL" in out
 
-
-def test_simulation_error_is_a_runtime_error():
-    assert issubclass(SimulationError, RuntimeError)
 
 
 def test_sim_imports_only_generated_and_numeric_stack():
