@@ -14,9 +14,9 @@ import sympy as sp
 from derive.calculus import at_angle, lie, merge, simplify
 from derive.flat_outputs import FlatOutputs
 from derive.lie_chain import LieChain
-from derive.symbols import PSI, PSI_C, PSIB_C, THETA, THETA_C, V2, exosystem
+from derive.symbols import EBAR, PSI, PSI_C, PSIB_C, THETA, THETA_C, V2, exosystem
 
-EB = sp.symbols("ebar3:7", real=True)
+EB = EBAR[2:]
 
 
 @dataclass(frozen=True)
@@ -43,8 +43,8 @@ class ClosedLoop:
 def derive_closed_loop(lc: LieChain, fo: FlatOutputs) -> ClosedLoop:
     """Close the slow loop and prove Lemma 1 for the derived law."""
     psib, psib_d, phi, phi_d = lc.z
-    errors = tuple(simplify(lc.lf[k] - PSIB_C[k]) for k in range(4))          # Eqs. 32-35
-    u_d = lc.u_d.subs(V2, lc.v2)
+    errors = tuple(simplify(e) for e in lc.errors)                              # Eqs. 32-35
+    u_d = lc.u_d.subs(V2, lc.v2_z)
     field = {k: lc.drift[k] + lc.input_field.get(k, 0) * u_d for k in lc.drift}
     field = merge(field, exosystem(PSIB_C))
     # Eq. 48: ebar5 is affine in tan(phi); phi = atan(T) on the branch cos(phi) > 0.

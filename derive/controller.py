@@ -15,11 +15,10 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.closed_loop import EB
-from derive.flat_outputs import PSIB, PSIB_D, THB, THB_D, UBAR_S, FlatOutputs
+from derive.flat_outputs import PSIB, PSIB_D, UBAR_S, FlatOutputs
 from derive.lie_chain import LieChain
 from derive.model import Plant
-from derive.symbols import EPS1, K, PSIB_C, THB_C, U_D, U_S, V1, V2
+from derive.symbols import EBAR, EPS1, K, PSIB_C, THB_C, U_D, U_S, V1, V2
 from derive.two_timescale import EB1, EB2, TwoTimescale
 
 REF = PSIB_C[:5] + THB_C[:5]          # contract order of ``ref``
@@ -82,17 +81,17 @@ class Controller:
     def guarded_steps(self) -> tuple[tuple[sp.Symbol, sp.Expr], ...]:
         """The steps with the law's ``cos(phi)`` -> ``C_SAFE`` and ``thb_c'' + G`` -> ``A_SAFE``.
 
-        The flat outputs (Eqs. 53-54) keep the true ``cos(phi)``: only the
-        divisions of Eqs. 56 and 58-65 are protected.
+        The flat outputs (Eqs. 53-54, inside ``ebar1, ebar2``) keep the true
+        ``cos(phi)``: only the divisions of Eqs. 56 and 58-65 are protected.
         """
         phi = self.x[4]
         law = {sp.tan(phi): sp.sin(phi) / C_SAFE, sp.cos(phi): C_SAFE}
         slow = {THB_C[2]: A_SAFE - self.gravity}
         out = []
         for sym, expr in self.steps:
-            if sym not in (PSIB, PSIB_D, THB, THB_D):
+            if sym not in (PSIB, PSIB_D, EB1, EB2):
                 expr = sp.expand_trig(expr).subs(law)
-            if sym in EB[2:] + (U_D,):
+            if sym in EBAR[4:] + (U_D,):
                 # thb_c'' = a_safe - G, then expand so the G terms cancel (Eqs. 58, 64-65
                 # come out in a_safe, as the paper writes them).
                 expr = sp.expand(expr.subs(slow))
@@ -103,16 +102,14 @@ class Controller:
 def assemble_controller(plant: Plant, fo: FlatOutputs, tt: TwoTimescale,
                         lc: LieChain) -> Controller:
     """Assemble Eqs. 55-65 from the derived flat outputs, fast loop and Lie chain."""
-    k1, k2, k3, k4, k5, k6 = K
     steps = [
-        (PSIB, fo.psib), (PSIB_D, fo.psib_d),                              # Eq. 53 (and d/dt)
-        (THB, fo.thb), (THB_D, fo.thb_d),                                  # Eq. 54 (and d/dt)
-        (EB1, (THB - THB_C[0]) / EPS1**2), (EB2, (THB_D - THB_C[1]) / EPS1),  # Eqs. 60-61
-        (V1, THB_C[2] - k2 * EB2 - k1 * EB1),                              # Eq. 57
-        (UBAR_S, tt.ubar_s),                                               # Eq. 56
-        (U_S, fo.u_s_of_ubar),                                         # Eq. 55
+        (PSIB, fo.psib), (PSIB_D, fo.psib_d),           # Eq. 53 and its derivative
+        (EB1, tt.ebar[0]), (EB2, tt.ebar[1]),           # Eqs. 60-61 (with Eq. 54)
+        (V1, tt.v1_ebar),                               # Eq. 57
+        (UBAR_S, tt.ubar_s),                            # Eq. 56
+        (U_S, fo.u_s_of_ubar),                          # Eq. 55
+        *zip(EBAR[2:], lc.errors),                      # Eqs. 62-65
+        (V2, lc.v2),                                    # Eq. 59
+        (U_D, lc.u_d),                                  # Eq. 58
     ]
-    steps += [(e, lc.lf[k] - PSIB_C[k]) for k, e in enumerate(EB)]          # Eqs. 62-65
-    steps += [(V2, PSIB_C[4] - k6 * EB[3] - k5 * EB[2] - k4 * EB[1] - k3 * EB[0]),  # Eq. 59
-              (U_D, (V2 - lc.lf[4]) / lc.lglf[3])]                                          # Eq. 58
     return Controller(plant.x, REF, parameters(plant), tuple(steps), (U_S, U_D), fo.gravity)

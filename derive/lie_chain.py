@@ -15,7 +15,7 @@ import sympy as sp
 from derive.calculus import lie, merge, simplify
 from derive.flat_outputs import PSIB, PSIB_D, FlatOutputs
 from derive.model import Plant
-from derive.symbols import K, PSIB_C, THB_C, V2, exosystem
+from derive.symbols import EBAR, K, PSIB_C, THB_C, V2, exosystem
 from derive.two_timescale import TwoTimescale
 
 S_VAR = sp.Symbol("s")
@@ -34,7 +34,9 @@ class LieChain:
         relative_degree: First ``k + 1`` with ``L_g L_f^k h != 0``.
         psib_4: Eq. 28, ``psib''''`` as a function of ``z`` and ``u_d``.
         u_d: Eq. 29, ``u_d`` in terms of ``v2``.
-        v2: Eq. 30, the linear law in terms of ``z`` and commands.
+        errors: Eqs. 32-35, ``ebar3..ebar6`` as functions of ``z`` and commands.
+        v2: Eq. 30 (= Eq. 59), the linear law in terms of ``ebar3..ebar6``.
+        v2_z: Eq. 30 in terms of ``z`` and commands.
         char_poly: Eq. 31.
     """
 
@@ -46,7 +48,9 @@ class LieChain:
     relative_degree: int
     psib_4: sp.Expr
     u_d: sp.Expr
+    errors: tuple[sp.Expr, ...]
     v2: sp.Expr
+    v2_z: sp.Expr
     char_poly: sp.Expr
 
 
@@ -66,9 +70,11 @@ def derive_lie_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChai
     psib_4 = lf[4] + lglf[3] * u_d                                               # Eq. 28
     u_d_law = simplify((V2 - lf[4]) / lglf[3])                                   # Eq. 29
     k3, k4, k5, k6 = K[2:]
-    z_err = [lf[k] - PSIB_C[k] for k in range(4)]                                # Eqs. 32-35
-    v2_law = PSIB_C[4] - k6 * z_err[3] - k5 * z_err[2] - k4 * z_err[1] - k3 * z_err[0]  # Eq. 30
+    e3, e4, e5, e6 = EBAR[2:]
+    errors = tuple(lf[k] - PSIB_C[k] for k in range(4))                         # Eqs. 32-35
+    v2_law = PSIB_C[4] - k6 * e6 - k5 * e5 - k4 * e4 - k3 * e3                  # Eq. 30
     companion = sp.Matrix([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [-k3, -k4, -k5, -k6]])
     char_poly = (S_VAR * sp.eye(4) - companion).det().expand()                   # Eq. 31
     return LieChain((PSIB, PSIB_D, phi, phi_d), drift, g, lf, lglf, rel,
-                    psib_4, u_d_law, v2_law, char_poly)
+                    psib_4, u_d_law, errors, v2_law, v2_law.subs(dict(zip(EBAR[2:], errors))),
+                    char_poly)

@@ -13,17 +13,12 @@ from dataclasses import dataclass
 import sympy as sp
 
 from derive.calculus import at_angle, is_zero, simplify
-from derive.controller import V2
 from derive.normal_form import E_SYMS, ETA_SYMS
 from derive.pipeline import Derivation
 from derive.printed import PRINTED, Printed
-from derive.symbols import PHI, V1, latex
+from derive.symbols import PHI, latex
 
 Getter = Callable[[Derivation], sp.Basic]
-
-
-def _v2_step(d: Derivation) -> sp.Expr:
-    return dict(d.ctl.steps)[V2]
 
 
 #: Eq. label -> (left-hand side in LaTeX, derived result).
@@ -53,7 +48,7 @@ DERIVED: dict[str, tuple[str, Getter]] = {
     "27": (r"\dddot{\bar\psi} = L_f^3 h", lambda d: d.lc.lf[3]),
     "28": (r"\bar\psi^{(4)} = L_f^4 h + L_g L_f^3 h\, u_d", lambda d: d.lc.psib_4),
     "29": (r"u_d", lambda d: d.lc.u_d),
-    "30": (r"v_2", _v2_step),
+    "30": (r"v_2", lambda d: d.lc.v2),
     "31": (r"\det(sI - A_{cl})", lambda d: d.lc.char_poly),
     "32-35": (r"(\bar e_3, \ldots, \bar e_6)", lambda d: sp.Matrix(d.cl.errors)),
     "36-39": (r"(\dot{\bar e}_3, \ldots, \dot{\bar e}_6)", lambda d: sp.Matrix(d.cl.dynamics)),
@@ -61,7 +56,7 @@ DERIVED: dict[str, tuple[str, Getter]] = {
     "42": (r"\bar e_5", lambda d: d.cl.errors[2]),
     "43": (r"\bar e_6", lambda d: d.cl.errors[3]),
     "44": (r"u_d", lambda d: d.lc.u_d),
-    "45": (r"v_2", _v2_step),
+    "45": (r"v_2", lambda d: d.lc.v2),
     "46-47": (r"(\bar\psi, \dot{\bar\psi})", lambda d: sp.Matrix([d.cl.inverse[z] for z in d.lc.z[:2]])),
     "48": (r"\phi", lambda d: d.cl.inverse[d.lc.z[2]]),
     "49": (r"\dot\phi", lambda d: d.cl.inverse[d.lc.z[3]]),
@@ -69,9 +64,9 @@ DERIVED: dict[str, tuple[str, Getter]] = {
     "50-54": (r"\text{plant and flat outputs}", lambda d: sp.Matrix([d.fo.psib, d.fo.thb])),
     "55": (r"u_s", lambda d: d.fo.u_s_of_ubar),
     "56": (r"\bar u_s", lambda d: d.tt.ubar_s),
-    "57": (r"v_1", lambda d: dict(d.ctl.steps)[V1]),
+    "57": (r"v_1", lambda d: d.tt.v1_ebar),
     "58": (r"u_d", lambda d: d.lc.u_d),
-    "59": (r"v_2", _v2_step),
+    "59": (r"v_2", lambda d: d.lc.v2),
     "60-65": (r"(\bar e_1, \bar e_2)", lambda d: sp.Matrix(d.tt.ebar)),
     "66-71": (r"(\varepsilon_1\dot{\bar e}_1, \varepsilon_1\dot{\bar e}_2)", lambda d: sp.Matrix(d.tt.fast)),
 }

@@ -17,6 +17,8 @@ EPS1 = sp.Symbol("varepsilon_1", real=True)
 K = sp.symbols("k1:7", real=True)
 # New inputs of the feedback transformations (Eqs. 5 and 18/30).
 V1, V2 = sp.symbols("v1 v2", real=True)
+# Error coordinates ebar1..ebar6 of the two-timescale law (Eqs. 19-20, 32-35).
+EBAR = sp.symbols("ebar1:7", real=True)
 
 
 def command(name: str, order: int = 5) -> tuple[sp.Symbol, ...]:

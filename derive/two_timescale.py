@@ -14,9 +14,9 @@ import sympy as sp
 from derive.calculus import lie, merge, simplify
 from derive.flat_outputs import UBAR_S, FlatOutputs
 from derive.model import Plant
-from derive.symbols import EPS1, K, THB_C, V1, exosystem
+from derive.symbols import EBAR, EPS1, K, THB_C, V1, exosystem
 
-EB1, EB2 = sp.symbols("ebar1 ebar2", real=True)
+EB1, EB2 = EBAR[:2]
 
 
 @dataclass(frozen=True)
@@ -27,6 +27,7 @@ class TwoTimescale:
         ubar_s: Eq. 17, ``ubar_s`` in terms of ``v1`` and the state.
         v1: Eq. 18, the fast-loop law in terms of the state and commands.
         ebar: Eqs. 19-20, the scaled pitch errors.
+        v1_ebar: Eq. 57, ``v1`` in terms of ``ebar1, ebar2``.
         u_s: Eq. 55, the plant input ``u_s`` of the closed fast loop.
         fast: Eqs. 21-22, ``varepsilon_1 * ebar_k'`` in terms of ``ebar``.
         psib_dd: Eq. 23, ``psib''`` of the closed fast loop in terms of ``ebar``.
@@ -37,6 +38,7 @@ class TwoTimescale:
     ubar_s: sp.Expr
     v1: sp.Expr
     ebar: tuple[sp.Expr, sp.Expr]
+    v1_ebar: sp.Expr
     u_s: sp.Expr
     fast: tuple[sp.Expr, sp.Expr]
     psib_dd: sp.Expr
@@ -61,4 +63,4 @@ def derive_two_timescale(plant: Plant, fo: FlatOutputs) -> TwoTimescale:
     psib_dd = simplify(fo.psib_dd.subs(UBAR_S, ubar_of_v1.subs(V1, v1_ebar)))  # Eq. 23
     phi_dd = simplify(plant.acc(plant.roll).subs(plant.u[0], u_s))             # Eq. 24
     slow = simplify(psib_dd.subs({EB1: 0, EB2: 0}))                             # Eq. 25
-    return TwoTimescale(ubar_of_v1, v1_law, ebar, u_s, fast, psib_dd, phi_dd, slow)
+    return TwoTimescale(ubar_of_v1, v1_law, ebar, v1_ebar, u_s, fast, psib_dd, phi_dd, slow)
