@@ -32,18 +32,18 @@ class Gains:
     k5: float
     k6: float
 
-    def vector(self, epsilon: float | PlantParams, omega2: float | None = None) -> np.ndarray:
+    def vector(self, epsilon: float | PlantParams, Omega2: float | None = None) -> np.ndarray:
         """Returns ``p = (epsilon, Omega2, eps1, k1, ..., k6)`` for the generated functions.
 
         Args:
-            epsilon: epsilon, or a :class:`PlantParams` (then ``omega2`` is omitted).
-            omega2: Omega^2 in rad/s^2.
+            epsilon: epsilon, or a :class:`PlantParams` (then ``Omega2`` is omitted).
+            Omega2: Omega^2 in rad/s^2.
         """
         if isinstance(epsilon, PlantParams):
-            epsilon, omega2 = epsilon.epsilon, epsilon.omega2
-        if omega2 is None:
-            raise TypeError("omega2 is required when epsilon is a number")
-        return np.array([epsilon, omega2, *astuple(self)], dtype=float)
+            epsilon, Omega2 = epsilon.epsilon, epsilon.Omega2
+        if Omega2 is None:
+            raise TypeError("Omega2 is required when epsilon is a number")
+        return np.array([epsilon, Omega2, *astuple(self)], dtype=float)
 
     def poles(self) -> tuple[np.ndarray, np.ndarray]:
         """Returns the (fast, slow) closed-loop poles these gains place, rad/s."""

@@ -33,7 +33,7 @@ def _paper(name: str, scenario: str, params: str, out: Path) -> Path:
 
 
 def _baseline(name: str, out: Path) -> Path:
-    neg = PlantParams("vtol-neg", -PLANAR_VTOL.epsilon, PLANAR_VTOL.omega2,
+    neg = PlantParams("vtol-neg", -PLANAR_VTOL.epsilon, PLANAR_VTOL.Omega2,
                       f"planar VTOL with epsilon = {-PLANAR_VTOL.epsilon}")
     h = BASELINE_HORIZON
     eps = PLANAR_VTOL.epsilon

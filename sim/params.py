@@ -20,18 +20,18 @@ class PlantParams:
         epsilon: Coupling of the roll input into yaw/pitch (Eqs. 1-2), the
             nonminimum-phase parameter; epsilon > 0 gives the saddle zero
             dynamics of Eq. 10.
-        omega2: Omega^2 in rad/s^2, the gravity-like term of Eq. 1.
+        Omega2: Omega^2 in rad/s^2, the gravity-like term of Eq. 1.
         description: One line for legends and docs.
     """
 
     name: str
     epsilon: float
-    omega2: float
+    Omega2: float
     description: str = ""
 
     def __post_init__(self) -> None:
-        if not (self.omega2 > 0.0):
-            raise ValueError(f"omega2 must be > 0 (got {self.omega2!r})")
+        if not (self.Omega2 > 0.0):
+            raise ValueError(f"Omega2 must be > 0 (got {self.Omega2!r})")
         if self.epsilon != self.epsilon or abs(self.epsilon) == float("inf"):
             raise ValueError(f"epsilon must be finite (got {self.epsilon!r})")
 
@@ -41,7 +41,7 @@ class PlantParams:
 LAB_HELICOPTER_DEFAULTS = PlantParams(
     name="lab",
     epsilon=LAB_HELICOPTER["epsilon"],
-    omega2=LAB_HELICOPTER["Omega2"],
+    Omega2=LAB_HELICOPTER["Omega2"],
     description=f"lab 3DOF helicopter (epsilon = {LAB_HELICOPTER['epsilon']:.4g}, "
                 f"Omega^2 = {LAB_HELICOPTER['Omega2']:.4g} rad/s^2)",
 )
@@ -50,7 +50,7 @@ LAB_HELICOPTER_DEFAULTS = PlantParams(
 PLANAR_VTOL = PlantParams(
     name="vtol",
     epsilon=0.05,
-    omega2=9.81,
+    Omega2=9.81,
     description="planar VTOL numbers (epsilon = 0.05, Omega^2 = g = 9.81)",
 )
 

@@ -57,7 +57,7 @@ def flat_commands(
     psi_c: np.ndarray,
     theta_c: np.ndarray,
     epsilon: float,
-    omega2: float,
+    Omega2: float,
     iterations: int = 1,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Converts original-output commands to flat-output commands (Remark 3).
@@ -66,7 +66,7 @@ def flat_commands(
         psi_c: Derivatives 0..K of the yaw command, shape ``(K + 1, N)``.
         theta_c: Derivatives 0..K of the pitch command, same shape.
         epsilon: Plant epsilon.
-        omega2: Omega^2 in rad/s^2.
+        Omega2: Omega^2 in rad/s^2.
         iterations: Fixed-point refinements of ``phi_ss`` (0 = paper's approximation).
 
     Returns:
@@ -88,7 +88,7 @@ def flat_commands(
     for _ in range(iterations + 1):
         b = _taylor(psib[2:])  # series of psib_c''
         a = _taylor(thb[2:])  # series of thb_c'' + Omega2
-        a[0] = a[0] + omega2
+        a[0] = a[0] + Omega2
         if np.any(np.asarray(a[0]) <= 0.0):
             raise ValueError("Remark 3: theta_c'' + Omega2 must stay positive")
         r = _sqrt([x + y for x, y in zip(_mul(a, a), _mul(b, b))])

@@ -48,12 +48,12 @@ class Scenario:
         t = np.atleast_1d(np.asarray(t, dtype=float))
         if not self.original:
             psib, thb = self.psi.derivatives(t, 4), self.theta.derivatives(t, 4)
-            phi = np.arctan2(-psib[2], thb[2] + plant.omega2)
+            phi = np.arctan2(-psib[2], thb[2] + plant.Omega2)
             return psib, thb, phi
         order = 6 + 2 * self.iterations
         return flat_commands(
             self.psi.derivatives(t, order), self.theta.derivatives(t, order),
-            plant.epsilon, plant.omega2, self.iterations,
+            plant.epsilon, plant.Omega2, self.iterations,
         )
 
     def reference(self, t: np.ndarray | float, plant: PlantParams) -> np.ndarray:

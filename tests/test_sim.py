@@ -96,7 +96,7 @@ def test_baseline_roll_runs_away_for_positive_epsilon(params):
 
 
 def test_baseline_roll_oscillates_undamped_for_negative_epsilon():
-    neg = PlantParams("vtol-neg", -PLANAR_VTOL.epsilon, PLANAR_VTOL.omega2)
+    neg = PlantParams("vtol-neg", -PLANAR_VTOL.epsilon, PLANAR_VTOL.Omega2)
     r = simulate(get_scenario("sine", t_final=10.0), neg, law="baseline", rtol=1e-9, atol=1e-11)
     phi = r.x[:, 4]
     early, late = np.abs(phi[(r.t > 1) & (r.t < 3)]).max(), np.abs(phi[r.t > 8]).max()
@@ -171,7 +171,7 @@ def test_default_gains_from_pole_placement():
     g = DEFAULT_GAINS
     assert (g.eps1, g.k1, g.k2, g.k3, g.k4, g.k5, g.k6) == pytest.approx((0.2, 1, 2, 1, 4, 6, 4))
     lab = LAB_HELICOPTER_DEFAULTS
-    np.testing.assert_allclose(g.vector(lab)[:3], [lab.epsilon, lab.omega2, 0.2])
+    np.testing.assert_allclose(g.vector(lab)[:3], [lab.epsilon, lab.Omega2, 0.2])
     fast, slow = [-3.0 + 1.0j, -3.0 - 1.0j], [-1.0, -1.5, -0.5 + 0.5j, -0.5 - 0.5j]
     placed = design_gains(fast, slow, eps1=0.3).poles()
     np.testing.assert_allclose(np.sort_complex(placed[0]), np.sort_complex(fast), atol=1e-9)
@@ -210,7 +210,7 @@ def test_design_gains_warns_without_timescale_separation():
     (lambda: simulate(get_scenario("step"), integrator="euler"), "unknown integrator 'euler'"),
     (lambda: simulate(get_scenario("step"), integrator="rk4", rate=0.0), "rate"),
     (lambda: SmoothStep(1.0, duration=0.0), "duration"),
-    (lambda: PlantParams("bad", 0.01, -1.0), "omega2"),
+    (lambda: PlantParams("bad", 0.01, -1.0), "Omega2"),
 ])
 def test_bad_arguments_raise_clear_errors(call, match):
     with pytest.raises(ValueError, match=match):
