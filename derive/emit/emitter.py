@@ -23,6 +23,7 @@ def report_text(d: Derivation) -> str:
     """generated/DERIVATION.md."""
     return render_template(
         "DERIVATION.md.j2", plant=d.plant.name, entries=build_report(d),
+        nf_b=latex(d.nf.decoupling), nf_det=latex(d.nf.decoupling.det().simplify()),
         zd_eigs=", ".join(latex(v) for v in d.zd.eigenvalues), zd_cases=d.zd.classification,
         de_b0=latex(d.de.decoupling_eps0), de_det=latex(d.de.determinant),
         de_rel=d.de.relative_degree, de_dim=d.de.dimension,
