@@ -30,18 +30,21 @@ FW_SAN    := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-fr
 FW_LAW     := heli3dof_f32_controller heli3dof_f32_plant
 FW_LAW_SRC := $(FW_LAW:%=$(FW_GEN)/%.c)
 FW_LAW_OBJ := $(FW_LAW:%=$(FW_BUILD)/arm/%.o)
-FW_APP_OBJ := $(FW_LAW_OBJ) $(FW_BUILD)/arm/loop.o $(FW_BUILD)/arm/startup.o \
-              $(FW_BUILD)/arm/stack_probe.o
-FW_DBL_SRC := $(FW_GEN)/heli3dof_controller.c $(FW_GEN)/heli3dof_plant.c
+FW_APP_OBJ := $(FW_LAW_OBJ) $(FW_BUILD)/arm/heli3dof_f32_flat_outputs.o \
+              $(FW_BUILD)/arm/loop.o $(FW_BUILD)/arm/startup.o $(FW_BUILD)/arm/stack_probe.o
+FW_DBL_SRC := $(FW_GEN)/heli3dof_controller.c $(FW_GEN)/heli3dof_plant.c \
+              $(FW_GEN)/heli3dof_flat_outputs.c
+FW_SAN_SRC := $(FW_LAW_SRC) $(FW_GEN)/heli3dof_f32_flat_outputs.c
 FW_LOOP    := $(FW_DIR)/loop.c $(FW_DIR)/loop.h
 
 .PHONY: firmware firmware-pil firmware-san firmware-size firmware-clean
 
 firmware: $(FW_BUILD)/app.elf
 
+# The generated sources must build warning-free, with no float conversion at all.
 $(FW_BUILD)/arm/%.o: $(FW_GEN)/%.c $(FW_GEN)/heli3dof_f32.h
 	@mkdir -p $(@D)
-	$(FW_ARM)gcc $(FW_MCU) $(FW_CFLAGS) -c $< -o $@
+	$(FW_ARM)gcc $(FW_MCU) $(FW_CFLAGS) -Werror -Wfloat-conversion -c $< -o $@
 
 $(FW_BUILD)/arm/%.o: $(FW_DIR)/%.c $(FW_DIR)/loop.h $(FW_GEN)/heli3dof_f32.h
 	@mkdir -p $(@D)
@@ -57,10 +60,10 @@ $(FW_BUILD)/host/pil_double: $(FW_LOOP) $(FW_DIR)/main_host.c $(FW_DBL_SRC) $(FW
 	    $(FW_DIR)/loop.c $(FW_DIR)/main_host.c $(FW_DBL_SRC) -lm -o $@
 
 # Host float loop under AddressSanitizer + UndefinedBehaviorSanitizer.
-$(FW_BUILD)/host/pil_float_san: $(FW_LOOP) $(FW_DIR)/main_host.c $(FW_LAW_SRC) $(FW_GEN)/heli3dof_f32.h
+$(FW_BUILD)/host/pil_float_san: $(FW_LOOP) $(FW_DIR)/main_host.c $(FW_SAN_SRC) $(FW_GEN)/heli3dof_f32.h
 	@mkdir -p $(@D)
 	$(FW_HOSTCC) -std=c11 -O1 -g -Wall -Wextra $(FW_SAN) -I$(FW_DIR) -I$(FW_GEN) \
-	    $(FW_DIR)/loop.c $(FW_DIR)/main_host.c $(FW_LAW_SRC) -lm -o $@
+	    $(FW_DIR)/loop.c $(FW_DIR)/main_host.c $(FW_SAN_SRC) -lm -o $@
 
 # QEMU's exit status does not reach the host reliably: pil_compare.py judges
 # the run by what it printed (DONE, sample count, status) and reports the

@@ -80,9 +80,11 @@ int pil_run(void)
         if (k < PIL_STEPS)
             status |= rk4_step(x, u);
     }
-    /* flat outputs psib = psi - eps sin(phi), thb = theta + eps cos(phi) (Eq. 11) */
-    const real e_psib = x[0] - P[0] * R_SIN(x[4]) - ref[0];
-    const real e_thb = x[2] + P[0] * R_COS(x[4]) - ref[5];
+    /* flat outputs (psib, psib', thb, thb') of Eqs. 11-12, generated */
+    real y[4];
+    status |= PIL_FLAT_OUTPUTS(x, P, y);
+    const real e_psib = y[0] - ref[0];
+    const real e_thb = y[2] - ref[5];
     printf("FINAL %.9e %.9e %d\n", (double)e_psib, (double)e_thb, status);
     printf("DONE\n");
     fflush(stdout);

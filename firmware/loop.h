@@ -19,6 +19,7 @@ typedef double real;
 #define R_COS cos
 #define PIL_CONTROLLER heli3dof_controller
 #define PIL_PLANT heli3dof_plant
+#define PIL_FLAT_OUTPUTS heli3dof_flat_outputs
 #define PIL_PRECISION "double"
 #else
 #include "heli3dof_f32.h"
@@ -28,6 +29,7 @@ typedef float real;
 #define R_COS cosf
 #define PIL_CONTROLLER heli3dof_f32_controller
 #define PIL_PLANT heli3dof_f32_plant
+#define PIL_FLAT_OUTPUTS heli3dof_f32_flat_outputs
 #define PIL_PRECISION "float"
 #endif
 
