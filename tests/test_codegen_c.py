@@ -14,14 +14,14 @@ import pytest
 import generated as gen
 from tests.conftest import REPO
 from tests.reference import ref_numpy as rn
-from tests.reference.cbuild import BASE_FLAGS, build_shared, load_reference
+from tests.reference.cbuild import BASE_FLAGS, STRICT_FLOAT, build_shared, call_c, load_reference
+from tests.reference.compare import assert_close, rel_err
 from tests.reference.sampling import random_inputs
 
 N = 10_000
 CDIR = REPO / "generated" / "c"
 DOUBLE_SOURCES = sorted(p for p in CDIR.glob("heli3dof_*.c") if not p.name.startswith("heli3dof_f32_"))
 FLOAT_SOURCES = sorted(CDIR.glob("heli3dof_f32_*.c"))
-STRICT_FLOAT = ("-Wdouble-promotion", "-Wfloat-conversion")
 OBJ_FLAGS = tuple(f for f in BASE_FLAGS if f != "-shared")  # -std=c99 -O2 -fPIC -Wall ... -c
 
 # name -> (input sizes, output size)
@@ -62,10 +62,7 @@ def build(tmp_path_factory):
     out = tmp_path_factory.mktemp("codegen_c")
     dbl = declare(build_shared(DOUBLE_SOURCES, out / "libheli3dof.so"), "heli3dof_")
     flt = declare(build_shared(FLOAT_SOURCES, out / "libheli3dof_f32.so", STRICT_FLOAT), "heli3dof_f32_")
-    ref = load_reference(out, STRICT_FLOAT)
-    for name in ("ref_controller", "ref_plant", "ref_f32_controller", "ref_f32_plant"):
-        getattr(ref, name).argtypes = [ctypes.c_void_p] * 4
-    return dict(dbl=dbl, flt=flt, ref=ref)
+    return dict(dbl=dbl, flt=flt, ref=load_reference(out, STRICT_FLOAT))
 
 
 @pytest.fixture(scope="module")
@@ -80,35 +77,6 @@ def objects(tmp_path_factory):
         res = subprocess.run(cmd, capture_output=True, text=True, check=False)
         objs[src.name] = (obj, res)
     return objs
-
-
-def call_c(fn, nout, *inputs, dtype=np.float64):
-    """Calls a C function row by row; returns (outputs (N, nout), status (N,)).
-
-    Outputs are pre-filled with NaN so that an output the function fails to write is caught.
-    """
-    rows = [np.atleast_2d(np.asarray(a, dtype=dtype)) for a in inputs]
-    n = max(r.shape[0] for r in rows)
-    rows = [np.ascontiguousarray(np.broadcast_to(r, (n, r.shape[1]))) for r in rows]
-    out = np.full((n, nout), np.nan, dtype=dtype)
-    status = np.empty(n, dtype=np.int64)
-    size = np.dtype(dtype).itemsize
-    bases = [(r.ctypes.data, r.shape[1] * size) for r in rows] + [(out.ctypes.data, nout * size)]
-    for i in range(n):
-        status[i] = fn(*[base + i * stride for base, stride in bases])
-    return out, status
-
-
-def rel_err(got, ref):
-    got, ref = np.asarray(got, float), np.asarray(ref, float)
-    return np.abs(got - ref) / np.maximum(1.0, np.abs(ref))
-
-
-def assert_close(got, ref, tol):
-    assert np.all(np.isfinite(got))
-    err = rel_err(got, ref)
-    assert err.max() <= tol, f"max relative error {err.max():.3g} > {tol:g}"
-    return err.max()
 
 
 @pytest.fixture(scope="module")

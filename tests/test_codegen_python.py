@@ -16,6 +16,7 @@ from hypothesis import strategies as st
 import generated as gen
 from tests.conftest import REPO
 from tests.reference import ref_numpy as rn
+from tests.reference.compare import assert_close
 from tests.reference.sampling import random_inputs
 
 N = 10_000
@@ -39,19 +40,6 @@ TOL = 1e-12
 # singular batch below, <= 1e-11 over 1e5 random states with arbitrary phi and
 # thb_c'' + Om2 down to -7).
 TOL_GUARDED = 1e-9
-
-
-def rel_err(got, ref):
-    """Entry-wise |got - ref| / max(1, |ref|)."""
-    got, ref = np.asarray(got, float), np.asarray(ref, float)
-    return np.abs(got - ref) / np.maximum(1.0, np.abs(ref))
-
-
-def assert_close(got, ref, tol=TOL):
-    assert got.shape == ref.shape
-    err = rel_err(got, ref)
-    assert np.all(np.isfinite(got)), "non-finite entries in the generated result"
-    assert err.max() <= tol, f"max relative error {err.max():.3g} > {tol:g} at {np.unravel_index(err.argmax(), err.shape)}"
 
 
 @pytest.fixture(scope="module")
@@ -87,7 +75,7 @@ def test_matches_reference_at_random_states(name, data):
     args = args_of(name, data)
     got = getattr(gen, name)(*args)
     assert got.shape == (N, FUNCS[name][1])
-    assert_close(got, getattr(rn, name)(*args))
+    assert_close(got, getattr(rn, name)(*args), TOL)
     assert np.all(getattr(gen, f"{name}_status")(*args) == gen.OK)
 
 
@@ -118,7 +106,7 @@ def test_single_vector_and_batched_shapes(name, data):
     tiled = fn(*args[:-1], np.tile(p0, (n, 1)))
     assert bcast.shape == tiled.shape == (n, m)
     np.testing.assert_array_equal(bcast, tiled)
-    assert_close(bcast, getattr(rn, name)(*args[:-1], p0))
+    assert_close(bcast, getattr(rn, name)(*args[:-1], p0), TOL)
     # lists are accepted like arrays
     np.testing.assert_array_equal(fn(*[a[0].tolist() for a in args]), batch[0])
 
@@ -127,7 +115,7 @@ def test_controller_mixed_single_and_batched_arguments(data):
     x, ref, p = data["x"][:5], data["ref"][:5], data["p"][:5]
     got = gen.controller(x[0], ref, p)  # x (6,) broadcast against (5, 10) and (5, 9)
     assert got.shape == (5, 2)
-    assert_close(got, rn.controller(np.tile(x[0], (5, 1)), ref, p))
+    assert_close(got, rn.controller(np.tile(x[0], (5, 1)), ref, p), TOL)
 
 
 # ---------------------------------------------------------------- argument errors

@@ -1,15 +1,14 @@
 """Self-check of the hand-written references: NumPy (ref_numpy) against C (ref_controller.c)."""
-import ctypes
 
 import numpy as np
 import pytest
 
 from tests.reference import ref_numpy as rn
-from tests.reference.cbuild import load_reference
+from tests.reference.cbuild import STRICT_FLOAT, call_c, load_reference
+from tests.reference.compare import assert_close
 from tests.reference.sampling import random_inputs
 
 N = 10_000
-STRICT_FLOAT = ("-Wdouble-promotion", "-Wfloat-conversion")
 
 
 @pytest.fixture(scope="module")
@@ -17,28 +16,11 @@ def lib(tmp_path_factory):
     return load_reference(tmp_path_factory.mktemp("ref_c"), STRICT_FLOAT)
 
 
-def call_c(fn, nout, *inputs, dtype=np.float64):
-    """Calls a C reference function row by row; returns (outputs (N, nout), status (N,))."""
-    ctype = ctypes.c_double if dtype == np.float64 else ctypes.c_float
-    rows = [np.ascontiguousarray(np.atleast_2d(a), dtype=dtype) for a in inputs]
-    out = np.zeros((rows[0].shape[0], nout), dtype=dtype)
-    status = np.zeros(rows[0].shape[0], dtype=np.int64)
-    for i in range(out.shape[0]):
-        args = [r[i].ctypes.data_as(ctypes.POINTER(ctype)) for r in rows]
-        status[i] = fn(*args, out[i].ctypes.data_as(ctypes.POINTER(ctype)))
-    return out, status
-
-
-def assert_rel_close(a, b, tol):
-    err = np.abs(a - b) / np.maximum(1.0, np.abs(b))
-    assert err.max() <= tol, f"max relative error {err.max():.3g} > {tol:g}"
-
-
 def test_controller_numpy_matches_c(lib):
     x, ref, p = random_inputs(np.random.default_rng(0), N)
     u_c, st_c = call_c(lib.ref_controller, 2, x, ref, p)
     assert (st_c == 0).all() and (rn.controller_status(x, ref, p) == 0).all()
-    assert_rel_close(rn.controller(x, ref, p), u_c, 1e-12)
+    assert_close(rn.controller(x, ref, p), u_c, 1e-12)
 
 
 def test_plant_numpy_matches_c(lib):
@@ -47,7 +29,7 @@ def test_plant_numpy_matches_c(lib):
     u = rng.uniform(-20.0, 20.0, (N, 2))
     xd_c, st_c = call_c(lib.ref_plant, 6, x, u, p)
     assert (st_c == 0).all()
-    assert_rel_close(rn.plant(x, u, p), xd_c, 1e-12)
+    assert_close(rn.plant(x, u, p), xd_c, 1e-12)
 
 
 def test_float_versions_track_double(lib):
@@ -55,10 +37,10 @@ def test_float_versions_track_double(lib):
     u, _ = call_c(lib.ref_controller, 2, x, ref, p)
     u32, st32 = call_c(lib.ref_f32_controller, 2, x, ref, p, dtype=np.float32)
     assert (st32 == 0).all()
-    assert_rel_close(u32.astype(float), u, 2e-4)
+    assert_close(u32.astype(float), u, 2e-4)
     xd, _ = call_c(lib.ref_plant, 6, x, u, p)
     xd32, _ = call_c(lib.ref_f32_plant, 6, x, u, p, dtype=np.float32)
-    assert_rel_close(xd32.astype(float), xd, 1e-5)
+    assert_close(xd32.astype(float), xd, 1e-5)
 
 
 def _case(**changes):
@@ -86,7 +68,7 @@ def test_status_bits(lib, case, expected):
     if expected & (1 | 8 | 16):
         assert (u_c == 0).all() and (u_np == 0).all()
     else:
-        assert_rel_close(u_np, u_c[0], 1e-12)
+        assert_close(u_np, u_c[0], 1e-12)
 
 
 def test_controller_hover_equilibrium(lib):

@@ -4,12 +4,18 @@ import subprocess
 from collections.abc import Sequence
 from pathlib import Path
 
+import numpy as np
+
 BASE_FLAGS = ("-std=c99", "-O2", "-shared", "-fPIC", "-Wall", "-Wextra", "-Werror", "-pedantic")
 REFERENCE_C = Path(__file__).with_name("ref_controller.c")
 
 
 class CBuildError(RuntimeError):
     """gcc is missing or failed; the message holds the command and its output."""
+
+
+#: Flags under which single-precision sources must build warning-free.
+STRICT_FLOAT = ("-Wdouble-promotion", "-Wfloat-conversion")
 
 
 def build_shared(sources: list[Path], out: Path, extra_flags: Sequence[str] = ()) -> ctypes.CDLL:
@@ -38,11 +44,29 @@ def build_shared(sources: list[Path], out: Path, extra_flags: Sequence[str] = ()
 
 
 def load_reference(out_dir: Path, extra_flags: Sequence[str] = ()) -> ctypes.CDLL:
-    """Builds tests/reference/ref_controller.c into out_dir and declares its signatures."""
+    """Builds tests/reference/ref_controller.c into out_dir and declares its signatures.
+
+    Arguments are raw addresses (``c_void_p``), as :func:`call_c` passes them.
+    """
     lib = build_shared([REFERENCE_C], Path(out_dir) / "libref_controller.so", extra_flags)
-    dbl, flt = ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_float)
-    for name, ptr in (("ref_controller", dbl), ("ref_plant", dbl),
-                      ("ref_f32_controller", flt), ("ref_f32_plant", flt)):
+    for name in ("ref_controller", "ref_plant", "ref_f32_controller", "ref_f32_plant"):
         fn = getattr(lib, name)
-        fn.argtypes, fn.restype = [ptr] * 4, ctypes.c_int
+        fn.argtypes, fn.restype = [ctypes.c_void_p] * 4, ctypes.c_int
     return lib
+
+
+def call_c(fn, nout, *inputs, dtype=np.float64):
+    """Calls a C function row by row; returns (outputs (N, nout), status (N,)).
+
+    Outputs are pre-filled with NaN so that an output the function fails to write is caught.
+    """
+    rows = [np.atleast_2d(np.asarray(a, dtype=dtype)) for a in inputs]
+    n = max(r.shape[0] for r in rows)
+    rows = [np.ascontiguousarray(np.broadcast_to(r, (n, r.shape[1]))) for r in rows]
+    out = np.full((n, nout), np.nan, dtype=dtype)
+    status = np.empty(n, dtype=np.int64)
+    size = np.dtype(dtype).itemsize
+    bases = [(r.ctypes.data, r.shape[1] * size) for r in rows] + [(out.ctypes.data, nout * size)]
+    for i in range(n):
+        status[i] = fn(*[base + i * stride for base, stride in bases])
+    return out, status
