@@ -52,12 +52,39 @@ def _prepare(fname, args):
     return arrays, rows, batched
 
 
-def _finite_rows(arrays):
-    """Row mask: True where every argument's row is finite."""
-    ok = np.ones(max(a.shape[0] for a in arrays), dtype=bool)
+def _evaluate(kernel, fname, args, param_rule):
+    """Validate, run ``kernel`` and raise ``ValueError`` for what C reports as a status."""
+    names = [name for name, _, _ in args]
+    arrays, rows, batched = _prepare(fname, args)
+    for a, name in zip(arrays, names):
+        bad = np.argwhere(~np.isfinite(a))
+        if bad.size:
+            raise ValueError(f"{fname}: argument '{name}' has a non-finite entry at "
+                             f"(row, index) {tuple(int(v) for v in bad[0])}")
+    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
+        out, flags = kernel(*arrays, rows)
+    if param_rule and np.any(flags.astype(int) & E_PARAM):
+        raise ValueError(f"{fname}: invalid parameter: {param_rule}")
+    if not np.all(np.isfinite(out)):
+        raise ValueError(f"{fname}: result overflowed (inputs too large) at rows "
+                         f"{np.flatnonzero(~np.all(np.isfinite(out), axis=1))[:5].tolist()}")
+    return out if batched else out[0]
+
+
+def _status(kernel, fname, args):
+    """The C status bits per row, computed like the C wrapper does."""
+    arrays, rows, batched = _prepare(fname, args)
+    finite = np.ones(rows, dtype=bool)
     for a in arrays:
-        ok &= np.all(np.isfinite(a), axis=1)
-    return ok
+        finite &= np.all(np.isfinite(a), axis=1)
+    with np.errstate(all="ignore"):
+        out, flags = kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
+    status = flags.astype(int)
+    status = np.where(status & E_PARAM, E_PARAM, status)
+    overflow = ~np.all(np.isfinite(out), axis=1) & (status != E_PARAM)
+    status = np.where(overflow, status | E_OVERFLOW, status)
+    status = np.where(finite, status, E_NONFINITE)
+    return status if batched else int(status[0])
 
 
 def _controller_kernel(x, ref, p, rows):
@@ -192,37 +219,14 @@ def controller(x, ref, p):
         u, (2,) or (N, 2): u_s, u_d.
 
     Raises:
-        ValueError: Wrong shape, non-finite entry, p[2] (eps1) must be > 0, or a result that overflowed.
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (p[2] (eps1) must be > 0) or an overflowed result.
     """
-    names = ("x", "ref", "p", )
-    arrays, rows, batched = _prepare("controller", zip(names, (x, ref, p), (6, 10, 9, )))
-    for a, name in zip(arrays, names):
-        bad = np.argwhere(~np.isfinite(a))
-        if bad.size:
-            raise ValueError(f"controller: argument '{name}' has a non-finite entry at "
-                             f"(row, index) {tuple(int(v) for v in bad[0])}")
-    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
-        out, flags = _controller_kernel(*arrays, rows)
-    if np.any(flags.astype(int) & E_PARAM):
-        raise ValueError("controller: invalid parameter: p[2] (eps1) must be > 0")
-    if not np.all(np.isfinite(out)):
-        raise ValueError("controller: result overflowed (inputs too large) at rows "
-                         f"{np.flatnonzero(~np.all(np.isfinite(out), axis=1))[:5].tolist()}")
-    return out if batched else out[0]
+    return _evaluate(_controller_kernel, "controller", (("x", x, 6), ("ref", ref, 10), ("p", p, 9)), "p[2] (eps1) must be > 0")
 
 
 def controller_status(x, ref, p):
     """C status bits of :func:`controller` per row (int array, or int for one vector)."""
-    names = ("x", "ref", "p", )
-    arrays, rows, batched = _prepare("controller_status", zip(names, (x, ref, p), (6, 10, 9, )))
-    finite = _finite_rows(arrays)
-    with np.errstate(all="ignore"):
-        out, flags = _controller_kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
-    status = flags.astype(int)
-    status = np.where(status & E_PARAM, E_PARAM, status)
-    status = np.where(~np.all(np.isfinite(out), axis=1) & (status != E_PARAM), status | E_OVERFLOW, status)
-    status = np.where(finite, status, E_NONFINITE)
-    return status if batched else int(status[0])
+    return _status(_controller_kernel, "controller_status", (("x", x, 6), ("ref", ref, 10), ("p", p, 9)))
 
 
 def _plant_kernel(x, u, p, rows):
@@ -269,35 +273,14 @@ def plant(x, u, p):
         xdot, (6,) or (N, 6): d_psi, d_psi_dot, d_theta, d_theta_dot, d_phi, d_phi_dot.
 
     Raises:
-        ValueError: Wrong shape, non-finite entry, or a result that overflowed.
+        ValueError: A wrong shape, a non-finite entry or an overflowed result.
     """
-    names = ("x", "u", "p", )
-    arrays, rows, batched = _prepare("plant", zip(names, (x, u, p), (6, 2, 9, )))
-    for a, name in zip(arrays, names):
-        bad = np.argwhere(~np.isfinite(a))
-        if bad.size:
-            raise ValueError(f"plant: argument '{name}' has a non-finite entry at "
-                             f"(row, index) {tuple(int(v) for v in bad[0])}")
-    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
-        out, flags = _plant_kernel(*arrays, rows)
-    if not np.all(np.isfinite(out)):
-        raise ValueError("plant: result overflowed (inputs too large) at rows "
-                         f"{np.flatnonzero(~np.all(np.isfinite(out), axis=1))[:5].tolist()}")
-    return out if batched else out[0]
+    return _evaluate(_plant_kernel, "plant", (("x", x, 6), ("u", u, 2), ("p", p, 9)), None)
 
 
 def plant_status(x, u, p):
     """C status bits of :func:`plant` per row (int array, or int for one vector)."""
-    names = ("x", "u", "p", )
-    arrays, rows, batched = _prepare("plant_status", zip(names, (x, u, p), (6, 2, 9, )))
-    finite = _finite_rows(arrays)
-    with np.errstate(all="ignore"):
-        out, flags = _plant_kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
-    status = flags.astype(int)
-    status = np.where(status & E_PARAM, E_PARAM, status)
-    status = np.where(~np.all(np.isfinite(out), axis=1) & (status != E_PARAM), status | E_OVERFLOW, status)
-    status = np.where(finite, status, E_NONFINITE)
-    return status if batched else int(status[0])
+    return _status(_plant_kernel, "plant_status", (("x", x, 6), ("u", u, 2), ("p", p, 9)))
 
 
 def _flat_outputs_kernel(x, p, rows):
@@ -341,35 +324,14 @@ def flat_outputs(x, p):
         y, (4,) or (N, 4): psib, psib_dot, thb, thb_dot.
 
     Raises:
-        ValueError: Wrong shape, non-finite entry, or a result that overflowed.
+        ValueError: A wrong shape, a non-finite entry or an overflowed result.
     """
-    names = ("x", "p", )
-    arrays, rows, batched = _prepare("flat_outputs", zip(names, (x, p), (6, 9, )))
-    for a, name in zip(arrays, names):
-        bad = np.argwhere(~np.isfinite(a))
-        if bad.size:
-            raise ValueError(f"flat_outputs: argument '{name}' has a non-finite entry at "
-                             f"(row, index) {tuple(int(v) for v in bad[0])}")
-    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
-        out, flags = _flat_outputs_kernel(*arrays, rows)
-    if not np.all(np.isfinite(out)):
-        raise ValueError("flat_outputs: result overflowed (inputs too large) at rows "
-                         f"{np.flatnonzero(~np.all(np.isfinite(out), axis=1))[:5].tolist()}")
-    return out if batched else out[0]
+    return _evaluate(_flat_outputs_kernel, "flat_outputs", (("x", x, 6), ("p", p, 9)), None)
 
 
 def flat_outputs_status(x, p):
     """C status bits of :func:`flat_outputs` per row (int array, or int for one vector)."""
-    names = ("x", "p", )
-    arrays, rows, batched = _prepare("flat_outputs_status", zip(names, (x, p), (6, 9, )))
-    finite = _finite_rows(arrays)
-    with np.errstate(all="ignore"):
-        out, flags = _flat_outputs_kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
-    status = flags.astype(int)
-    status = np.where(status & E_PARAM, E_PARAM, status)
-    status = np.where(~np.all(np.isfinite(out), axis=1) & (status != E_PARAM), status | E_OVERFLOW, status)
-    status = np.where(finite, status, E_NONFINITE)
-    return status if batched else int(status[0])
+    return _status(_flat_outputs_kernel, "flat_outputs_status", (("x", x, 6), ("p", p, 9)))
 
 
 def _normal_form_kernel(x, cmd, p, rows):
@@ -427,37 +389,14 @@ def normal_form(x, cmd, p):
         z, (6,) or (N, 6): e1, e2, e3, e4, eta1, eta2.
 
     Raises:
-        ValueError: Wrong shape, non-finite entry, p[0] (epsilon) must be nonzero, or a result that overflowed.
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (p[0] (epsilon) must be nonzero) or an overflowed result.
     """
-    names = ("x", "cmd", "p", )
-    arrays, rows, batched = _prepare("normal_form", zip(names, (x, cmd, p), (6, 6, 9, )))
-    for a, name in zip(arrays, names):
-        bad = np.argwhere(~np.isfinite(a))
-        if bad.size:
-            raise ValueError(f"normal_form: argument '{name}' has a non-finite entry at "
-                             f"(row, index) {tuple(int(v) for v in bad[0])}")
-    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
-        out, flags = _normal_form_kernel(*arrays, rows)
-    if np.any(flags.astype(int) & E_PARAM):
-        raise ValueError("normal_form: invalid parameter: p[0] (epsilon) must be nonzero")
-    if not np.all(np.isfinite(out)):
-        raise ValueError("normal_form: result overflowed (inputs too large) at rows "
-                         f"{np.flatnonzero(~np.all(np.isfinite(out), axis=1))[:5].tolist()}")
-    return out if batched else out[0]
+    return _evaluate(_normal_form_kernel, "normal_form", (("x", x, 6), ("cmd", cmd, 6), ("p", p, 9)), "p[0] (epsilon) must be nonzero")
 
 
 def normal_form_status(x, cmd, p):
     """C status bits of :func:`normal_form` per row (int array, or int for one vector)."""
-    names = ("x", "cmd", "p", )
-    arrays, rows, batched = _prepare("normal_form_status", zip(names, (x, cmd, p), (6, 6, 9, )))
-    finite = _finite_rows(arrays)
-    with np.errstate(all="ignore"):
-        out, flags = _normal_form_kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
-    status = flags.astype(int)
-    status = np.where(status & E_PARAM, E_PARAM, status)
-    status = np.where(~np.all(np.isfinite(out), axis=1) & (status != E_PARAM), status | E_OVERFLOW, status)
-    status = np.where(finite, status, E_NONFINITE)
-    return status if batched else int(status[0])
+    return _status(_normal_form_kernel, "normal_form_status", (("x", x, 6), ("cmd", cmd, 6), ("p", p, 9)))
 
 
 def _baseline_kernel(x, cmd, p, rows):
@@ -540,34 +479,11 @@ def baseline(x, cmd, p):
         u, (2,) or (N, 2): u_s, u_d.
 
     Raises:
-        ValueError: Wrong shape, non-finite entry, p[0] (epsilon) must be nonzero and p[2] (eps1) > 0, or a result that overflowed.
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (p[0] (epsilon) must be nonzero and p[2] (eps1) > 0) or an overflowed result.
     """
-    names = ("x", "cmd", "p", )
-    arrays, rows, batched = _prepare("baseline", zip(names, (x, cmd, p), (6, 6, 9, )))
-    for a, name in zip(arrays, names):
-        bad = np.argwhere(~np.isfinite(a))
-        if bad.size:
-            raise ValueError(f"baseline: argument '{name}' has a non-finite entry at "
-                             f"(row, index) {tuple(int(v) for v in bad[0])}")
-    with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
-        out, flags = _baseline_kernel(*arrays, rows)
-    if np.any(flags.astype(int) & E_PARAM):
-        raise ValueError("baseline: invalid parameter: p[0] (epsilon) must be nonzero and p[2] (eps1) > 0")
-    if not np.all(np.isfinite(out)):
-        raise ValueError("baseline: result overflowed (inputs too large) at rows "
-                         f"{np.flatnonzero(~np.all(np.isfinite(out), axis=1))[:5].tolist()}")
-    return out if batched else out[0]
+    return _evaluate(_baseline_kernel, "baseline", (("x", x, 6), ("cmd", cmd, 6), ("p", p, 9)), "p[0] (epsilon) must be nonzero and p[2] (eps1) > 0")
 
 
 def baseline_status(x, cmd, p):
     """C status bits of :func:`baseline` per row (int array, or int for one vector)."""
-    names = ("x", "cmd", "p", )
-    arrays, rows, batched = _prepare("baseline_status", zip(names, (x, cmd, p), (6, 6, 9, )))
-    finite = _finite_rows(arrays)
-    with np.errstate(all="ignore"):
-        out, flags = _baseline_kernel(*[np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
-    status = flags.astype(int)
-    status = np.where(status & E_PARAM, E_PARAM, status)
-    status = np.where(~np.all(np.isfinite(out), axis=1) & (status != E_PARAM), status | E_OVERFLOW, status)
-    status = np.where(finite, status, E_NONFINITE)
-    return status if batched else int(status[0])
+    return _status(_baseline_kernel, "baseline_status", (("x", x, 6), ("cmd", cmd, 6), ("p", p, 9)))
