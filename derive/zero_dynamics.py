@@ -16,7 +16,7 @@ import sympy as sp
 from derive.calculus import lie, merge, simplify
 from derive.model import Plant
 from derive.normal_form import E_SYMS, ETA_SYMS, NormalForm
-from derive.symbols import EPS, OMEGA2, PSI_C, THETA_C, V1, V2
+from derive.symbols import EPS, PSI_C, THETA_C, V1, V2
 
 
 @dataclass(frozen=True)
@@ -38,15 +38,24 @@ class ZeroDynamics:
     classification: dict[str, str]
 
 
-def _classify(eigs: tuple[sp.Expr, ...]) -> str:
-    """Name the planar equilibrium type from two eigenvalues."""
-    re = [sp.re(l) for l in eigs]
-    im = [sp.im(l) for l in eigs]
-    if all(i == 0 for i in im) and sp.Mul(*re).is_negative:
-        return "saddle (real eigenvalues of opposite sign): unstable"
-    if all(r == 0 for r in re) and any(i != 0 for i in im):
-        return "center (eigenvalues on the j-omega axis): not asymptotically stable"
-    return "undetermined"
+SADDLE = "saddle (real eigenvalues of opposite sign): unstable"
+CENTER = "center (eigenvalues on the j-omega axis): not asymptotically stable"
+
+
+def _classify(jac: sp.Matrix) -> str:
+    """Planar equilibrium type of a linearization with zero trace (a conservative field).
+
+    ``det < 0``: saddle; ``det > 0``: centre. Where the sign of ``det`` depends on the
+    parameters, the condition is stated.
+    """
+    if sp.simplify(jac.trace()) != 0:
+        return "undetermined (nonzero trace)"
+    det = sp.simplify(jac.det())
+    if det.is_negative:
+        return SADDLE
+    if det.is_positive:
+        return CENTER
+    return f"{SADDLE} where {sp.simplify(-det)} > 0, {CENTER} where it is < 0"
 
 
 def derive_zero_dynamics(nf: NormalForm) -> ZeroDynamics:
@@ -57,13 +66,17 @@ def derive_zero_dynamics(nf: NormalForm) -> ZeroDynamics:
     jac = sp.Matrix([[sp.diff(field[a], b) for b in ETA_SYMS] for a in ETA_SYMS])
     jac = jac.subs({s: 0 for s in ETA_SYMS})
     eigs = tuple(jac.eigenvals(multiple=True))
+    others = {p: sp.Symbol(str(p), positive=True) for p in nf_parameters(jac) - {EPS}}
     cases = {}
     for label, sign in ((r"\epsilon > 0", 1), (r"\epsilon < 0", -1)):
-        pos = sp.Symbol("a", positive=True)
-        om = sp.Symbol("W", positive=True)     # Omega^2 > 0: gravity pulls down
-        cases[label] = _classify(tuple(sp.simplify(l.subs({EPS: sign * pos, OMEGA2: om}))
-                                       for l in eigs))
+        eps = sp.Symbol("epsilon", positive=True)            # Omega^2 > 0: gravity pulls down
+        cases[label] = _classify(jac.subs({**others, EPS: sign * eps}))
     return ZeroDynamics(field, eta1_dd, jac, eigs, cases)
+
+
+def nf_parameters(expr: sp.Basic) -> set[sp.Symbol]:
+    """Free symbols of ``expr`` other than the normal-form coordinates."""
+    return set(expr.free_symbols) - set(ETA_SYMS) - set(E_SYMS)
 
 
 @dataclass(frozen=True)

@@ -88,9 +88,10 @@ def test_zero_dynamics(case):
     assert_same(d.zd.eta1_dd, H.zero_dynamics(variant))                      # Eq. 10
     lam = sp.sqrt(H.gravity(variant) / EPS)
     assert_same(sorted(d.zd.eigenvalues, key=str), sorted((lam, -lam), key=str))
-    if not variant:
-        assert d.zd.classification[r"\epsilon > 0"].startswith("saddle")
-        assert d.zd.classification[r"\epsilon < 0"].startswith("center")
+    assert d.zd.classification[r"\epsilon > 0"].startswith("saddle")
+    assert d.zd.classification[r"\epsilon < 0"].startswith("center")
+    # With roll stiffness the saddle needs Omega^2 > epsilon omega^2: the condition is stated.
+    assert ("where" in d.zd.classification[r"\epsilon > 0"]) == variant
 
 
 def test_epsilon_zero_has_no_zero_dynamics(case):
