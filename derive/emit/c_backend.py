@@ -12,7 +12,6 @@ import casadi as ca
 from derive.emit.functions import A_MIN, COS_PHI_MIN, STATUS, STATUS_DOC, FunctionSpec
 from derive.emit.printers import c_float_literal, c_float_printer, render
 from derive.emit.render import render_template
-from derive.symbols import plain_name
 
 #: The two C configs: type, name prefix, header and literal style.
 C_CONFIGS = {
@@ -28,12 +27,8 @@ def _signature(spec: FunctionSpec, cfg: dict) -> dict:
     bits = sorted({b for b, _ in spec.flags})
     names = {v: k for k, v in STATUS.items()}
     statuses = ["E_NULL", "E_NONFINITE"] + [names[b] for b in bits] + ["E_OVERFLOW"]
-    return {"name": cfg["prefix"] + spec.name, "summary": spec.summary,
-            "statuses": [f"HELI3DOF_{s}" for s in statuses],
-            "inputs": [{"name": n, "size": len(s), "entries": [plain_name(v) for v in s]}
-                       for n, s in spec.inputs],
-            "output": {"name": spec.output[0], "size": len(spec.output[1]),
-                       "entries": list(spec.output[1])}}
+    return {**spec.describe(), "name": cfg["prefix"] + spec.name,
+            "statuses": [f"HELI3DOF_{s}" for s in statuses]}
 
 
 def _casadi_core(f: ca.Function, core: str) -> tuple[str, dict]:
@@ -64,8 +59,7 @@ def emit_c(specs: list[FunctionSpec], functions: list[ca.Function]) -> dict[str,
                 core, sizes = _casadi_core(f, sig["name"] + "_casadi")
                 body = {"casadi": core, "sizes": sizes, "core": sig["name"] + "_casadi"}
             else:
-                names = [n for n, _ in spec.inputs]
-                lines, slots = render(f, c_float_printer(names, "res_"))
+                lines, slots = render(f, c_float_printer(spec.arg_names, "res_"))
                 body = {"lines": lines, "slots": slots}
             files[f"c/{sig['name']}.c"] = render_template(
                 "c_function.c.j2", fn=sig, body=body, **common)

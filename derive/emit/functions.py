@@ -17,7 +17,7 @@ from derive.emit.translate import CopySign, to_casadi
 from derive.model import Plant
 from derive.normal_form import NormalForm
 from derive.flat_outputs import FlatOutputs
-from derive.symbols import EPS, EPS1, K, PSI_C, THB_C, THETA_C, V1, V2
+from derive.symbols import EPS, EPS1, K, PSI_C, THB_C, THETA_C, V1, V2, plain_name
 
 #: Status bits, shared by every backend (C macros HELI3DOF_E_*, Python constants).
 STATUS = {"OK": 0, "E_NONFINITE": 1, "E_COS_PHI": 2, "E_THRUST": 4, "E_PARAM": 8,
@@ -62,6 +62,19 @@ class FunctionSpec:
     result: tuple[sp.Expr, ...]
     flags: tuple[tuple[int, sp.Basic], ...] = ()
     param_rule: str = ""
+
+    @property
+    def arg_names(self) -> list[str]:
+        """Argument names in call order."""
+        return [n for n, _ in self.inputs]
+
+    def describe(self) -> dict:
+        """Names, sizes and entry names of the arguments: what every backend's template needs."""
+        return {"name": self.name, "summary": self.summary, "param_rule": self.param_rule,
+                "inputs": [{"name": n, "size": len(s), "entries": [plain_name(v) for v in s]}
+                           for n, s in self.inputs],
+                "output": {"name": self.output[0], "size": len(self.output[1]),
+                           "entries": list(self.output[1])}}
 
     def to_casadi(self) -> ca.Function:
         """``name(inputs...) -> (result, flags)`` as a CasADi SX function with CSE."""

@@ -10,7 +10,6 @@ import casadi as ca
 from derive.emit.functions import A_MIN, COS_PHI_MIN, STATUS, FunctionSpec
 from derive.emit.printers import numpy_printer, render
 from derive.emit.render import render_template
-from derive.symbols import plain_name
 
 
 def emit_python(specs: list[FunctionSpec], functions: list[ca.Function],
@@ -22,16 +21,8 @@ def emit_python(specs: list[FunctionSpec], functions: list[ca.Function],
         functions: Their CasADi form, same order.
         defaults: Plant parameters of the documented lab helicopter (derive.physical).
     """
-    fns = []
-    for spec, f in zip(specs, functions):
-        names = [n for n, _ in spec.inputs]
-        lines, _ = render(f, numpy_printer(names))
-        fns.append({"name": spec.name, "summary": spec.summary, "lines": lines,
-                    "inputs": [{"name": n, "size": len(s), "entries": [plain_name(v) for v in s]}
-                               for n, s in spec.inputs],
-                    "output": {"name": spec.output[0], "size": len(spec.output[1]),
-                               "entries": list(spec.output[1])},
-                    "param_rule": spec.param_rule})
+    fns = [{**spec.describe(), "lines": render(f, numpy_printer(spec.arg_names))[0]}
+           for spec, f in zip(specs, functions)]
     text = render_template("python_module.py.j2", functions=fns, status=STATUS,
                            cos_phi_min=repr(COS_PHI_MIN), a_min=repr(A_MIN),
                            defaults={k: repr(v) for k, v in sorted(defaults.items())})
