@@ -4,6 +4,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import sympy as sp
+from sympy.polys.polyerrors import ExactQuotientFailed
+from sympy.polys.rings import sring
 
 Field = Mapping[sp.Symbol, sp.Expr]
 
@@ -79,12 +81,62 @@ def at_angle(expr: sp.Expr, angle: sp.Symbol, tan_value: sp.Expr) -> sp.Expr:
     Trigonometric functions of ``angle`` become rational functions of
     ``T = tan_value`` and ``R = sqrt(1 + T^2)``; ``R^2 = 1 + T^2`` is then
     reduced away, which is far cheaper than ``trigsimp`` on nested ``atan``.
+    The algebra runs on sparse polynomials (numerator and denominator apart,
+    ``T = P/Q`` substituted by homogenizing, common factors removed by exact
+    division through the factors of the denominator); the result is the same
+    rational function, so its ``factor`` form is the one of a plain ``cancel``.
     """
     t, r = sp.Dummy("T", real=True), sp.Dummy("R", positive=True)
     e = sp.expand_trig(expr).subs({sp.tan(angle): t, sp.sin(angle): t / r, sp.cos(angle): 1 / r})
-    num, den = sp.fraction(sp.cancel(e))
-    rel = r**2 - 1 - t**2
-    num, den = (sp.rem(sp.Poly(p, r), sp.Poly(rel, r)).as_expr() for p in (num, den))
-    if (num / den).has(r):
-        raise ValueError(f"{expr} has odd powers of cos({angle}): not a function of tan({angle})")
-    return sp.factor(sp.cancel((num / den).subs(t, tan_value)))
+    num, den = sp.fraction(sp.together(e))
+    p, q = sp.fraction(sp.together(tan_value))
+    ring, (num, den, p, q, one_t2) = sring([num, den, p, q, 1 + t**2])
+    gens = list(ring.symbols)
+    ir, it = (gens.index(s) if s in gens else None for s in (r, t))
+    num, den = (_reduce_square(f, ir, one_t2) for f in (num, den))
+    if (ir is not None and (num.degree(ir) > 0 or den.degree(ir) > 0)) or any(
+            g.has(r, t) for g in gens if g not in (r, t)):
+        # odd powers of R left (a common factor may hold them), or T, R inside a function:
+        # the plain route, cancel first
+        num, den = sp.fraction(sp.cancel(e))
+        rel = r**2 - 1 - t**2
+        num, den = (sp.rem(sp.Poly(f, r), sp.Poly(rel, r)).as_expr() for f in (num, den))
+        if (num / den).has(r):
+            raise ValueError(f"{expr} has odd powers of cos({angle}): not a function of tan({angle})")
+        return sp.factor(sp.cancel((num / den).subs(t, tan_value)))
+    if not num:
+        return sp.S.Zero
+    (num, n), (den, m) = (_homogenize(f, it, p, q) for f in (num, den))
+    num, den = num * q**max(m - n, 0), den * q**max(n - m, 0)
+    for f, k in den.factor_list()[1]:
+        for _ in range(k):
+            try:
+                quotient = num.exquo(f)
+            except ExactQuotientFailed:
+                break
+            num, den = quotient, den.exquo(f)
+    return sp.factor(num.as_expr() / den.as_expr())
+
+
+def _reduce_square(f, ir, one_t2):
+    """``f`` with every ``R^2`` replaced by ``1 + T^2`` (``ir``: the index of ``R``)."""
+    if ir is None:
+        return f
+    out = f.ring.zero
+    for monom, c in f.terms():
+        m = list(monom)
+        k, m[ir] = m[ir], m[ir] % 2
+        out += f.ring({tuple(m): c}) * one_t2**(k // 2)
+    return out
+
+
+def _homogenize(f, it, p, q):
+    """``(Q^n f(P/Q), n)``, ``n`` the degree of ``f`` in ``T`` (``it``: the index of ``T``)."""
+    if it is None:
+        return f, 0
+    n, parts = f.degree(it), {}
+    for monom, c in f.terms():
+        m = list(monom)
+        k, m[it] = m[it], 0
+        parts[k] = parts.get(k, f.ring.zero) + f.ring({tuple(m): c})
+    return sum((c * p**k * q**(n - k) for k, c in parts.items()), f.ring.zero), n
