@@ -4,6 +4,12 @@
 status, output, seconds) in ``WORK/steps.json`` and stops at the first that
 fails; tests/install/test_wheel.py asserts on them. Run in the background while
 the rest of the suite runs (tests/install/conftest.py starts it).
+
+The venv is made without pip, and this interpreter's pip installs into it
+(``pip --python``) without byte-compiling (``--no-compile``): the same files land
+in the same site-packages, at a third of the CPU time of pip's own copy compiling
+every module of numpy, scipy and matplotlib (the modules a step imports are
+compiled once, by the first step that imports them).
 """
 from __future__ import annotations
 
@@ -29,6 +35,7 @@ def main(work: Path) -> int:
     """Run the steps; 0 if all passed."""
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
     env["PIP_DISABLE_PIP_VERSION_CHECK"] = "1"
+    env.pop("PYTHONDONTWRITEBYTECODE", None)     # the first step to import a module compiles it
     src, wheels, venv, outside = (work / n for n in ("src", "wheels", "venv", "outside"))
     for name in SOURCES:
         (shutil.copytree if (REPO / name).is_dir() else shutil.copy2)(
@@ -37,17 +44,18 @@ def main(work: Path) -> int:
     (outside / "generated").mkdir(parents=True)
     (outside / "generated" / "__init__.py").write_text(USER_PACKAGE)
     bin_ = venv / "bin"
+    pip = [sys.executable, "-m", "pip", "--python", str(bin_ / "python"), "install", "--quiet",
+           "--no-compile", "--find-links", str(wheels)]
     steps = [
         ("build", [sys.executable, "-m", "build", "--wheel", "--outdir", str(wheels), str(src)], work),
-        ("venv", [sys.executable, "-m", "venv", str(venv)], work),
-        ("install", [str(bin_ / "pip"), "install", "--quiet", "--find-links", str(wheels), "heli3dof"], work),
+        ("venv", [sys.executable, "-m", "venv", "--without-pip", str(venv)], work),
+        ("install", [*pip, "heli3dof"], work),
         ("import", [str(bin_ / "python"), "-c", CALL], work),
         ("clash", [str(bin_ / "python"), "-c", CALL], outside),
         ("derive", [str(bin_ / "python"), "-m", "derive", "--out", str(work / "emitted")], work),
         ("derive_script", [str(bin_ / "heli3dof-derive"), "--help"], work),
         ("sim_without_extra", [str(bin_ / "heli3dof-sim"), "--help"], work),
-        ("install_sim", [str(bin_ / "pip"), "install", "--quiet", "--find-links", str(wheels),
-                         "heli3dof[sim]"], work),
+        ("install_sim", [*pip, "heli3dof[sim]"], work),
         ("sim", [str(bin_ / "heli3dof-sim"), "simulate", "--scenario", "step", "--t-final", "2"], work),
     ]
     record = []
