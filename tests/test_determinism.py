@@ -1,22 +1,22 @@
 """generated/ is a pure, deterministic function of derive/ + templates/, and drift is caught.
 
-Each derivation takes several seconds, so this file adds one: a ``python -m derive
---check`` subprocess on a hand-edited copy, started first and running concurrently with a
-fixed PYTHONHASHSEED; it must report the hand edit and nothing else, so its output equals
-the committed tree. The in-process emission reuses the session's derivation (whatever
-SymPy's cache holds by then, under this process's random hash seed) and must equal the
-committed tree too; ``make test``'s own drift check is a third run, its seed random again.
-So the committed files are compared across hash seeds (set/dict order in SymPy) and
-cache states, without a derivation of their own.
+Each derivation takes seconds, so this file adds none: it reuses the session's
+derivation of the paper (whatever SymPy's cache holds by then, under this process's
+random hash seed), and its one in-memory emission must equal the committed tree.
+The command line's drift check runs in-process on a hand-edited copy (``python -m
+derive --check --out COPY`` with the session's derivation): it must fail and report
+the hand edit and nothing else. The other full derivations of a ``make test`` run
+compare the committed files too, each in its own process: ``make test``'s own drift
+check (random hash seed) and the installed wheel's ``python -m derive --out``
+(tests/install, ``PYTHONHASHSEED=12345``). So the committed files are compared
+across hash seeds (set/dict order in SymPy) and cache states.
 """
-import os
 import re
 import shutil
-import subprocess
-import sys
 
 import pytest
 
+from derive.__main__ import main as derive_main
 from derive.emit.emitter import emit_all
 from derive.emit.files import diff_files, write_files
 from tests.conftest import REPO, derived
@@ -35,48 +35,9 @@ def _copy_generated(dst):
     return dst
 
 
-class _Check:
-    """A running ``python -m derive --check``; ``result()`` waits for it once."""
-
-    def __init__(self, cwd, hashseed, pythonpath=None):
-        env = dict(os.environ, PYTHONHASHSEED=str(hashseed))
-        if pythonpath:
-            env["PYTHONPATH"] = str(pythonpath)
-        self.proc = subprocess.Popen([sys.executable, "-m", "derive", "--check"], cwd=cwd, env=env,
-                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        self._out = None
-
-    def result(self):
-        if self._out is None:
-            out, err = self.proc.communicate(timeout=300)
-            self._out = (self.proc.returncode, out, err)
-        return self._out
-
-    def stop(self):
-        if self.proc.poll() is None:
-            self.proc.kill()
-            self.proc.communicate()
-
-
 @pytest.fixture(scope="session")
-def checks(tmp_path_factory):
-    """Starts both drift-check subprocesses right away (they overlap the in-process runs)."""
-    copy = tmp_path_factory.mktemp("repo_copy")
-    for d in ("derive", "templates"):
-        shutil.copytree(REPO / d, copy / d, ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copy2(REPO / "pyproject.toml", copy / "pyproject.toml")
-    _edit(_copy_generated(copy / "generated"))
-    # cwd (and PYTHONPATH) = the copy, so `-m derive` imports the copied derive/, whose
-    # ROOT, templates/ and generated/ are the copy's, not the editable install's
-    running = {"copy": _Check(copy, hashseed=12345, pythonpath=copy)}
-    yield running
-    for c in running.values():
-        c.stop()
-
-
-@pytest.fixture(scope="session")
-def emitted(checks):
-    """One in-memory emission {relative path: content} (after the subprocess started)."""
+def emitted():
+    """One in-memory emission {relative path: content} of the session's derivation."""
     return emit_all(derived("paper"))
 
 
@@ -131,10 +92,21 @@ def test_diff_files_reports_a_hand_edit(emitted, tmp_path):
     assert (root / EDITED).read_text(encoding="utf-8") == emitted[EDITED]
 
 
-def test_check_fails_with_diff_on_edited_copy(checks):
-    code, out, err = checks["copy"].result()
-    assert code == 1, f"expected exit 1 for a hand-edited generated/, got {code}\n{out}\n{err}"
+def test_check_fails_with_diff_on_edited_copy(emitted, tmp_path, capsys, monkeypatch):
+    """``python -m derive --check --out COPY`` on a hand-edited copy: exit 1, the edit, "stale"."""
+    root = _copy_generated(tmp_path / "generated")
+    _edit(root)
+    monkeypatch.setattr("derive.__main__.run_derivation",
+                        lambda plant, log=None: derived(plant.name))
+    # ... and its emission with the default prefix, which is the session's one
+    monkeypatch.setattr("derive.__main__.emit_all", lambda d, prefix, log=None: (
+        emitted if d is derived("paper") and prefix == "heli3dof" else emit_all(d, prefix, log)))
+    code = derive_main(["--check", "--out", str(root)])
+    out = capsys.readouterr().out
+    assert code == 1, f"expected exit 1 for a hand-edited generated/, got {code}\n{out}"
     _assert_reports_only_the_hand_edit(out)
     named = set(re.findall(r"^\+\+\+ b/generated/(\S+)", out, flags=re.M))
     assert named == {EDITED}, f"the check reports other files too: {named}"
     assert "stale" in out
+    # the edited copy is left as it was: --check writes nothing
+    assert (root / EDITED).read_text(encoding="utf-8") == emitted[EDITED] + HAND_EDIT

@@ -52,16 +52,20 @@ def main(work: Path) -> int:
         ("install", [*pip, "heli3dof"], work),
         ("import", [str(bin_ / "python"), "-c", CALL], work),
         ("clash", [str(bin_ / "python"), "-c", CALL], outside),
-        ("derive", [str(bin_ / "python"), "-m", "derive", "--out", str(work / "emitted")], work),
+        # a fixed hash seed: make test's drift check and the suite's derivations run with
+        # random ones (tests/test_determinism.py)
+        ("derive", [str(bin_ / "python"), "-m", "derive", "--out", str(work / "emitted")], work,
+         {"PYTHONHASHSEED": "12345"}),
         ("derive_script", [str(bin_ / "heli3dof-derive"), "--help"], work),
         ("sim_without_extra", [str(bin_ / "heli3dof-sim"), "--help"], work),
         ("install_sim", [*pip, "heli3dof[sim]"], work),
         ("sim", [str(bin_ / "heli3dof-sim"), "simulate", "--scenario", "step", "--t-final", "2"], work),
     ]
     record = []
-    for name, cmd, cwd in steps:
+    for name, cmd, cwd, *extra_env in steps:
         t0 = time.perf_counter()
-        r = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True)
+        r = subprocess.run(cmd, cwd=cwd, env=dict(env, **(extra_env[0] if extra_env else {})),
+                           capture_output=True, text=True)
         record.append({"name": name, "cmd": cmd, "rc": r.returncode, "stdout": r.stdout,
                        "stderr": r.stderr, "seconds": round(time.perf_counter() - t0, 2)})
         if r.returncode != 0 and name != "sim_without_extra":
