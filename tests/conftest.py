@@ -50,17 +50,20 @@ def build(tmp_path_factory):
     return dict(dbl=dbl, flt=flt, ref=load_reference(out, STRICT_FLOAT))
 
 
-#: Test files that need the roll-stiffness plant's derivation (about 17 s): under
-#: ``pytest -n 2 --dist loadgroup`` (make test) they share one worker, so it is derived once.
-ROLL_STIFFNESS_FILES = {"test_derive.py", "test_derive_comparison.py", "test_prefix.py"}
+#: Test files that need the session's derivations (``derived``: the paper's plant, and the
+#: roll-stiffness plant's, about 17 s): under ``pytest -n 2 --dist loadgroup`` (make test)
+#: they share one worker, so each plant is derived once; single tests of other files that
+#: need one carry ``@pytest.mark.derivation``.
+DERIVATION_FILES = {"test_derive.py", "test_derive_comparison.py", "test_prefix.py",
+                    "test_determinism.py"}
 
 
 def pytest_collection_modifyitems(config, items):
-    """Group the tests that share an expensive derivation onto one xdist worker, and the
+    """Group the tests that share the expensive derivations onto one xdist worker, and the
     firmware tests (they build into the checkout's build/firmware) onto one worker."""
     for item in items:
-        if item.path.name in ROLL_STIFFNESS_FILES:
-            item.add_marker(pytest.mark.xdist_group("roll_stiffness_derivation"))
+        if item.path.name in DERIVATION_FILES or item.get_closest_marker("derivation"):
+            item.add_marker(pytest.mark.xdist_group("derivations"))
         elif item.path.name == "test_firmware.py":
             item.add_marker(pytest.mark.xdist_group("firmware_build"))
 

@@ -98,11 +98,13 @@ def test_controller_closed_form(rig):
     assert rig.ctl.p[:3] == quanser_rig_plant().params
 
 
+@pytest.mark.derivation
 def test_paper_plant_is_untouched():
     d = derived("paper")
     assert d.fo.neglected == () and d.tt.neglected == () and d.lc.gain == ()
 
 
+@pytest.mark.derivation
 def test_step_names_the_failed_assumption():
     paper, base = paper_plant(), quanser_rig_plant()
     # Yaw friction: psib'' on the fast manifold depends on psi' (no slow law of Eqs. 27-31).
