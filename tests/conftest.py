@@ -31,6 +31,30 @@ def derived(name: str):
     return _DERIVED[name]
 
 
+_SIMULATED: dict[tuple, object] = {}
+
+
+def simulated(*args, **kwargs):
+    """``sim.simulate(*args, **kwargs)``, run once per test process for the same arguments
+    (a 40 s sine takes seconds; test_sim.py's fixtures and the documentation's example of
+    tests/test_readme.py run the same ones). Runs with unhashable arguments are not kept."""
+    import inspect
+
+    from sim.integrate import simulate        # sim.simulate itself may be this function
+
+    bound = inspect.signature(simulate).bind(*args, **kwargs)
+    bound.apply_defaults()
+    options = bound.arguments.pop("options", {})
+    key = tuple(sorted(bound.arguments.items())) + tuple(sorted(options.items()))
+    try:
+        hash(key)
+    except TypeError:
+        return simulate(*args, **kwargs)
+    if key not in _SIMULATED:
+        _SIMULATED[key] = simulate(*args, **kwargs)
+    return _SIMULATED[key]
+
+
 def _declare(lib, prefix):
     for name, (sizes, _) in FUNCS.items():
         fn = getattr(lib, f"{prefix}{name}")
@@ -56,14 +80,18 @@ def build(tmp_path_factory):
 #: need one carry ``@pytest.mark.derivation``.
 DERIVATION_FILES = {"test_derive.py", "test_derive_comparison.py", "test_prefix.py",
                     "test_determinism.py"}
+#: Test files that share simulations (``simulated``): one worker, so each runs once.
+SIMULATION_FILES = {"test_sim.py", "test_readme.py"}
 
 
 def pytest_collection_modifyitems(config, items):
-    """Group the tests that share the expensive derivations onto one xdist worker, and the
-    firmware tests (they build into the checkout's build/firmware) onto one worker."""
+    """Group the tests that share the expensive derivations onto one xdist worker, those that
+    share simulations onto one, and the firmware tests (they build into the checkout's build/firmware) onto one worker."""
     for item in items:
         if item.path.name in DERIVATION_FILES or item.get_closest_marker("derivation"):
             item.add_marker(pytest.mark.xdist_group("derivations"))
+        elif item.path.name in SIMULATION_FILES:
+            item.add_marker(pytest.mark.xdist_group("simulations"))
         elif item.path.name == "test_firmware.py":
             item.add_marker(pytest.mark.xdist_group("firmware_build"))
 

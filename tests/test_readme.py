@@ -1,4 +1,9 @@
-"""Every ```python block of the documentation runs as written (from the checkout root)."""
+"""Every ```python block of the documentation runs as written (from the checkout root).
+
+``sim.simulate`` is the test process's memoized one (tests/conftest.py ``simulated``): a
+block that simulates what tests/test_sim.py simulates (docs/simulation.md, the 40 s lab
+sine under both laws) gets that run's result instead of integrating it a second time.
+"""
 import re
 from pathlib import Path
 
@@ -21,4 +26,9 @@ def test_block_runs(doc, index, code, monkeypatch):
     if "import control" in code:
         pytest.importorskip("control")
     monkeypatch.chdir(REPO)
+    import sim
+
+    from tests.conftest import simulated
+
+    monkeypatch.setattr(sim, "simulate", simulated)
     exec(compile(code, f"{doc.name} block {index}", "exec"), {"__name__": "__readme__"})

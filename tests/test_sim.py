@@ -1,6 +1,7 @@
 """Closed-loop simulation (package sim): the paper's scenarios, baseline, RK4, errors.
 
-Runs are cached per module; the whole file takes about 20 s on 2 cores.
+Runs are cached per test process (tests/conftest.py ``simulated``: the documentation's
+example in tests/test_readme.py reuses the two 40 s lab sines).
 Angles in rad unless a name says deg.
 """
 from __future__ import annotations
@@ -18,6 +19,7 @@ from sim import (
 from sim.cli import main
 from sim.commands import Sine, SmoothStep, Step
 from sim.remark3 import flat_commands
+from tests.conftest import simulated
 
 TIGHT = {"rtol": 1e-10, "atol": 1e-12}
 PARAMS = [LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL]
@@ -27,19 +29,20 @@ DEG = math.pi / 180
 @pytest.fixture(scope="module", params=PARAMS, ids=lambda p: p.name)
 def sine_run(request):
     """Figs. 4-6 scenario, adaptive integrator, tight tolerances, up to t = 40 s."""
-    return simulate(get_scenario("sine", t_final=40.0), request.param, **TIGHT)
+    return simulated(get_scenario("sine", t_final=40.0), request.param, **TIGHT)
 
 
 @pytest.fixture(scope="module", params=PARAMS, ids=lambda p: p.name)
 def step_run(request):
     """Figs. 2-3 scenario (raw steps), 20 s."""
-    return simulate(get_scenario("step"), request.param, **TIGHT)
+    return simulated(get_scenario("step"), request.param, **TIGHT)
 
 
 @pytest.fixture(scope="module")
 def printed_sine_run():
     """The lab sine of Figs. 4-6 under Eq. 58 exactly as printed (law="printed")."""
-    return simulate(get_scenario("sine", t_final=40.0), LAB_HELICOPTER_DEFAULTS, law="printed", **TIGHT)
+    return simulated(get_scenario("sine", t_final=40.0), LAB_HELICOPTER_DEFAULTS, law="printed",
+                     **TIGHT)
 
 
 def slow_errors(run) -> np.ndarray:
