@@ -24,9 +24,9 @@ derive: $(STAMP)
 check: $(STAMP)
 	$(PY) -m derive --check
 
-## make test: drift check, then the whole test suite
+## make test: the whole test suite; its drift check (tests/test_determinism.py: the suite's
+## derivation against generated/, and `python -m derive --check` on it) runs first on its worker
 test: $(STAMP)
-	$(PY) -m derive --check
 	$(PY) -m pytest -q -ra -n 2 --dist loadgroup
 
 ## make bench: instruction counts (callgrind) of generated vs hand-written C, Python timings

@@ -87,6 +87,8 @@ SIMULATION_FILES = {"test_sim.py", "test_readme.py"}
 def pytest_collection_modifyitems(config, items):
     """Group the tests that share the expensive derivations onto one xdist worker, those that
     share simulations onto one, and the firmware tests (they build into the checkout's build/firmware) onto one worker."""
+    # the drift check first on its worker (make test has no separate one)
+    items.sort(key=lambda item: item.path.name != "test_determinism.py")
     for item in items:
         if item.path.name in DERIVATION_FILES or item.get_closest_marker("derivation"):
             item.add_marker(pytest.mark.xdist_group("derivations"))

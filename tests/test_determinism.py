@@ -3,13 +3,13 @@
 Each derivation takes seconds, so this file adds none: it reuses the session's
 derivation of the paper (whatever SymPy's cache holds by then, under this process's
 random hash seed), and its one in-memory emission must equal the committed tree.
-The command line's drift check runs in-process on a hand-edited copy (``python -m
-derive --check --out COPY`` with the session's derivation): it must fail and report
-the hand edit and nothing else. The other full derivations of a ``make test`` run
-compare the committed files too, each in its own process: ``make test``'s own drift
-check (random hash seed) and the installed wheel's ``python -m derive --out``
-(tests/install, ``PYTHONHASHSEED=12345``). So the committed files are compared
-across hash seeds (set/dict order in SymPy) and cache states.
+This is ``make test``'s drift check (tests/conftest.py runs this file first on its
+worker). The command line's check runs in-process on the session's derivation: ``python
+-m derive --check`` passes on the committed tree, and on a hand-edited copy (``--out
+COPY``) it fails and reports the hand edit and nothing else. The installed wheel's
+``python -m derive --out`` (tests/install, its own process, ``PYTHONHASHSEED=12345``)
+compares every committed file too. So the committed files are compared across hash
+seeds (set/dict order in SymPy) and cache states.
 """
 import re
 import shutil
@@ -92,16 +92,31 @@ def test_diff_files_reports_a_hand_edit(emitted, tmp_path):
     assert (root / EDITED).read_text(encoding="utf-8") == emitted[EDITED]
 
 
-def test_check_fails_with_diff_on_edited_copy(emitted, tmp_path, capsys, monkeypatch):
+@pytest.fixture
+def session_cli(emitted, monkeypatch):
+    """``python -m derive`` in-process on the session's derivation and its emission."""
+    monkeypatch.setattr("derive.__main__.run_derivation",
+                        lambda plant, log=None: derived(plant.name))
+    monkeypatch.setattr("derive.__main__.emit_all", lambda d, prefix, log=None: (
+        emitted if d is derived("paper") and prefix == "heli3dof" else emit_all(d, prefix, log)))
+    return derive_main
+
+
+def test_check_passes_on_the_committed_tree(emitted, session_cli, capsys):
+    """``python -m derive --check`` (generated/ of the checkout): exit 0, nothing written."""
+    before = {p: p.stat().st_mtime_ns for p in (REPO / "generated").rglob("*") if p.is_file()}
+    code = session_cli(["--check"])
+    out = capsys.readouterr().out
+    assert code == 0, out[-4000:]
+    assert f"is up to date ({len(emitted)} files" in out and "---" not in out
+    assert {p: p.stat().st_mtime_ns for p in (REPO / "generated").rglob("*") if p.is_file()} == before
+
+
+def test_check_fails_with_diff_on_edited_copy(emitted, session_cli, tmp_path, capsys):
     """``python -m derive --check --out COPY`` on a hand-edited copy: exit 1, the edit, "stale"."""
     root = _copy_generated(tmp_path / "generated")
     _edit(root)
-    monkeypatch.setattr("derive.__main__.run_derivation",
-                        lambda plant, log=None: derived(plant.name))
-    # ... and its emission with the default prefix, which is the session's one
-    monkeypatch.setattr("derive.__main__.emit_all", lambda d, prefix, log=None: (
-        emitted if d is derived("paper") and prefix == "heli3dof" else emit_all(d, prefix, log)))
-    code = derive_main(["--check", "--out", str(root)])
+    code = session_cli(["--check", "--out", str(root)])
     out = capsys.readouterr().out
     assert code == 1, f"expected exit 1 for a hand-edited generated/, got {code}\n{out}"
     _assert_reports_only_the_hand_edit(out)
