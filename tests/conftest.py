@@ -82,20 +82,36 @@ DERIVATION_FILES = {"test_derive.py", "test_derive_comparison.py", "test_prefix.
                     "test_determinism.py"}
 #: Test files that share simulations (``simulated``): one worker, so each runs once.
 SIMULATION_FILES = {"test_sim.py", "test_readme.py"}
+#: The longest groups, dispatched first (longest first packs two workers best).
+LONGEST_FIRST = ["derivations", "simulations", "test_derive_rig.py", "test_sim_cli.py",
+                 "test_sim_comparison.py"]
+
+
+def _group(item) -> str:
+    if item.path.name in DERIVATION_FILES or item.get_closest_marker("derivation"):
+        return "derivations"
+    if item.path.name in SIMULATION_FILES:
+        return "simulations"
+    if item.path.name == "test_firmware.py":
+        return "firmware_build"         # they build into the checkout's build/firmware
+    return item.path.name               # a file's module-scoped fixtures are set up once
 
 
 def pytest_collection_modifyitems(config, items):
-    """Group the tests that share the expensive derivations onto one xdist worker, those that
-    share simulations onto one, and the firmware tests (they build into the checkout's build/firmware) onto one worker."""
-    # the drift check first on its worker (make test has no separate one)
-    items.sort(key=lambda item: item.path.name != "test_determinism.py")
+    """One xdist group per file (``--dist loadgroup`` would otherwise spread a file's tests,
+    and set its module-scoped fixtures up, on both workers), the files that share the
+    session's derivations in one group, those that share simulations in one; the longest
+    groups first, the drift check (test_determinism.py) first of all, tests/install last
+    (they wait for the background wheel checks)."""
+    def rank(item):
+        group = _group(item)
+        return ("install" in item.path.parts,
+                LONGEST_FIRST.index(group) if group in LONGEST_FIRST else len(LONGEST_FIRST),
+                item.path.name != "test_determinism.py")
+
+    items.sort(key=rank)
     for item in items:
-        if item.path.name in DERIVATION_FILES or item.get_closest_marker("derivation"):
-            item.add_marker(pytest.mark.xdist_group("derivations"))
-        elif item.path.name in SIMULATION_FILES:
-            item.add_marker(pytest.mark.xdist_group("simulations"))
-        elif item.path.name == "test_firmware.py":
-            item.add_marker(pytest.mark.xdist_group("firmware_build"))
+        item.add_marker(pytest.mark.xdist_group(_group(item)))
 
 
 def pytest_configure(config):
