@@ -157,8 +157,14 @@ def test_dynext_tracks_the_sine_with_the_chosen_poles():
                              -u1d * s - u1 * c * phid]) - refs[:, :4]
     e_th = np.column_stack([th + eps * c, thd - eps * s * phid, u1 * c - VTOL[1],
                             u1d * c - u1 * s * phid]) - refs[:, 5:9]
+    dt = t[1] - t[0]
+    assert t[0] == 0 and np.allclose(np.diff(t), dt, rtol=0, atol=1e-12)   # uniform grid
     for err, coeffs in ((e_psi, a), (e_th, b)):
-        pred = np.array([expm(companion(coeffs) * tk) @ err[0] for tk in t])
+        # exp(A t_k) e(0) as exp(A dt)^k e(0) (roundoff ~1e-13 after 1000 steps of a stable A)
+        step, pred = expm(companion(coeffs) * dt), [err[0]]
+        for _ in t[1:]:
+            pred.append(step @ pred[-1])
+        pred = np.array(pred)
         # The residual is RK4's (it drops 16x at half the step): measured max at dt = 0.01
         # 2.5e-8 on e and e', 2.9e-7 and 2.9e-6 on the pitch e'' and e''' (poles at -5 scale
         # the k-th derivative by 5^k). An error in the law (a sign, a missing term) is O(1e-2).
