@@ -2,17 +2,18 @@
  * written by hand as lean as it goes, with no check at all (no NULL, NaN/Inf,
  * parameter or singular-state test, no guard, no status): one sin/cos pair
  * (gcc merges them into one sincos), one division per denominator (cos phi,
- * thb_c'' + Omega2, eps1). Same argument orders as heli3dof_controller; it
- * returns 0 always. Only for bench/: its outputs are undefined where the law is
- * singular. */
+ * thb_c'' + Omega2, eps1). sin/cos come first: nothing is loaded before the
+ * call only to be saved and restored around it (10 instructions fewer on x86).
+ * Same argument orders as heli3dof_controller; it returns 0 always. Only for
+ * bench/: its outputs are undefined where the law is singular. */
 #include "lean_controller.h"
 
 #include <math.h>
 
 int lean_controller(const double x[6], const double ref[10], const double p[9], double u[2])
 {
-    const double eps = p[0], om2 = p[1], phid = x[5], tb2 = ref[7], tb3 = ref[8];
     const double s = sin(x[4]), c = cos(x[4]);
+    const double eps = p[0], om2 = p[1], phid = x[5], tb2 = ref[7], tb3 = ref[8];
     const double es = eps * s, ec = eps * c, phid2 = phid * phid, a = tb2 + om2;
     const double ic = 1.0 / c, ia = 1.0 / a, ie1 = 1.0 / p[2];
     const double t = s * ic, phid_ic2 = phid * ic * ic;
@@ -30,8 +31,8 @@ int lean_controller(const double x[6], const double ref[10], const double p[9], 
 
 int lean_f32_controller(const float x[6], const float ref[10], const float p[9], float u[2])
 {
-    const float eps = p[0], om2 = p[1], phid = x[5], tb2 = ref[7], tb3 = ref[8];
     const float s = sinf(x[4]), c = cosf(x[4]);
+    const float eps = p[0], om2 = p[1], phid = x[5], tb2 = ref[7], tb3 = ref[8];
     const float es = eps * s, ec = eps * c, phid2 = phid * phid, a = tb2 + om2;
     const float ic = 1.0f / c, ia = 1.0f / a, ie1 = 1.0f / p[2];
     const float t = s * ic, phid_ic2 = phid * ic * ic;
