@@ -8,9 +8,10 @@ from __future__ import annotations
 
 import re
 
-from derive.emit.algorithm import Algorithm
+from derive.emit.algorithm import Algorithm, walk
 from derive.emit.functions import (A_MIN, COS_PHI_MIN, PARAM_LIMITS, STATUS, UBAR_MIN, FunctionSpec,
                                     status_doc)
+from derive.emit.param_ranges import c_range_checks, split_ranges
 from derive.emit.printers import c_float_literal, c_printer, flags, name, render
 from derive.emit.render import render_template
 from derive.physical import lab_physical
@@ -51,15 +52,20 @@ def _signature(spec: FunctionSpec, cfg: dict) -> dict:
 
 
 def _body(spec: FunctionSpec, alg: Algorithm, cfg: dict, suffix: str) -> dict:
-    """Declarations, statements and the up-front probe of one function in one precision."""
+    """Declarations, statements, the up-front probe and the parameter-range checks of one
+    function in one precision (the ranges leave the kernel: derive/emit/param_ranges.py)."""
     macros = {v: cfg["macro"] + k for k, v in STATUS.items()}
+    kernel_spec, ranges = split_ranges(spec)
+    if ranges:
+        alg = walk(kernel_spec.kernel(), kernel_spec.status_bits)
     alg = alg.single_assignment()
     pr = c_printer(spec.arg_names, cfg["literal"], suffix)
     decl = {space: [name(r) for r in alg.names if r[0] == space] for space in "wrb"}
     return {"lines": render(alg, pr), "decl": decl,
             "results": [f"res_[{j}]" for j in range(len(spec.result))],
             "flags": [(macros[bit], cond) for bit, cond in flags(alg)],
-            "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed]}
+            "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed],
+            "ranges": ranges and c_range_checks(ranges, spec.arg_names, cfg["real"], cfg["literal"])}
 
 
 def emit_c(specs: list[FunctionSpec], algorithms: list[Algorithm],

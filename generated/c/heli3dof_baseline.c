@@ -18,15 +18,25 @@
 #error "heli3dof_baseline: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
+   v >= 0 it grows with v, so a range test is one integer comparison. */
+static uint64_t bits_(const double *v)
+{
+  union { double value; uint64_t bits; } b;
+  b.value = *v;
+  return b.bits;
+}
 
 int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9], double u[2])
 {
   double res_[2], probe;
-  double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w55, w57, w58, w61, w64, w65;
+  double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w55;
   double r0, r1;
-  int b56, b59, b60, b62, b63, b66, b67, b68, b69;
+  int b56;
   int i, status = HELI3DOF_OK;
   if (!x || !cmd || !p || !u) {
     if (!u) return HELI3DOF_E_NULL;
@@ -89,21 +99,8 @@ int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9],
   r1 = (1.0/w52);
   w53 = (w51*r1);
   res_[1] = w53;
-  w55 = 10000.0;
-  b56 = (w55<w12);
-  w58 = (w7 > w16 ? w7 : w16);
-  w57 = 1000000000000.0;
-  b59 = (w57<w58);
-  b60 = (!!b56 | !!b59);
-  w61 = 0.0001;
-  b62 = (w12<w61);
-  b63 = (!!b60 | !!b62);
-  w64 = (w7 < w16 ? w7 : w16);
-  w65 = 0.0;
-  b66 = (w64<=w65);
-  b67 = (!!b63 | !!b66);
-  b68 = (w52==w65);
-  b69 = (!!b67 | !!b68);
+  w55 = 0.0;
+  b56 = (w52==w55);
   /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
      +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
      A NaN or Inf in an input makes a result non-finite, except in the entries added
@@ -111,13 +108,17 @@ int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9],
      an unused entry). */
   probe = (res_[0] + res_[1] + x[5] + p[0] + p[2] + p[5] + p[6] + p[7] + p[8]) * 0.0;
   if (probe != 0.0) goto check;
-  if (b69) goto check;
+  if (b56) goto check;
+  /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
+     (outside the power-of-two windows); check: applies the exact rule. */
+  if (bits_(&p[2]) - UINT64_C(0x3f1a36e2eb1c432d) > UINT64_C(0x1a9511d14e3bcd3) || (((bits_(&p[3]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[4]) - UINT64_C(0x26d1a94a2000001))) & UINT64_C(0xc000000000000000)) != 0) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
   /* A status condition holds or the probe is not zero: which status applies. */
-  if (b69) status |= HELI3DOF_E_PARAM;
+  if (b56) status |= HELI3DOF_E_PARAM;
+  if ((p[2] < 0.0001) || (10000.0 < p[2]) || (p[3] <= 0.0) || (1000000000000.0 < p[3]) || (p[4] <= 0.0) || (1000000000000.0 < p[4])) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0;

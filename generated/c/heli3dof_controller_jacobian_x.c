@@ -18,15 +18,25 @@
 #error "heli3dof_controller_jacobian_x: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
+   v >= 0 it grows with v, so a range test is one integer comparison. */
+static uint64_t bits_(const double *v)
+{
+  union { double value; uint64_t bits; } b;
+  b.value = *v;
+  return b.bits;
+}
 
 int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], const double p[9], double du_dx[12])
 {
   double res_[12], probe;
-  double w0, w3, w5, w6, w7, w8, w9, w10, w11, w13, w17, w18, w19, w21, w22, w23, w24, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w59, w60, w61, w62, w64, w65, w66, w67, w68, w69, w70, w72, w73, w74, w75, w80, w81, w83, w84, w85, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142, w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155, w156, w157, w158, w159, w160, w161, w162, w163, w164, w165, w166, w167, w168, w169, w171, w172, w173, w174, w175, w176, w177, w178, w179, w180, w181, w182, w186, w188, w189, w190, w191, w192, w193, w196, w199, w200, w201, w202, w203;
+  double w0, w3, w5, w6, w7, w8, w9, w10, w11, w13, w17, w18, w19, w21, w22, w23, w24, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w59, w60, w61, w62, w64, w65, w66, w67, w68, w69, w70, w72, w73, w74, w75, w80, w81, w83, w84, w85, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142, w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155, w156, w157, w158, w159, w160, w161, w162, w163, w164, w165, w166, w167, w168, w169, w171, w172, w173, w174, w175, w176, w177, w178, w179, w180, w181, w182;
   double r0, r1, r2;
-  int b12, b15, b76, b187, b194, b195, b197, b198, b204, b205;
+  int b12, b15, b76;
   int i, status = HELI3DOF_OK;
   if (!x || !ref || !p || !du_dx) {
     if (!du_dx) return HELI3DOF_E_NULL;
@@ -213,26 +223,6 @@ int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], cons
   w181 = (w180*w107);
   w182 = (w178+w181);
   res_[11] = w182;
-  w186 = 10000.0;
-  b187 = (w186<w3);
-  w189 = (w6 > w21 ? w6 : w21);
-  w190 = (w189 > w72 ? w189 : w72);
-  w191 = (w190 > w83 ? w190 : w83);
-  w192 = (w191 > w110 ? w191 : w110);
-  w193 = (w192 > w120 ? w192 : w120);
-  w188 = 1000000000000.0;
-  b194 = (w188<w193);
-  b195 = (!!b187 | !!b194);
-  w196 = 0.0001;
-  b197 = (w3<w196);
-  b198 = (!!b195 | !!b197);
-  w199 = (w6 < w21 ? w6 : w21);
-  w200 = (w199 < w72 ? w199 : w72);
-  w201 = (w200 < w83 ? w200 : w83);
-  w202 = (w201 < w110 ? w201 : w110);
-  w203 = (w202 < w120 ? w202 : w120);
-  b204 = (w203<=w0);
-  b205 = (!!b198 | !!b204);
   /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
      +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
      A NaN or Inf in an input makes a result non-finite, except in the entries added
@@ -240,7 +230,10 @@ int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], cons
      an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + p[2]) * 0.0;
   if (probe != 0.0) goto check;
-  if (b12 | b76 | b205) goto check;
+  if (b12 | b76) goto check;
+  /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
+     (outside the power-of-two windows); check: applies the exact rule. */
+  if (bits_(&p[2]) - UINT64_C(0x3f1a36e2eb1c432d) > UINT64_C(0x1a9511d14e3bcd3) || (((bits_(&p[3]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[4]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[5]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[6]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[7]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[8]) - UINT64_C(0x26d1a94a2000001))) & UINT64_C(0xc000000000000000)) != 0) goto check;
   du_dx[0] = res_[0];
   du_dx[1] = res_[1];
   du_dx[2] = res_[2];
@@ -258,7 +251,7 @@ check:
   /* A status condition holds or the probe is not zero: which status applies. */
   if (b12) status |= HELI3DOF_E_COS_PHI;
   if (b76) status |= HELI3DOF_E_THRUST;
-  if (b205) status |= HELI3DOF_E_PARAM;
+  if ((p[2] < 0.0001) || (10000.0 < p[2]) || (p[3] <= 0.0) || (1000000000000.0 < p[3]) || (p[4] <= 0.0) || (1000000000000.0 < p[4]) || (p[5] <= 0.0) || (1000000000000.0 < p[5]) || (p[6] <= 0.0) || (1000000000000.0 < p[6]) || (p[7] <= 0.0) || (1000000000000.0 < p[7]) || (p[8] <= 0.0) || (1000000000000.0 < p[8])) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;

@@ -18,15 +18,25 @@
 #error "heli3dof_dynext_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
+   v >= 0 it grows with v, so a range test is one integer comparison. */
+static uint64_t bits_(const double *v)
+{
+  union { double value; uint64_t bits; } b;
+  b.value = *v;
+  return b.bits;
+}
 
 int heli3dof_dynext_controller(const double x[6], const double xi[2], const double ref[10], const double p[10], double u[2], double xi_dot[2])
 {
   double res_[4], probe;
-  double w0, w1, w2, w3, w4, w5, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w87, w91, w92, w95, w96, w97, w98, w99, w101, w102, w103, w104, w105, w106, w107, w108, w110, w111, w112, w113, w114, w115, w116, w117;
+  double w0, w1, w2, w3, w4, w5, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w87, w91, w92, w95, w96, w97, w98, w99;
   double r0;
-  int b86, b109, b118, b119;
+  int b86;
   int i, status = HELI3DOF_OK;
   if (!x || !xi || !ref || !p || !u || !xi_dot) {
     if (!u || !xi_dot) {
@@ -136,25 +146,6 @@ int heli3dof_dynext_controller(const double x[6], const double xi[2], const doub
   w98 = (w46*w17);
   w99 = (w97-w98);
   res_[3] = w99;
-  w102 = (w12 > w22 ? w12 : w22);
-  w103 = (w102 > w32 ? w102 : w32);
-  w104 = (w103 > w38 ? w103 : w38);
-  w105 = (w104 > w49 ? w104 : w49);
-  w106 = (w105 > w57 ? w105 : w57);
-  w107 = (w106 > w65 ? w106 : w65);
-  w108 = (w107 > w73 ? w107 : w73);
-  w101 = 1000000000000.0;
-  b109 = (w101<w108);
-  w110 = (w12 < w22 ? w12 : w22);
-  w111 = (w110 < w32 ? w110 : w32);
-  w112 = (w111 < w38 ? w111 : w38);
-  w113 = (w112 < w49 ? w112 : w49);
-  w114 = (w113 < w57 ? w113 : w57);
-  w115 = (w114 < w65 ? w114 : w65);
-  w116 = (w115 < w73 ? w115 : w73);
-  w117 = 0.0;
-  b118 = (w116<=w117);
-  b119 = (!!b109 | !!b118);
   /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
      +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
      A NaN or Inf in an input makes a result non-finite, except in the entries added
@@ -162,7 +153,10 @@ int heli3dof_dynext_controller(const double x[6], const double xi[2], const doub
      an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3]) * 0.0;
   if (probe != 0.0) goto check;
-  if (b119 | b86) goto check;
+  if (b86) goto check;
+  /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
+     (outside the power-of-two windows); check: applies the exact rule. */
+  if ((((bits_(&p[2]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[3]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[4]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[5]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[6]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[7]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[8]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[9]) - UINT64_C(0x26d1a94a2000001))) & UINT64_C(0xc000000000000000)) != 0) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   xi_dot[0] = res_[2];
@@ -170,8 +164,8 @@ int heli3dof_dynext_controller(const double x[6], const double xi[2], const doub
   return HELI3DOF_OK;
 check:
   /* A status condition holds or the probe is not zero: which status applies. */
-  if (b119) status |= HELI3DOF_E_PARAM;
   if (b86) status |= HELI3DOF_E_UBAR_S;
+  if ((p[2] <= 0.0) || (1000000000000.0 < p[2]) || (p[3] <= 0.0) || (1000000000000.0 < p[3]) || (p[4] <= 0.0) || (1000000000000.0 < p[4]) || (p[5] <= 0.0) || (1000000000000.0 < p[5]) || (p[6] <= 0.0) || (1000000000000.0 < p[6]) || (p[7] <= 0.0) || (1000000000000.0 < p[7]) || (p[8] <= 0.0) || (1000000000000.0 < p[8]) || (p[9] <= 0.0) || (1000000000000.0 < p[9])) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 2; ++i) probe += xi[i] * 0.0;

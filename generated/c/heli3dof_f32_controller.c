@@ -18,15 +18,25 @@
 #error "heli3dof_f32_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof_f32.h"
+
+/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
+   v >= 0 it grows with v, so a range test is one integer comparison. */
+static uint32_t bits_(const float *v)
+{
+  union { float value; uint32_t bits; } b;
+  b.value = *v;
+  return b.bits;
+}
 
 int heli3dof_f32_controller(const float x[6], const float ref[10], const float p[9], float u[2])
 {
   float res_[2], probe;
-  float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w33, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w102, w104, w105, w106, w107, w108, w109, w112, w115, w116, w117, w118, w119, w120;
+  float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w33, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98;
   float r0, r1, r2;
-  int b32, b66, b103, b110, b111, b113, b114, b121, b122;
+  int b32, b66;
   int i, status = HELI3DOF_OK;
   if (!x || !ref || !p || !u) {
     if (!u) return HELI3DOF_E_NULL;
@@ -128,27 +138,6 @@ int heli3dof_f32_controller(const float x[6], const float ref[10], const float p
   w97 = (w96*w71);
   w98 = (w95+w97);
   res_[1] = w98;
-  w102 = 1e+04f;
-  b103 = (w102<w10);
-  w105 = (w14 > w26 ? w14 : w26);
-  w106 = (w105 > w53 ? w105 : w53);
-  w107 = (w106 > w61 ? w106 : w61);
-  w108 = (w107 > w74 ? w107 : w74);
-  w109 = (w108 > w85 ? w108 : w85);
-  w104 = 1e+12f;
-  b110 = (w104<w109);
-  b111 = (!!b103 | !!b110);
-  w112 = 0.0001f;
-  b113 = (w10<w112);
-  b114 = (!!b111 | !!b113);
-  w115 = (w14 < w26 ? w14 : w26);
-  w116 = (w115 < w53 ? w115 : w53);
-  w117 = (w116 < w61 ? w116 : w61);
-  w118 = (w117 < w74 ? w117 : w74);
-  w119 = (w118 < w85 ? w118 : w85);
-  w120 = 0.0f;
-  b121 = (w119<=w120);
-  b122 = (!!b114 | !!b121);
   /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
      +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
      A NaN or Inf in an input makes a result non-finite, except in the entries added
@@ -156,7 +145,10 @@ int heli3dof_f32_controller(const float x[6], const float ref[10], const float p
      an unused entry). */
   probe = (res_[0] + res_[1] + p[2]) * 0.0f;
   if (probe != 0.0f) goto check;
-  if (b32 | b66 | b122) goto check;
+  if (b32 | b66) goto check;
+  /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
+     (outside the power-of-two windows); check: applies the exact rule. */
+  if (bits_(&p[2]) - UINT32_C(0x38d1b717) > UINT32_C(0xd4a88e9) || (((bits_(&p[3]) - UINT32_C(0x1368d4a6)) | (bits_(&p[4]) - UINT32_C(0x1368d4a6)) | (bits_(&p[5]) - UINT32_C(0x1368d4a6)) | (bits_(&p[6]) - UINT32_C(0x1368d4a6)) | (bits_(&p[7]) - UINT32_C(0x1368d4a6)) | (bits_(&p[8]) - UINT32_C(0x1368d4a6))) & UINT32_C(0xc0000000)) != 0) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
@@ -164,7 +156,7 @@ check:
   /* A status condition holds or the probe is not zero: which status applies. */
   if (b32) status |= HELI3DOF_E_COS_PHI;
   if (b66) status |= HELI3DOF_E_THRUST;
-  if (b122) status |= HELI3DOF_E_PARAM;
+  if ((p[2] < 0.0001f) || (1e+04f < p[2]) || (p[3] <= 0.0f) || (1e+12f < p[3]) || (p[4] <= 0.0f) || (1e+12f < p[4]) || (p[5] <= 0.0f) || (1e+12f < p[5]) || (p[6] <= 0.0f) || (1e+12f < p[6]) || (p[7] <= 0.0f) || (1e+12f < p[7]) || (p[8] <= 0.0f) || (1e+12f < p[8])) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;

@@ -18,15 +18,25 @@
 #error "heli3dof_f32_integral_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof_f32.h"
+
+/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
+   v >= 0 it grows with v, so a range test is one integer comparison. */
+static uint32_t bits_(const float *v)
+{
+  union { float value; uint32_t bits; } b;
+  b.value = *v;
+  return b.bits;
+}
 
 int heli3dof_f32_integral_controller(const float x[6], const float z[2], const float ref[10], const float p[11], float u[2], float z_dot[2])
 {
   float res_[4], probe;
-  float w0, w1, w2, w3, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w39, w43, w44, w45, w46, w47, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w110, w111, w116, w118, w119, w120, w121, w122, w123, w124, w125, w128, w131, w132, w133, w134, w135, w136, w137, w138;
+  float w0, w1, w2, w3, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w39, w43, w44, w45, w46, w47, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w110, w111;
   float r0, r1, r2;
-  int b38, b72, b117, b126, b127, b129, b130, b139, b140;
+  int b38, b72;
   int i, status = HELI3DOF_OK;
   if (!x || !z || !ref || !p || !u || !z_dot) {
     if (!u || !z_dot) {
@@ -146,31 +156,6 @@ int heli3dof_f32_integral_controller(const float x[6], const float z[2], const f
   w111 = (w110-w55);
   res_[2] = w111;
   res_[3] = w18;
-  w116 = 1e+04f;
-  b117 = (w116<w3);
-  w119 = (w20 > w32 ? w20 : w32);
-  w120 = (w119 > w59 ? w119 : w59);
-  w121 = (w120 > w67 ? w120 : w67);
-  w122 = (w121 > w80 ? w121 : w80);
-  w123 = (w122 > w91 ? w122 : w91);
-  w124 = (w123 > w94 ? w123 : w94);
-  w125 = (w124 > w8 ? w124 : w8);
-  w118 = 1e+12f;
-  b126 = (w118<w125);
-  b127 = (!!b117 | !!b126);
-  w128 = 0.0001f;
-  b129 = (w3<w128);
-  b130 = (!!b127 | !!b129);
-  w131 = (w20 < w32 ? w20 : w32);
-  w132 = (w131 < w59 ? w131 : w59);
-  w133 = (w132 < w67 ? w132 : w67);
-  w134 = (w133 < w80 ? w133 : w80);
-  w135 = (w134 < w91 ? w134 : w91);
-  w136 = (w135 < w94 ? w135 : w94);
-  w137 = (w136 < w8 ? w136 : w8);
-  w138 = 0.0f;
-  b139 = (w137<=w138);
-  b140 = (!!b130 | !!b139);
   /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
      +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
      A NaN or Inf in an input makes a result non-finite, except in the entries added
@@ -178,7 +163,10 @@ int heli3dof_f32_integral_controller(const float x[6], const float z[2], const f
      an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + p[2]) * 0.0f;
   if (probe != 0.0f) goto check;
-  if (b38 | b72 | b140) goto check;
+  if (b38 | b72) goto check;
+  /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
+     (outside the power-of-two windows); check: applies the exact rule. */
+  if (bits_(&p[2]) - UINT32_C(0x38d1b717) > UINT32_C(0xd4a88e9) || (((bits_(&p[3]) - UINT32_C(0x1368d4a6)) | (bits_(&p[4]) - UINT32_C(0x1368d4a6)) | (bits_(&p[5]) - UINT32_C(0x1368d4a6)) | (bits_(&p[6]) - UINT32_C(0x1368d4a6)) | (bits_(&p[7]) - UINT32_C(0x1368d4a6)) | (bits_(&p[8]) - UINT32_C(0x1368d4a6)) | (bits_(&p[9]) - UINT32_C(0x1368d4a6)) | (bits_(&p[10]) - UINT32_C(0x1368d4a6))) & UINT32_C(0xc0000000)) != 0) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   z_dot[0] = res_[2];
@@ -188,7 +176,7 @@ check:
   /* A status condition holds or the probe is not zero: which status applies. */
   if (b38) status |= HELI3DOF_E_COS_PHI;
   if (b72) status |= HELI3DOF_E_THRUST;
-  if (b140) status |= HELI3DOF_E_PARAM;
+  if ((p[2] < 0.0001f) || (1e+04f < p[2]) || (p[3] <= 0.0f) || (1e+12f < p[3]) || (p[4] <= 0.0f) || (1e+12f < p[4]) || (p[5] <= 0.0f) || (1e+12f < p[5]) || (p[6] <= 0.0f) || (1e+12f < p[6]) || (p[7] <= 0.0f) || (1e+12f < p[7]) || (p[8] <= 0.0f) || (1e+12f < p[8]) || (p[9] <= 0.0f) || (1e+12f < p[9]) || (p[10] <= 0.0f) || (1e+12f < p[10])) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 2; ++i) probe += z[i] * 0.0f;

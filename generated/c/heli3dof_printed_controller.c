@@ -18,15 +18,25 @@
 #error "heli3dof_printed_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
+   v >= 0 it grows with v, so a range test is one integer comparison. */
+static uint64_t bits_(const double *v)
+{
+  union { double value; uint64_t bits; } b;
+  b.value = *v;
+  return b.bits;
+}
 
 int heli3dof_printed_controller(const double x[6], const double ref[10], const double p[9], double u[2])
 {
   double res_[2], probe;
-  double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w33, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w102, w104, w105, w106, w107, w108, w109, w112, w115, w116, w117, w118, w119, w120;
+  double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w33, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98;
   double r0, r1, r2;
-  int b32, b66, b103, b110, b111, b113, b114, b121, b122;
+  int b32, b66;
   int i, status = HELI3DOF_OK;
   if (!x || !ref || !p || !u) {
     if (!u) return HELI3DOF_E_NULL;
@@ -128,27 +138,6 @@ int heli3dof_printed_controller(const double x[6], const double ref[10], const d
   w97 = (w96*w71);
   w98 = (w95+w97);
   res_[1] = w98;
-  w102 = 10000.0;
-  b103 = (w102<w10);
-  w105 = (w14 > w26 ? w14 : w26);
-  w106 = (w105 > w53 ? w105 : w53);
-  w107 = (w106 > w61 ? w106 : w61);
-  w108 = (w107 > w74 ? w107 : w74);
-  w109 = (w108 > w85 ? w108 : w85);
-  w104 = 1000000000000.0;
-  b110 = (w104<w109);
-  b111 = (!!b103 | !!b110);
-  w112 = 0.0001;
-  b113 = (w10<w112);
-  b114 = (!!b111 | !!b113);
-  w115 = (w14 < w26 ? w14 : w26);
-  w116 = (w115 < w53 ? w115 : w53);
-  w117 = (w116 < w61 ? w116 : w61);
-  w118 = (w117 < w74 ? w117 : w74);
-  w119 = (w118 < w85 ? w118 : w85);
-  w120 = 0.0;
-  b121 = (w119<=w120);
-  b122 = (!!b114 | !!b121);
   /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
      +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
      A NaN or Inf in an input makes a result non-finite, except in the entries added
@@ -156,7 +145,10 @@ int heli3dof_printed_controller(const double x[6], const double ref[10], const d
      an unused entry). */
   probe = (res_[0] + res_[1] + p[2]) * 0.0;
   if (probe != 0.0) goto check;
-  if (b32 | b66 | b122) goto check;
+  if (b32 | b66) goto check;
+  /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
+     (outside the power-of-two windows); check: applies the exact rule. */
+  if (bits_(&p[2]) - UINT64_C(0x3f1a36e2eb1c432d) > UINT64_C(0x1a9511d14e3bcd3) || (((bits_(&p[3]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[4]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[5]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[6]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[7]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[8]) - UINT64_C(0x26d1a94a2000001))) & UINT64_C(0xc000000000000000)) != 0) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
@@ -164,7 +156,7 @@ check:
   /* A status condition holds or the probe is not zero: which status applies. */
   if (b32) status |= HELI3DOF_E_COS_PHI;
   if (b66) status |= HELI3DOF_E_THRUST;
-  if (b122) status |= HELI3DOF_E_PARAM;
+  if ((p[2] < 0.0001) || (10000.0 < p[2]) || (p[3] <= 0.0) || (1000000000000.0 < p[3]) || (p[4] <= 0.0) || (1000000000000.0 < p[4]) || (p[5] <= 0.0) || (1000000000000.0 < p[5]) || (p[6] <= 0.0) || (1000000000000.0 < p[6]) || (p[7] <= 0.0) || (1000000000000.0 < p[7]) || (p[8] <= 0.0) || (1000000000000.0 < p[8])) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;

@@ -1,0 +1,105 @@
+"""E_PARAM range rules in C: a cheap integer filter on the fast path, the exact rule after.
+
+A spec's ``E_PARAM`` flags of the form ``k <= lo``, ``k < lo`` or ``hi < k`` (one
+parameter entry, one constant, ``lo >= 0``) are taken out of the C kernel. For a
+non-negative IEEE value, the bit pattern read as an unsigned integer is monotonic, so
+
+- one entry with the range ``[lo, hi]`` is valid exactly when
+  ``bits(k) - bits(lo) <= bits(hi) - bits(lo)`` (unsigned: a negative k, NaN or Inf
+  lands above), one subtraction and one comparison;
+- several entries with the same range share one test: each ``bits(k) - L`` lies
+  below ``2^m`` for a window ``[L, L + 2^m)`` inside the range, so the OR of the
+  differences has no bit at or above ``m``. The window is the largest power of two
+  below the range's top; a valid entry outside it (a gain of 6e11, or below about
+  1e-296 in double) fails the filter and is then judged by the exact rule.
+
+The exact comparisons run only where the filter fires, on the ``check:`` path.
+"""
+from __future__ import annotations
+
+import struct
+from dataclasses import dataclass, replace
+
+import sympy as sp
+
+from derive.emit.functions import STATUS, FunctionSpec
+
+_FORMATS = {"double": ("<d", "<Q", 64, "UINT64_C"), "float": ("<f", "<I", 32, "UINT32_C")}
+
+
+@dataclass(frozen=True)
+class ParamRange:
+    """Entries ``entries`` of input ``arg``, each valid in ``lo < k`` (``lo_open``) or
+    ``lo <= k``, and ``k <= hi``."""
+
+    arg: int
+    entries: tuple[int, ...]
+    lo: float
+    lo_open: bool
+    hi: float
+
+
+def split_ranges(spec: FunctionSpec) -> tuple[FunctionSpec, tuple[ParamRange, ...]]:
+    """``spec`` without its one-entry E_PARAM range flags, and those ranges grouped by bounds."""
+    where = {s: (i, j) for i, (_, syms) in enumerate(spec.inputs) for j, s in enumerate(syms)}
+    sides: dict[tuple[int, int], dict[str, tuple]] = {}
+    rest = []
+    for bit, cond in spec.flags:
+        side = _bound(cond, where) if bit == STATUS["E_PARAM"] else None
+        if side is None:
+            rest.append((bit, cond))
+        else:
+            sides.setdefault(side[1], {})["hi" if side[0] == "hi" else "lo"] = (side, (bit, cond))
+    groups: dict[tuple, list[int]] = {}
+    for (i, j), both in sorted(sides.items()):
+        if len(both) < 2:                 # one-sided (a length > 0): stays in the kernel
+            rest += [flag for _, flag in both.values()]
+            continue
+        (kind, _, lo), (_, _, hi) = both["lo"][0], both["hi"][0]
+        groups.setdefault((i, lo, kind == "lo_open", hi), []).append(j)
+    ranges = tuple(ParamRange(i, tuple(js), lo, op, hi) for (i, lo, op, hi), js in groups.items())
+    return replace(spec, flags=tuple(rest)), ranges
+
+
+def _bound(cond: sp.Basic, where: dict) -> tuple[str, tuple[int, int], float] | None:
+    """``("lo" | "lo_open" | "hi", entry, value)`` for ``k < lo``, ``k <= lo``, ``hi < k``."""
+    if not isinstance(cond, sp.core.relational.Relational) or isinstance(cond, (sp.Eq, sp.Ne)):
+        return None
+    small, big = cond.lts, cond.gts
+    strict = isinstance(cond, (sp.StrictLessThan, sp.StrictGreaterThan))
+    if small in where and big.is_number and float(big) >= 0:
+        return ("lo" if strict else "lo_open"), where[small], float(big)
+    if big in where and small.is_number and strict and float(small) >= 0:
+        return "hi", where[big], float(small)
+    return None
+
+
+def c_range_checks(ranges: tuple[ParamRange, ...], names: list[str], real: str,
+                   literal) -> dict[str, str]:
+    """C text: ``bits_type``; ``filter`` (true wherever a range is violated, and for a few
+    valid values); ``exact`` (true exactly where one is violated, as the SX flags were)."""
+    fmt, ufmt, nbits, umacro = _FORMATS[real]
+
+    def bits(v: float) -> int:
+        return struct.unpack(ufmt, struct.pack(fmt, v))[0]
+
+    def const(v: int) -> str:
+        return f"{umacro}({v:#x})"
+
+    tests, exact = [], []
+    for r in ranges:
+        lo_bits = bits(r.lo) + (1 if r.lo_open else 0)
+        hi_bits = bits(r.hi)
+        ref = [f"{names[r.arg]}[{j}]" for j in r.entries]
+        for v in ref:
+            exact += [f"({v} {'<=' if r.lo_open else '<'} {literal(r.lo)})",
+                      f"({literal(r.hi)} < {v})"]
+        if len(ref) == 1:
+            tests.append(f"bits_(&{ref[0]}) - {const(lo_bits)} > {const(hi_bits - lo_bits)}")
+            continue
+        m = (hi_bits - lo_bits + 1).bit_length() - 1
+        low = hi_bits + 1 - (1 << m)
+        diffs = " | ".join(f"(bits_(&{v}) - {const(low)})" for v in ref)
+        tests.append(f"(({diffs}) & {const(((1 << nbits) - 1) ^ ((1 << m) - 1))}) != 0")
+    return {"bits_type": f"uint{nbits}_t", "filter": " || ".join(tests),
+            "exact": " || ".join(exact)}
