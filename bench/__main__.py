@@ -50,13 +50,14 @@ def _c_part(calls: int) -> tuple[dict[str, callgrind.Count], dict[str, float], b
         diffs = {a: v for (a, b), v in pairs.items() if not b.startswith("lean")}
         agree = chk.returncode == 0 and all(
             diffs[gen] <= DOUBLE_TOL for label, gen, _ in report.PAIRS if "double" in label)
-        names = [n for _, gen, ref in report.PAIRS for n in (gen, ref)] + list(report.LEAN.values())
+        names = ([n for _, gen, ref in report.PAIRS for n in (gen, ref)] + list(report.LEAN.values())
+                 + list(report.CHECKED.values()))
         counts = {n: callgrind.count(exe, n, calls, Path(tmp)) for n in names}
         shared = cbuild.build_driver(Path(tmp), shared=True)
         counts |= {f"{n} (.so)": callgrind.count(shared, n, calls, Path(tmp))
                    for n in report.LEAN}
-        times = [ctime.run(exe, gen, lean, mode) for gen, lean in report.LEAN.items()
-                 for mode in ("throughput", "latency")]
+        times = [ctime.run(exe, a, report.LEAN[gen], mode) for gen in report.LEAN
+                 for a in (gen, report.CHECKED[gen]) for mode in ("throughput", "latency")]
     return counts, diffs, agree, times
 
 
@@ -81,6 +82,9 @@ def main(argv: list[str] | None = None) -> int:
     lean = [f"{gen} / {lean_fn} = {counts[gen].per_call / counts[lean_fn].per_call:.3f}"
             for gen, lean_fn in report.LEAN.items()]
     verdict += "; limit row (lean, no checks), instructions: " + ", ".join(lean)
+    checked = [f"{c} / {report.LEAN[g]} = {counts[c].per_call / counts[report.LEAN[g]].per_call:.3f}"
+               for g, c in report.CHECKED.items()]
+    verdict += "; the checks alone (lean with every check / lean): " + ", ".join(checked)
     print(verdict, flush=True)
     t_lines = report.ctime_table(times)
     print("\n".join(t_lines), flush=True)

@@ -13,6 +13,7 @@ REPO = Path(__file__).resolve().parents[1]
 GEN_C = REPO / "generated" / "c"
 REF_C = REPO / "tests" / "reference" / "ref_controller.c"
 LEAN_C = Path(__file__).with_name("lean_controller.c")
+LEAN_CHECKED_C = Path(__file__).with_name("lean_checked.c")
 DRIVER_C = Path(__file__).with_name("driver.c")
 SOURCES = ("heli3dof_controller.c", "heli3dof_f32_controller.c", "heli3dof_plant.c",
            "heli3dof_f32_plant.c")
@@ -69,7 +70,7 @@ def build_driver(out_dir: Path, shared: bool = False) -> Path:
     includes = [f"-I{d}" for d in (out_dir, GEN_C, REF_C.parent, LEAN_C.parent)]
     generated = [GEN_C / s for s in SOURCES]
     objects, libs = [], []
-    for src in [DRIVER_C, REF_C, LEAN_C] + ([] if shared else generated):
+    for src in [DRIVER_C, REF_C, LEAN_C, LEAN_CHECKED_C] + ([] if shared else generated):
         obj = out_dir / (src.stem + ".o")
         gcc([*CFLAGS, *includes, "-c", str(src), "-o", str(obj)])
         objects.append(str(obj))

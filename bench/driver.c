@@ -11,7 +11,8 @@
  *                                "throughput": independent calls over the table;
  *                                "latency": each call's input depends on the previous output.
  *
- * <impl> is the C function name (heli3dof_controller, ref_controller, lean_controller, ...).
+ * <impl> is the C function name (heli3dof_controller, ref_controller, lean_controller,
+ * lean_checked_controller, ...).
  * The table (random valid states, tests/reference/sampling.py) is written by
  * bench/cbuild.py into bench_tables.h; the same table feeds every function.
  * Nothing but the call and a cheap sink touches the loop, and each function
@@ -57,10 +58,13 @@ static const struct impl {
     {"ref_plant", ref_plant, 0, 1},
     {"heli3dof_f32_plant", 0, heli3dof_f32_plant, 1},
     {"ref_f32_plant", 0, ref_f32_plant, 1},
+    {"lean_checked_controller", lean_checked_controller, 0, 0},
+    {"lean_checked_f32_controller", 0, lean_checked_f32_controller, 0},
 };
 #define N_IMPLS ((int)(sizeof IMPLS / sizeof IMPLS[0]))
 /* Compared pairs (indices into IMPLS); the lean one has no statuses to compare. */
-static const int PAIRS[][3] = {{0, 1, 1}, {0, 2, 0}, {3, 4, 1}, {3, 5, 0}, {6, 7, 1}, {8, 9, 1}};
+static const int PAIRS[][3] = {{0, 1, 1}, {0, 2, 0}, {3, 4, 1}, {3, 5, 0}, {6, 7, 1}, {8, 9, 1},
+                               {0, 10, 1}, {3, 11, 1}};
 #define N_PAIRS ((int)(sizeof PAIRS / sizeof PAIRS[0]))
 
 static const struct impl *find(const char *name)

@@ -2,8 +2,8 @@
  * QEMU mps2-an386 with one instruction per translation block and every executed block
  * logged (-singlestep -d exec,nochain): deterministic, no timer involved.
  *
- * Three calls of bench_mark() split the run into two phases: the generated float
- * controller, then the lean one, each called once per row of the BENCH_K-row table of
+ * Four calls of bench_mark() split the run into three phases: the generated float
+ * controller, the lean one with every check, then the lean one, each called once per row of the BENCH_K-row table of
  * bench_tables.h (the table of the x86 benchmark, rounded to float before the first mark).
  * bench/m4count.py counts the instructions executed inside each phase outside this file's
  * loop code: the controller and everything it calls (sinf, cosf). It links with
@@ -39,6 +39,7 @@ int pil_run(void)
         for (i = 0; i < 9; ++i) PF[k][i] = (float)P[k][i];
     }
     bench_run(heli3dof_f32_controller);
+    bench_run(lean_checked_f32_controller);
     bench_run(lean_f32_controller);
     bench_mark();
     return 0;

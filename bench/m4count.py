@@ -21,7 +21,7 @@ MCU = ("-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16")
 DRIVER = Path(__file__).with_name("m4_driver.c")
 LD = cbuild.REPO / "firmware" / "mps2_an386.ld"
 STARTUP = cbuild.REPO / "firmware" / "startup.c"
-PHASES = ("heli3dof_f32_controller", "lean_f32_controller")
+PHASES = ("heli3dof_f32_controller", "lean_checked_f32_controller", "lean_f32_controller")
 P = 2  # pipeline refill of a taken branch (the TRM gives 1-3)
 #: cycles by mnemonic (condition and width suffixes stripped); "+n": plus one per register
 CYCLES = {"vdiv": 14, "vsqrt": 14, "vmla": 3, "vmls": 3, "vnmla": 3, "vnmls": 3, "vfma": 3,
@@ -86,7 +86,8 @@ def disassembly(elf: Path, tool: str) -> dict[int, tuple[str, str, int]]:
 
 
 def build_and_count(out_dir: Path, timeout: float = 120.0) -> list[M4Count]:
-    """Builds the driver with the generated and the lean float controller and counts both.
+    """Builds the driver with the generated, the lean-with-checks and the lean float
+    controllers and counts each.
 
     Raises:
         M4Missing: Without the ARM toolchain or QEMU.
@@ -100,7 +101,8 @@ def build_and_count(out_dir: Path, timeout: float = 120.0) -> list[M4Count]:
     out_dir = Path(out_dir)
     cbuild.write_tables(out_dir / "bench_tables.h")
     objs = []
-    for src in (DRIVER, STARTUP, cbuild.GEN_C / "heli3dof_f32_controller.c", cbuild.LEAN_C):
+    for src in (DRIVER, STARTUP, cbuild.GEN_C / "heli3dof_f32_controller.c", cbuild.LEAN_C,
+                cbuild.LEAN_CHECKED_C):
         obj = out_dir / (src.stem + ".arm.o")
         _run([gcc, *MCU, *cbuild.CFLAGS, "-ffunction-sections", "-fdata-sections",
               f"-I{out_dir}", f"-I{cbuild.GEN_C}", f"-I{DRIVER.parent}", f"-I{STARTUP.parent}",

@@ -20,6 +20,9 @@ PAIRS = (
 # The limit: the law written by hand with no check at all (bench/lean_controller.c).
 LEAN = {"heli3dof_controller": "lean_controller",
         "heli3dof_f32_controller": "lean_f32_controller"}
+# The limit with every contract check, hand-written (bench/lean_checked.c).
+CHECKED = {"heli3dof_controller": "lean_checked_controller",
+           "heli3dof_f32_controller": "lean_checked_f32_controller"}
 
 
 def _first_line(cmd: Sequence[str]) -> str:
@@ -60,12 +63,20 @@ def c_table(counts: dict[str, Count], diffs: dict[str, float]) -> list[str]:
             lines.append(f"| the same, `{gen}` in a `-fPIC -shared` library | {so.per_call:.1f} "
                          f"| | | | **{so.per_call / counts[LEAN[gen]].per_call:.3f}** "
                          f"| {so.libm_per_call:.1f} | (static build: {static.per_call:.1f}) |")
+    lines += ["", "| function | generated | lean, every contract check | lean, no checks "
+              "| generated / checked | checked / lean | generated / lean |",
+              "|---|---:|---:|---:|---:|---:|---:|"]
+    for gen, chk in CHECKED.items():
+        g, c, n = counts[gen], counts[chk], counts[LEAN[gen]]
+        lines.append(f"| `{gen}` vs `{chk}` | {g.per_call:.1f} | {c.per_call:.1f} | {n.per_call:.1f} "
+                     f"| **{g.per_call / c.per_call:.3f}** | **{c.per_call / n.per_call:.3f}** "
+                     f"| **{g.per_call / n.per_call:.3f}** |")
     return lines
 
 
 def ctime_table(timings: Sequence[CTiming]) -> list[str]:
-    """Interleaved wall time per call, generated vs lean."""
-    lines = ["| function | mode | generated ns/call | lean ns/call | ratio (median of rounds) |",
+    """Interleaved wall time per call, generated (and lean with every check) vs lean."""
+    lines = ["| function | mode | ns/call | lean ns/call | ratio (median of rounds) |",
              "|---|---|---:|---:|---:|"]
     for t in timings:
         lines.append(f"| `{t.a}` vs `{t.b}` | {t.mode} | {t.ns_a:.2f} | {t.ns_b:.2f} "
@@ -74,15 +85,17 @@ def ctime_table(timings: Sequence[CTiming]) -> list[str]:
 
 
 def m4_table(counts: Sequence[M4Count]) -> list[str]:
-    """Cortex-M4F per call: instructions (QEMU trace) and the cycle estimate, gen vs lean."""
-    gen, lean = counts
+    """Cortex-M4F per call: instructions (QEMU trace) and the cycle estimate, generated,
+    lean with every check, lean."""
+    gen, checked, lean = counts
     lines = ["| Cortex-M4F, float | instructions/call | of which libm | est. cycles/call "
              "| share of a 1 kHz loop at 168 MHz |", "|---|---:|---:|---:|---:|"]
     for c in counts:
         lines.append(f"| `{c.name}` | {c.instructions:.1f} | {c.libm:.1f} | {c.cycles:.1f} "
                      f"| {c.cycles / 168e3:.3%} |")
-    lines.append(f"| ratio generated / lean | **{gen.instructions / lean.instructions:.3f}** | "
-                 f"| **{gen.cycles / lean.cycles:.3f}** | |")
+    for a, b in ((gen, lean), (checked, lean), (gen, checked)):
+        lines.append(f"| ratio `{a.name}` / `{b.name}` | **{a.instructions / b.instructions:.3f}** "
+                     f"| | **{a.cycles / b.cycles:.3f}** | |")
     return lines
 
 

@@ -1,0 +1,67 @@
+/* The limit with every contract check: lean_controller.c's law plus the statuses, NULL,
+ * NaN/Inf, parameter-range and overflow handling of heli3dof_controller, hand-written
+ * as cheaply as known (lean_checked_body.h). Only for bench/: the benchmark reports the
+ * generated controller against it and it against the lean one, so the price of the
+ * checks themselves is measured apart from the generator's. */
+#include "lean_controller.h"
+
+#include <math.h>
+#include <stdint.h>
+
+#include "heli3dof.h"
+
+/* Bit patterns (a union read) and the ranges as bit-pattern constants:
+ * bits(1e-4), bits(1e4) - bits(1e-4), and the window [bits(1e12) + 1 - 2^(n-2), bits(1e12)]. */
+static uint64_t bits64(double v)
+{
+    union { double value; uint64_t bits; } b;
+    b.value = v;
+    return b.bits;
+}
+
+static uint32_t bits32(float v)
+{
+    union { float value; uint32_t bits; } b;
+    b.value = v;
+    return b.bits;
+}
+
+#define REAL double
+#define L(v) v
+#define SIN sin
+#define COS cos
+#define FABS fabs
+#define COPYSIGN copysign
+#define BITS bits64
+#define EPS1_LO UINT64_C(0x3f1a36e2eb1c432d)
+#define EPS1_SPAN UINT64_C(0x1a9511d14e3bcd3)
+#define GAIN_LO UINT64_C(0x26d1a94a2000001)
+#define GAIN_MASK UINT64_C(0xc000000000000000)
+#define NAME lean_checked_controller
+#include "lean_checked_body.h"
+#undef REAL
+#undef L
+#undef SIN
+#undef COS
+#undef FABS
+#undef COPYSIGN
+#undef BITS
+#undef EPS1_LO
+#undef EPS1_SPAN
+#undef GAIN_LO
+#undef GAIN_MASK
+#undef NAME
+
+#define REAL float
+#define L(v) v##f
+#define SIN sinf
+#define COS cosf
+#define FABS fabsf
+#define COPYSIGN copysignf
+#define BITS bits32
+#define EPS1_LO UINT32_C(0x38d1b717)
+#define EPS1_SPAN UINT32_C(0xd4a88e9)
+#define GAIN_LO UINT32_C(0x1368d4a6)
+#define GAIN_MASK UINT32_C(0xc0000000)
+#define NAME lean_checked_f32_controller
+#include "lean_checked_body.h"
