@@ -7,6 +7,7 @@ function has external linkage (no helper goes through a PLT in a shared library)
 from __future__ import annotations
 
 import re
+from dataclasses import replace
 
 from derive.emit.algorithm import Algorithm, walk
 from derive.emit.functions import (A_MIN, COS_PHI_MIN, PARAM_LIMITS, STATUS, UBAR_MIN, FunctionSpec,
@@ -53,7 +54,12 @@ def _signature(spec: FunctionSpec, cfg: dict) -> dict:
 
 def _body(spec: FunctionSpec, alg: Algorithm, cfg: dict, suffix: str) -> dict:
     """Declarations, statements, the up-front probe and the parameter-range checks of one
-    function in one precision (the ranges leave the kernel: derive/emit/param_ranges.py)."""
+    function in one precision (the ranges leave the kernel: derive/emit/param_ranges.py).
+
+    ``fast``: where a guard can fire, the statements once more with every status
+    condition false (no select on the way), tried first; ``lines`` (with the guards)
+    run only when a condition, the probe or a range filter fires.
+    """
     macros = {v: cfg["macro"] + k for k, v in STATUS.items()}
     kernel_spec, ranges = split_ranges(spec)
     if ranges:
@@ -61,11 +67,29 @@ def _body(spec: FunctionSpec, alg: Algorithm, cfg: dict, suffix: str) -> dict:
     alg = alg.single_assignment()
     pr = c_printer(spec.arg_names, cfg["literal"], suffix)
     decl = {space: [name(r) for r in alg.names if r[0] == space] for space in "wrb"}
-    return {"lines": render(alg, pr), "decl": decl,
+    fast, fast_spec = None, kernel_spec.flags_false()
+    if fast_spec != kernel_spec:
+        falg = _renamed(walk(fast_spec.kernel(), fast_spec.status_bits).single_assignment(), "f")
+        fast = {"lines": render(falg, pr), "flags": [cond for _, cond in flags(falg)]}
+        decl |= {"f" + space: [name(r) for r in falg.names if r[0] == "f" + space]
+                 for space in "wrb"}
+    return {"lines": render(alg, pr), "decl": decl, "fast": fast,
             "results": [f"res_[{j}]" for j in range(len(spec.result))],
             "flags": [(macros[bit], cond) for bit, cond in flags(alg)],
-            "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed],
+            # a NaN/Inf entry with a range fails its range filter, so the probe needs it not
+            "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed
+                         if not any(r.arg == i and j in r.entries for r in ranges)],
             "ranges": ranges and c_range_checks(ranges, spec.arg_names, cfg["real"], cfg["literal"])}
+
+
+def _renamed(alg: Algorithm, prefix: str) -> Algorithm:
+    """``alg`` with every slot name prefixed (``w3`` -> ``fw3``), to sit beside another."""
+    def ren(ref):
+        return (prefix + ref[0], ref[1]) if ref[0] in ("w", "r", "b") else ref
+
+    stmts = tuple(replace(s, target=ren(s.target), args=tuple(map(ren, s.args)))
+                  for s in alg.stmts)
+    return replace(alg, stmts=stmts, names=tuple(map(ren, alg.names)))
 
 
 def emit_c(specs: list[FunctionSpec], algorithms: list[Algorithm],

@@ -122,6 +122,13 @@ class FunctionSpec:
         """The law-specific status bits this function can set, ascending."""
         return tuple(sorted({b for b, _ in self.flags}))
 
+    def flags_false(self) -> FunctionSpec:
+        """The same function where every status condition is false: each guard's
+        ``Piecewise`` reduces to its unguarded branch (the C wrappers' fast path)."""
+        off = {c: sp.false for _, c in self.flags}
+        return replace(self, steps=tuple((s, e.xreplace(off)) for s, e in self.steps),
+                       result=tuple(e.xreplace(off) for e in self.result))
+
     def _symbolic(self) -> tuple[list[ca.SX], ca.SX, list[ca.SX]]:
         """Input symbols, result and one 0/1 condition per status bit (its conditions OR-ed)."""
         args = [ca.SX.sym(n, len(s)) for n, s in self.inputs]

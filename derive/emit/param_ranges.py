@@ -4,14 +4,18 @@ A spec's ``E_PARAM`` flags of the form ``k <= lo``, ``k < lo`` or ``hi < k`` (on
 parameter entry, one constant, ``lo >= 0``) are taken out of the C kernel. For a
 non-negative IEEE value, the bit pattern read as an unsigned integer is monotonic, so
 
-- one entry with the range ``[lo, hi]`` is valid exactly when
-  ``bits(k) - bits(lo) <= bits(hi) - bits(lo)`` (unsigned: a negative k, NaN or Inf
-  lands above), one subtraction and one comparison;
+- one entry passes when ``bits(k) - L < W`` for a window ``[L, L + W)`` inside its
+  range (unsigned: a negative k, NaN or Inf lands above), one subtraction and one
+  comparison;
 - several entries with the same range share one test: each ``bits(k) - L`` lies
   below ``2^m`` for a window ``[L, L + 2^m)`` inside the range, so the OR of the
-  differences has no bit at or above ``m``. The window is the largest power of two
-  below the range's top; a valid entry outside it (a gain of 6e11, or below about
-  1e-296 in double) fails the filter and is then judged by the exact rule.
+  differences has no bit at or above ``m``.
+
+Windows span whole binades ([2^-13, 2^13) for eps1 in [1e-4, 1e4]; [2^-985, 2^39)
+in double and [2^-89, 2^39) in float for the gains in (0, 1e12]), so their
+constants have zero mantissa bits (short immediates on Thumb-2). A valid entry
+outside its window (eps1 = 1e-4 or 9e3, a gain of 6e11 or below about 1e-296 in
+double) fails the filter and is then judged by the exact rule.
 
 The exact comparisons run only where the filter fires, on the ``check:`` path.
 """
@@ -86,6 +90,10 @@ def c_range_checks(ranges: tuple[ParamRange, ...], names: list[str], real: str,
     def const(v: int) -> str:
         return f"{umacro}({v:#x})"
 
+    def binade_floor(b: int) -> int:     # the pattern of the largest power of two <= value
+        return b & ~((1 << mant) - 1)
+
+    mant = 52 if real == "double" else 23
     tests, exact = [], []
     for r in ranges:
         lo_bits = bits(r.lo) + (1 if r.lo_open else 0)
@@ -94,11 +102,17 @@ def c_range_checks(ranges: tuple[ParamRange, ...], names: list[str], real: str,
         for v in ref:
             exact += [f"({v} {'<=' if r.lo_open else '<'} {literal(r.lo)})",
                       f"({literal(r.hi)} < {v})"]
+        # windows of whole binades [2^a, 2^b): constants with mantissa bits zero (short
+        # immediates on Thumb-2), where the range holds one
+        top = binade_floor(hi_bits)
         if len(ref) == 1:
-            tests.append(f"bits_(&{ref[0]}) - {const(lo_bits)} > {const(hi_bits - lo_bits)}")
+            low = -(-lo_bits >> mant) << mant            # smallest power of two >= lo
+            if low >= top:
+                low, top = lo_bits, hi_bits + 1
+            tests.append(f"bits_(&{ref[0]}) - {const(low)} >= {const(top - low)}")
             continue
-        m = (hi_bits - lo_bits + 1).bit_length() - 1
-        low = hi_bits + 1 - (1 << m)
+        m = (top - lo_bits).bit_length() - 1
+        low = top - (1 << m)
         diffs = " | ".join(f"(bits_(&{v}) - {const(low)})" for v in ref)
         tests.append(f"(({diffs}) & {const(((1 << nbits) - 1) ^ ((1 << m) - 1))}) != 0")
     return {"bits_type": f"uint{nbits}_t", "filter": " || ".join(tests),

@@ -39,9 +39,10 @@ int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9],
   int b56;
   int i, status = HELI3DOF_OK;
   if (!x || !cmd || !p || !u) {
-    if (!u) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
+    if (u) {
+      u[0] = 0.0; u[1] = 0.0;
+    }
+    return HELI3DOF_E_NULL;
   }
   w1 = x[4];
   w2 = cos(w1);
@@ -101,22 +102,24 @@ int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9],
   res_[1] = w53;
   w55 = 0.0;
   b56 = (w52==w55);
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
-  probe = (res_[0] + res_[1] + x[5] + p[0] + p[2] + p[5] + p[6] + p[7] + p[8]) * 0.0;
-  if (probe != 0.0) goto check;
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
+  probe = (res_[0] + res_[1] + x[5] + p[0] + p[5] + p[6] + p[7] + p[8]) * 0.0;
+  if (probe != probe) goto check;
   if (b56) goto check;
   /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
      (outside the power-of-two windows); check: applies the exact rule. */
-  if (bits_(&p[2]) - UINT64_C(0x3f1a36e2eb1c432d) > UINT64_C(0x1a9511d14e3bcd3) || (((bits_(&p[3]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[4]) - UINT64_C(0x26d1a94a2000001))) & UINT64_C(0xc000000000000000)) != 0) goto check;
+  if (bits_(&p[2]) - UINT64_C(0x3f20000000000000) >= UINT64_C(0x1a0000000000000) || (((bits_(&p[3]) - UINT64_C(0x260000000000000)) | (bits_(&p[4]) - UINT64_C(0x260000000000000))) & UINT64_C(0xc000000000000000)) != 0) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   if (b56) status |= HELI3DOF_E_PARAM;
   if ((p[2] < 0.0001) || (10000.0 < p[2]) || (p[3] <= 0.0) || (1000000000000.0 < p[3]) || (p[4] <= 0.0) || (1000000000000.0 < p[4])) status |= HELI3DOF_E_PARAM;
   probe = 0.0;

@@ -31,18 +31,19 @@ static uint64_t bits_(const double *v)
   return b.bits;
 }
 
-int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], const double p[9], double du_dx[12])
+/* The law with its guards and the status of every check: where the fast path in
+   heli3dof_controller_jacobian_x below gives up. Out of line, so that no value of the fast path
+   lives on into it. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static int heli3dof_controller_jacobian_x_general_(const double x[6], const double ref[10], const double p[9], double du_dx[12])
 {
   double res_[12], probe;
   double w0, w3, w5, w6, w7, w8, w9, w10, w11, w13, w17, w18, w19, w21, w22, w23, w24, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w59, w60, w61, w62, w64, w65, w66, w67, w68, w69, w70, w72, w73, w74, w75, w80, w81, w83, w84, w85, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142, w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155, w156, w157, w158, w159, w160, w161, w162, w163, w164, w165, w166, w167, w168, w169, w171, w172, w173, w174, w175, w176, w177, w178, w179, w180, w181, w182;
   double r0, r1, r2;
   int b12, b15, b76;
   int i, status = HELI3DOF_OK;
-  if (!x || !ref || !p || !du_dx) {
-    if (!du_dx) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
-  }
   w8 = x[4];
   w9 = cos(w8);
   w27 = sin(w8);
@@ -223,32 +224,8 @@ int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], cons
   w181 = (w180*w107);
   w182 = (w178+w181);
   res_[11] = w182;
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
-  probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + p[2]) * 0.0;
-  if (probe != 0.0) goto check;
-  if (b12 | b76) goto check;
-  /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
-     (outside the power-of-two windows); check: applies the exact rule. */
-  if (bits_(&p[2]) - UINT64_C(0x3f1a36e2eb1c432d) > UINT64_C(0x1a9511d14e3bcd3) || (((bits_(&p[3]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[4]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[5]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[6]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[7]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[8]) - UINT64_C(0x26d1a94a2000001))) & UINT64_C(0xc000000000000000)) != 0) goto check;
-  du_dx[0] = res_[0];
-  du_dx[1] = res_[1];
-  du_dx[2] = res_[2];
-  du_dx[3] = res_[3];
-  du_dx[4] = res_[4];
-  du_dx[5] = res_[5];
-  du_dx[6] = res_[6];
-  du_dx[7] = res_[7];
-  du_dx[8] = res_[8];
-  du_dx[9] = res_[9];
-  du_dx[10] = res_[10];
-  du_dx[11] = res_[11];
-  return HELI3DOF_OK;
-check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   if (b12) status |= HELI3DOF_E_COS_PHI;
   if (b76) status |= HELI3DOF_E_THRUST;
   if ((p[2] < 0.0001) || (10000.0 < p[2]) || (p[3] <= 0.0) || (1000000000000.0 < p[3]) || (p[4] <= 0.0) || (1000000000000.0 < p[4]) || (p[5] <= 0.0) || (1000000000000.0 < p[5]) || (p[6] <= 0.0) || (1000000000000.0 < p[6]) || (p[7] <= 0.0) || (1000000000000.0 < p[7]) || (p[8] <= 0.0) || (1000000000000.0 < p[8])) status |= HELI3DOF_E_PARAM;
@@ -274,4 +251,208 @@ nonfinite:
 zero:
   for (i = 0; i < 12; ++i) du_dx[i] = 0.0;
   return status;
+}
+
+int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], const double p[9], double du_dx[12])
+{
+  double res_[12], probe;
+  double fw0, fw3, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw13, fw14, fw15, fw16, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw51, fw52, fw53, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw63, fw64, fw65, fw66, fw67, fw69, fw70, fw71, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw114, fw115, fw116, fw117, fw118, fw119, fw120, fw121, fw122, fw123, fw124, fw125, fw126, fw127, fw128, fw129, fw130, fw131, fw132, fw133, fw134, fw135, fw136, fw137, fw138, fw139, fw140, fw141, fw142, fw143, fw144, fw145, fw147, fw148, fw149, fw150, fw151, fw152, fw153, fw154, fw155, fw156, fw157, fw158, fw160, fw161;
+  double fr0, fr1, fr2;
+  int fb162, fb164;
+  if (!x || !ref || !p || !du_dx) {
+    if (du_dx) {
+      du_dx[0] = 0.0; du_dx[1] = 0.0; du_dx[2] = 0.0; du_dx[3] = 0.0; du_dx[4] = 0.0; du_dx[5] = 0.0; du_dx[6] = 0.0; du_dx[7] = 0.0; du_dx[8] = 0.0; du_dx[9] = 0.0; du_dx[10] = 0.0; du_dx[11] = 0.0;
+    }
+    return HELI3DOF_E_NULL;
+  }
+  /* Fast path: the law with every status condition false (no guard on the way). A
+     condition, a non-finite result or a range filter hands the call to heli3dof_controller_jacobian_x_general_. */
+  fw8 = x[4];
+  fw9 = cos(fw8);
+  fw19 = sin(fw8);
+  fw0 = 0.0;
+  res_[0] = fw0;
+  res_[1] = fw0;
+  fw3 = p[2];
+  fr0 = (1.0/fw3);
+  fw5 = (fr0*fr0);
+  fw6 = p[3];
+  fw7 = (fw5*fw6);
+  fr1 = (1.0/fw9);
+  fw10 = (fw7*fr1);
+  fw11 = (-fw10);
+  res_[2] = fw11;
+  fw13 = p[4];
+  fw14 = (fw13*fr0);
+  fw15 = (fw14*fr1);
+  fw16 = (-fw15);
+  res_[3] = fw16;
+  fw20 = (fw19*fw5);
+  fw18 = p[0];
+  fw21 = (fw18*fw20);
+  fw22 = (fw21*fw6);
+  fw23 = x[5];
+  fw24 = (fw18*fw23);
+  fw25 = (fw9*fr0);
+  fw26 = (fw24*fw25);
+  fw27 = (fw26*fw13);
+  fw28 = (fw22+fw27);
+  fw29 = (fw28*fr1);
+  fw32 = x[2];
+  fw33 = ref[5];
+  fw34 = (fw32-fw33);
+  fw35 = (fw18*fw9);
+  fw36 = (fw34+fw35);
+  fw37 = (fw36*fw5);
+  fw38 = (fw37*fw6);
+  fw31 = ref[7];
+  fw39 = (fw31-fw38);
+  fw40 = x[3];
+  fw41 = ref[6];
+  fw42 = (fw40-fw41);
+  fw43 = (fw24*fw19);
+  fw44 = (fw42-fw43);
+  fw45 = (fw44*fr0);
+  fw46 = (fw45*fw13);
+  fw47 = (fw39-fw46);
+  fw30 = p[1];
+  fw48 = (fw30+fw47);
+  fw49 = (fw19*fw48);
+  fw51 = (fr1*fr1);
+  fw52 = (fw49*fw51);
+  fw53 = (fw29+fw52);
+  res_[4] = fw53;
+  fw55 = (fw19*fr0);
+  fw56 = (fw18*fw55);
+  fw57 = (fw56*fw13);
+  fw58 = (fw57*fr1);
+  fw59 = (fw18+fw18);
+  fw60 = (fw59*fw23);
+  fw61 = (fw58+fw60);
+  res_[5] = fw61;
+  fw64 = (fw9*fw9);
+  fw63 = p[5];
+  fw65 = (fw63*fw64);
+  fw66 = (fw30+fw31);
+  fr2 = (1.0/fw66);
+  fw67 = (fw65*fr2);
+  res_[6] = fw67;
+  fw69 = p[6];
+  fw70 = (fw69*fw64);
+  fw71 = (fw70*fr2);
+  res_[7] = fw71;
+  res_[8] = fw0;
+  res_[9] = fw0;
+  fw76 = (fw23*fw23);
+  fw75 = -2.0;
+  fw77 = (fw75*fw76);
+  fw78 = (fw75*fw9);
+  fw81 = (fw18*fw19);
+  fw80 = x[0];
+  fw82 = (fw80-fw81);
+  fw83 = ref[0];
+  fw84 = (fw82-fw83);
+  fw85 = (fw84*fw63);
+  fw79 = ref[4];
+  fw86 = (fw79-fw85);
+  fw88 = (fw24*fw9);
+  fw87 = x[1];
+  fw89 = (fw87-fw88);
+  fw90 = ref[1];
+  fw91 = (fw89-fw90);
+  fw92 = (fw91*fw69);
+  fw93 = (fw86-fw92);
+  fw95 = (fw19*fr1);
+  fw96 = (fw66*fw95);
+  fw94 = ref[2];
+  fw97 = (fw94+fw96);
+  fw98 = p[7];
+  fw99 = (fw97*fw98);
+  fw100 = (fw93+fw99);
+  fw102 = ref[8];
+  fw103 = (fw102*fw95);
+  fw101 = ref[3];
+  fw104 = (fw101+fw103);
+  fw105 = (fw66*fw23);
+  fw106 = (fw105*fw51);
+  fw107 = (fw104+fw106);
+  fw108 = p[8];
+  fw109 = (fw107*fw108);
+  fw110 = (fw100+fw109);
+  fw111 = (fw78*fw110);
+  fw112 = ref[9];
+  fw113 = (fw112*fw19);
+  fw114 = (fw111-fw113);
+  fw115 = (fw114*fr2);
+  fw116 = (fw76+fw76);
+  fw117 = (fw19*fw51);
+  fw118 = (fw116*fw117);
+  fw119 = (fw115+fw118);
+  fw120 = (fw19*fw119);
+  fw121 = (fw35*fw63);
+  fw122 = (fw43*fw69);
+  fw123 = (fw121-fw122);
+  fw124 = (fw66*fw19);
+  fw125 = (fw124*fw117);
+  fw126 = (fw66+fw125);
+  fw127 = (fw126*fw98);
+  fw128 = (fw123+fw127);
+  fw129 = (fw102*fw117);
+  fw130 = (fw66+fw66);
+  fw131 = (fw130*fw23);
+  fw132 = (fw51*fr1);
+  fw133 = (fw131*fw132);
+  fw134 = (fw129+fw133);
+  fw135 = (fw19*fw134);
+  fw136 = (fw135+fw102);
+  fw137 = (fw136*fw108);
+  fw138 = (fw128+fw137);
+  fw139 = (fw138*fw64);
+  fw140 = (fw112*fw9);
+  fw141 = (fw140*fw9);
+  fw142 = (fw139+fw141);
+  fw143 = (fw142*fr2);
+  fw144 = (fw120+fw143);
+  fw145 = (fw77-fw144);
+  res_[10] = fw145;
+  fw147 = (fw75*fw102);
+  fw148 = (fw35*fw69);
+  fw149 = (fw66*fw51);
+  fw150 = (fw149*fw108);
+  fw151 = (fw148+fw150);
+  fw152 = (fw151*fw64);
+  fw153 = (fw147-fw152);
+  fw154 = (fw153*fr2);
+  fw155 = -4.0;
+  fw156 = (fw155*fw23);
+  fw157 = (fw156*fw95);
+  fw158 = (fw154+fw157);
+  res_[11] = fw158;
+  fw160 = fabs(fw9);
+  fw161 = 0.01;
+  fb162 = (fw160<fw161);
+  fb164 = (fw66<fw161);
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
+  probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11]) * 0.0;
+  if (probe != probe || fb162 || fb164
+      || bits_(&p[2]) - UINT64_C(0x3f20000000000000) >= UINT64_C(0x1a0000000000000) || (((bits_(&p[3]) - UINT64_C(0x260000000000000)) | (bits_(&p[4]) - UINT64_C(0x260000000000000)) | (bits_(&p[5]) - UINT64_C(0x260000000000000)) | (bits_(&p[6]) - UINT64_C(0x260000000000000)) | (bits_(&p[7]) - UINT64_C(0x260000000000000)) | (bits_(&p[8]) - UINT64_C(0x260000000000000))) & UINT64_C(0xc000000000000000)) != 0
+      ) return heli3dof_controller_jacobian_x_general_(x, ref, p, du_dx);
+  du_dx[0] = res_[0];
+  du_dx[1] = res_[1];
+  du_dx[2] = res_[2];
+  du_dx[3] = res_[3];
+  du_dx[4] = res_[4];
+  du_dx[5] = res_[5];
+  du_dx[6] = res_[6];
+  du_dx[7] = res_[7];
+  du_dx[8] = res_[8];
+  du_dx[9] = res_[9];
+  du_dx[10] = res_[10];
+  du_dx[11] = res_[11];
+  return HELI3DOF_OK;
 }

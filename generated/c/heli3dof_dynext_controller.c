@@ -31,22 +31,19 @@ static uint64_t bits_(const double *v)
   return b.bits;
 }
 
-int heli3dof_dynext_controller(const double x[6], const double xi[2], const double ref[10], const double p[10], double u[2], double xi_dot[2])
+/* The law with its guards and the status of every check: where the fast path in
+   heli3dof_dynext_controller below gives up. Out of line, so that no value of the fast path
+   lives on into it. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static int heli3dof_dynext_controller_general_(const double x[6], const double xi[2], const double ref[10], const double p[10], double u[2], double xi_dot[2])
 {
   double res_[4], probe;
   double w0, w1, w2, w3, w4, w5, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w87, w91, w92, w95, w96, w97, w98, w99;
   double r0;
   int b86;
   int i, status = HELI3DOF_OK;
-  if (!x || !xi || !ref || !p || !u || !xi_dot) {
-    if (!u || !xi_dot) {
-      if (u) for (i = 0; i < 2; ++i) u[i] = 0.0;
-      if (xi_dot) for (i = 0; i < 2; ++i) xi_dot[i] = 0.0;
-      return HELI3DOF_E_NULL;
-    }
-    status = HELI3DOF_E_NULL;
-    goto zero;
-  }
   w16 = x[4];
   w17 = sin(w16);
   w27 = cos(w16);
@@ -146,24 +143,8 @@ int heli3dof_dynext_controller(const double x[6], const double xi[2], const doub
   w98 = (w46*w17);
   w99 = (w97-w98);
   res_[3] = w99;
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
-  probe = (res_[0] + res_[1] + res_[2] + res_[3]) * 0.0;
-  if (probe != 0.0) goto check;
-  if (b86) goto check;
-  /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
-     (outside the power-of-two windows); check: applies the exact rule. */
-  if ((((bits_(&p[2]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[3]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[4]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[5]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[6]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[7]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[8]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[9]) - UINT64_C(0x26d1a94a2000001))) & UINT64_C(0xc000000000000000)) != 0) goto check;
-  u[0] = res_[0];
-  u[1] = res_[1];
-  xi_dot[0] = res_[2];
-  xi_dot[1] = res_[3];
-  return HELI3DOF_OK;
-check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   if (b86) status |= HELI3DOF_E_UBAR_S;
   if ((p[2] <= 0.0) || (1000000000000.0 < p[2]) || (p[3] <= 0.0) || (1000000000000.0 < p[3]) || (p[4] <= 0.0) || (1000000000000.0 < p[4]) || (p[5] <= 0.0) || (1000000000000.0 < p[5]) || (p[6] <= 0.0) || (1000000000000.0 < p[6]) || (p[7] <= 0.0) || (1000000000000.0 < p[7]) || (p[8] <= 0.0) || (1000000000000.0 < p[8]) || (p[9] <= 0.0) || (1000000000000.0 < p[9])) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
@@ -191,4 +172,135 @@ zero:
   for (i = 0; i < 2; ++i) u[i] = 0.0;
   for (i = 0; i < 2; ++i) xi_dot[i] = 0.0;
   return status;
+}
+
+int heli3dof_dynext_controller(const double x[6], const double xi[2], const double ref[10], const double p[10], double u[2], double xi_dot[2])
+{
+  double res_[4], probe;
+  double fw0, fw1, fw2, fw3, fw4, fw5, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw87, fw88, fw89, fw90, fw91, fw93, fw94;
+  double fr0;
+  int fb95;
+  if (!x || !xi || !ref || !p || !u || !xi_dot) {
+    if (u) {
+      u[0] = 0.0; u[1] = 0.0;
+    }
+    if (xi_dot) {
+      xi_dot[0] = 0.0; xi_dot[1] = 0.0;
+    }
+    return HELI3DOF_E_NULL;
+  }
+  /* Fast path: the law with every status condition false (no guard on the way). A
+     condition, a non-finite result or a range filter hands the call to heli3dof_dynext_controller_general_. */
+  fw16 = x[4];
+  fw17 = sin(fw16);
+  fw27 = cos(fw16);
+  fw2 = x[5];
+  fw3 = (fw2*fw2);
+  fw1 = p[0];
+  fw4 = (fw1*fw3);
+  fw0 = xi[0];
+  fw5 = (fw0+fw4);
+  res_[0] = fw5;
+  fw7 = -2.0;
+  fw8 = (fw7*fw2);
+  fw9 = xi[1];
+  fw10 = (fw8*fw9);
+  fw13 = x[0];
+  fw14 = ref[0];
+  fw15 = (fw13-fw14);
+  fw18 = (fw1*fw17);
+  fw19 = (fw15-fw18);
+  fw12 = p[2];
+  fw20 = (fw12*fw19);
+  fw11 = ref[4];
+  fw21 = (fw11-fw20);
+  fw23 = x[1];
+  fw24 = ref[1];
+  fw25 = (fw23-fw24);
+  fw26 = (fw1*fw2);
+  fw28 = (fw26*fw27);
+  fw29 = (fw25-fw28);
+  fw22 = p[3];
+  fw30 = (fw22*fw29);
+  fw31 = (fw21-fw30);
+  fw34 = (fw0*fw17);
+  fw33 = ref[2];
+  fw35 = (fw33+fw34);
+  fw32 = p[4];
+  fw36 = (fw32*fw35);
+  fw37 = (fw31+fw36);
+  fw40 = (fw9*fw17);
+  fw41 = (fw2*fw0);
+  fw42 = (fw41*fw27);
+  fw43 = (fw40+fw42);
+  fw39 = ref[3];
+  fw44 = (fw39+fw43);
+  fw38 = p[5];
+  fw45 = (fw38*fw44);
+  fw46 = (fw37+fw45);
+  fw47 = (fw46*fw27);
+  fw50 = x[2];
+  fw51 = ref[5];
+  fw52 = (fw50-fw51);
+  fw53 = (fw1*fw27);
+  fw54 = (fw52+fw53);
+  fw49 = p[6];
+  fw55 = (fw49*fw54);
+  fw48 = ref[9];
+  fw56 = (fw48-fw55);
+  fw58 = x[3];
+  fw59 = ref[6];
+  fw60 = (fw58-fw59);
+  fw61 = (fw26*fw17);
+  fw62 = (fw60-fw61);
+  fw57 = p[7];
+  fw63 = (fw57*fw62);
+  fw64 = (fw56-fw63);
+  fw66 = (fw0*fw27);
+  fw67 = p[1];
+  fw68 = ref[7];
+  fw69 = (fw67+fw68);
+  fw70 = (fw66-fw69);
+  fw65 = p[8];
+  fw71 = (fw65*fw70);
+  fw72 = (fw64-fw71);
+  fw74 = (fw9*fw27);
+  fw75 = ref[8];
+  fw76 = (fw74-fw75);
+  fw77 = (fw41*fw17);
+  fw78 = (fw76-fw77);
+  fw73 = p[9];
+  fw79 = (fw73*fw78);
+  fw80 = (fw72-fw79);
+  fw81 = (fw80*fw17);
+  fw82 = (fw47+fw81);
+  fw83 = (fw10-fw82);
+  fr0 = (1.0/fw0);
+  fw84 = (fw83*fr0);
+  res_[1] = fw84;
+  res_[2] = fw9;
+  fw87 = (fw80*fw27);
+  fw88 = (fw0*fw3);
+  fw89 = (fw87+fw88);
+  fw90 = (fw46*fw17);
+  fw91 = (fw89-fw90);
+  res_[3] = fw91;
+  fw93 = fabs(fw0);
+  fw94 = 0.01;
+  fb95 = (fw93<fw94);
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
+  probe = (res_[0] + res_[1] + res_[2] + res_[3]) * 0.0;
+  if (probe != probe || fb95
+      || (((bits_(&p[2]) - UINT64_C(0x260000000000000)) | (bits_(&p[3]) - UINT64_C(0x260000000000000)) | (bits_(&p[4]) - UINT64_C(0x260000000000000)) | (bits_(&p[5]) - UINT64_C(0x260000000000000)) | (bits_(&p[6]) - UINT64_C(0x260000000000000)) | (bits_(&p[7]) - UINT64_C(0x260000000000000)) | (bits_(&p[8]) - UINT64_C(0x260000000000000)) | (bits_(&p[9]) - UINT64_C(0x260000000000000))) & UINT64_C(0xc000000000000000)) != 0
+      ) return heli3dof_dynext_controller_general_(x, xi, ref, p, u, xi_dot);
+  u[0] = res_[0];
+  u[1] = res_[1];
+  xi_dot[0] = res_[2];
+  xi_dot[1] = res_[3];
+  return HELI3DOF_OK;
 }

@@ -28,9 +28,10 @@ int heli3dof_f32_dynext_init(const float x[6], const float ref[10], const float 
   int b20;
   int i, status = HELI3DOF_OK;
   if (!x || !ref || !p || !xi) {
-    if (!xi) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
+    if (xi) {
+      xi[0] = 0.0f; xi[1] = 0.0f;
+    }
+    return HELI3DOF_E_NULL;
   }
   w1 = x[4];
   w2 = cosf(w1);
@@ -53,19 +54,21 @@ int heli3dof_f32_dynext_init(const float x[6], const float ref[10], const float 
   w18 = fabsf(w10);
   w19 = 0.01f;
   b20 = (w18<w19);
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
   probe = (res_[0] + res_[1] + x[0] + x[1] + x[2] + x[3] + x[5] + ref[0] + ref[1] + ref[4] + ref[5] + ref[6] + ref[9] + p[0] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8] + p[9]) * 0.0f;
-  if (probe != 0.0f) goto check;
+  if (probe != probe) goto check;
   if (b20) goto check;
   xi[0] = res_[0];
   xi[1] = res_[1];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   if (b20) status |= HELI3DOF_E_UBAR_S;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;

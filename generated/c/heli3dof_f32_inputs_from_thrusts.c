@@ -29,9 +29,10 @@ int heli3dof_f32_inputs_from_thrusts(const float F[2], const float physical[6], 
   int b18, b21, b22, b24, b25, b26, b27, b28, b29, b30;
   int i, status = HELI3DOF_OK;
   if (!F || !physical || !u) {
-    if (!u) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
+    if (u) {
+      u[0] = 0.0f; u[1] = 0.0f;
+    }
+    return HELI3DOF_E_NULL;
   }
   w1 = F[0];
   w2 = F[1];
@@ -65,19 +66,21 @@ int heli3dof_f32_inputs_from_thrusts(const float F[2], const float physical[6], 
   b28 = (!!b26 | !!b27);
   b29 = (w19<w2);
   b30 = (!!b28 | !!b29);
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
   probe = (res_[0] + res_[1] + physical[2] + physical[3] + physical[4] + physical[5]) * 0.0f;
-  if (probe != 0.0f) goto check;
+  if (probe != probe) goto check;
   if (b22 | b30) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   if (b22) status |= HELI3DOF_E_PARAM;
   if (b30) status |= HELI3DOF_E_THRUST_LIMIT;
   probe = 0.0f;

@@ -28,9 +28,10 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
   int b33;
   int i, status = HELI3DOF_OK;
   if (!x || !cmd || !p || !z) {
-    if (!z) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
+    if (z) {
+      z[0] = 0.0f; z[1] = 0.0f; z[2] = 0.0f; z[3] = 0.0f; z[4] = 0.0f; z[5] = 0.0f;
+    }
+    return HELI3DOF_E_NULL;
   }
   w16 = x[4];
   w18 = cosf(w16);
@@ -66,13 +67,14 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
   res_[5] = w30;
   w32 = 0.0f;
   b33 = (w23==w32);
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + cmd[2] + cmd[5] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
-  if (probe != 0.0f) goto check;
+  if (probe != probe) goto check;
   if (b33) goto check;
   z[0] = res_[0];
   z[1] = res_[1];
@@ -82,7 +84,8 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
   z[5] = res_[5];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   if (b33) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;

@@ -27,9 +27,10 @@ int heli3dof_f32_plant(const float x[6], const float u[2], const float p[9], flo
   float w0, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w13, w15, w16, w17, w18, w19, w21;
   int i, status = HELI3DOF_OK;
   if (!x || !u || !p || !xdot) {
-    if (!xdot) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
+    if (xdot) {
+      xdot[0] = 0.0f; xdot[1] = 0.0f; xdot[2] = 0.0f; xdot[3] = 0.0f; xdot[4] = 0.0f; xdot[5] = 0.0f;
+    }
+    return HELI3DOF_E_NULL;
   }
   w5 = x[4];
   w6 = cosf(w5);
@@ -55,13 +56,14 @@ int heli3dof_f32_plant(const float x[6], const float u[2], const float p[9], flo
   w21 = x[5];
   res_[4] = w21;
   res_[5] = w3;
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + x[0] + x[2] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
-  if (probe != 0.0f) goto check;
+  if (probe != probe) goto check;
   xdot[0] = res_[0];
   xdot[1] = res_[1];
   xdot[2] = res_[2];
@@ -70,7 +72,8 @@ int heli3dof_f32_plant(const float x[6], const float u[2], const float p[9], flo
   xdot[5] = res_[5];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0f;

@@ -27,9 +27,10 @@ int heli3dof_f32_plant_jacobian_u(const float x[6], const float u[2], const floa
   float w0, w3, w4, w5, w7, w8, w9, w14, w19;
   int i, status = HELI3DOF_OK;
   if (!x || !u || !p || !B) {
-    if (!B) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
+    if (B) {
+      B[0] = 0.0f; B[1] = 0.0f; B[2] = 0.0f; B[3] = 0.0f; B[4] = 0.0f; B[5] = 0.0f; B[6] = 0.0f; B[7] = 0.0f; B[8] = 0.0f; B[9] = 0.0f; B[10] = 0.0f; B[11] = 0.0f;
+    }
+    return HELI3DOF_E_NULL;
   }
   w3 = x[4];
   w4 = sinf(w3);
@@ -52,13 +53,14 @@ int heli3dof_f32_plant_jacobian_u(const float x[6], const float u[2], const floa
   res_[10] = w0;
   w19 = 1.0f;
   res_[11] = w19;
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + x[0] + x[1] + x[2] + x[3] + x[5] + u[0] + u[1] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
-  if (probe != 0.0f) goto check;
+  if (probe != probe) goto check;
   B[0] = res_[0];
   B[1] = res_[1];
   B[2] = res_[2];
@@ -73,7 +75,8 @@ int heli3dof_f32_plant_jacobian_u(const float x[6], const float u[2], const floa
   B[11] = res_[11];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0f;

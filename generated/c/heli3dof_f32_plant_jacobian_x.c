@@ -27,9 +27,10 @@ int heli3dof_f32_plant_jacobian_x(const float x[6], const float u[2], const floa
   float w0, w2, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w35, w36, w37;
   int i, status = HELI3DOF_OK;
   if (!x || !u || !p || !A) {
-    if (!A) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
+    if (A) {
+      A[0] = 0.0f; A[1] = 0.0f; A[2] = 0.0f; A[3] = 0.0f; A[4] = 0.0f; A[5] = 0.0f; A[6] = 0.0f; A[7] = 0.0f; A[8] = 0.0f; A[9] = 0.0f; A[10] = 0.0f; A[11] = 0.0f; A[12] = 0.0f; A[13] = 0.0f; A[14] = 0.0f; A[15] = 0.0f; A[16] = 0.0f; A[17] = 0.0f; A[18] = 0.0f; A[19] = 0.0f; A[20] = 0.0f; A[21] = 0.0f; A[22] = 0.0f; A[23] = 0.0f; A[24] = 0.0f; A[25] = 0.0f; A[26] = 0.0f; A[27] = 0.0f; A[28] = 0.0f; A[29] = 0.0f; A[30] = 0.0f; A[31] = 0.0f; A[32] = 0.0f; A[33] = 0.0f; A[34] = 0.0f; A[35] = 0.0f;
+    }
+    return HELI3DOF_E_NULL;
   }
   w13 = x[4];
   w14 = cosf(w13);
@@ -83,13 +84,14 @@ int heli3dof_f32_plant_jacobian_x(const float x[6], const float u[2], const floa
   res_[33] = w0;
   res_[34] = w0;
   res_[35] = w0;
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + res_[12] + res_[13] + res_[14] + res_[15] + res_[16] + res_[17] + res_[18] + res_[19] + res_[20] + res_[21] + res_[22] + res_[23] + res_[24] + res_[25] + res_[26] + res_[27] + res_[28] + res_[29] + res_[30] + res_[31] + res_[32] + res_[33] + res_[34] + res_[35] + x[0] + x[1] + x[2] + x[3] + x[5] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
-  if (probe != 0.0f) goto check;
+  if (probe != probe) goto check;
   A[0] = res_[0];
   A[1] = res_[1];
   A[2] = res_[2];
@@ -128,7 +130,8 @@ int heli3dof_f32_plant_jacobian_x(const float x[6], const float u[2], const floa
   A[35] = res_[35];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0f;

@@ -27,9 +27,10 @@ int heli3dof_flat_outputs(const double x[6], const double p[9], double y[4])
   double w0, w1, w2, w3, w4, w5, w7, w8, w9, w10, w11, w12, w14, w15, w16, w18, w19, w20;
   int i, status = HELI3DOF_OK;
   if (!x || !p || !y) {
-    if (!y) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
+    if (y) {
+      y[0] = 0.0; y[1] = 0.0; y[2] = 0.0; y[3] = 0.0;
+    }
+    return HELI3DOF_E_NULL;
   }
   w2 = x[4];
   w3 = sin(w2);
@@ -53,20 +54,22 @@ int heli3dof_flat_outputs(const double x[6], const double p[9], double y[4])
   w18 = x[3];
   w20 = (w18-w19);
   res_[3] = w20;
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0;
-  if (probe != 0.0) goto check;
+  if (probe != probe) goto check;
   y[0] = res_[0];
   y[1] = res_[1];
   y[2] = res_[2];
   y[3] = res_[3];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0;

@@ -31,18 +31,19 @@ static uint64_t bits_(const double *v)
   return b.bits;
 }
 
-int heli3dof_printed_controller(const double x[6], const double ref[10], const double p[9], double u[2])
+/* The law with its guards and the status of every check: where the fast path in
+   heli3dof_printed_controller below gives up. Out of line, so that no value of the fast path
+   lives on into it. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static int heli3dof_printed_controller_general_(const double x[6], const double ref[10], const double p[9], double u[2])
 {
   double res_[2], probe;
   double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w33, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98;
   double r0, r1, r2;
   int b32, b66;
   int i, status = HELI3DOF_OK;
-  if (!x || !ref || !p || !u) {
-    if (!u) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
-  }
   w6 = x[4];
   w7 = cos(w6);
   w22 = sin(w6);
@@ -138,22 +139,8 @@ int heli3dof_printed_controller(const double x[6], const double ref[10], const d
   w97 = (w96*w71);
   w98 = (w95+w97);
   res_[1] = w98;
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
-  probe = (res_[0] + res_[1] + p[2]) * 0.0;
-  if (probe != 0.0) goto check;
-  if (b32 | b66) goto check;
-  /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
-     (outside the power-of-two windows); check: applies the exact rule. */
-  if (bits_(&p[2]) - UINT64_C(0x3f1a36e2eb1c432d) > UINT64_C(0x1a9511d14e3bcd3) || (((bits_(&p[3]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[4]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[5]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[6]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[7]) - UINT64_C(0x26d1a94a2000001)) | (bits_(&p[8]) - UINT64_C(0x26d1a94a2000001))) & UINT64_C(0xc000000000000000)) != 0) goto check;
-  u[0] = res_[0];
-  u[1] = res_[1];
-  return HELI3DOF_OK;
-check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   if (b32) status |= HELI3DOF_E_COS_PHI;
   if (b66) status |= HELI3DOF_E_THRUST;
   if ((p[2] < 0.0001) || (10000.0 < p[2]) || (p[3] <= 0.0) || (1000000000000.0 < p[3]) || (p[4] <= 0.0) || (1000000000000.0 < p[4]) || (p[5] <= 0.0) || (1000000000000.0 < p[5]) || (p[6] <= 0.0) || (1000000000000.0 < p[6]) || (p[7] <= 0.0) || (1000000000000.0 < p[7]) || (p[8] <= 0.0) || (1000000000000.0 < p[8])) status |= HELI3DOF_E_PARAM;
@@ -179,4 +166,125 @@ nonfinite:
 zero:
   for (i = 0; i < 2; ++i) u[i] = 0.0;
   return status;
+}
+
+int heli3dof_printed_controller(const double x[6], const double ref[10], const double p[9], double u[2])
+{
+  double res_[2], probe;
+  double fw0, fw1, fw2, fw3, fw4, fw5, fw6, fw7, fw8, fw9, fw10, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw87, fw88;
+  double fr0, fr1, fr2;
+  int fb89, fb91;
+  if (!x || !ref || !p || !u) {
+    if (u) {
+      u[0] = 0.0; u[1] = 0.0;
+    }
+    return HELI3DOF_E_NULL;
+  }
+  /* Fast path: the law with every status condition false (no guard on the way). A
+     condition, a non-finite result or a range filter hands the call to heli3dof_printed_controller_general_. */
+  fw6 = x[4];
+  fw7 = cos(fw6);
+  fw22 = sin(fw6);
+  fw2 = x[2];
+  fw3 = ref[5];
+  fw4 = (fw2-fw3);
+  fw5 = p[0];
+  fw8 = (fw5*fw7);
+  fw9 = (fw4+fw8);
+  fw10 = p[2];
+  fr0 = (1.0/fw10);
+  fw12 = (fr0*fr0);
+  fw13 = (fw9*fw12);
+  fw14 = p[3];
+  fw15 = (fw13*fw14);
+  fw1 = ref[7];
+  fw16 = (fw1-fw15);
+  fw17 = x[3];
+  fw18 = ref[6];
+  fw19 = (fw17-fw18);
+  fw20 = x[5];
+  fw21 = (fw5*fw20);
+  fw23 = (fw21*fw22);
+  fw24 = (fw19-fw23);
+  fw25 = (fw24*fr0);
+  fw26 = p[4];
+  fw27 = (fw25*fw26);
+  fw28 = (fw16-fw27);
+  fw0 = p[1];
+  fw29 = (fw0+fw28);
+  fr1 = (1.0/fw7);
+  fw30 = (fw29*fr1);
+  fw31 = (fw20*fw20);
+  fw32 = (fw5*fw31);
+  fw33 = (fw30+fw32);
+  res_[0] = fw33;
+  fw35 = -2.0;
+  fw36 = ref[8];
+  fw37 = (fw35*fw36);
+  fw38 = (fw37*fw20);
+  fw41 = (fw5*fw22);
+  fw40 = x[0];
+  fw42 = (fw40-fw41);
+  fw43 = ref[0];
+  fw44 = (fw42-fw43);
+  fw45 = p[5];
+  fw46 = (fw44*fw45);
+  fw39 = ref[4];
+  fw47 = (fw39-fw46);
+  fw49 = (fw21*fw7);
+  fw48 = x[1];
+  fw50 = (fw48-fw49);
+  fw51 = ref[1];
+  fw52 = (fw50-fw51);
+  fw53 = p[6];
+  fw54 = (fw52*fw53);
+  fw55 = (fw47-fw54);
+  fw57 = (fw0+fw1);
+  fw58 = (fw22*fr1);
+  fw59 = (fw57*fw58);
+  fw56 = ref[2];
+  fw60 = (fw56+fw59);
+  fw61 = p[7];
+  fw62 = (fw60*fw61);
+  fw63 = (fw55+fw62);
+  fw65 = (fw36*fw58);
+  fw64 = ref[3];
+  fw66 = (fw64+fw65);
+  fw67 = (fw57*fw20);
+  fw69 = (fr1*fr1);
+  fw70 = (fw67*fw69);
+  fw71 = (fw66+fw70);
+  fw72 = p[8];
+  fw73 = (fw71*fw72);
+  fw74 = (fw63+fw73);
+  fw75 = (fw7*fw7);
+  fw76 = (fw74*fw75);
+  fw77 = (fw38-fw76);
+  fw78 = ref[9];
+  fw79 = (fw78*fw7);
+  fw80 = (fw79*fw22);
+  fw81 = (fw77-fw80);
+  fr2 = (1.0/fw57);
+  fw82 = (fw81*fr2);
+  fw83 = (fw31+fw31);
+  fw84 = (fw83*fw58);
+  fw85 = (fw82+fw84);
+  res_[1] = fw85;
+  fw87 = fabs(fw7);
+  fw88 = 0.01;
+  fb89 = (fw87<fw88);
+  fb91 = (fw57<fw88);
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
+  probe = (res_[0] + res_[1]) * 0.0;
+  if (probe != probe || fb89 || fb91
+      || bits_(&p[2]) - UINT64_C(0x3f20000000000000) >= UINT64_C(0x1a0000000000000) || (((bits_(&p[3]) - UINT64_C(0x260000000000000)) | (bits_(&p[4]) - UINT64_C(0x260000000000000)) | (bits_(&p[5]) - UINT64_C(0x260000000000000)) | (bits_(&p[6]) - UINT64_C(0x260000000000000)) | (bits_(&p[7]) - UINT64_C(0x260000000000000)) | (bits_(&p[8]) - UINT64_C(0x260000000000000))) & UINT64_C(0xc000000000000000)) != 0
+      ) return heli3dof_printed_controller_general_(x, ref, p, u);
+  u[0] = res_[0];
+  u[1] = res_[1];
+  return HELI3DOF_OK;
 }

@@ -29,9 +29,10 @@ int heli3dof_thrusts(const double u[2], const double physical[6], double F[2])
   int b16, b20, b30, b33, b45, b46, b47, b49, b50, b51;
   int i, status = HELI3DOF_OK;
   if (!u || !physical || !F) {
-    if (!F) return HELI3DOF_E_NULL;
-    status = HELI3DOF_E_NULL;
-    goto zero;
+    if (F) {
+      F[0] = 0.0; F[1] = 0.0;
+    }
+    return HELI3DOF_E_NULL;
   }
   w0 = physical[3];
   w1 = physical[0];
@@ -74,19 +75,21 @@ int heli3dof_thrusts(const double u[2], const double physical[6], double F[2])
   b49 = (!!b16 | !!b30);
   b50 = (!!b49 | !!b20);
   b51 = (!!b50 | !!b33);
-  /* (a + b + ...) * 0 is +-0 when every term is finite and NaN when one is NaN or
-     +-Inf (or the finite sum overflows: then the check below finds nothing wrong).
-     A NaN or Inf in an input makes a result non-finite, except in the entries added
-     here, whose NaN/Inf the algorithm can absorb (a denominator, a compared value,
-     an unused entry). */
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
+     entries of a parameter range, which its filter catches. */
   probe = (res_[0] + res_[1] + physical[4] + physical[5]) * 0.0;
-  if (probe != 0.0) goto check;
+  if (probe != probe) goto check;
   if (b47 | b51) goto check;
   F[0] = res_[0];
   F[1] = res_[1];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds or the probe is not zero: which status applies. */
+  /* A status condition holds, a result is not finite or a range filter fired: which
+     status applies. */
   if (b47) status |= HELI3DOF_E_PARAM;
   if (b51) status |= HELI3DOF_E_THRUST_LIMIT;
   probe = 0.0;
