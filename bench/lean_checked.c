@@ -10,8 +10,10 @@
 
 #include "heli3dof.h"
 
-/* Bit patterns (a union read) and the ranges as bit-pattern constants:
- * bits(1e-4), bits(1e4) - bits(1e-4), and the window [bits(1e12) + 1 - 2^(n-2), bits(1e12)]. */
+/* Bit patterns (a union read) and the filter windows as bit-pattern constants, whole
+ * binades inside the ranges (constants with zero mantissa bits: short Thumb-2 immediates):
+ * eps1 in [2^-13, 2^13): bits(2^-13) and bits(2^13) - bits(2^-13); the gains in
+ * [bits(2^39) - 2^(n-2), bits(2^39)), n = 64 or 32. */
 static uint64_t bits64(double v)
 {
     union { double value; uint64_t bits; } b;
@@ -33,9 +35,9 @@ static uint32_t bits32(float v)
 #define FABS fabs
 #define COPYSIGN copysign
 #define BITS bits64
-#define EPS1_LO UINT64_C(0x3f1a36e2eb1c432d)
-#define EPS1_SPAN UINT64_C(0x1a9511d14e3bcd3)
-#define GAIN_LO UINT64_C(0x26d1a94a2000001)
+#define EPS1_LO UINT64_C(0x3f20000000000000)
+#define EPS1_WIDTH UINT64_C(0x1a0000000000000)
+#define GAIN_LO UINT64_C(0x260000000000000)
 #define GAIN_MASK UINT64_C(0xc000000000000000)
 #define NAME lean_checked_controller
 #include "lean_checked_body.h"
@@ -47,7 +49,7 @@ static uint32_t bits32(float v)
 #undef COPYSIGN
 #undef BITS
 #undef EPS1_LO
-#undef EPS1_SPAN
+#undef EPS1_WIDTH
 #undef GAIN_LO
 #undef GAIN_MASK
 #undef NAME
@@ -59,9 +61,9 @@ static uint32_t bits32(float v)
 #define FABS fabsf
 #define COPYSIGN copysignf
 #define BITS bits32
-#define EPS1_LO UINT32_C(0x38d1b717)
-#define EPS1_SPAN UINT32_C(0xd4a88e9)
-#define GAIN_LO UINT32_C(0x1368d4a6)
+#define EPS1_LO UINT32_C(0x39000000)
+#define EPS1_WIDTH UINT32_C(0xd000000)
+#define GAIN_LO UINT32_C(0x13000000)
 #define GAIN_MASK UINT32_C(0xc0000000)
 #define NAME lean_checked_f32_controller
 #include "lean_checked_body.h"

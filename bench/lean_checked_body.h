@@ -5,8 +5,9 @@
  * and overflow handled as the contract says, each check in the cheapest form known:
  * - NULL: one test per pointer;
  * - ranges: bit patterns of non-negative values are monotonic, so eps1 is one unsigned
- *   comparison and the six gains one OR of differences tested against a power-of-two
- *   window inside (0, GAIN_MAX]; a value outside the window takes the exact rule;
+ *   comparison against a window inside [EPS1_MIN, EPS1_MAX] and the six gains one OR of
+ *   differences tested against a power-of-two window inside (0, GAIN_MAX]; a value
+ *   outside its window takes the exact rule;
  * - NaN/Inf: a NaN or Inf input reaches u_s or u_d through + - * or a numerator, except
  *   eps1 (1/Inf = 0), whose NaN/Inf the range test catches, so (u_s + u_d) * 0 is zero
  *   exactly when no other input needs the entry-by-entry test (a status bit, the range
@@ -46,7 +47,7 @@ int NAME(const REAL x[6], const REAL ref[10], const REAL p[9], REAL u[2])
     u0 = (v1 + p[1]) * ic + p[0] * phid2;                                       /* Eqs. 55-56 */
     u1 = -2 * phid2 * t - (cs * cs * ia) * (v2 + ref[9] * t + 2 * tb3 * phid_ic2); /* Eq. 58 */
     probe = (u0 + u1) * 0;
-    if (probe != 0 || guard || (BITS(p[2]) - EPS1_LO > EPS1_SPAN)
+    if (probe != 0 || guard || (BITS(p[2]) - EPS1_LO >= EPS1_WIDTH)
         || ((BITS(p[3]) - GAIN_LO) | (BITS(p[4]) - GAIN_LO) | (BITS(p[5]) - GAIN_LO)
             | (BITS(p[6]) - GAIN_LO) | (BITS(p[7]) - GAIN_LO) | (BITS(p[8]) - GAIN_LO)) & GAIN_MASK)
         goto slow;
