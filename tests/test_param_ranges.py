@@ -13,7 +13,6 @@ import generated as gen
 from tests.reference.cbuild import call_c
 from tests.reference.sampling import random_inputs
 
-BITS = {np.float64: np.uint64, np.float32: np.uint32}
 # function -> p entries with the gain range (eps1 is p[2] in each)
 GAINS = {"controller": range(3, 9), "printed_controller": range(3, 9),
          "controller_jacobian_x": range(3, 9), "baseline": (3, 4)}
@@ -26,19 +25,14 @@ def _around(v, dtype):
     return [np.nextafter(v, dtype(-np.inf)), v, np.nextafter(v, dtype(np.inf))]
 
 
-def _from_bits(b, dtype):
-    return np.array([b], dtype=BITS[dtype]).view(dtype)[0]
-
-
 def _values(lo, hi, dtype):
-    """Bounds, the filter's window edges (the top 2^62 / 2^30 patterns below hi), zeros,
-    subnormals, huge values, each with its neighbours."""
-    nbits = 64 if dtype == np.float64 else 32
-    hi_bits = int(np.array([dtype(hi)], dtype=dtype).view(BITS[dtype])[0])
-    window_low = _from_bits(hi_bits + 1 - (1 << (nbits - 2)), dtype)
+    """Bounds, the filter's window edges (whole binades: eps1 [2^-13, 2^13), the gains
+    [2^-985, 2^39) in double and [2^-89, 2^39) in float), zeros, subnormals, huge values,
+    each with its neighbours."""
     tiny = np.finfo(dtype).smallest_subnormal
-    vals = [0.0, -0.0, tiny, -tiny, 2 * tiny, 1e-30, -1.0, np.finfo(dtype).max, 6e11, 2.0**39]
-    for v in (lo, hi, window_low, 2.0**39, np.finfo(dtype).tiny):
+    vals = [0.0, -0.0, tiny, -tiny, 2 * tiny, 1e-30, -1.0, np.finfo(dtype).max, 6e11]
+    gain_low = 2.0**-985 if dtype == np.float64 else 2.0**-89
+    for v in (lo, hi, 2.0**-13, 2.0**13, 2.0**39, gain_low, np.finfo(dtype).tiny):
         vals += _around(v, dtype)
     return np.array(vals, dtype=dtype)
 
