@@ -40,6 +40,8 @@ static uint32_t bits32(float v)
 #define GAIN_LO UINT64_C(0x260000000000000)
 #define GAIN_MASK UINT64_C(0xc000000000000000)
 #define NAME lean_checked_controller
+#define LAW law64
+#define SLOW slow64
 #include "lean_checked_body.h"
 #undef REAL
 #undef L
@@ -53,6 +55,8 @@ static uint32_t bits32(float v)
 #undef GAIN_LO
 #undef GAIN_MASK
 #undef NAME
+#undef LAW
+#undef SLOW
 
 #define REAL float
 #define L(v) v##f
@@ -66,4 +70,6 @@ static uint32_t bits32(float v)
 #define GAIN_LO UINT32_C(0x13000000)
 #define GAIN_MASK UINT32_C(0xc0000000)
 #define NAME lean_checked_f32_controller
+#define LAW law32
+#define SLOW slow32
 #include "lean_checked_body.h"
