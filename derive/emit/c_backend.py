@@ -52,24 +52,33 @@ def _signature(spec: FunctionSpec, cfg: dict) -> dict:
             "statuses": [cfg["macro"] + s for s in statuses]}
 
 
-def _body(spec: FunctionSpec, alg: Algorithm, cfg: dict, suffix: str) -> dict:
+def _kernels(spec: FunctionSpec, alg: Algorithm):
+    """What both precisions print: the algorithm without the parameter ranges (they leave
+    the kernel: derive/emit/param_ranges.py), the fast path's algorithm (None where no guard
+    can fire) and the ranges."""
+    kernel_spec, ranges = split_ranges(spec)
+    if ranges:
+        alg = walk(kernel_spec.kernel(), kernel_spec.status_bits)
+    fast_spec, falg = kernel_spec.flags_false(), None
+    if fast_spec != kernel_spec:
+        falg = _renamed(walk(fast_spec.kernel(), fast_spec.status_bits).single_assignment(), "f")
+    return alg.single_assignment(), falg, ranges
+
+
+def _body(spec: FunctionSpec, kernels: tuple, cfg: dict, suffix: str) -> dict:
     """Declarations, statements, the up-front probe and the parameter-range checks of one
-    function in one precision (the ranges leave the kernel: derive/emit/param_ranges.py).
+    function in one precision.
 
     ``fast``: where a guard can fire, the statements once more with every status
     condition false (no select on the way), tried first; ``lines`` (with the guards)
     run only when a condition, the probe or a range filter fires.
     """
+    alg, falg, ranges = kernels
     macros = {v: cfg["macro"] + k for k, v in STATUS.items()}
-    kernel_spec, ranges = split_ranges(spec)
-    if ranges:
-        alg = walk(kernel_spec.kernel(), kernel_spec.status_bits)
-    alg = alg.single_assignment()
     pr = c_printer(spec.arg_names, cfg["literal"], suffix)
     decl = {space: [name(r) for r in alg.names if r[0] == space] for space in "wrb"}
-    fast, fast_spec = None, kernel_spec.flags_false()
-    if fast_spec != kernel_spec:
-        falg = _renamed(walk(fast_spec.kernel(), fast_spec.status_bits).single_assignment(), "f")
+    fast = None
+    if falg is not None:
         fast = {"lines": render(falg, pr), "flags": [cond for _, cond in flags(falg)]}
         decl |= {"f" + space: [name(r) for r in falg.names if r[0] == "f" + space]
                  for space in "wrb"}
@@ -99,6 +108,7 @@ def emit_c(specs: list[FunctionSpec], algorithms: list[Algorithm],
     ``divisor`` names the guarded divisor of Eq. 58 in the ``E_THRUST`` documentation.
     """
     files: dict[str, str] = {}
+    kernels = [_kernels(s, a) for s, a in zip(specs, algorithms)]
     for kind, cfg in c_configs(prefix).items():
         sigs = [_signature(s, cfg) for s in specs]
         common = {"cfg": cfg, "kind": kind, "status": STATUS, "status_doc": status_doc(divisor),
@@ -107,8 +117,8 @@ def emit_c(specs: list[FunctionSpec], algorithms: list[Algorithm],
                   "limits": {k: cfg["literal"](v) for k, v in PARAM_LIMITS.items()},
                   "lab_physical": [cfg["literal"](v) for v in lab_physical()]}
         files[f"c/{cfg['header']}"] = render_template("c_header.h.j2", functions=sigs, **common)
-        for spec, alg, sig in zip(specs, algorithms, sigs):
-            body = _body(spec, alg, cfg, "" if kind == "double" else "f")
+        for spec, kern, sig in zip(specs, kernels, sigs):
+            body = _body(spec, kern, cfg, "" if kind == "double" else "f")
             files[f"c/{sig['name']}.c"] = render_template(
                 "c_function.c.j2", fn=sig, body=body, **common)
     return files
