@@ -12,7 +12,7 @@ from dataclasses import replace
 from derive.emit.algorithm import Algorithm, walk
 from derive.emit.functions import (A_MIN, COS_PHI_MIN, PARAM_LIMITS, STATUS, UBAR_MIN, FunctionSpec,
                                     status_doc)
-from derive.emit.param_ranges import c_range_checks, split_ranges
+from derive.emit.param_ranges import ParamRange, c_range_checks, split_ranges
 from derive.emit.printers import c_float_literal, c_printer, flags, name, render
 from derive.emit.render import render_template
 from derive.physical import lab_physical
@@ -52,7 +52,8 @@ def _signature(spec: FunctionSpec, cfg: dict) -> dict:
             "statuses": [cfg["macro"] + s for s in statuses]}
 
 
-def _kernels(spec: FunctionSpec, alg: Algorithm):
+def _kernels(spec: FunctionSpec, alg: Algorithm
+             ) -> tuple[Algorithm, Algorithm | None, tuple[ParamRange, ...]]:
     """What both precisions print: the algorithm without the parameter ranges (they leave
     the kernel: derive/emit/param_ranges.py), the fast path's algorithm (None where no guard
     can fire) and the ranges."""

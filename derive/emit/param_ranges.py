@@ -17,7 +17,8 @@ constants have zero mantissa bits (short immediates on Thumb-2). A valid entry
 outside its window (eps1 = 1e-4 or 9e3, a gain of 6e11 or below about 1e-296 in
 double) fails the filter and is then judged by the exact rule.
 
-The exact comparisons run only where the filter fires, on the ``check:`` path.
+The exact comparisons run only where the filter fires: on the ``check:`` path, which
+is the out-of-line ``..._general_`` function where the C file has a fast path.
 """
 from __future__ import annotations
 
