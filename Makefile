@@ -31,25 +31,25 @@ test: $(STAMP)
 
 ## make bench: instruction counts (callgrind) of generated vs hand-written C, Python timings
 bench: $(STAMP)
-	$(PY) -m bench
+	$(PY) -m studies.bench
 
 ## make figures: closed-loop simulations of the paper's scenarios into docs/figures/
 figures: $(STAMP)
-	$(PY) -m sim figures --out docs/figures
+	$(PY) -m studies.figures --out docs/figures
 
 ## make robustness: mismatch, sampling, noise, region-of-attraction sweeps into docs/robustness.md
 robustness: $(STAMP)
-	$(PY) -m sim robustness --out docs/robustness.md
+	$(PY) -m studies.robustness --out docs/robustness.md
 
 ## make comparison: two-timescale law vs printed law, integral action, dynamic extension (docs/comparison.md)
 comparison: $(STAMP)
-	$(PY) -m bench.comparison --json build/comparison_cost.json
-	$(PY) -m sim comparison --out docs/comparison.md --cost build/comparison_cost.json
+	$(PY) -m studies.bench.comparison --json build/comparison_cost.json
+	$(PY) -m studies.comparison --out docs/comparison.md --cost build/comparison_cost.json
 
 ## make rig-docs: emit the lab-rig law into build/quanser_rig, measure it on the rig model (docs/quanser_rig.md)
 rig-docs: $(STAMP)
 	$(PY) -m derive --plant quanser_rig --prefix rig --out build/quanser_rig
-	$(PY) -m sim.rig_docs --law-dir build/quanser_rig --out docs/quanser_rig.md
+	$(PY) -m studies.rig_docs --law-dir build/quanser_rig --out docs/quanser_rig.md
 
 clean-venv:
 	rm -rf $(VENV)

@@ -4,7 +4,9 @@ The wheel installs ``generated`` (for ``from generated import controller``) next
 ``heli3dof``. A user's own package of that name earlier on ``sys.path`` (a folder
 ``generated/`` in the working directory, say) wins the plain import; ``heli3dof``
 then loads its sibling by path, under the name ``heli3dof.generated``, so that
-``heli3dof.controller`` is always this project's. The generated package imports
+``heli3dof.controller`` is always this project's. Either way the package is in
+``sys.modules`` as ``heli3dof.generated``: the product's own modules import it as
+``from heli3dof.generated import ...``, the one guarded path. The generated package imports
 only NumPy, so the second copy is complete.
 """
 from __future__ import annotations
@@ -21,11 +23,11 @@ HOME = Path(__file__).resolve().parents[1]
 def own_package(name: str) -> ModuleType:
     """The package ``name`` installed next to ``heli3dof`` (``import name`` if that is it)."""
     init = HOME / name / "__init__.py"
+    alias = f"heli3dof.{name}"
     found = importlib.util.find_spec(name)
     if found is not None and found.origin and Path(found.origin).resolve() == init:
-        return importlib.import_module(name)
-    alias = f"heli3dof.{name}"
-    if alias not in sys.modules:
+        sys.modules.setdefault(alias, importlib.import_module(name))
+    elif alias not in sys.modules:
         spec = importlib.util.spec_from_file_location(alias, init,
                                                       submodule_search_locations=[str(init.parent)])
         if spec is None or not init.is_file():

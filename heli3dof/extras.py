@@ -25,7 +25,7 @@ def require_extra(extra: str, *modules: str) -> None:
 def sim_main(argv: Sequence[str] | None = None) -> int:
     """``heli3dof-sim``: the simulation command line, or one line naming the missing extra."""
     try:
-        from sim.cli import main
+        from sim.cli.main import main
     except MissingExtra as exc:
         print(f"heli3dof-sim: {exc}", file=sys.stderr)
         return 2

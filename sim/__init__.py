@@ -7,11 +7,11 @@ from heli3dof.extras import require_extra
 
 require_extra("sim", "scipy", "matplotlib")
 
-from .gains import DEFAULT_GAINS, Gains, design_gains
-from .integrate import simulate
-from .result import SimResult, SimulationError
-from .params import LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL, PlantParams, get_params
-from .scenarios import SCENARIOS, Scenario, get_scenario
+from sim.model.gains import DEFAULT_GAINS, Gains, design_gains
+from sim.run.integrate import simulate
+from sim.run.result import SimResult, SimulationError
+from sim.model.params import LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL, PlantParams, get_params
+from sim.model.scenarios import SCENARIOS, Scenario, get_scenario
 
 __all__ = [
     "DEFAULT_GAINS", "Gains", "design_gains", "SimResult", "SimulationError", "simulate",

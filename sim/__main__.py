@@ -1,6 +1,6 @@
-"""``python -m sim``: see :mod:`sim.cli`."""
+"""``python -m sim``: see :mod:`sim.cli.main`."""
 import sys
 
-from .cli import main
+from sim.cli.main import main
 
 sys.exit(main())

@@ -1,4 +1,4 @@
-"""Test setup: make ``tests.reference`` importable whatever the working directory, and the
+"""Test setup: make ``studies.reference`` importable whatever the working directory, and the
 generated C built once per session (shared by the C cross-checks and the NaN/Inf fuzz test)."""
 import ctypes
 import sys
@@ -40,7 +40,7 @@ def simulated(*args, **kwargs):
     tests/test_readme.py run the same ones). Runs with unhashable arguments are not kept."""
     import inspect
 
-    from sim.integrate import simulate        # sim.simulate itself may be this function
+    from sim.run.integrate import simulate        # sim.simulate itself may be this function
 
     bound = inspect.signature(simulate).bind(*args, **kwargs)
     bound.apply_defaults()
@@ -65,7 +65,7 @@ def _declare(lib, prefix):
 @pytest.fixture(scope="session")
 def build(tmp_path_factory):
     """The three shared libraries, loaded: generated double, generated float, reference."""
-    from tests.reference.cbuild import STRICT_FLOAT, build_shared, load_reference
+    from studies.reference.cbuild import STRICT_FLOAT, build_shared, load_reference
 
     out = tmp_path_factory.mktemp("codegen_c")
     dbl = _declare(build_shared(DOUBLE_SOURCES, out / "libheli3dof.so"), "heli3dof_")

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import generated
-from tests.reference.compare import assert_close
-from tests.reference.sampling import argument_samples
+from studies.reference.compare import assert_close
+from studies.reference.sampling import argument_samples
 
 FOLDER = Path(generated.__file__).parent / "casadi"
 FILES = sorted(FOLDER.glob("*.casadi"))

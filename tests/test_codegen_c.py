@@ -2,7 +2,7 @@
 
 The libraries are built once per session (tests/conftest.py): the double library from
 heli3dof_*.c (not f32), the float library from heli3dof_f32_*.c with the strict float
-warnings, separate objects for the symbol checks, and tests/reference/ref_controller.c.
+warnings, separate objects for the symbol checks, and studies/reference/ref_controller.c.
 """
 import ctypes
 import re
@@ -13,10 +13,10 @@ import pytest
 
 import generated as gen
 from tests.conftest import DOUBLE_SOURCES, FLOAT_SOURCES, FUNCS, REPO
-from tests.reference import ref_numpy as rn
-from tests.reference.cbuild import BASE_FLAGS, STRICT_FLOAT, call_c
-from tests.reference.compare import assert_close, rel_err
-from tests.reference.sampling import random_inputs
+from studies.reference import ref_numpy as rn
+from studies.reference.cbuild import BASE_FLAGS, STRICT_FLOAT, call_c
+from studies.reference.compare import assert_close, rel_err
+from studies.reference.sampling import random_inputs
 
 N = 10_000
 CDIR = REPO / "generated" / "c"
@@ -139,7 +139,7 @@ def test_header_status_codes_match_python_package():
         assert {k: int(v) for k, v in codes.items()} == py, header
         consts = dict(re.findall(r"#define\s+HELI3DOF_(?:F32_)?(COS_PHI_MIN|A_MIN|EPS1_MIN|EPS1_MAX|GAIN_MAX)"
                                  r"\s+([0-9.eE+-]+)f?\b", text))
-        # against the hand-written contract (tests/reference), not the emitter's own constants
+        # against the hand-written contract (studies/reference), not the emitter's own constants
         hand = {k: getattr(rn, k) for k in ("COS_PHI_MIN", "A_MIN", "EPS1_MIN", "EPS1_MAX", "GAIN_MAX")}
         assert {k: float(v) for k, v in consts.items()} == hand, header
         assert {k: getattr(gen, k) for k in hand} == hand

@@ -1,6 +1,6 @@
 """Generated NumPy package (generated/__init__.py) against the hand-written reference.
 
-The reference (tests/reference/ref_numpy.py) is written from the paper by hand, with a
+The reference (studies/reference/ref_numpy.py) is written from the paper by hand, with a
 different operation order than the CasADi instruction list the package is emitted from,
 so agreement to roundoff is evidence that the derivation and the emitter are right.
 """
@@ -15,9 +15,9 @@ from hypothesis import strategies as st
 
 import generated as gen
 from tests.conftest import REPO
-from tests.reference import ref_numpy as rn
-from tests.reference.compare import assert_close
-from tests.reference.sampling import random_inputs
+from studies.reference import ref_numpy as rn
+from studies.reference.compare import assert_close
+from studies.reference.sampling import random_inputs
 
 N = 10_000
 

@@ -1,5 +1,5 @@
 """Emitted comparison controllers (dynamic extension, integral action): generated NumPy and C
-against the hand-written reference (tests/reference/ref_comparison.py), statuses, closed loops.
+against the hand-written reference (studies/reference/ref_comparison.py), statuses, closed loops.
 """
 import ctypes
 
@@ -9,12 +9,12 @@ from scipy.linalg import expm
 
 import generated as gen
 from tests.conftest import REPO
-from tests.reference import ref_comparison as rc
-from tests.reference import ref_numpy as rn
-from tests.reference.cbuild import STRICT_FLOAT, build_shared, call_c
-from tests.reference.closed_loop import LAWS, VTOL, companion, rk4, sine_ref, track_sine
-from tests.reference.compare import assert_close
-from tests.reference.sampling import random_inputs
+from studies.reference import ref_comparison as rc
+from studies.reference import ref_numpy as rn
+from studies.reference.cbuild import STRICT_FLOAT, build_shared, call_c
+from studies.reference.closed_loop import LAWS, VTOL, companion, rk4, sine_ref, track_sine
+from studies.reference.compare import assert_close
+from studies.reference.sampling import random_inputs
 
 N = 2000
 CDIR = REPO / "generated" / "c"

@@ -2,7 +2,7 @@
 
 Runs the firmware targets of firmware/firmware.mk from the repository root and
 asserts on the figures they print. The law-independent oracle is
-tests/reference/ref_loop.c, the same scenario written by hand around the
+studies/reference/ref_loop.c, the same scenario written by hand around the
 hand-written controller: the generated double loop must equal it to print
 precision, the float runs must stay within float tolerance of it, and the
 tracking errors must reach levels the printed law does not. Skips, with the reason, where the ARM
@@ -147,12 +147,12 @@ def compare_runs(reference, candidate, *tolerances):
 
 @pytest.fixture(scope="module")
 def reference_run():
-    """The hand-written oracle of the loop (tests/reference/ref_loop.c: ref_controller,
+    """The hand-written oracle of the loop (studies/reference/ref_loop.c: ref_controller,
     ref_plant, its own commands and RK4), built with gcc and run; the path of its output."""
     need("gcc")
     out = BUILD / "host"
     out.mkdir(parents=True, exist_ok=True)
-    ref_dir = ROOT / "tests" / "reference"
+    ref_dir = ROOT / "studies" / "reference"
     exe = out / "ref_loop"
     subprocess.run(["gcc", "-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{ref_dir}",
                     str(ref_dir / "ref_loop.c"), str(ref_dir / "ref_controller.c"), "-lm", "-o",

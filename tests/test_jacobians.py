@@ -17,9 +17,9 @@ from derive.controller import REF, parameters
 from derive.model import paper_plant
 from tests import hand_entries as H
 from tests.conftest import REPO
-from tests.reference.cbuild import STRICT_FLOAT, build_shared, call_c
-from tests.reference.compare import assert_close, rel_err
-from tests.reference.sampling import random_inputs
+from studies.reference.cbuild import STRICT_FLOAT, build_shared, call_c
+from studies.reference.compare import assert_close, rel_err
+from studies.reference.sampling import random_inputs
 
 N = 2000
 NAMES = ("plant_jacobian_x", "plant_jacobian_u", "controller_jacobian_x")

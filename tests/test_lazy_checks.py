@@ -4,7 +4,7 @@ not finite or a status condition holds); this fuzz test guards that shortcut.
 Every input entry of every generated function, in C double, C float and Python (one
 state and a batch), gets NaN, +-Inf, a huge, a tiny and a zero value, alone and in
 random pairs, on valid rows and on rows where a guard fires or a parameter is invalid.
-The oracle checks every entry first: the hand-written C (tests/reference/ref_controller.c)
+The oracle checks every entry first: the hand-written C (studies/reference/ref_controller.c)
 for the controller and the plant, and the generated ``<name>_status`` (its own eager
 NaN/Inf test, independent of the shortcut) for the others.
 """
@@ -16,8 +16,8 @@ import pytest
 
 import generated as gen
 from tests.conftest import CDIR
-from tests.reference.cbuild import call_c
-from tests.reference.sampling import random_inputs
+from studies.reference.cbuild import call_c
+from studies.reference.sampling import random_inputs
 
 # every emitted function with one output array: name -> (arguments and sizes, output size),
 # from the header (the stateful comparison laws, with two outputs, are left to their tests)

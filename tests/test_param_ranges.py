@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import generated as gen
-from tests.reference.cbuild import call_c
-from tests.reference.sampling import random_inputs
+from studies.reference.cbuild import call_c
+from studies.reference.sampling import random_inputs
 
 # function -> p entries with the gain range (eps1 is p[2] in each)
 GAINS = {"controller": range(3, 9), "printed_controller": range(3, 9),

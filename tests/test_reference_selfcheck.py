@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from tests.reference import ref_numpy as rn
-from tests.reference.cbuild import STRICT_FLOAT, call_c, load_reference
-from tests.reference.compare import assert_close
-from tests.reference.sampling import random_inputs
+from studies.reference import ref_numpy as rn
+from studies.reference.cbuild import STRICT_FLOAT, call_c, load_reference
+from studies.reference.compare import assert_close
+from studies.reference.sampling import random_inputs
 
 N = 10_000
 

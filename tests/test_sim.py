@@ -16,9 +16,9 @@ from sim import (
     DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL, PlantParams,
     design_gains, get_params, get_scenario, simulate,
 )
-from sim.cli import main
-from sim.commands import Sine, SmoothStep, Step
-from sim.remark3 import flat_commands
+from sim.cli.main import main
+from sim.model.commands import Sine, SmoothStep, Step
+from sim.model.remark3 import flat_commands
 from tests.conftest import simulated
 
 TIGHT = {"rtol": 1e-10, "atol": 1e-12}
@@ -134,7 +134,7 @@ def test_sine_pitch_converges_faster_than_yaw(sine_run):
 def test_feasibility_nominal_inputs_are_what_the_converged_loop_applies(sine_run):
     """The flat-output model's inputs along the command (the feasibility check) equal the
     law's output once the errors have decayed (<1e-9 rad after 30 s)."""
-    from sim.feasibility import nominal_inputs
+    from sim.run.feasibility import nominal_inputs
 
     late = sine_run.t >= 30.0
     pl = sine_run.plant
@@ -328,17 +328,21 @@ def test_cli_simulate_prints_summary(capsys):
 
 
 def test_sim_imports_only_generated_and_numeric_stack():
-    """sim is driven by the generated functions alone: no derive, SymPy, CasADi or tests
-    (dask only in the optional distributed sweep)."""
+    """sim is driven by the generated functions alone: no derive, SymPy, CasADi, studies or
+    tests (dask only in the optional distributed sweep), and the generated package only
+    through the guarded path (``heli3dof.generated``, never a plain ``import generated``
+    that a user's own package of that name would shadow)."""
     import ast
     import sys
     from pathlib import Path
 
     import sim
 
-    allowed = {"generated", "heli3dof", "numpy", "scipy", "matplotlib", "__future__"}  # heli3dof: NumPy-only helpers
+    allowed = {"sim", "heli3dof", "numpy", "scipy", "matplotlib", "__future__"}  # heli3dof: NumPy-only helpers
     allowed |= set(sys.stdlib_module_names)
-    for path in Path(sim.__file__).parent.glob("*.py"):
+    modules = sorted(Path(sim.__file__).parent.rglob("*.py"))
+    assert len(modules) > 30
+    for path in modules:
         extra = {"dask"} if path.name == "distributed.py" else set()
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.Import):

@@ -10,13 +10,13 @@ import numpy as np
 import pytest
 
 from generated import controller
-from sim.cli import main
-from sim.export import COLUMNS
-from sim.integrate import run
-from sim.runs import RunOptions
-from sim.params import LAB_HELICOPTER_DEFAULTS as LAB
-from sim.sweep import design, run_sweep
-from sim.thrust import apply_matrix
+from sim.cli.main import main
+from sim.run.export import COLUMNS
+from sim.run.integrate import run
+from sim.run.options import RunOptions
+from sim.model.params import LAB_HELICOPTER_DEFAULTS as LAB
+from sim.sweeps.runner import design, run_sweep
+from sim.model.thrust import apply_matrix
 
 VTOL = RunOptions(scenario="sine", params="vtol")
 
@@ -160,7 +160,7 @@ def test_dask_cluster_gives_the_in_process_results():
     # Two worker processes of a local dask.distributed cluster, two batches: the results are
     # the in-process ones to the last bit (rows do not depend on where they run).
     pytest.importorskip("dask.distributed")
-    from sim.distributed import run_sweep_dask
+    from sim.sweeps.distributed import run_sweep_dask
 
     base = RunOptions(scenario="step", integrator="rk4", rate=200.0, t_final=0.5)
     table = design(["phi0_deg=-60,-20,20,60", "eps1=0.1,0.3"], [], None, 0)
@@ -171,7 +171,7 @@ def test_dask_cluster_gives_the_in_process_results():
 
 
 def test_thrust_limits_clamp_the_applied_input_and_feasibility_warns(capsys):
-    from sim.thrust import thrust_matrix
+    from sim.model.thrust import thrust_matrix
 
     a = thrust_matrix("lab")
     hover = apply_matrix(a, np.array([[LAB.Omega2, 0.0]]))[0]  # F1 = F2 at hover

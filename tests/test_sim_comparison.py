@@ -8,14 +8,14 @@ import numpy as np
 import pytest
 
 import generated as gen
-from sim.cli import main
-from sim.comparison_gains import dynext_gains, integral_gains
-from sim.gains import DEFAULT_GAINS
-from sim.integrate import run
-from sim.runs import RunOptions
-from sim.sweep import design, run_sweep
-from tests.reference import closed_loop as cl
-from tests.reference import ref_numpy as rn
+from sim.cli.main import main
+from sim.model.law_gains import dynext_gains, integral_gains
+from sim.model.gains import DEFAULT_GAINS
+from sim.run.integrate import run
+from sim.run.options import RunOptions
+from sim.sweeps.runner import design, run_sweep
+from studies.reference import closed_loop as cl
+from studies.reference import ref_numpy as rn
 
 VTOL = RunOptions(scenario="sine", params="vtol", integrator="rk4", rate=100.0)
 
@@ -39,7 +39,7 @@ def test_default_gains_place_the_documented_poles():
 
 @pytest.mark.parametrize("law", ["dynext", "integral"])
 def test_stateful_law_matches_the_reference_closed_loop(law, monkeypatch):
-    # The hand-written closed loop (tests/reference/closed_loop.py: its own plant, RK4 over
+    # The hand-written closed loop (studies/reference/closed_loop.py: its own plant, RK4 over
     # the plant and controller state, xi(0) = dynext_init, z(0) = 0) with the gains the
     # options place by default. Same RK4 step (10 ms) and same operations, so only the
     # order of floating-point operations differs: 1e-9 rad is 1e4 x the roundoff seen.

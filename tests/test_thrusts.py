@@ -10,8 +10,8 @@ import pytest
 
 import generated as gen
 from tests.conftest import REPO
-from tests.reference.cbuild import STRICT_FLOAT, build_shared, call_c
-from tests.reference.compare import assert_close
+from studies.reference.cbuild import STRICT_FLOAT, build_shared, call_c
+from studies.reference.compare import assert_close
 
 LAB = np.array(gen.LAB_PHYSICAL)
 L1, D, ITT, IPP, FMIN, FMAX = LAB

@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import generated
-from tests.reference.compare import assert_close
-from tests.reference.sampling import argument_samples
+from studies.reference.compare import assert_close
+from studies.reference.sampling import argument_samples
 
 FUNCTIONS = ["controller", "plant", "flat_outputs", "normal_form", "baseline", "thrusts",
              "inputs_from_thrusts", "dynext_controller", "dynext_init", "integral_controller"]

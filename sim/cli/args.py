@@ -1,0 +1,119 @@
+"""Argument parsing shared by ``simulate`` and ``sweep``: the options of one run.
+
+Every malformed value stops with exit status 2 and one line naming the option.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+from sim.model.laws import LAWS
+from sim.model.params import PARAM_SETS
+from sim.run.options import PLANT_NAMES, RunOptions
+from sim.model.scenarios import SCENARIOS
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line on stderr, exit status 2."""
+
+    def error(self, message: str):
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        sys.exit(2)
+
+
+def numbers(n: int | None, kind=float, sep: str = ","):
+    """Type for ``A,B,...``: ``n`` numbers (any count if None), each finite."""
+    def parse(text: str):
+        try:
+            values = [kind(v) for v in text.split(sep)]
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected numbers separated by '{sep}', "
+                                             f"got {text!r}") from None
+        if n is not None and len(values) != n:
+            raise argparse.ArgumentTypeError(f"expected {n} values, got {len(values)} in {text!r}")
+        if not all(math.isfinite(abs(v)) for v in values):
+            raise argparse.ArgumentTypeError(f"values must be finite, got {text!r}")
+        return tuple(values)
+    return parse
+
+
+def positive(text: str) -> float:
+    (value,) = numbers(1)(text)
+    if not value > 0.0:
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
+    return value
+
+
+def nonnegative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
+    return value
+
+
+def assignments(text: str) -> dict[str, float]:
+    """``NAME=VALUE,...`` of the plant parameters."""
+    out = {}
+    for item in text.split(","):
+        name, eq, value = item.partition("=")
+        if not eq or name not in PLANT_NAMES:
+            raise argparse.ArgumentTypeError(
+                f"expected NAME=VALUE with NAME one of {list(PLANT_NAMES)}, got {item!r}")
+        out[name] = numbers(1)(value)[0]
+    return out
+
+
+def add_run_options(p: argparse.ArgumentParser, integrator: str) -> None:
+    """The options of one run (the ``simulate`` table of the docs)."""
+    p.add_argument("--scenario", required=True, choices=sorted(SCENARIOS))
+    p.add_argument("--params", default="lab", choices=sorted(PARAM_SETS),
+                   help="physical parameter set of the controller (and plant) (default lab)")
+    p.add_argument("--law", default="two-timescale", choices=LAWS)
+    p.add_argument("--plant-params", type=assignments, default={}, metavar="NAME=VALUE,...",
+                   help="the plant's epsilon, Omega2 where they differ from the controller's")
+    p.add_argument("--x0", type=numbers(6), default=(0.0,) * 6,
+                   metavar="psi,psi',theta,theta',phi,phi'", help="initial state, rad and rad/s")
+    p.add_argument("--eps1", type=positive, default=None, help="timescale constant of Eq. 18")
+    tune = p.add_mutually_exclusive_group()
+    tune.add_argument("--gains", type=numbers(6), default=None, metavar="k1,...,k6")
+    tune.add_argument("--poles", type=numbers(6, complex), default=None,
+                      metavar="f1,f2,s1,s2,s3,s4",
+                      help="2 fast (pitch) and 4 slow (yaw-roll) poles in rad/s, written with = as in --poles=-5,-5,-1,-1,-1,-1")
+    p.add_argument("--ki", type=numbers(2), default=None, metavar="KI_PSI,KI_TH",
+                   help="--law integral: integral gains (default: placed on each loop's slowest pole)")
+    p.add_argument("--integrator", default=integrator, choices=("adaptive", "rk4"))
+    p.add_argument("--rate", type=positive, default=None, help="RK4 / control rate in Hz (default 1000)")
+    p.add_argument("--hold", action="store_true", help="sampled control: u held over each sample")
+    p.add_argument("--delay", type=nonnegative_int, default=0, help="control delay in samples")
+    p.add_argument("--noise", type=numbers(2), default=(0.0, 0.0), metavar="SA,SR",
+                   help="std of white noise on measured angles (rad) and rates (rad/s)")
+    p.add_argument("--seed", type=nonnegative_int, default=0, help="noise (and Monte Carlo) seed")
+    p.add_argument("--thrust-limits", type=numbers(2), default=None, metavar="FMIN,FMAX",
+                   help="per-rotor thrust limits in N (lab set)")
+    p.add_argument("--t-final", type=positive, default=None, help="duration in s")
+    p.add_argument("--remark3", action="store_true",
+                   help="treat the commands as (psi_c, theta_c) and convert them (Remark 3)")
+
+
+def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> RunOptions:
+    """Checks the combination of options and returns the run they describe."""
+    if args.integrator != "rk4" and (args.rate is not None or args.hold):
+        parser.error("--rate and --hold apply to --integrator rk4 only")
+    if (args.delay or any(args.noise)) and not args.hold:
+        parser.error("--delay and --noise act on sampled control: add --integrator rk4 --hold")
+    if any(v < 0 for v in args.noise):
+        parser.error(f"--noise: standard deviations must be >= 0, got {args.noise}")
+    if args.thrust_limits and not args.thrust_limits[0] < args.thrust_limits[1]:
+        parser.error(f"--thrust-limits: need FMIN < FMAX, got {args.thrust_limits}")
+    poles = None if args.poles is None else tuple(args.poles)
+    return RunOptions(
+        scenario=args.scenario, params=args.params, law=args.law, plant_params=args.plant_params,
+        x0=args.x0, eps1=args.eps1, gains=args.gains, poles=poles, ki=args.ki,
+        integrator=args.integrator,
+        rate=args.rate or 1000.0, hold=args.hold, delay=args.delay, noise=args.noise,
+        seed=args.seed, thrust_limits=args.thrust_limits, t_final=args.t_final,
+        remark3=args.remark3)

@@ -1,0 +1,190 @@
+"""Batched fixed-step closed loop: R runs advanced together as (R, 6) arrays.
+
+Continuous control (``hold=False``): classic RK4 at ``rate`` Hz with the law
+evaluated at every stage. Sampled control (``hold=True``): at each sample
+``t_k = k / rate`` the law sees the state plus white noise, its output is
+delayed by ``delay`` samples (before the first delayed output arrives the first
+computed input is applied) and held while the plant is integrated with RK4
+substeps of at most 1 ms. Thrust limits clip what the rotors deliver.
+
+A stateful law's controller state ``s`` (``law.n_state`` entries) starts at
+``law.start`` on the state the law sees at t = 0. Under continuous control it is
+part of the RK4 state (its derivative from the law at every stage); under
+sampled control it is updated once per sample by forward Euler, ``s += s_dot / rate``
+with ``s_dot`` computed at the sample from the measured state (what a firmware
+loop does); the delay acts on the applied input only, not on ``s``. A dynamic
+extension with ``|ubar_s| < UBAR_MIN`` at a step (its status bit 64: the
+decoupling matrix is singular and the law is no longer the designed one) counts
+as loss of control, recorded as ``t_singular``.
+
+A run whose state becomes non-finite is frozen (lost); runs that pass
+``|phi| = 90 deg`` are flagged lost but keep being integrated. Every row is
+computed exactly as it would be alone, so one run gives the same numbers in a
+batch of one (``simulate``) and in a sweep.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from heli3dof.generated import plant, plant_status
+
+from sim.model.laws import Law, guarded
+from sim.run.metrics import Metrics
+from sim.model.thrust import ThrustLimits
+
+MAX_SUBSTEP = 1e-3  # s: plant integration step under a held input
+NOISE_BLOCK = 1 << 21  # noise values drawn per block (over all runs)
+
+
+@dataclass
+class Batch:
+    """R runs: controller and plant parameters, initial state, sampling imperfections."""
+
+    p_ctrl: np.ndarray  # (R, 9)
+    p_plant: np.ndarray  # (R, 9) the plant's epsilon, Omega2 in entries 0, 1
+    x0: np.ndarray  # (R, 6)
+    delay: np.ndarray  # (R,) samples
+    noise: np.ndarray  # (R, 2) std of angle (rad) and rate (rad/s) noise
+    seed: np.ndarray  # (R,) noise seed of each run
+    limits: ThrustLimits | None = None
+    p_law: np.ndarray | None = None  # (R, n) the law's parameters (default p_ctrl)
+
+    def __len__(self) -> int:
+        return len(self.x0)
+
+
+class _Noise:
+    """White measurement noise; each run draws from its own seeded stream."""
+
+    def __init__(self, batch: Batch):
+        self.scale = np.repeat(batch.noise, 3, axis=1)[:, [0, 3, 1, 4, 2, 5]]  # angle, rate
+        self.on = bool(np.any(batch.noise > 0.0))
+        self.rngs = [np.random.default_rng(int(s)) for s in batch.seed] if self.on else []
+        self.block = max(1, NOISE_BLOCK // (6 * len(batch)))
+        self.k0, self.draws = 0, np.zeros((0, len(batch), 6))
+
+    def sample(self, k: int) -> np.ndarray | float:
+        if not self.on:
+            return 0.0
+        if k - self.k0 >= len(self.draws):
+            self.k0 = k
+            self.draws = np.stack([g.standard_normal((self.block, 6)) for g in self.rngs], axis=1)
+        return self.scale * self.draws[k - self.k0]
+
+
+def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_final: float,
+              rate: float, hold: bool, record: bool = False, dt_out: float = 0.01,
+              progress=None) -> dict[str, np.ndarray]:
+    """Simulates the batch; feeds ``metrics`` at its sample times.
+
+    Args:
+        law: The control law.
+        commands: ``law.kind`` commands at the half steps ``j h / 2``, shape (2 n + 1, k).
+        batch: The runs.
+        metrics: Accumulator of errors and peaks (updated in place).
+        t_final: Duration in s; the grid of n = ceil(t_final rate) steps reaches it.
+        rate: Control (and, without hold, RK4) rate in Hz.
+        hold: Sampled control (zero-order hold, delay, noise).
+        dt_out: Sample period of errors and records in s.
+        progress: Called as ``progress(units)`` with the run-steps done since the last call.
+        record: Also return the trajectory ``x`` (R, Ns, 6), applied ``u`` (R, Ns, 2)
+            and controller state ``s`` (R, Ns, n_state) at the Ns sample times.
+
+    Returns:
+        ``t``, the sample times (Ns,), and, with ``record``, ``x``, ``u`` and ``s``.
+    """
+    n = steps(t_final, rate)
+    h, pp, lim = 1.0 / rate, batch.p_plant, batch.limits
+    pc = batch.p_ctrl if batch.p_law is None else batch.p_law
+    sub = max(1, math.ceil(h / MAX_SUBSTEP - 1e-9)) if hold else 1
+    rows = np.arange(len(batch))
+    buf = np.zeros((int(batch.delay.max()) + 1, len(batch), 2))
+    noise = _Noise(batch)
+    ns = len(sample_steps(t_final, rate, dt_out))
+    xs = np.empty((len(batch), ns, 6)) if record else None
+    us = np.empty((len(batch), ns, 2)) if record else None
+    ss = np.empty((len(batch), ns, law.n_state)) if record else None
+
+    def control(y: np.ndarray, s: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        u, s_dot = law.evaluate(y, s, c, pc)
+        return (u if lim is None else lim.apply(u)), s_dot
+
+    def f(y: np.ndarray, u: np.ndarray) -> np.ndarray:
+        return guarded(plant, plant_status, y, u, pp)
+
+    x = metrics.check(batch.x0.astype(float).copy(), 0.0)
+    s = None
+    is_sample = np.zeros(n + 1, bool)
+    is_sample[sample_steps(t_final, rate, dt_out)] = True
+    j = 0
+    for k in range(n + 1):
+        c0 = commands[2 * k]
+        xm = x + noise.sample(k) if hold else x
+        if s is None:
+            s = law.start(xm, c0, pc)
+        metrics.singular(law.singular(s), k * h)
+        if hold:
+            buf[k % len(buf)], s_dot = control(xm, s, c0)
+            u0 = buf[np.maximum(k - batch.delay, 0) % len(buf), rows]
+        else:
+            u0, s_dot = control(x, s, c0)
+        metrics.update(k * h, x, u0, is_sample[k])
+        if record and is_sample[k]:
+            xs[:, j], us[:, j], ss[:, j] = x, u0, s
+            j += 1
+        if k == n:
+            break
+        if metrics.dead.all():  # every run blew up: the rest of the records stay frozen
+            if record:
+                xs[:, j:], us[:, j:], ss[:, j:] = x[:, None], np.nan, s[:, None]
+            break
+        if progress is not None and k % 200 == 199:
+            progress(200 * len(batch))
+        if hold:
+            for _ in range(sub):
+                x = _rk4(lambda y: f(y, u0), x, h / sub)
+                x = metrics.check(x, (k + 1) * h)
+            s = s + h * s_dot
+        else:
+            c1, c2 = commands[2 * k + 1], commands[2 * k + 2]
+            k1, l1 = f(x, u0), s_dot
+            u, l2 = control(x + h / 2 * k1, s + h / 2 * l1, c1)
+            k2 = f(x + h / 2 * k1, u)
+            u, l3 = control(x + h / 2 * k2, s + h / 2 * l2, c1)
+            k3 = f(x + h / 2 * k2, u)
+            u, l4 = control(x + h * k3, s + h * l3, c2)
+            k4 = f(x + h * k3, u)
+            x = metrics.check(x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), (k + 1) * h)
+            s = s + h / 6 * (l1 + 2 * l2 + 2 * l3 + l4)
+        if law.n_state:
+            s = np.where(metrics.dead[:, None], 0.0, s)  # frozen runs: no NaN into the law
+    if progress is not None:
+        progress((n % 200) * len(batch))  # the steps after the last report
+    out = {"t": sample_steps(t_final, rate, dt_out) * h}
+    if record:
+        out.update(x=xs, u=us, s=ss)
+    return out
+
+
+def steps(t_final: float, rate: float) -> int:
+    """Number of steps of the grid ``k / rate`` that reaches ``t_final``."""
+    return int(math.ceil(t_final * rate - 1e-9))
+
+
+def sample_steps(t_final: float, rate: float, dt_out: float = 0.01) -> np.ndarray:
+    """The steps at which errors are sampled: every ``dt_out`` (or every step if
+    the step is longer), and the last step."""
+    n, stride = steps(t_final, rate), max(1, round(dt_out * rate))
+    ks = np.arange(0, n + 1, stride)
+    return ks if ks[-1] == n else np.append(ks, n)
+
+
+def _rk4(g, x: np.ndarray, h: float) -> np.ndarray:
+    k1 = g(x)
+    k2 = g(x + h / 2 * k1)
+    k3 = g(x + h / 2 * k2)
+    k4 = g(x + h * k3)
+    return x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)

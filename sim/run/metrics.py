@@ -1,0 +1,120 @@
+"""Per-run figures of merit, accumulated while a batch is integrated.
+
+Errors are sampled at the times of :func:`sim.run.engine.sample_steps` (0.01 s
+apart at the default rates): flat outputs minus the flat-output command
+(Eqs. 11-12 with the controller's epsilon: what the law regulates, and what one
+computes from measurements when the true epsilon is unknown)
+and original outputs minus the original-output command. Peaks of the applied
+inputs and thrusts are taken at every step. Loss of control is the first time
+``|phi| >= 90 deg``, a non-finite state, or (dynamic extension) ``|ubar_s| <
+UBAR_MIN``, the singularity of its decoupling matrix (``t_singular``).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from heli3dof.generated import flat_outputs
+
+from sim.model.thrust import apply_matrix
+
+SETTLE_TOL = 1e-3  # rad: settling time = last time an error exceeds this
+HALF_PI = 0.5 * math.pi
+
+
+class Metrics:
+    """Running RMS, final values, settling times, peaks and loss of control of R runs."""
+
+    def __init__(self, ref: np.ndarray, cmd: np.ndarray, p_ctrl: np.ndarray,
+                 thrust_matrix: np.ndarray | None = None):
+        """Args:
+            ref: Flat-output command at the sample times, (Ns, 10).
+            cmd: Original-output command at the sample times, (Ns, 6).
+            p_ctrl: Controller parameter rows (R, 9); their epsilon defines the flat outputs.
+            thrust_matrix: ``F = A u`` to report thrust peaks, or None.
+        """
+        r = len(p_ctrl)
+        self.ref, self.cmd, self.p, self.A = ref, cmd, p_ctrl, thrust_matrix
+        self.sq = np.zeros((r, 4))  # sums of squares: flat psib, thb, original psi, theta
+        self.count = 0
+        self.last = np.full((r, 4), np.nan)
+        self.settle = np.zeros((r, 4))
+        self.peak_phi = np.zeros(r)
+        self.peak_u = np.zeros((r, 2))
+        self.f_range = np.tile([np.inf, -np.inf], (r, 2)) if thrust_matrix is not None else None
+        self.t_lost = np.full(r, np.nan)
+        self.t_singular = np.full(r, np.nan)
+        self.dead = np.zeros(r, bool)
+        self.frozen = np.zeros((r, 6))
+
+    def errors(self, j: int, x: np.ndarray) -> np.ndarray:
+        """(flat psib, thb, original psi, theta) errors of states x (R, 6) at sample j."""
+        y = flat_outputs(np.where(self.dead[:, None], 0.0, x), self.p)
+        ref, cmd = self.ref[j], self.cmd[j]
+        e = np.stack([y[:, 0] - ref[0], y[:, 2] - ref[5], x[:, 0] - cmd[0], x[:, 2] - cmd[3]], 1)
+        return np.where(self.dead[:, None], np.nan, e)
+
+    def update(self, t: float, x: np.ndarray, u: np.ndarray, sample: bool) -> None:
+        """Takes the state and applied input of a step at time t (an error sample if ``sample``)."""
+        dead = self.dead.any()
+        au = np.abs(u)
+        if dead:
+            au[self.dead] = np.nan  # fmax/fmin skip NaN: frozen runs keep their peaks
+        np.fmax(self.peak_u, au, out=self.peak_u)
+        if self.A is not None:
+            f = apply_matrix(self.A, u)
+            if dead:
+                f[self.dead] = np.nan
+            lo, hi = self.f_range[:, 0::2], self.f_range[:, 1::2]
+            np.fmin(lo, f, out=lo)
+            np.fmax(hi, f, out=hi)
+        if not sample:
+            return
+        e = self.errors(self.count, x)
+        with np.errstate(over="ignore", invalid="ignore"):  # a blowing-up run: inf, then lost
+            self.sq += np.where(np.isnan(e), 0.0, e * e)
+        self.count += 1
+        self.last = e
+        self.settle = np.where(np.abs(e) > SETTLE_TOL, t, self.settle)
+
+    def check(self, x: np.ndarray, t: float) -> np.ndarray:
+        """Flags runs lost at time t; returns x with blown-up runs frozen at their last state."""
+        finite = np.all(np.isfinite(x), axis=1)
+        newly = ~self.dead & ~finite
+        self.dead |= newly
+        x = np.where(self.dead[:, None], self.frozen, x)
+        self.frozen = x
+        phi = np.where(self.dead, 0.0, np.abs(x[:, 4]))
+        self.peak_phi = np.maximum(self.peak_phi, phi)
+        lost = (phi >= HALF_PI) | newly
+        self.t_lost = np.where(lost & np.isnan(self.t_lost), t, self.t_lost)
+        return x
+
+    def singular(self, mask: np.ndarray, t: float) -> None:
+        """Flags runs whose controller is at its singularity at time t (loss of control)."""
+        mask = mask & ~self.dead
+        if mask.any():
+            self.t_singular = np.where(mask & np.isnan(self.t_singular), t, self.t_singular)
+            self.t_lost = np.where(mask & np.isnan(self.t_lost), t, self.t_lost)
+
+    def summary(self) -> dict[str, np.ndarray]:
+        """Per-run arrays: final, RMS and settling of the four errors, peaks, loss.
+
+        Errors and settling times of runs whose state became non-finite are NaN.
+        """
+        rms = np.sqrt(self.sq / max(self.count, 1))
+        rms[self.dead] = np.nan
+        settle = np.where(self.dead[:, None], np.nan, self.settle)
+        out = {"lost_control": ~np.isnan(self.t_lost), "t_lost": self.t_lost,
+               "t_singular": self.t_singular,
+               "nonfinite": self.dead, "max_abs_phi_deg": np.degrees(self.peak_phi),
+               "max_abs_u_s": self.peak_u[:, 0], "max_abs_u_d": self.peak_u[:, 1]}
+        for i, name in enumerate(("psib", "thb", "psi", "theta")):
+            out[f"final_err_{name}"] = self.last[:, i]
+            out[f"rms_err_{name}"] = rms[:, i]
+            out[f"settle_{name}"] = settle[:, i]
+        if self.f_range is not None:
+            out.update(min_F1=self.f_range[:, 0], max_F1=self.f_range[:, 1],
+                       min_F2=self.f_range[:, 2], max_F2=self.f_range[:, 3])
+        return out

@@ -1,0 +1,148 @@
+"""One description of a closed-loop run, and its batch for R runs with per-run overrides.
+
+:class:`RunOptions` holds what the ``simulate`` command line sets; the names of
+``SWEEP_NAMES`` override one entry per run (``sweep --grid/--vary``).
+"""
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from sim.model.law_gains import law_params
+from sim.run.engine import Batch, sample_steps, steps
+from sim.model.gains import DEFAULT_GAINS, Gains, design_gains
+from sim.model.laws import Law, get_law
+from sim.run.metrics import Metrics
+from sim.model.params import PlantParams, get_params
+from sim.model.scenarios import Scenario, get_scenario
+from sim.model.thrust import ThrustLimits, thrust_matrix
+
+SWEEP_NAMES = ("epsilon_scale", "Omega2_scale", "phi0_deg", "psi0", "theta0", "eps1", "rate",
+               "delay", "noise_angle", "noise_rate", "thrust_max")
+PLANT_NAMES = ("epsilon", "Omega2")
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """Everything that defines a run (the options of ``python -m sim simulate``)."""
+
+    scenario: str | Scenario = "sine"
+    params: str | PlantParams = "lab"  # the controller's (and by default the plant's) set
+    law: str = "two-timescale"
+    plant_params: dict | PlantParams = field(default_factory=dict)  # the plant's, if different
+    x0: tuple = (0.0,) * 6
+    eps1: float | None = None
+    gains: tuple | Gains | None = None  # k1..k6, or all gains
+    poles: tuple | None = None  # 2 fast, 4 slow (rad/s)
+    ki: tuple | None = None  # integral law: (ki_psi, ki_th); None places its extra poles
+    integrator: str = "adaptive"
+    rate: float = 1000.0
+    hold: bool = False
+    delay: int = 0
+    noise: tuple = (0.0, 0.0)
+    seed: int = 0
+    thrust_limits: tuple | None = None  # (f_min, f_max) N
+    t_final: float | None = None
+    remark3: bool = False
+    dt_out: float = 0.01  # s, sample period of errors and recorded trajectories
+
+    def replace(self, **changes) -> "RunOptions":
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def controller_params(self) -> PlantParams:
+        return get_params(self.params) if isinstance(self.params, str) else self.params
+
+    @property
+    def plant(self) -> PlantParams:
+        """The plant's parameters: the controller's set with ``plant_params`` applied."""
+        c = self.controller_params
+        if isinstance(self.plant_params, PlantParams):
+            return self.plant_params
+        unknown = sorted(set(self.plant_params) - set(PLANT_NAMES))
+        if unknown:
+            raise ValueError(f"plant parameter(s) {unknown} unknown; the plant of Eqs. 1-3 has "
+                             f"{list(PLANT_NAMES)}")
+        if not self.plant_params:
+            return c
+        return PlantParams(f"{c.name}-plant", self.plant_params.get("epsilon", c.epsilon),
+                           self.plant_params.get("Omega2", c.Omega2),
+                           f"plant epsilon = {self.plant_params.get('epsilon', c.epsilon):.4g}, "
+                           f"Omega^2 = {self.plant_params.get('Omega2', c.Omega2):.4g}")
+
+    @property
+    def scenario_obj(self) -> Scenario:
+        if isinstance(self.scenario, Scenario):
+            return self.scenario if self.t_final is None else dataclasses.replace(
+                self.scenario, t_final=float(self.t_final))
+        return get_scenario(self.scenario, original=self.remark3, t_final=self.t_final)
+
+    @property
+    def gains_obj(self) -> Gains:
+        if self.poles is not None:
+            return design_gains(self.poles[:2], self.poles[2:], eps1=self.eps1)
+        g = self.gains if isinstance(self.gains, Gains) else (
+            DEFAULT_GAINS if self.gains is None else Gains(DEFAULT_GAINS.eps1, *self.gains))
+        return g if self.eps1 is None else dataclasses.replace(g, eps1=float(self.eps1))
+
+    @property
+    def sampled(self) -> bool:
+        return self.hold or self.delay > 0 or any(v > 0 for v in self.noise)
+
+
+def _column(over: dict, name: str, default: float, r: int) -> np.ndarray:
+    return np.broadcast_to(np.asarray(over.get(name, default), dtype=float), (r,)).copy()
+
+
+def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
+          seeds: np.ndarray | None = None) -> tuple[Law, np.ndarray, Batch, Metrics]:
+    """The law, commands at the half steps, batch and metrics of r runs.
+
+    Args:
+        opts: Options shared by every run (``opts.rate`` must be the runs' rate).
+        over: Per-run values of ``SWEEP_NAMES`` (arrays of length r), except ``rate``.
+        r: Number of runs.
+        seeds: Noise seed per run; default ``opts.seed`` for all.
+    """
+    law, sc, ctrl, pl = get_law(opts.law), opts.scenario_obj, opts.controller_params, opts.plant
+    p_ctrl = np.tile(opts.gains_obj.vector(ctrl), (r, 1))
+    p_ctrl[:, 2] = _column(over, "eps1", p_ctrl[0, 2], r)
+    p_plant = p_ctrl.copy()
+    p_plant[:, 0] = pl.epsilon * _column(over, "epsilon_scale", 1.0, r)
+    p_plant[:, 1] = pl.Omega2 * _column(over, "Omega2_scale", 1.0, r)
+    x0 = np.tile(np.asarray(opts.x0, dtype=float), (r, 1))
+    x0[:, 0] = _column(over, "psi0", x0[0, 0], r)
+    x0[:, 2] = _column(over, "theta0", x0[0, 2], r)
+    x0[:, 4] = np.radians(_column(over, "phi0_deg", np.degrees(x0[0, 4]), r))
+    noise = np.stack([_column(over, "noise_angle", opts.noise[0], r),
+                      _column(over, "noise_rate", opts.noise[1], r)], axis=1)
+    delay = _column(over, "delay", opts.delay, r).astype(int)
+    limits = None
+    if opts.thrust_limits or "thrust_max" in over:
+        f_min, f_max = opts.thrust_limits or (0.0, np.inf)
+        limits = ThrustLimits.of(ctrl.name, np.full(r, float(f_min)),
+                                 _column(over, "thrust_max", f_max, r))
+    seeds = np.full(r, opts.seed, dtype=np.int64) if seeds is None else np.asarray(seeds)
+    for name, col in (("eps1", p_ctrl[:, 2]), ("Omega2 of the plant", p_plant[:, 1])):
+        if not np.all(col > 0.0):
+            raise ValueError(f"{name} must be > 0, got {col[col <= 0.0][:3].tolist()}")
+    if np.any(delay < 0) or np.any(noise < 0):
+        raise ValueError("delay and noise standard deviations must be >= 0")
+    batch = Batch(p_ctrl, p_plant, x0, delay, noise, seeds, limits,
+                  law_params(law.name, opts, p_ctrl, over))
+    h = 1.0 / opts.rate
+    t_half = np.arange(2 * steps(sc.t_final, opts.rate) + 1) * (h / 2)
+    commands = sc.reference(t_half, ctrl) if law.kind == "ref" else sc.command(t_half)
+    t_s = sample_steps(sc.t_final, opts.rate, opts.dt_out) * h
+    metrics = Metrics(sc.reference(t_s, ctrl), sc.command(t_s), p_ctrl,
+                      _thrust_matrix_or_none(ctrl.name))
+    return law, commands, batch, metrics
+
+
+def _thrust_matrix_or_none(params: str) -> np.ndarray | None:
+    try:
+        return thrust_matrix(params)
+    except ValueError:
+        return None

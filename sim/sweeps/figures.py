@@ -1,0 +1,111 @@
+"""What ``sweep --out DIR`` writes: ``results.csv`` and summary figures.
+
+``results.csv``: one row per run, the swept names, then ``OUTPUTS`` (errors of
+the flat outputs at ``t_final`` and over the run in rad, peak ``|phi|`` in deg,
+``lost_control`` 0/1). Figures: with two or more grid names, heat maps of the
+final errors and of the share of lost runs over the first two; with one, the
+same as curves; with Monte Carlo draws, histograms.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from sim.sweeps.runner import OUTPUTS  # noqa: E402
+
+_TINY = 1e-16
+
+
+def write_results(results: dict[str, np.ndarray], names: list[str], path: Path) -> Path:
+    cols = names + list(OUTPUTS)
+    data = np.column_stack([results[c].astype(float) for c in cols])
+    fmt = ["%.17g"] * (len(cols) - 1) + ["%d"]
+    np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt=fmt)
+    return path
+
+
+def _cell(results, mask, key, how):
+    v = results[key][mask].astype(float)
+    return how(v) if v.size else np.nan
+
+
+def heat_maps(results: dict[str, np.ndarray], x: str, y: str, path: Path) -> Path:
+    """|final error| (worst over the other names, log10) and share of lost runs over (x, y)."""
+    xs, ys = np.unique(results[x]), np.unique(results[y])
+    panels = (("final_err_psib", r"log10 worst |final $\bar\psi$ error| [rad]"),
+              ("final_err_thb", r"log10 worst |final $\bar\theta$ error| [rad]"),
+              ("lost_control", "share of runs that lost control"))
+    fig, ax = plt.subplots(1, 3, figsize=(15.0, 4.5))
+    for a, (key, title) in zip(ax, panels):
+        grid = np.full((len(ys), len(xs)), np.nan)
+        for i, yv in enumerate(ys):
+            for j, xv in enumerate(xs):
+                m = (results[x] == xv) & (results[y] == yv)
+                if key == "lost_control":
+                    grid[i, j] = _cell(results, m, key, np.mean)
+                else:
+                    grid[i, j] = np.log10(max(_cell(results, m, key, lambda v: np.max(np.abs(v))),
+                                              _TINY))
+        im = a.imshow(grid, origin="lower", aspect="auto", cmap="viridis",
+                      vmin=0.0 if key == "lost_control" else None,
+                      vmax=1.0 if key == "lost_control" else None)
+        a.set_xticks(range(len(xs)), [f"{v:g}" for v in xs], rotation=45)
+        a.set_yticks(range(len(ys)), [f"{v:g}" for v in ys])
+        a.set(xlabel=x, ylabel=y, title=title)
+        fig.colorbar(im, ax=a)
+    return _save(fig, path)
+
+
+def curves(results: dict[str, np.ndarray], x: str, path: Path) -> Path:
+    xs = np.unique(results[x])
+    fig, ax = plt.subplots(1, 2, figsize=(11.0, 4.0))
+    for key, label in (("final_err_psib", r"$\bar\psi$"), ("final_err_thb", r"$\bar\theta$")):
+        worst = [max(np.max(np.abs(results[key][results[x] == v])), _TINY) for v in xs]
+        ax[0].semilogy(xs, worst, "o-", label=f"worst |final {label} error|")
+    ax[0].set(xlabel=x, ylabel="rad")
+    ax[0].legend()
+    ax[1].plot(xs, [np.mean(results["lost_control"][results[x] == v]) for v in xs], "o-")
+    ax[1].set(xlabel=x, ylabel="share of runs that lost control", ylim=(-0.05, 1.05))
+    return _save(fig, path)
+
+
+def histograms(results: dict[str, np.ndarray], path: Path) -> Path:
+    lost = results["lost_control"].astype(bool)
+    fig, ax = plt.subplots(1, 3, figsize=(15.0, 4.0))
+    for a, key in zip(ax[:2], ("final_err_psib", "final_err_thb")):
+        v = np.abs(results[key][~lost & np.isfinite(results[key])])
+        a.hist(np.log10(np.maximum(v, _TINY)), bins=30)
+        a.set(xlabel=f"log10 |{key}| [rad]", ylabel="runs (kept control)")
+    ax[2].hist(results["max_abs_phi_deg"][np.isfinite(results["max_abs_phi_deg"])].clip(0, 180),
+               bins=36, range=(0, 180))
+    ax[2].set(xlabel="max |phi| [deg] (clipped at 180)", ylabel="runs")
+    fig.suptitle(f"{len(lost)} runs, {int(lost.sum())} lost control")
+    return _save(fig, path)
+
+
+def _save(fig, path: Path) -> Path:
+    for a in fig.axes:
+        a.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def write_outputs(results, grid_names: list[str], vary_names: list[str], out: str) -> list[Path]:
+    """Writes ``results.csv`` and the figures into ``out``; returns the paths."""
+    d = Path(out)
+    d.mkdir(parents=True, exist_ok=True)
+    paths = [write_results(results, grid_names + vary_names, d / "results.csv")]
+    if len(grid_names) >= 2:
+        paths.append(heat_maps(results, grid_names[0], grid_names[1], d / "heatmap.png"))
+    elif len(grid_names) == 1:
+        paths.append(curves(results, grid_names[0], d / "curves.png"))
+    if vary_names:
+        paths.append(histograms(results, d / "histograms.png"))
+    return paths

@@ -1,0 +1,150 @@
+"""Cortex-M4F instructions and estimated cycles per call, counted under QEMU (studies/bench/m4_driver.c).
+
+QEMU runs one instruction per translation block and logs every executed block
+(``-singlestep -d exec,nochain``), so the log is the executed instruction
+sequence: deterministic, no timer involved. Each instruction gets cycles from
+:data:`CYCLES` (the Cortex-M4 and FPv4-SP timings of ARM's technical reference
+manuals, zero wait states, a taken branch refilling the pipeline in P = 2 cycles):
+an estimate, not a measurement of silicon.
+"""
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+from dataclasses import dataclass
+from pathlib import Path
+
+from studies.bench import cbuild
+
+MCU = ("-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16")
+DRIVER = Path(__file__).with_name("m4_driver.c")
+LD = cbuild.REPO / "firmware" / "mps2_an386.ld"
+STARTUP = cbuild.REPO / "firmware" / "startup.c"
+PHASES = ("heli3dof_f32_controller", "lean_checked_f32_controller", "lean_f32_controller")
+P = 2  # pipeline refill of a taken branch (the TRM gives 1-3)
+#: cycles by mnemonic (condition and width suffixes stripped); "+n": plus one per register
+CYCLES = {"vdiv": 14, "vsqrt": 14, "vmla": 3, "vmls": 3, "vnmla": 3, "vnmls": 3, "vfma": 3,
+          "vfms": 3, "vldr": 2, "vstr": 2, "ldr": 2, "ldrb": 2, "ldrh": 2, "ldrsb": 2,
+          "ldrsh": 2, "ldrd": 3, "str": 2, "strb": 2, "strh": 2, "strd": 3, "mla": 2, "mls": 2,
+          "sdiv": 12, "udiv": 12}
+MULTI = {"push", "pop", "vpush", "vpop", "ldm", "ldmia", "stm", "stmia", "stmdb", "vldmia",
+         "vstmia", "vstmdb", "vldm", "vstm"}
+BRANCH = re.compile(r"^(b|bl|blx|bx|cbz|cbnz)(eq|ne|cs|cc|mi|pl|vs|vc|hi|ls|ge|lt|gt|le|hs|lo)?$")
+_TRACE = re.compile(r"^Trace \d+: \S+ \[[0-9a-f]+/([0-9a-f]+)/[0-9a-f]+/[0-9a-f]+\] (\S+)")
+_INSN = re.compile(r"^\s*([0-9a-f]+):\s+((?:[0-9a-f]{4} ?)+)\s+(\S+)\s*(.*)$")
+
+
+class M4Missing(RuntimeError):
+    """arm-none-eabi-gcc or qemu-system-arm is not installed."""
+
+
+@dataclass(frozen=True)
+class M4Count:
+    """Per call, averaged over the table rows.
+
+    Attributes:
+        name: The controller.
+        instructions: Executed instructions, inclusive of sinf/cosf.
+        cycles: Estimated cycles (the model of :data:`CYCLES`).
+        libm: The part of ``instructions`` executed in libm.
+    """
+
+    name: str
+    instructions: float
+    cycles: float
+    libm: float
+
+
+def _cycles(mnemonic: str, operands: str, taken: bool) -> int:
+    """Cycles of one executed instruction under the model of :data:`CYCLES`."""
+    base = mnemonic.split(".")[0]
+    if BRANCH.match(base) is None and (base[:-2] in CYCLES or base[:-2] in MULTI):
+        base = base[:-2]                 # a conditional form inside an IT block
+    regs = 0
+    if base in MULTI:
+        for part in re.findall(r"[rsd]\d+(?:-[rsd]\d+)?|lr|pc|sp", operands.split("}")[0]):
+            lo, _, hi = part.partition("-")
+            regs += int(hi[1:]) - int(lo[1:]) + 1 if hi else 1
+        if "pc" in operands:
+            return 1 + regs + P
+        return 1 + regs
+    if BRANCH.match(base):
+        return 1 + P if taken else 1
+    return CYCLES.get(base, 1)
+
+
+def disassembly(elf: Path, tool: str) -> dict[int, tuple[str, str, int]]:
+    out = subprocess.run([tool, "-d", str(elf)], capture_output=True, text=True, check=True).stdout
+    table = {}
+    for line in out.splitlines():
+        m = _INSN.match(line)
+        if m:
+            size = len(m.group(2).replace(" ", "")) // 2
+            table[int(m.group(1), 16)] = (m.group(3), m.group(4), size)
+    return table
+
+
+def build_and_count(out_dir: Path, timeout: float = 120.0) -> list[M4Count]:
+    """Builds the driver with the generated, the lean-with-checks and the lean float
+    controllers and counts each.
+
+    Raises:
+        M4Missing: Without the ARM toolchain or QEMU.
+        RuntimeError: If a build or the QEMU run fails.
+    """
+    gcc, qemu = shutil.which("arm-none-eabi-gcc"), shutil.which("qemu-system-arm")
+    if not gcc or not qemu:
+        raise M4Missing("arm-none-eabi-gcc and qemu-system-arm are needed for the Cortex-M4F "
+                        "count (apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi "
+                        "qemu-system-arm)")
+    out_dir = Path(out_dir)
+    cbuild.write_tables(out_dir / "bench_tables.h")
+    objs = []
+    for src in (DRIVER, STARTUP, cbuild.GEN_C / "heli3dof_f32_controller.c", cbuild.LEAN_C,
+                cbuild.LEAN_CHECKED_C):
+        obj = out_dir / (src.stem + ".arm.o")
+        _run([gcc, *MCU, *cbuild.CFLAGS, "-ffunction-sections", "-fdata-sections",
+              f"-I{out_dir}", f"-I{cbuild.GEN_C}", f"-I{DRIVER.parent}", f"-I{STARTUP.parent}",
+              "-c", str(src), "-o", str(obj)])
+        objs.append(str(obj))
+    elf = out_dir / "m4.elf"
+    _run([gcc, *MCU, "-T", str(LD), "--specs=rdimon.specs", "-nostartfiles",
+          "-Wl,--gc-sections", *objs, "-lm", "-o", str(elf)])
+    log = out_dir / "trace.log"
+    _run(["timeout", str(timeout), qemu, "-M", "mps2-an386", "-nographic", "-semihosting",
+          "-kernel", str(elf), "-singlestep", "-d", "exec,nochain", "-D", str(log)])
+    return count(log, disassembly(elf, gcc.replace("gcc", "objdump")))
+
+
+def count(log: Path, insns: dict[int, tuple[str, str, int]],
+          phases: tuple[str, ...] = PHASES) -> list[M4Count]:
+    """Per-call counts of each phase of a trace (studies/bench/m4_driver.c's bench_mark splits them;
+    ``phases`` names the function called in each, in order)."""
+    trace = [(int(m.group(1), 16), m.group(2)) for m in map(_TRACE.match,
+             Path(log).read_text().splitlines()) if m]
+    marks = [i for i, (_, sym) in enumerate(trace) if sym == "bench_mark"
+             and (i == 0 or trace[i - 1][1] != "bench_mark")]
+    if len(marks) != len(phases) + 1:
+        raise RuntimeError(f"expected {len(phases) + 1} phase marks in {log}, found {len(marks)}")
+    results = []
+    for name, lo, hi in zip(phases, marks, marks[1:]):
+        ins = cyc = libm = 0
+        for i in range(lo, hi):
+            pc, sym = trace[i]
+            if sym in ("bench_mark", "bench_run"):
+                continue
+            mnem, ops, size = insns[pc]
+            taken = trace[i + 1][0] != pc + size
+            ins += 1
+            cyc += _cycles(mnem, ops, taken)
+            libm += sym not in phases
+        rows = cbuild.TABLE_ROWS
+        results.append(M4Count(name, ins / rows, cyc / rows, libm / rows))
+    return results
+
+
+def _run(cmd: list[str]) -> None:
+    res = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    if res.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed ({res.returncode}):\n{res.stderr[-2000:]}")

@@ -1,0 +1,79 @@
+"""Wall time of a batched sweep (``python -m sim sweep``) and where it goes.
+
+Target: 1000 runs of the 40 s sine scenario at 1 kHz RK4 in at most 60 s on the
+2-core reference machine. Reported against a reference measured in the same
+run: one run alone (batch of one) over a shorter horizon, scaled, gives the
+speed-up of batching. A cProfile of a short sweep splits the time between the
+generated functions and the rest of the engine.
+"""
+from __future__ import annotations
+
+import cProfile
+import pstats
+import time
+
+import numpy as np
+
+from sim.run.options import RunOptions
+from sim.sweeps.runner import design, run_sweep
+
+TARGET_S = 60.0
+OPTS = RunOptions(scenario="sine", integrator="rk4", rate=1000.0, t_final=40.0)
+VARY = ["phi0_deg=-30:30", "Omega2_scale=0.8:1.2"]
+
+
+def _timed(opts: RunOptions, runs: int) -> tuple[float, float]:
+    """(wall, CPU) seconds of a sweep of ``runs`` runs in one batch."""
+    table = design([], VARY, runs, seed=0)
+    start, cpu = time.perf_counter(), time.process_time()
+    res = run_sweep(opts, table, batch=runs)
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    if not np.all(np.isfinite(res["final_err_thb"])):
+        raise RuntimeError("bench sweep: a run became non-finite")
+    return wall, cpu
+
+
+def _profile(runs: int, t_final: float) -> dict[str, float]:
+    """Shares of the time of a sweep: the generated kernels (the law and the plant), the
+    generated wrappers' search for non-finite entries (made only where a result or a
+    status bit asks for it), the rest."""
+    prof = cProfile.Profile()
+    table = design([], VARY, runs, seed=0)
+    prof.runcall(run_sweep, OPTS.replace(t_final=t_final), table, runs)
+    stats = pstats.Stats(prof).stats
+    total = sum(v[2] for v in stats.values())  # sum of tottime = the whole run
+
+    def cum(name: str) -> float:
+        return sum(v[3] for (_, _, fn), v in stats.items() if fn == name) / total
+
+    share = {k: cum(f"_{k}_chunk") for k in ("controller", "plant", "flat_outputs")}
+    share["validation"] = cum("_nonfinite_error")
+    share["rest"] = 1.0 - sum(share.values())
+    return share
+
+
+def run(runs: int = 1000) -> list[str]:
+    """Markdown lines: sweep wall time vs target, batching speed-up, profile."""
+    single_horizon = 2.0
+    single = _timed(OPTS.replace(t_final=single_horizon), 1)[0] * OPTS.t_final / single_horizon
+    wall, cpu = _timed(OPTS, runs)
+    share = _profile(runs, 1.0)
+    verdict = ("PASS" if wall <= TARGET_S else "FAIL") if runs == 1000 else "(no verdict)"
+    return [
+        "| sweep (40 s sine, 1 kHz RK4, continuous control) | wall time |",
+        "|---|---:|",
+        f"| {runs} runs together (one batch) | {wall:.1f} s |",
+        f"| the same, CPU time of this process (what the load of other jobs does not inflate) "
+        f"| {cpu:.1f} s |",
+        f"| one run alone, scaled from {single_horizon:g} s of simulated time | {single:.2f} s |",
+        f"| speed-up of batching ({runs} x alone / together) | {runs * single / wall:.0f}x |",
+        "",
+        f"{verdict}: {runs} runs in {wall:.1f} s (target: 1000 runs in {TARGET_S:g} s on 2 cores)",
+        "",
+        f"Where the time goes ({runs} runs over 1 s under cProfile): generated kernels "
+        f"controller {share['controller']:.0%}, plant {share['plant']:.0%}, flat_outputs "
+        f"{share['flat_outputs']:.0%}; the generated wrappers' search for non-finite inputs "
+        f"(only where a result or status bit asks) {share['validation']:.0%}; the rest (RK4 "
+        f"arithmetic, "
+        f"metrics, argument handling) {share['rest']:.0%}.",
+    ]

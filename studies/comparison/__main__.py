@@ -1,0 +1,21 @@
+"""``python -m studies.comparison [--out FILE] [--cost FILE]`` (``make comparison``)."""
+from __future__ import annotations
+
+import argparse
+
+from studies.comparison.report import write
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Writes docs/comparison.md and its figures; returns the exit status."""
+    ap = argparse.ArgumentParser(prog="python -m studies.comparison", description=__doc__)
+    ap.add_argument("--out", default="docs/comparison.md", help="report (figures go next to it)")
+    ap.add_argument("--cost", default="build/comparison_cost.json", metavar="FILE",
+                    help="instruction counts from python -m studies.bench.comparison --json FILE")
+    args = ap.parse_args(argv)
+    print(f"wrote {write(args.out, args.cost)}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
