@@ -7,6 +7,8 @@ This is the canonical namespace of the installed toolchain:
   package of yours shadows that name, see :mod:`heli3dof._home`);
 - :func:`parameter_vector`, :func:`gains_from_poles`, :data:`LAB`, :data:`LAB_P`:
   the parameter vector ``p`` by name (:mod:`heli3dof.parameters`, NumPy only);
+- :class:`PlantParams`, :class:`Gains`, :func:`design_gains`: the same model as objects,
+  the simulator's too (:mod:`heli3dof.models`);
 - :mod:`heli3dof.iosys`: the plant and the closed loop as python-control systems
   (extra ``[control]``).
 
@@ -16,13 +18,16 @@ The toolchain: ``heli3dof-derive`` (``python -m derive``), ``heli3dof-sim``
 from __future__ import annotations
 
 from heli3dof._home import own_package
-from heli3dof.parameters import (LAB, LAB_P, P_NAMES, UNITS, gains_from_poles,
+from heli3dof.models import (DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL, Gains,
+                             PlantParams, design_gains, get_params)
+from heli3dof.parameters import (LAB, LAB_P, P_NAMES, UNITS, check_ranges, gains_from_poles,
                                  parameter_vector)
 
 generated = own_package("generated")
 
-__all__ = ["generated", "LAB", "LAB_P", "P_NAMES", "UNITS", "gains_from_poles",
-           "parameter_vector", *generated.__all__]
+__all__ = ["generated", "LAB", "LAB_P", "P_NAMES", "UNITS", "check_ranges", "gains_from_poles",
+           "parameter_vector", "DEFAULT_GAINS", "LAB_HELICOPTER_DEFAULTS", "PLANAR_VTOL", "Gains",
+           "PlantParams", "design_gains", "get_params", *generated.__all__]
 
 
 def __getattr__(name: str):

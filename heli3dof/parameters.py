@@ -32,6 +32,37 @@ DEFAULT_SLOW_POLES: tuple[complex, ...] = (-1.0, -1.0, -1.0, -1.0)
 """Yaw-roll quadruple at -1 rad/s: five times slower than the fast pair."""
 
 
+GAIN_NAMES: tuple[str, ...] = ("k1", "k2", "k3", "k4", "k5", "k6")
+
+
+def check_ranges(named: Mapping[str, float]) -> None:
+    """The generated law's parameter rule (its E_PARAM), the one place it is written in Python.
+
+    ``eps1`` in ``[EPS1_MIN, EPS1_MAX]`` s, each of ``k1..k6`` in ``(0, GAIN_MAX]``; entries
+    that ``named`` does not hold are not checked.
+
+    Raises:
+        ValueError: One line naming every entry out of its range.
+    """
+    bad = []
+    eps1 = named.get("eps1")
+    if eps1 is not None and not _generated.EPS1_MIN <= eps1 <= _generated.EPS1_MAX:
+        bad.append(f"eps1 = {eps1!r} s is outside [{_generated.EPS1_MIN:g}, "
+                   f"{_generated.EPS1_MAX:g}]")
+    ks = [f"{k} = {named[k]!r}" for k in GAIN_NAMES
+          if k in named and not 0.0 < named[k] <= _generated.GAIN_MAX]
+    if ks:
+        bad.append(f"{', '.join(ks)}: gains must be in (0, {_generated.GAIN_MAX:g}] "
+                   "(positive for Hurwitz polynomials)")
+    if bad:
+        raise ValueError("; ".join(bad) + " (the range the generated controller accepts)")
+
+
+def default_eps1(fast: Sequence[complex]) -> float:
+    """``eps1 = 1/sqrt(p1 p2)`` for the fast poles ``p1, p2``: then ``k1 = 1``, ``k2 = 2 zeta``."""
+    return 1.0 / math.sqrt(hurwitz_poly(fast, 2, "fast")[2])
+
+
 def parameter_vector(values: Mapping[str, float] | None = None, /, *,
                      names: Sequence[str] = P_NAMES, **named: float) -> np.ndarray:
     """``p`` from named values: ``parameter_vector(LAB, eps1=0.3)``.
@@ -47,8 +78,9 @@ def parameter_vector(values: Mapping[str, float] | None = None, /, *,
         ``p``, shape ``(len(names),)``.
 
     Raises:
-        ValueError: A keyword that is not an entry of ``p``, a missing entry, or a
-            non-finite value; the message names it.
+        ValueError: A keyword that is not an entry of ``p``, a missing entry, a
+            non-finite value, or a tuning outside the generated law's range
+            (:func:`check_ranges`); the message names it.
     """
     unknown = sorted(set(named) - set(names))
     if unknown:
@@ -61,6 +93,7 @@ def parameter_vector(values: Mapping[str, float] | None = None, /, *,
     bad = [n for n, v in zip(names, p) if not math.isfinite(v)]
     if bad:
         raise ValueError(f"non-finite parameter value: {', '.join(bad)}")
+    check_ranges(dict(zip(names, p)))
     return p
 
 
@@ -105,7 +138,7 @@ def gains_from_poles(fast: Sequence[complex] = DEFAULT_FAST_POLES,
     fpoly = hurwitz_poly(fast, 2, "fast")
     spoly = hurwitz_poly(slow, 4, "slow")
     if eps1 is None:
-        eps1 = 1.0 / math.sqrt(fpoly[2])
+        eps1 = default_eps1(fast)
     if not (eps1 > 0.0 and math.isfinite(eps1)):
         raise ValueError(f"eps1 must be a finite positive timescale constant, got {eps1!r}")
     fastest_slow = max(abs(complex(r).real) for r in slow)

@@ -7,10 +7,10 @@ from heli3dof.extras import require_extra
 
 require_extra("sim", "scipy", "matplotlib")
 
-from sim.model.gains import DEFAULT_GAINS, Gains, design_gains
+from heli3dof.models import (DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL, Gains,
+                             PlantParams, design_gains, get_params)
 from sim.run.integrate import simulate
 from sim.run.result import SimResult, SimulationError
-from sim.model.params import LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL, PlantParams, get_params
 from sim.model.scenarios import SCENARIOS, Scenario, get_scenario
 
 __all__ = [

@@ -12,7 +12,7 @@ from typing import Sequence
 
 from sim.run.plots import plot_baseline_comparison, plot_remark3, plot_run
 from sim.run.integrate import SimResult, simulate
-from sim.model.params import PLANAR_VTOL, PlantParams, get_params
+from heli3dof.models import PLANAR_VTOL, PlantParams, get_params
 from sim.model.scenarios import get_scenario
 
 FIGURE_TOL = {"rtol": 1e-8, "atol": 1e-10}

@@ -29,12 +29,12 @@ from derive.symbols import EPS, OMEGA2, PHI, PHI_D, PSI_D, U_D, U_S
 from derive.two_timescale import derive_two_timescale
 from generated import LAB_HELICOPTER
 from generated import controller as paper_controller
-from sim.model.params import PlantParams
+from heli3dof.models import PlantParams
 from sim.model.scenarios import get_scenario
 from test_derive import assert_same, derived
 
 EPS_LAB, OMEGA2_LAB = LAB_HELICOPTER["epsilon"], LAB_HELICOPTER["Omega2"]
-GAINS = [0.2, 1.0, 2.0, 1.0, 4.0, 6.0, 4.0]          # eps1, k1..k6 (sim.model.gains defaults)
+GAINS = [0.2, 1.0, 2.0, 1.0, 4.0, 6.0, 4.0]          # eps1, k1..k6 (heli3dof.models defaults)
 
 
 def slow_steps(plant: Plant):

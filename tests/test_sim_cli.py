@@ -14,7 +14,7 @@ from sim.cli.main import main
 from sim.run.export import COLUMNS
 from sim.run.integrate import run
 from sim.run.options import RunOptions
-from sim.model.params import LAB_HELICOPTER_DEFAULTS as LAB
+from heli3dof.models import LAB_HELICOPTER_DEFAULTS as LAB
 from sim.sweeps.runner import design, run_sweep
 from sim.model.thrust import apply_matrix
 
@@ -111,7 +111,7 @@ def test_usage_errors_exit_2_with_one_line(argv, message, capsys):
     (["--vary", "eps1=0.1:0.5"], "--vary needs --runs"),
     (["--vary", "eps1=0.5:0.1", "--runs", "3"], "LO < HI"),
     (["--grid", "delay=1,2"], "add --hold"),
-    (["--grid", "eps1=0,0.2"], "eps1 must be > 0"),
+    (["--grid", "eps1=0,0.2"], "eps1 = 0.0 s is outside [0.0001, 10000]"),
     (["--integrator", "adaptive", "--grid", "eps1=0.1"], "--integrator rk4"),
     ([], "nothing to sweep"),
 ])

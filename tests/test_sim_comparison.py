@@ -10,7 +10,7 @@ import pytest
 import generated as gen
 from sim.cli.main import main
 from sim.model.law_gains import dynext_gains, integral_gains
-from sim.model.gains import DEFAULT_GAINS
+from heli3dof.models import DEFAULT_GAINS
 from sim.run.integrate import run
 from sim.run.options import RunOptions
 from sim.sweeps.runner import design, run_sweep
@@ -129,7 +129,7 @@ def test_ubar_s_singularity_is_loss_of_control(capsys):
 def test_comparison_generator_pieces():
     # One short sweep row per law through the generator's functions: a cell shows the two
     # errors, or why the run lost control (the dynamic extension's singularity by name).
-    from sim import comparison, comparison_doc
+    from studies.comparison import doc as comparison_doc, measure as comparison
 
     opts = RunOptions(scenario="step", integrator="rk4", rate=100.0, t_final=0.5)
     res = {law: run_sweep(opts.replace(law=law), design(["phi0_deg=0,89.5"], [], None, 0))

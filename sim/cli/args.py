@@ -9,7 +9,7 @@ import math
 import sys
 
 from sim.model.laws import LAWS
-from sim.model.params import PARAM_SETS
+from heli3dof.models import PARAM_SETS
 from sim.run.options import PLANT_NAMES, RunOptions
 from sim.model.scenarios import SCENARIOS
 

@@ -24,9 +24,8 @@ import math
 
 import numpy as np
 
-from heli3dof.parameters import hurwitz_poly
-
-from sim.model.gains import DEFAULT_FAST_POLES, DEFAULT_SLOW_POLES, Gains
+from heli3dof.models import Gains
+from heli3dof.parameters import DEFAULT_FAST_POLES, DEFAULT_SLOW_POLES, default_eps1, hurwitz_poly
 
 
 def _slowest(poles) -> complex:
@@ -56,7 +55,7 @@ def integral_gains(poles: tuple | None, eps1: float | None, gains: Gains,
                          gains.k6, *ki], dtype=float)
     fast, slow = (poles[:2], poles[2:]) if poles else (DEFAULT_FAST_POLES, DEFAULT_SLOW_POLES)
     if eps1 is None:
-        eps1 = 1.0 / math.sqrt(hurwitz_poly(fast, 2, "fast")[2])
+        eps1 = default_eps1(fast)
     pitch = hurwitz_poly([eps1 * complex(r) for r in (*fast, _slowest(fast))], 3,  # fast time
                          "fast")
     yaw = hurwitz_poly([*slow, _slowest(slow)], 5, "slow")

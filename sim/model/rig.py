@@ -26,8 +26,7 @@ from scipy.integrate import solve_ivp
 
 from heli3dof import generated
 
-from sim.model.gains import DEFAULT_GAINS, Gains
-from sim.model.params import PlantParams
+from heli3dof.models import DEFAULT_GAINS, Gains, PlantParams
 from sim.model.scenarios import Scenario
 
 DEG = 180.0 / math.pi

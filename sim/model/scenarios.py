@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sim.model.commands import Signal, Sine, SmoothStep, Step, stack_command, stack_reference
-from sim.model.params import PlantParams
+from heli3dof.models import PlantParams
 from sim.model.remark3 import flat_commands
 
 DEG = math.pi / 180.0

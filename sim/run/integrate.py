@@ -16,9 +16,8 @@ from scipy.integrate import solve_ivp
 from heli3dof.generated import plant
 
 from sim.run.engine import run_batch
-from sim.model.gains import DEFAULT_GAINS, Gains
+from heli3dof.models import DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, Gains, PlantParams
 from sim.model.laws import LAWS
-from sim.model.params import LAB_HELICOPTER_DEFAULTS, PlantParams
 from sim.run.result import SimResult, SimulationError
 from sim.run.options import RunOptions, build
 from sim.model.scenarios import Scenario

@@ -12,10 +12,10 @@ import numpy as np
 
 from sim.model.law_gains import law_params
 from sim.run.engine import Batch, sample_steps, steps
-from sim.model.gains import DEFAULT_GAINS, Gains, design_gains
+from heli3dof.models import DEFAULT_GAINS, Gains, PlantParams, design_gains, get_params
+from heli3dof.parameters import check_ranges
 from sim.model.laws import Law, get_law
 from sim.run.metrics import Metrics
-from sim.model.params import PlantParams, get_params
 from sim.model.scenarios import Scenario, get_scenario
 from sim.model.thrust import ThrustLimits, thrust_matrix
 
@@ -125,9 +125,11 @@ def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
         limits = ThrustLimits.of(ctrl.name, np.full(r, float(f_min)),
                                  _column(over, "thrust_max", f_max, r))
     seeds = np.full(r, opts.seed, dtype=np.int64) if seeds is None else np.asarray(seeds)
-    for name, col in (("eps1", p_ctrl[:, 2]), ("Omega2 of the plant", p_plant[:, 1])):
-        if not np.all(col > 0.0):
-            raise ValueError(f"{name} must be > 0, got {col[col <= 0.0][:3].tolist()}")
+    for eps1 in np.unique(p_ctrl[:, 2]):
+        check_ranges({"eps1": float(eps1)})
+    if not np.all(p_plant[:, 1] > 0.0):
+        bad = p_plant[p_plant[:, 1] <= 0.0, 1]
+        raise ValueError(f"Omega2 of the plant must be > 0, got {bad[:3].tolist()}")
     if np.any(delay < 0) or np.any(noise < 0):
         raise ValueError("delay and noise standard deviations must be >= 0")
     batch = Batch(p_ctrl, p_plant, x0, delay, noise, seeds, limits,

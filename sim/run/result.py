@@ -7,7 +7,7 @@ import numpy as np
 
 from heli3dof.generated import flat_outputs
 
-from sim.model.params import PlantParams
+from heli3dof.models import PlantParams
 from sim.model.scenarios import Scenario
 
 

@@ -54,3 +54,12 @@ def test_cli_simulate_plot(tmp_path):
     out = tmp_path / "cli.png"
     assert main(["simulate", "--scenario", "sine", "--t-final", "2", "--plot", str(out)]) == 0
     assert png_size(out) == (int(FIGSIZE[0] * DPI), int(FIGSIZE[1] * DPI))
+
+
+def test_figures_entry_rejects_zero_workers(capsys):
+    from studies.figures import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["--workers", "0"])
+    assert exc.value.code == 2
+    assert "--workers must be >= 1" in capsys.readouterr().err
