@@ -15,7 +15,7 @@ from sim.run.feasibility import infeasible_rows
 from sim.run.options import RunOptions
 from sim.model.thrust import apply_matrix, thrust_matrix
 from sim.sweeps.runner import design, run_sweep
-from sim.sweeps.figures import curves, heat_maps, histograms
+from sim.sweeps.outputs import curves, heat_maps, histograms
 
 SINE = RunOptions(scenario="sine", integrator="rk4", t_final=40.0)
 STEP = RunOptions(scenario="step", integrator="rk4", t_final=20.0)

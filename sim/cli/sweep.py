@@ -55,7 +55,7 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser) -> int:
             print(f"|{key}| of the runs that kept control: median {np.median(v):.3e}, "
                   f"max {np.max(v):.3e} rad")
     if args.out:
-        from sim.sweeps.figures import write_outputs
+        from sim.sweeps.outputs import write_outputs
 
         grid = [parse_assignment(g, ",")[0] for g in args.grid]
         vary = [parse_assignment(v, ":")[0] for v in args.vary]
