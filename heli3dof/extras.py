@@ -6,8 +6,13 @@ import sys
 from typing import Sequence
 
 #: The extras of pyproject.toml and what each provides.
-EXTRAS = {"sim": "the closed-loop simulation and its figures (sim, heli3dof-sim)",
+EXTRAS = {"derive": "the derivation and code generation (derive, heli3dof-derive)",
+          "sim": "the closed-loop simulation and its figures (sim, heli3dof-sim)",
           "control": "the python-control systems (heli3dof.iosys)"}
+
+#: The modules each extra installs that heli3dof checks for.
+MODULES = {"derive": ("sympy", "casadi", "jinja2"), "sim": ("scipy", "matplotlib"),
+           "control": ("control",)}
 
 
 class MissingExtra(ImportError):
@@ -30,3 +35,14 @@ def sim_main(argv: Sequence[str] | None = None) -> int:
         print(f"heli3dof-sim: {exc}", file=sys.stderr)
         return 2
     return main(argv)
+
+
+def derive_main(argv: Sequence[str] | None = None) -> int:
+    """``heli3dof-derive``: the derivation's command line, or one line naming the missing extra."""
+    try:
+        require_extra("derive", *MODULES["derive"])
+    except MissingExtra as exc:
+        print(f"heli3dof-derive: {exc}", file=sys.stderr)
+        return 2
+    from derive.__main__ import main
+    return main(None if argv is None else list(argv))

@@ -1,7 +1,9 @@
 """The wheel, installed in a fresh venv and used from a folder outside the checkout.
 
 Steps and their output come from tests/install/wheel_checks.py (run in the
-background, see background.py): the generated package, ``python -m derive --out``
+background, see background.py): the base install (NumPy only) and the
+derivation's one-line refusal there, the generated package, with the
+``[derive]`` extra ``python -m derive --out``
 with the templates shipped as package data, both console scripts, the ``[sim]``
 extra, and the name clash with a user's own ``generated`` package.
 """
@@ -17,6 +19,7 @@ import pytest
 
 from generated import controller
 from tests.install.background import ENV
+from tests.install.wheel_checks import EXPECTED_TO_FAIL
 
 REPO = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.install
@@ -32,7 +35,7 @@ def steps():
         assert time.monotonic() < deadline, f"the wheel checks in {work} did not finish in 20 min"
         time.sleep(0.5)
     record = {s["name"]: s for s in json.loads(done.read_text())}
-    failed = [s for s in record.values() if s["rc"] != 0 and s["name"] != "sim_without_extra"]
+    failed = [s for s in record.values() if s["rc"] != 0 and s["name"] not in EXPECTED_TO_FAIL]
     assert not failed, "\n".join(f"{s['name']}: {' '.join(s['cmd'])}\n{s['stderr'][-2000:]}"
                                  for s in failed)
     return record, work
@@ -40,6 +43,25 @@ def steps():
 
 def _u(step) -> np.ndarray:
     return np.array(json.loads(step["stdout"].splitlines()[1]))   # repr of a list of floats
+
+
+def test_base_install_is_numpy_only(steps):
+    """`pip install heli3dof`: no sympy, casadi, jinja2; the generated code runs without them."""
+    record, _ = steps
+    assert json.loads(record["base_modules"]["stdout"]) == []
+    assert record["import"]["rc"] == 0
+
+
+def test_derive_without_its_extra_says_which(steps):
+    """`heli3dof-derive --out DIR` in the base install: one line naming the extra, exit 2."""
+    record, work = steps
+    missing = record["derive_without_extra"]
+    assert missing["rc"] == 2
+    assert missing["stderr"].strip().splitlines() == [
+        "heli3dof-derive: the derivation and code generation (derive, heli3dof-derive) needs "
+        "sympy, casadi, jinja2: pip install 'heli3dof[derive]'"]
+    assert missing["stdout"] == ""
+    assert not (work / "no_extra").exists()
 
 
 def test_generated_package_from_outside(steps):
@@ -61,7 +83,7 @@ def test_user_package_named_generated_does_not_break_heli3dof(steps):
 
 
 def test_installed_derivation_emits_what_the_checkout_has(steps):
-    """Templates shipped as package data: byte-identical output to generated/."""
+    """With the `[derive]` extra, templates shipped as package data: byte-identical output to generated/."""
     _, work = steps
     emitted = {p.relative_to(work / "emitted").as_posix(): p.read_bytes()
                for p in (work / "emitted").rglob("*") if p.is_file()}

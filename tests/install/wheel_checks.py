@@ -1,5 +1,9 @@
 """Build the wheel, install it in a fresh venv and use it from outside the checkout.
 
+The base install (NumPy only) runs the generated code and refuses the
+derivation in one line; the ``[derive]`` extra then emits, the ``[sim]`` extra
+simulates.
+
 ``python tests/install/wheel_checks.py WORK`` records every step (command, exit
 status, output, seconds) in ``WORK/steps.json`` and stops at the first that
 fails; tests/install/test_wheel.py asserts on them. Run in the background while
@@ -29,6 +33,12 @@ CALL = ("import numpy as np, generated, heli3dof; "
         "print(generated.WHO if hasattr(generated, 'WHO') else 'ours', heli3dof.generated.__file__); "
         "x = [0.1, -0.2, 0.3, 0.1, 0.2, -0.1]; ref = [0.5, 0.1, 0, 0, 0, 0.2, 0, 0.1, 0, 0]; "
         "print(repr(heli3dof.controller(x, ref, heli3dof.LAB_P).tolist()))")
+#: The toolchain's modules (the ``[derive]`` extra): not in the base install.
+DERIVE_MODULES = ("sympy", "casadi", "jinja2")
+INSTALLED = ("import importlib.util, json; "
+             f"print(json.dumps([m for m in {DERIVE_MODULES!r} if importlib.util.find_spec(m)]))")
+#: Steps that are meant to fail (a console script without its extra): exit status 2.
+EXPECTED_TO_FAIL = ("derive_without_extra", "sim_without_extra")
 
 
 def main(work: Path) -> int:
@@ -50,8 +60,12 @@ def main(work: Path) -> int:
         ("build", [sys.executable, "-m", "build", "--wheel", "--outdir", str(wheels), str(src)], work),
         ("venv", [sys.executable, "-m", "venv", "--without-pip", str(venv)], work),
         ("install", [*pip, "heli3dof"], work),
+        ("base_modules", [str(bin_ / "python"), "-c", INSTALLED], work),
         ("import", [str(bin_ / "python"), "-c", CALL], work),
         ("clash", [str(bin_ / "python"), "-c", CALL], outside),
+        ("derive_without_extra", [str(bin_ / "heli3dof-derive"), "--out", str(work / "no_extra")],
+         work),
+        ("install_derive", [*pip, "heli3dof[derive]"], work),
         # a fixed hash seed: make test's drift check and the suite's derivations run with
         # random ones (tests/test_determinism.py)
         ("derive", [str(bin_ / "python"), "-m", "derive", "--out", str(work / "emitted")], work,
@@ -68,7 +82,7 @@ def main(work: Path) -> int:
                            capture_output=True, text=True)
         record.append({"name": name, "cmd": cmd, "rc": r.returncode, "stdout": r.stdout,
                        "stderr": r.stderr, "seconds": round(time.perf_counter() - t0, 2)})
-        if r.returncode != 0 and name != "sim_without_extra":
+        if r.returncode != 0 and name not in EXPECTED_TO_FAIL:
             break
     partial = work / "steps.json.partial"        # renamed when complete: readers never see half
     partial.write_text(json.dumps(record, indent=1))
