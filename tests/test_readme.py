@@ -16,8 +16,13 @@ BLOCKS = [(doc, i, code) for doc in DOCS if doc.exists()
           for i, code in enumerate(re.findall(r"^```python\n(.*?)^```", doc.read_text(), re.M | re.S))]
 
 
-def test_the_readme_has_python_examples():
-    assert sum(1 for doc, _, _ in BLOCKS if doc.name == "README.md" and doc.parent == REPO) >= 3
+def test_the_readme_is_short_with_one_example_each_in_python_c_and_the_shell():
+    """The README: at most 150 lines; the reference material lives in docs/."""
+    text = (REPO / "README.md").read_text()
+    assert len(text.splitlines()) <= 150
+    assert sum(1 for doc, _, _ in BLOCKS if doc == REPO / "README.md") == 1
+    assert len(re.findall(r"^```c\n", text, re.M)) == 1
+    assert re.search(r"^```sh\n(?:.*\n)*?heli3dof-", text, re.M)
 
 
 @pytest.mark.parametrize("doc, index, code", BLOCKS,
@@ -32,3 +37,37 @@ def test_block_runs(doc, index, code, monkeypatch):
 
     monkeypatch.setattr(sim, "simulate", simulated)
     exec(compile(code, f"{doc.name} block {index}", "exec"), {"__name__": "__readme__"})
+
+
+def test_the_readme_c_example_compiles_and_computes_what_python_does(tmp_path):
+    """The README's C block, as the body of a program, against generated/c/."""
+    import shutil
+    import subprocess
+
+    import numpy as np
+
+    from generated import controller
+
+    if shutil.which("gcc") is None:
+        pytest.skip("gcc is not installed")
+    (block,) = re.findall(r"^```c\n(.*?)^```", (REPO / "README.md").read_text(), re.M | re.S)
+    lines = block.splitlines()
+    head = [ln for ln in lines if ln.startswith("#include")]
+    body = [ln for ln in lines if not ln.startswith("#include")]
+    program = tmp_path / "example.c"
+    program.write_text("\n".join(["#include <stdio.h>", *head, "int main(void) {", *body,
+                                  '    printf("%d %.17g %.17g\\n", status, u[0], u[1]);',
+                                  "    return 0;", "}", ""]))
+    c = REPO / "generated" / "c"
+    exe = tmp_path / "example"
+    subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", f"-I{c}", str(program),
+                    str(c / "heli3dof_controller.c"), "-o", str(exe), "-lm"], check=True)
+    status, *u = subprocess.run([str(exe)], capture_output=True, text=True,
+                                check=True).stdout.split()
+    def initializer(name, size):
+        values = [float(v) for v in re.search(rf"{name}\[{size}\] = \{{(.*?)\}}", block)[1].split(",")]
+        return np.array(values + [0.0] * (size - len(values)))
+
+    expected = controller(initializer("x", 6), initializer("ref", 10), initializer("p", 9))
+    assert int(status) == 0
+    np.testing.assert_allclose(np.array(u, float), expected, rtol=1e-12)
