@@ -6,7 +6,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: derive check test bench figures robustness comparison rig-docs clean-venv
+.PHONY: help venv derive check test docs bench figures robustness comparison rig-docs clean-venv
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -14,6 +14,7 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[test]'
 	touch $@
 
+## make venv: create .venv and install the project with every extra (pip install -e '.[test]')
 venv: $(STAMP)
 
 ## make derive: re-derive the paper, emit generated/ (C, Python, report)
@@ -51,7 +52,21 @@ rig-docs: $(STAMP)
 	$(PY) -m derive --plant quanser_rig --prefix rig --out build/quanser_rig
 	$(PY) -m sim.rig_docs --law-dir build/quanser_rig --out docs/quanser_rig.md
 
+## make docs: regenerate every measured page: figures, robustness, comparison, rig-docs, bench
+docs: figures robustness comparison rig-docs bench
+
+## make firmware-pil: the float controller and plant on an emulated Cortex-M4F against the host
+## (firmware/firmware.mk; needs gcc-arm-none-eabi and qemu-system-arm)
+
+## make clean-venv: remove .venv
 clean-venv:
 	rm -rf $(VENV)
+
+## make help: this list (the `## make TARGET: ...` comments of the makefiles)
+help:
+	@awk '/^## make [a-z-]+:/ { sub(/^## make /, ""); i = index($$0, ":"); \
+	        printf "make %-13s %s\n", substr($$0, 1, i - 1), substr($$0, i + 2); more = 1; next } \
+	      more && /^## / { sub(/^## /, ""); printf "%-18s %s\n", "", $$0; next } \
+	      { more = 0 }' $(MAKEFILE_LIST)
 
 -include firmware/firmware.mk

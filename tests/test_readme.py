@@ -71,3 +71,19 @@ def test_the_readme_c_example_compiles_and_computes_what_python_does(tmp_path):
     expected = controller(initializer("x", 6), initializer("ref", 10), initializer("p", 9))
     assert int(status) == 0
     np.testing.assert_allclose(np.array(u, float), expected, rtol=1e-12)
+
+
+def test_make_help_lists_every_target_the_documentation_names():
+    """`make help` (the `## make X:` comments) knows each `make X` of README.md and docs/."""
+    import shutil
+    import subprocess
+
+    if shutil.which("make") is None:
+        pytest.skip("make is not installed")
+    listed = {line.split()[1] for line in subprocess.run(
+        ["make", "-s", "help"], cwd=REPO, capture_output=True, text=True, check=True).stdout.splitlines()
+        if line.startswith("make ")}
+    named = {m for doc in (REPO / "README.md", *(REPO / "docs").glob("*.md"))
+             for m in re.findall(r"`make ([a-z][a-z-]*)`", doc.read_text())}
+    assert {"derive", "test", "docs", "help"} <= listed
+    assert named and named - listed == set()
