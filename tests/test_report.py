@@ -1,4 +1,4 @@
-"""The derivation report's findings: verdicts in generated/DERIVATION.md and in the README.
+"""The derivation report's findings: verdicts in generated/DERIVATION.md and in docs/derivation.md.
 
 The drift check guarantees that the committed report is what ``make derive``
 renders; these tests assert what it says. The expected verdicts are the
@@ -60,15 +60,15 @@ def test_eq_10_misses_the_factor_omega2():
     assert residual(sections()["10"][1]) == latex((OMEGA2 - 1) * sp.sin(ETA_SYMS[0]) / EPS)
 
 
-def test_readme_states_the_reports_findings():
-    """The README's summary names the same equations as the report."""
-    readme = (REPO / "README.md").read_text(encoding="utf-8")
-    sign = re.search(r"\*\*Eqs\. ([\d, ]+): sign error in the paper\.\*\*", readme)
+def test_the_derivation_page_states_the_reports_findings():
+    """docs/derivation.md names the same equations as the report."""
+    page = (REPO / "docs" / "derivation.md").read_text(encoding="utf-8")
+    sign = re.search(r"\*\*Eqs\. ([\d, ]+): sign error in the paper\.\*\*", page)
     assert sign and set(sign.group(1).split(", ")) == PAPER_ERRORS - {"10"}
-    assert re.search(r"\*\*Eq\. 10: missing factor\.\*\*", readme)
+    assert re.search(r"\*\*Eq\. 10: missing factor\.\*\*", page)
     ocr = re.search(r"\*\*OCR damage\*\* \(same after repair\): Eqs\. (\d+) and (\d+) print `b`"
-                    r" for `phi`;\s+Eqs\. ([\d/, ]+) and (\d+) lose derivative dots", readme)
-    assert ocr, "README: OCR summary not found"
+                    r" for `phi`;\s+Eqs\. ([\d/, ]+) and (\d+) lose derivative dots", page)
+    assert ocr, "docs/derivation.md: OCR summary not found"
     listed = set(ocr.group(1, 2, 4)) | {e for part in ocr.group(3).split(", ") for e in part.split("/")}
     # Eqs. 35 and 65 repeat the garbled Eq. 43 (the report checks them there)
     assert listed - {"35", "65"} == OCR_REPAIRS

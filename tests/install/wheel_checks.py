@@ -27,7 +27,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
 SOURCES = ("derive", "templates", "generated", "sim", "heli3dof", "pyproject.toml", "README.md")
-#: A package of the user's own called ``generated`` (the name clash of the README).
+#: A package of the user's own called ``generated`` (the name clash of docs/install.md, "Names").
 USER_PACKAGE = 'WHO = "user"\n'
 CALL = ("import numpy as np, generated, heli3dof; "
         "print(generated.WHO if hasattr(generated, 'WHO') else 'ours', heli3dof.generated.__file__); "
