@@ -4,7 +4,7 @@ Modules:
     cbuild: builds studies/bench/driver.c, the generated C files and studies/reference/ref_controller.c.
     callgrind: instructions per call of one C function under valgrind's callgrind.
     pytime: wall-clock medians of generated.controller vs studies.reference.ref_numpy.
-    report: the Markdown tables written to studies/bench/results.md.
+    report: the Markdown tables written to docs/bench-results.md.
 
 See docs/benchmarks.md for the method and the figures.
 """

@@ -3,7 +3,7 @@
 Exit status: 0 when the generated double controller costs at most --max-ratio
 times the hand-written one in callgrind instructions per call; 1 when it costs
 more, or when the two C implementations disagree (a FAIL line is printed and
-studies/bench/results.md is still written); 2 when valgrind or gcc is missing or fails.
+docs/bench-results.md is still written); 2 when valgrind or gcc is missing or fails.
 """
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from pathlib import Path
 
 from studies.bench import callgrind, cbuild, ctime, m4count, pytime, report
 
-RESULTS = Path(__file__).with_name("results.md")
+RESULTS = Path(__file__).resolve().parents[2] / "docs" / "bench-results.md"
 DOUBLE_TOL = 1e-9  # max relative difference of generated vs hand-written double outputs
 
 
@@ -32,7 +32,7 @@ def _args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--no-python", action="store_true", help="skip the NumPy wall-time part")
     ap.add_argument("--sweep-runs", type=int, default=1000,
                     help="runs of the batched sweep benchmark (0 skips it; default 1000)")
-    ap.add_argument("--out", type=Path, default=RESULTS, help="results file (studies/bench/results.md)")
+    ap.add_argument("--out", type=Path, default=RESULTS, help="results file (docs/bench-results.md)")
     ns = ap.parse_args(argv)
     if ns.calls <= 0 or ns.calls % cbuild.TABLE_ROWS:
         ap.error(f"--calls must be a positive multiple of {cbuild.TABLE_ROWS}")
