@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 from heli3dof.generated import LAB_HELICOPTER
 
+from studies.footer import footer
 from sim.model.rig import load_law, run
 from sim.model.scenarios import get_scenario
 
@@ -51,7 +53,10 @@ def main(argv: list[str] | None = None) -> int:
     if BEGIN not in text or END not in text:
         ap.error(f"{args.out} has no {BEGIN} ... {END} markers")
     head, rest = text.split(BEGIN, 1)
-    args.out.write_text(f"{head}{BEGIN}\n{table(args.law_dir)}\n{END}{rest.split(END, 1)[1]}")
+    start = time.perf_counter()
+    body = table(args.law_dir)
+    foot = "\n".join(footer("make rig-docs", time.perf_counter() - start)).strip()
+    args.out.write_text(f"{head}{BEGIN}\n{body}\n\n{foot}\n{END}{rest.split(END, 1)[1]}")
     print(f"studies.rig_docs: wrote the table of {args.out}")
     return 0
 

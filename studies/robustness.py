@@ -13,6 +13,7 @@ import numpy as np
 
 from sim.run.feasibility import infeasible_rows
 from sim.run.options import RunOptions
+from studies.footer import footer
 from sim.model.thrust import apply_matrix, thrust_matrix
 from sim.sweeps.runner import design, run_sweep
 from sim.sweeps.outputs import curves, heat_maps, histograms
@@ -216,8 +217,7 @@ from batched sweeps of `python -m sim sweep` with the default gains
 a table says otherwise; each section gives the command that reproduces its
 table. Errors are flat output minus command (rad, the controller's epsilon) at
 the end of the run; a run has lost control when |phi| reached 90 deg or the
-state became non-finite (then its errors are nan). The whole report took
-{total:.0f} s on this 2-core machine.
+state became non-finite (then its errors are nan).
 
 ## What to conclude
 """
@@ -237,8 +237,8 @@ def write(out: str | Path = "docs/robustness.md") -> Path:
         finding, lines = result
         findings.append(f"- {finding}")
         body += lines
-    intro = INTRO.format(total=time.perf_counter() - start)
-    out.write_text("\n".join([intro] + findings + [""] + body))
+    foot = footer("make robustness", time.perf_counter() - start)
+    out.write_text("\n".join([INTRO] + findings + [""] + body + foot))
     return out
 
 

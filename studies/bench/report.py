@@ -1,12 +1,9 @@
 """Markdown tables of the benchmark results (docs/bench-results.md and stdout)."""
 from __future__ import annotations
 
-import datetime
-import platform
-import subprocess
 from collections.abc import Sequence
-from pathlib import Path
 
+from studies.footer import first_line, footer
 from studies.bench.callgrind import Count
 from studies.bench.ctime import CTiming
 from studies.bench.m4count import M4Count
@@ -27,33 +24,11 @@ CHECKED = {"heli3dof_controller": "lean_checked_controller",
            "heli3dof_f32_controller": "lean_checked_f32_controller"}
 
 
-def _first_line(cmd: Sequence[str]) -> str:
-    """First line of the output of `cmd`, or "?" if it cannot be run."""
-    try:
-        res = subprocess.run(list(cmd), capture_output=True, text=True, check=False)
-    except FileNotFoundError:
-        return "?"
-    return (res.stdout or res.stderr).splitlines()[0].strip() if (res.stdout or res.stderr) else "?"
-
-
-def _cpu() -> str:
-    """The processor's model name and the number of cores (Linux), else the architecture."""
-    try:
-        names = [line.split(":", 1)[1].strip() for line in
-                 Path("/proc/cpuinfo").read_text().splitlines() if line.startswith("model name")]
-    except OSError:
-        names = []
-    return f"{names[0]}, {len(names)} cores" if names else platform.machine()
-
-
 def environment() -> list[str]:
-    """One line each: date, machine, compiler, C library, valgrind, source revision."""
-    return [f"date: {datetime.date.today().isoformat()}",
-            f"machine: {_cpu()}, {platform.machine()}, {platform.system()} {platform.release()}",
-            f"compiler: {_first_line(['gcc', '--version'])}",
-            f"C library: {_first_line(['ldd', '--version'])}",
-            f"valgrind: {_first_line(['valgrind', '--version'])}",
-            f"source: git {_first_line(['git', 'describe', '--always', '--dirty'])}"]
+    """One line each: compiler, C library, valgrind (the footer adds date, machine, source)."""
+    return [f"compiler: {first_line(['gcc', '--version'])}",
+            f"C library: {first_line(['ldd', '--version'])}",
+            f"valgrind: {first_line(['valgrind', '--version'])}"]
 
 
 def c_table(counts: dict[str, Count], diffs: dict[str, float]) -> list[str]:
@@ -136,8 +111,7 @@ def document(c_lines: list[str], t_lines: list[str], m4_lines: list[str], py_lin
             "on every run. Do not edit; see docs/benchmarks.md for the method. -->",
             "# Benchmark results", "", f"Settings: {settings}", "",
             "## C: instructions per call (callgrind, gcc -std=c99 -O2)", ""]
-    foot = ["", "---", "", "Written by `make bench` (`python -m studies.bench`):",
-            *(f"- {e}" for e in environment())]
+    foot = footer("make bench", extra=environment())
     t_head = ["", "## C: wall time per call, interleaved with the lean controller", ""]
     m4_head = ["", "## Cortex-M4F (QEMU mps2-an386, arm-none-eabi-gcc -O2): per call", ""]
     py_head = ["", "## Python: wall time, medians (noisy: shared 2-core machine)", ""]

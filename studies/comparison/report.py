@@ -16,6 +16,7 @@ from heli3dof.generated import UBAR_MIN
 import studies.comparison.doc as doc
 from studies.comparison.measure import LAWS, RATE, SCENARIOS, T_SWEEP, collect, sweep_command, sweeps
 from sim.run.options import RunOptions
+from studies.footer import footer
 
 SECTIONS = {
     "mismatch": "Model mismatch (plant Omega2 and epsilon / the controller's; final |e_psib| / |e_thb|, rad)",
@@ -82,7 +83,7 @@ def write(out: str | Path = "docs/comparison.md", cost: str | Path = "build/comp
               f"({d['wall'][name]:.0f} s for the four laws.)", ""] + doc.sweep_table(d, name) + [""]
         if name == "mismatch":
             L += [f"![pitch offset under Omega2 mismatch](figures/{figs[1]})", ""]
-    L += findings_text(f, d) + [f"(`make comparison` took {time.perf_counter() - start:.0f} s.)", ""]
+    L += findings_text(f, d) + footer("make comparison", time.perf_counter() - start)
     out.write_text("\n".join(L))
     return out
 

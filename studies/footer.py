@@ -1,0 +1,47 @@
+"""The footer of every page a study writes: the command, the date and the machine.
+
+A measured figure is only as good as the run behind it: each page says which
+command wrote it, when, on what machine and from which source revision, so that a
+reader can tell a stale page from a fresh one and reproduce it.
+"""
+from __future__ import annotations
+
+import datetime
+import platform
+import subprocess
+from pathlib import Path
+
+
+def first_line(cmd: list[str]) -> str:
+    """First line of a command's output, or '?' when it cannot run."""
+    try:
+        res = subprocess.run(cmd, capture_output=True, text=True, check=False)
+    except OSError:
+        return "?"
+    out = (res.stdout or res.stderr).strip()
+    return out.splitlines()[0].strip() if out else "?"
+
+
+def machine() -> str:
+    """The processor's model name and core count (Linux), the architecture and the kernel."""
+    try:
+        names = [line.split(":", 1)[1].strip() for line in
+                 Path("/proc/cpuinfo").read_text().splitlines() if line.startswith("model name")]
+    except OSError:
+        names = []
+    cpu = f"{names[0]}, {len(names)} cores, " if names else ""
+    return f"{cpu}{platform.machine()}, {platform.system()} {platform.release()}"
+
+
+def revision() -> str:
+    """``git describe --always --dirty`` of the checkout, or '?' outside one."""
+    return first_line(["git", "describe", "--always", "--dirty"])
+
+
+def footer(command: str, seconds: float | None = None, extra: list[str] = ()) -> list[str]:
+    """The footer lines: a rule, then command, date, wall time, machine, source (and ``extra``)."""
+    took = f", {seconds:.0f} s" if seconds is not None else ""
+    return ["", "---", "",
+            f"Written by `{command}` on {datetime.date.today().isoformat()}{took}.",
+            "", f"- machine: {machine()}", f"- Python {platform.python_version()}",
+            *(f"- {e}" for e in extra), f"- source: git {revision()}", ""]
