@@ -1,38 +1,67 @@
-"""``python -m derive [--check] [--plant NAME --prefix PFX --out DIR]``: re-derive the paper, emit.
+"""``python -m derive [--check] [--plant NAME --prefix PFX --out DIR [--force]]``: re-derive the paper, emit.
 
 Also installed as ``heli3dof-derive``. In a source checkout the default output is
 generated/; an installed copy needs ``--out DIR`` (``--check`` alone compares the
 installed generated package with a fresh derivation).
+
+The output folder keeps a manifest (.heli3dof-manifest) of the files written: a
+later run deletes only listed files it no longer produces, never anything else
+(your main.c, drivers/ ... stay). A non-empty folder without that manifest is
+refused unless --force is given; --force writes into it (overwriting files of the
+names it emits) and still deletes nothing it did not write.
 """
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
 
 from derive.emit.c_backend import DEFAULT_PREFIX, c_configs
 from derive.emit.emitter import emit_all
-from derive.emit.files import diff_files, write_files
+from derive.emit.files import diff_files
 from derive.emit.render import IN_CHECKOUT, ROOT
 from derive.model import paper_plant, quanser_rig_plant, roll_stiffness_plant
 from derive.pipeline import run_derivation
+from heli3dof.outdir import MANIFEST, OutputDir, OutputError, manifest_text
 
 GENERATED = ROOT / "generated"
 PLANTS = {"paper": paper_plant, "roll_stiffness": roll_stiffness_plant,
           "quanser_rig": quanser_rig_plant}
+#: The tool named in the output folder's manifest.
+TOOL = "derive"
+
+
+class _Parser(argparse.ArgumentParser):
+    """Usage errors in one line (``PROG: error: ...``), exit status 2."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _prog() -> str:
+    """The program name as typed: the console script's, or ``python -m derive``."""
+    name = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else ""
+    return name if name.startswith("heli3dof-derive") else "python -m derive"
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the derivation and write (or, with ``--check``, compare) generated/."""
-    ap = argparse.ArgumentParser(prog="python -m derive", description=__doc__)
+    ap = _Parser(prog=_prog(), description=__doc__,
+                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--check", action="store_true",
                     help="regenerate in memory; fail with a unified diff if the output is stale")
     ap.add_argument("--plant", choices=sorted(PLANTS), default="paper",
                     help="plant to derive (default: the paper's Eqs. 1-3, the contract's model)")
     ap.add_argument("--out", type=Path, default=None,
                     help="output folder (default generated/ in a source checkout; use another "
-                         "one for a non-default plant or prefix)")
+                         "one for a non-default plant or prefix). A manifest, "
+                         f"DIR/{MANIFEST}, lists what was written; a later run deletes only "
+                         "listed files it no longer emits, never other files")
+    ap.add_argument("--force", action="store_true",
+                    help="write into a non-empty folder that has no manifest (overwriting "
+                         "files of the emitted names); nothing it did not write is deleted")
     ap.add_argument("--prefix", default=DEFAULT_PREFIX,
                     help="prefix of every C symbol, status macro, include guard and header "
                          f"(PFX.h, PFX_f32.h, PFX_controller, PFX_E_NONFINITE; default {DEFAULT_PREFIX})")
@@ -50,13 +79,18 @@ def main(argv: list[str] | None = None) -> int:
             and args.out.resolve() == GENERATED.resolve()):
         ap.error("generated/ holds the contract's model (the paper's plant, prefix "
                  f"'{DEFAULT_PREFIX}'): give --out for plant '{args.plant}', prefix '{args.prefix}'")
+    out = OutputDir(args.out, force=args.force, tool=TOOL)
+    try:
+        out.check_not_a_file() if args.check else out.prepare()
+    except OutputError as exc:
+        ap.error(str(exc))
     t0 = time.perf_counter()
     print(f"derive: Eqs. 1-3 -> Eqs. 4-65 (plant '{args.plant}')")
     d = run_derivation(PLANTS[args.plant](), log=print)
     print(f"emit: {args.out}/ (prefix '{args.prefix}')")
     files = emit_all(d, args.prefix, log=print)
     if args.check:
-        diff = diff_files(files, args.out)
+        diff = diff_files({**files, MANIFEST: manifest_text(TOOL, files)}, args.out)
         if diff:
             sys.stdout.write(diff)
             print(f"derive --check: {args.out}/ is stale; run `make derive` and commit it")
@@ -64,9 +98,16 @@ def main(argv: list[str] | None = None) -> int:
         print(f"derive --check: {args.out}/ is up to date ({len(files)} files, "
               f"{time.perf_counter() - t0:.1f} s)")
         return 0
-    args.out.mkdir(parents=True, exist_ok=True)
-    write_files(files, args.out)
-    print(f"derive: wrote {len(files)} files to {args.out} in {time.perf_counter() - t0:.1f} s")
+    try:
+        out.write_files(files)
+        removed = out.finish()
+    except OutputError as exc:
+        ap.error(str(exc))
+    except OSError as exc:
+        ap.error(f"cannot write into {args.out}: {exc}")
+    print(f"derive: wrote {len(files)} files to {args.out}"
+          + (f", deleted {len(removed)} it wrote before and no longer emits" if removed else "")
+          + f" in {time.perf_counter() - t0:.1f} s")
     return 0
 
 

@@ -18,7 +18,8 @@ import pytest
 
 from derive.__main__ import main as derive_main
 from derive.emit.emitter import emit_all
-from derive.emit.files import diff_files, write_files
+from derive.emit.files import diff_files
+from heli3dof.outdir import MANIFEST, OutputDir, manifest_text
 from tests.conftest import REPO, derived
 
 EDITED = "c/heli3dof_controller.c"
@@ -41,8 +42,13 @@ def emitted():
     return emit_all(derived("paper"))
 
 
+def _with_manifest(files):
+    """The emission and the manifest ``python -m derive`` writes beside it."""
+    return {**files, MANIFEST: manifest_text("derive", files)}
+
+
 def test_in_memory_emission_equals_the_committed_tree(emitted):
-    diff = diff_files(emitted, REPO / "generated")
+    diff = diff_files(_with_manifest(emitted), REPO / "generated")
     assert diff == "", f"in-process output differs from generated/:\n{diff[:4000]}"
     # the emission covers the whole contract
     expected = {"__init__.py", "DERIVATION.md", "c/heli3dof.h", "c/heli3dof_f32.h"} | {
@@ -80,15 +86,20 @@ def _assert_reports_only_the_hand_edit(diff):
 def test_diff_files_reports_a_hand_edit(emitted, tmp_path):
     root = _copy_generated(tmp_path / "generated")
     _edit(root)
-    diff = diff_files(emitted, root)
+    diff = diff_files(_with_manifest(emitted), root)
     _assert_reports_only_the_hand_edit(diff)
-    # a stray file is reported too, and write_files restores the exact emitted tree
+    # a stray file is reported too; writing restores every emitted file and keeps the
+    # stray one (not in the manifest: not written by derive), which the check still reports
     (root / "c" / "stray.c").write_text("int stray;\n")
-    diff = diff_files(emitted, root)
+    diff = diff_files(_with_manifest(emitted), root)
     assert "--- a/generated/c/stray.c" in diff and "-int stray;" in diff
-    write_files(emitted, root)
-    assert diff_files(emitted, root) == ""
-    assert not (root / "c" / "stray.c").exists()
+    out = OutputDir(root)
+    out.prepare()
+    out.write_files(emitted)
+    assert out.finish() == []
+    assert (root / "c" / "stray.c").read_text() == "int stray;\n"
+    rest = diff_files(_with_manifest(emitted), root)
+    assert set(re.findall(r"^[-+]{3} [ab]/generated/(\S+)", rest, flags=re.M)) == {"c/stray.c"}
     assert (root / EDITED).read_text(encoding="utf-8") == emitted[EDITED]
 
 

@@ -1,25 +1,14 @@
-"""Writing generated/ and checking it for drift (unified diff)."""
+"""Checking an output folder such as generated/ for drift (unified diff).
+
+Writing goes through :class:`heli3dof.outdir.OutputDir` (a manifest of what was written;
+nothing else is ever deleted).
+"""
 from __future__ import annotations
 
 import difflib
 from pathlib import Path
 
 Files = dict[str, str | bytes]
-
-
-def write_files(files: Files, root: Path) -> None:
-    """Write every file under ``root`` and remove generated files no longer produced."""
-    for old in sorted(root.rglob("*")):
-        rel = old.relative_to(root).as_posix()
-        if old.is_file() and rel not in files and "__pycache__" not in rel:
-            old.unlink()
-    for rel, content in sorted(files.items()):
-        path = root / rel
-        path.parent.mkdir(parents=True, exist_ok=True)
-        if isinstance(content, bytes):
-            path.write_bytes(content)
-        else:
-            path.write_text(content, encoding="utf-8", newline="\n")
 
 
 def diff_files(files: Files, root: Path) -> str:
