@@ -22,25 +22,40 @@ from derive.zero_dynamics import (DynamicExtension, ZeroDynamics, derive_dynamic
 
 @dataclass(frozen=True)
 class Derivation:
-    """All results for one plant, in paper order."""
+    """All results for one plant, in paper order.
+
+    Attributes:
+        plant: The plant (Eqs. 1-3).
+        normal_form: Normal form of the original outputs (Eqs. 4-9).
+        zero_dynamics: Its zero dynamics (Eq. 10).
+        eps0_extension: The dynamic extension at epsilon = 0 (relative degree, decoupling).
+        flat_outputs: Flat outputs of the minimum-phase model (Eqs. 11-16).
+        two_timescale: Two-timescale law, slow subsystem (Eqs. 17-26).
+        lie_chain: Lie chain and u_d (Eqs. 27-31).
+        closed_loop: Closed loop, Lemma 1, Remark 3 (Eqs. 32-49).
+        controller: The main-result controller (Eqs. 55-65).
+        dynext_law: Comparison law: dynamic extension of the flat outputs (Remark 1).
+        integral_law: Comparison law: integral action on the flat-output errors.
+        integral_offsets: Equilibria of the plain and integral laws under a model error.
+    """
 
     plant: Plant
-    nf: NormalForm
-    zd: ZeroDynamics
-    de: DynamicExtension
-    fo: FlatOutputs
-    tt: TwoTimescale
-    lc: LieChain
-    cl: ClosedLoop
-    ctl: Controller
-    dx: DynExtLaw | NotDerived
-    ia: IntegralLaw | NotDerived
-    off: Offsets | NotDerived
+    normal_form: NormalForm
+    zero_dynamics: ZeroDynamics
+    eps0_extension: DynamicExtension
+    flat_outputs: FlatOutputs
+    two_timescale: TwoTimescale
+    lie_chain: LieChain
+    closed_loop: ClosedLoop
+    controller: Controller
+    dynext_law: DynExtLaw | NotDerived
+    integral_law: IntegralLaw | NotDerived
+    integral_offsets: Offsets | NotDerived
 
     @property
     def neglected(self) -> tuple[Neglected, ...]:
         """Every term a step dropped (empty where the derivation is exact, as for the paper)."""
-        return self.fo.neglected + self.tt.neglected
+        return self.flat_outputs.neglected + self.two_timescale.neglected
 
 
 @dataclass(frozen=True)
@@ -90,4 +105,6 @@ def run_derivation(plant: Plant | None = None,
     off = attempt("constant model error: equilibria of the plain and integral laws",
                   lambda: derive_offsets(pl, fo, ctl.u(), ia), log) \
         if isinstance(ia, IntegralLaw) else ia
-    return Derivation(pl, nf, zd, de, fo, tt, lc, cl, ctl, dx, ia, off)
+    return Derivation(plant=pl, normal_form=nf, zero_dynamics=zd, eps0_extension=de,
+                      flat_outputs=fo, two_timescale=tt, lie_chain=lc, closed_loop=cl,
+                      controller=ctl, dynext_law=dx, integral_law=ia, integral_offsets=off)

@@ -45,5 +45,5 @@ def comparison_context(d: Derivation) -> dict:
     Each part is ``{"missing": reason}`` where the step does not exist for the plant.
     """
     return {key: {"missing": r.reason} if isinstance(r, NotDerived) else fn(r)
-            for key, r, fn in (("dx", d.dx, _dynext), ("ia", d.ia, _integral),
-                               ("off", d.off, _offsets))}
+            for key, r, fn in (("dx", d.dynext_law, _dynext), ("ia", d.integral_law, _integral),
+                               ("off", d.integral_offsets, _offsets))}

@@ -64,11 +64,11 @@ def case(request):
 
 def test_normal_form(case):
     variant, d = case
-    assert_same(d.nf.coords[5], H.ETA2_OF_X)                                  # Eq. 4
-    assert_same(d.nf.u_of_v, (H.U_S_OF_V, H.U_D_OF_V))                         # Eq. 5
-    assert_same(d.nf.v_of_u, H.V_OF_U)                                        # Eq. 6
-    assert_same([d.nf.dynamics[e] for e in E_SYMS], (H.E2, H.V1, H.E4, H.V2))  # Eqs. 7-8
-    assert_same([d.nf.dynamics[e] for e in ETA_SYMS], H.eta_dynamics(variant))  # Eq. 9
+    assert_same(d.normal_form.coords[5], H.ETA2_OF_X)                                  # Eq. 4
+    assert_same(d.normal_form.u_of_v, (H.U_S_OF_V, H.U_D_OF_V))                         # Eq. 5
+    assert_same(d.normal_form.v_of_u, H.V_OF_U)                                        # Eq. 6
+    assert_same([d.normal_form.dynamics[e] for e in E_SYMS], (H.E2, H.V1, H.E4, H.V2))  # Eqs. 7-8
+    assert_same([d.normal_form.dynamics[e] for e in ETA_SYMS], H.eta_dynamics(variant))  # Eq. 9
 
 
 def test_normal_form_rejects_epsilon_zero():
@@ -78,52 +78,52 @@ def test_normal_form_rejects_epsilon_zero():
 
 def test_zero_dynamics(case):
     variant, d = case
-    assert_same(d.zd.eta1_dd, H.zero_dynamics(variant))                      # Eq. 10
+    assert_same(d.zero_dynamics.eta1_dd, H.zero_dynamics(variant))                      # Eq. 10
     lam = sp.sqrt(H.gravity(variant) / EPS)
-    assert_same(sorted(d.zd.eigenvalues, key=str), sorted((lam, -lam), key=str))
-    assert d.zd.classification[r"\epsilon > 0"].startswith("saddle")
-    assert d.zd.classification[r"\epsilon < 0"].startswith("center")
+    assert_same(sorted(d.zero_dynamics.eigenvalues, key=str), sorted((lam, -lam), key=str))
+    assert d.zero_dynamics.classification[r"\epsilon > 0"].startswith("saddle")
+    assert d.zero_dynamics.classification[r"\epsilon < 0"].startswith("center")
     # With roll stiffness the saddle needs Omega^2 > epsilon omega^2: the condition is stated.
-    assert ("where" in d.zd.classification[r"\epsilon > 0"]) == variant
+    assert ("where" in d.zero_dynamics.classification[r"\epsilon > 0"]) == variant
 
 
 def test_epsilon_zero_has_no_zero_dynamics(case):
     _, d = case
-    assert d.de.decoupling_eps0.det() == 0
-    assert d.de.determinant == U_S
-    assert d.de.relative_degree == d.de.dimension == 8
+    assert d.eps0_extension.decoupling_eps0.det() == 0
+    assert d.eps0_extension.determinant == U_S
+    assert d.eps0_extension.relative_degree == d.eps0_extension.dimension == 8
 
 
 def test_flat_outputs(case):
     variant, d = case
-    assert_same((d.fo.psib, d.fo.thb), (H.PSIB_OF_X, H.THB_OF_X))             # Eqs. 11-12
-    assert_same((d.fo.psib_d, d.fo.thb_d), (H.PSIB_D_OF_X, H.THB_D_OF_X))
-    assert_same(d.fo.ubar_s, H.ubar_of_u(variant))                           # Eq. 13
-    assert_same(d.fo.gravity, H.gravity(variant))
-    assert_same(d.fo.thb_dd, H.UBAR * H.c - H.gravity(variant))              # Eq. 14
-    assert_same(d.fo.psib_dd, -H.UBAR * H.s)                                 # Eq. 15
-    assert_same(d.fo.phi_dd, H.phi_dd(variant))                              # Eq. 16
+    assert_same((d.flat_outputs.psib, d.flat_outputs.thb), (H.PSIB_OF_X, H.THB_OF_X))             # Eqs. 11-12
+    assert_same((d.flat_outputs.psib_d, d.flat_outputs.thb_d), (H.PSIB_D_OF_X, H.THB_D_OF_X))
+    assert_same(d.flat_outputs.ubar_s, H.ubar_of_u(variant))                           # Eq. 13
+    assert_same(d.flat_outputs.gravity, H.gravity(variant))
+    assert_same(d.flat_outputs.thb_dd, H.UBAR * H.c - H.gravity(variant))              # Eq. 14
+    assert_same(d.flat_outputs.psib_dd, -H.UBAR * H.s)                                 # Eq. 15
+    assert_same(d.flat_outputs.phi_dd, H.phi_dd(variant))                              # Eq. 16
 
 
 def test_two_timescale(case):
     variant, d = case
-    assert_same(d.tt.ubar_s, H.ubar_of_v1(variant))                          # Eq. 17
-    assert_same(d.tt.fast, H.FAST)                                           # Eqs. 21-22
-    assert_same(d.tt.psib_dd, H.psib_dd_closed(variant))                     # Eq. 23
-    assert_same(d.tt.slow_psib_dd, H.psib_dd_closed(variant).subs({H.EB1: 0, H.EB2: 0}))  # Eq. 25
+    assert_same(d.two_timescale.ubar_s, H.ubar_of_v1(variant))                          # Eq. 17
+    assert_same(d.two_timescale.fast, H.FAST)                                           # Eqs. 21-22
+    assert_same(d.two_timescale.psib_dd, H.psib_dd_closed(variant))                     # Eq. 23
+    assert_same(d.two_timescale.slow_psib_dd, H.psib_dd_closed(variant).subs({H.EB1: 0, H.EB2: 0}))  # Eq. 25
 
 
 def test_lie_chain_relative_degree_and_u_d(case):
     variant, d = case
     lf, lglf3, u_d = H.lie_chain(variant)
-    assert_same(d.lc.lf, lf)                                                 # Eqs. 25, 27, 28
-    assert d.lc.lglf[:3] == [0, 0, 0] and not is_zero(d.lc.lglf[3])
-    assert d.lc.relative_degree == 4                                         # Remark 2
-    assert_same(d.lc.lglf[3], lglf3)
-    assert_same(d.lc.u_d, u_d)                                               # Eq. 29
+    assert_same(d.lie_chain.lf, lf)                                                 # Eqs. 25, 27, 28
+    assert d.lie_chain.lglf[:3] == [0, 0, 0] and not is_zero(d.lie_chain.lglf[3])
+    assert d.lie_chain.relative_degree == 4                                         # Remark 2
+    assert_same(d.lie_chain.lglf[3], lglf3)
+    assert_same(d.lie_chain.u_d, u_d)                                               # Eq. 29
     s = sp.Symbol("s")
     k3, k4, k5, k6 = K[2:]
-    assert sp.expand(d.lc.char_poly - (s**4 + k6 * s**3 + k5 * s**2 + k4 * s + k3)) == 0  # Eq. 31
+    assert sp.expand(d.lie_chain.char_poly - (s**4 + k6 * s**3 + k5 * s**2 + k4 * s + k3)) == 0  # Eq. 31
 
 
 def test_u_d_is_derived_not_transcribed():
@@ -131,10 +131,10 @@ def test_u_d_is_derived_not_transcribed():
     from derive.printed import PRINTED
     d = derived("paper")
     printed29 = next(p for p in PRINTED if p.eq == "29").repaired
-    assert_same(d.lc.u_d, H.u_d_paper_form())
-    assert not is_zero(d.lc.u_d - printed29)
+    assert_same(d.lie_chain.u_d, H.u_d_paper_form())
+    assert not is_zero(d.lie_chain.u_d - printed29)
     # The printed law does not linearize: psib'''' = v2 fails by 4 a phi'^2 tan(phi)/cos^2(phi).
-    gap = d.lc.psib_4.subs(sp.Symbol("u_d", real=True), printed29) - V2
+    gap = d.lie_chain.psib_4.subs(sp.Symbol("u_d", real=True), printed29) - V2
     assert not is_zero(gap)
     assert_same(gap, -4 * (THB_C[2] + OMEGA2) * H.PHI_D**2 * H.t / H.c**2)
 
@@ -143,21 +143,22 @@ def test_closed_loop_is_linear(case):
     """Eqs. 36-39 for both plants: the same code derives the linear error chain."""
     _, d = case
     k3, k4, k5, k6 = K[2:]
-    assert_same(d.cl.dynamics, (H.EB4, H.EB5, H.EB6,
+    assert_same(d.closed_loop.dynamics, (H.EB4, H.EB5, H.EB6,
                                 -k6 * H.EB6 - k5 * H.EB5 - k4 * H.EB4 - k3 * H.EB3))
 
 
 def test_state_inverse_lemma_1(case):
     variant, d = case
     phi_h, phid_h = H.inverse(variant)
-    assert_same((d.cl.inverse[d.lc.z[2]], d.cl.inverse[d.lc.z[3]]), (phi_h, phid_h))  # Eqs. 48-49
-    assert all(r == 0 for r in d.cl.identity_residual)
+    inverse, chain = d.closed_loop.inverse, d.lie_chain.z
+    assert_same((inverse[chain[2]], inverse[chain[3]]), (phi_h, phid_h))  # Eqs. 48-49
+    assert all(r == 0 for r in d.closed_loop.identity_residual)
     # inverse(forward(z)) = z numerically on |phi| < pi/2 (Lemma 1, other direction).
-    z, eb = list(d.lc.z), [H.EB3, H.EB4, H.EB5, H.EB6]
-    inv = [d.cl.inverse[v] for v in z]
-    rest = sorted(set().union(*[e.free_symbols for e in list(d.cl.errors) + inv]) - set(z) - set(eb),
+    z, eb = list(d.lie_chain.z), [H.EB3, H.EB4, H.EB5, H.EB6]
+    inv = [d.closed_loop.inverse[v] for v in z]
+    rest = sorted(set().union(*[e.free_symbols for e in list(d.closed_loop.errors) + inv]) - set(z) - set(eb),
                   key=str)
-    fwd = sp.lambdify(z + rest, list(d.cl.errors), "numpy")
+    fwd = sp.lambdify(z + rest, list(d.closed_loop.errors), "numpy")
     back = sp.lambdify(eb + rest, inv, "numpy")
     for _ in range(50):
         zv, rv = [_sample(v) for v in z], [_sample(v) for v in rest]
@@ -168,9 +169,10 @@ def test_remark_3(case):
     variant, d = case
     a = THB_C[2] + H.gravity(variant)
     phi_ss = sp.atan(-PSIB_C[2] / a)
-    assert_same(d.cl.phi_ss, phi_ss)
-    assert_same(d.cl.flat_commands, (PSI_C[0] - EPS * sp.sin(phi_ss), THETA_C[0] + EPS * sp.cos(phi_ss)))
-    assert_same([e.subs(PSIB_C[2], 0) for e in d.cl.flat_commands], (PSI_C[0], THETA_C[0] + EPS))
+    assert_same(d.closed_loop.phi_ss, phi_ss)
+    assert_same(d.closed_loop.flat_commands,
+                (PSI_C[0] - EPS * sp.sin(phi_ss), THETA_C[0] + EPS * sp.cos(phi_ss)))
+    assert_same([e.subs(PSIB_C[2], 0) for e in d.closed_loop.flat_commands], (PSI_C[0], THETA_C[0] + EPS))
 
 
 def test_changed_plant_emits_working_code():
@@ -186,29 +188,30 @@ def test_changed_plant_emits_working_code():
     text = emit_python(specs, algorithms_for(specs), {})["__init__.py"]
     mod = types.ModuleType("variant")
     exec(compile(text, "variant", "exec"), mod.__dict__)
-    u_closed = sp.lambdify([d.ctl.x, d.ctl.ref, d.ctl.p], list(d.ctl.u()), "numpy")
+    ctl = d.controller
+    u_closed = sp.lambdify([ctl.x, ctl.ref, ctl.p], list(ctl.u()), "numpy")
     for _ in range(20):
         x = [RNG.uniform(-1, 1) for _ in range(6)]
         ref = [RNG.uniform(-1, 1) for _ in range(10)]
         p = [0.05, 2.0, 0.5, 0.3, 1, 2, 1, 4, 6, 4]        # epsilon, Omega2, omega2, eps1, k1..k6
         np.testing.assert_allclose(mod.controller(x, ref, p), u_closed(x, ref, p), rtol=1e-12)
-    assert len(d.ctl.p) == 10
+    assert len(d.controller.p) == 10
 
 
 def test_controller_closed_form():
     d = derived("paper")
-    assert_same(d.ctl.u(), H.controller_closed_form())                      # Eqs. 55-65
+    assert_same(d.controller.u(), H.controller_closed_form())                      # Eqs. 55-65
 
 
 def test_controller_rejects_bad_parameters():
     d = derived("paper")
     p = [0.05, 1.3, 0.1, 1, 2, 1, 4, 6, 4]
-    u_s, u_d = d.ctl.at_parameters(p)
-    assert u_s.free_symbols <= set(d.ctl.x) | set(d.ctl.ref)
+    u_s, u_d = d.controller.at_parameters(p)
+    assert u_s.free_symbols <= set(d.controller.x) | set(d.controller.ref)
     with pytest.raises(ValueError, match="eps1"):
-        d.ctl.at_parameters(p[:2] + [0.0] + p[3:])
+        d.controller.at_parameters(p[:2] + [0.0] + p[3:])
     with pytest.raises(ValueError, match="9 finite numbers"):
-        d.ctl.at_parameters(p[:8])
+        d.controller.at_parameters(p[:8])
 
 
 def test_report_verdicts_and_residuals_from_the_derivation():
@@ -228,4 +231,4 @@ def test_report_verdicts_and_residuals_from_the_derivation():
             "29": -4 * H.PHI_D**2 * H.t, "44": -4 * H.PHI_D**2 * H.t, "58": -4 * H.PHI_D**2 * H.t}
     for eq, want in hand.items():
         assert_same(DERIVED[eq][1](d) - printed[eq].repaired, want)
-    assert_same(d.zd.eta1_dd - printed["10"].as_read, (OMEGA2 - 1) * sp.sin(ETA_SYMS[0]) / EPS)
+    assert_same(d.zero_dynamics.eta1_dd - printed["10"].as_read, (OMEGA2 - 1) * sp.sin(ETA_SYMS[0]) / EPS)

@@ -42,8 +42,9 @@ def slow_steps(plant: Plant):
     fo = derive_flat_outputs(plant)
     tt = derive_two_timescale(plant, fo)
     lc = derive_lie_chain(plant, fo, tt)
-    return types.SimpleNamespace(fo=fo, tt=tt, lc=lc, cl=derive_closed_loop(lc, fo),
-                                 ctl=assemble_controller(plant, fo, tt, lc))
+    return types.SimpleNamespace(flat_outputs=fo, two_timescale=tt, lie_chain=lc,
+                                 closed_loop=derive_closed_loop(lc, fo),
+                                 controller=assemble_controller(plant, fo, tt, lc))
 
 
 @pytest.fixture(scope="module")
@@ -52,22 +53,23 @@ def rig():
 
 
 def test_flat_outputs_need_the_pitch(rig):
-    assert_same((rig.fo.psib, rig.fo.thb), (R.PSIB_OF_X, R.THB_OF_X))          # Eqs. 11-12
-    assert_same((rig.fo.psib_d, rig.fo.thb_d), (R.PSIB_D_OF_X, R.THB_D_OF_X))
-    assert_same(rig.fo.ubar_s, R.UBAR_OF_U)                                  # Eq. 13
-    assert_same(rig.fo.gravity, R.GRAVITY)
-    assert_same(rig.fo.thb_dd, H.UBAR * H.c - R.GRAVITY)                     # Eq. 14, exact
-    (n,) = rig.fo.neglected                           # the one u_d term left in psib''
+    fo = rig.flat_outputs
+    assert_same((fo.psib, fo.thb), (R.PSIB_OF_X, R.THB_OF_X))                  # Eqs. 11-12
+    assert_same((rig.flat_outputs.psib_d, rig.flat_outputs.thb_d), (R.PSIB_D_OF_X, R.THB_D_OF_X))
+    assert_same(rig.flat_outputs.ubar_s, R.UBAR_OF_U)                                  # Eq. 13
+    assert_same(rig.flat_outputs.gravity, R.GRAVITY)
+    assert_same(rig.flat_outputs.thb_dd, H.UBAR * H.c - R.GRAVITY)                     # Eq. 14, exact
+    (n,) = rig.flat_outputs.neglected                           # the one u_d term left in psib''
     assert n.order == 2 and "psib''" in n.what
     assert_same(n.term, R.FLAT_NEGLECTED)
-    assert not rig.fo.psib_dd.has(U_D)
+    assert not rig.flat_outputs.psib_dd.has(U_D)
 
 
 def test_fast_loop_exact_slow_model_on_the_fast_manifold(rig):
-    assert_same(rig.tt.ubar_s, R.UBAR_OF_V1)                                  # Eq. 17
-    assert_same(rig.tt.fast, H.FAST)                                          # Eqs. 21-22
-    assert_same(rig.tt.slow_psib_dd, R.SLOW_PSIB_DD)                          # Eq. 25, eps = 0
-    (n,) = rig.tt.neglected
+    assert_same(rig.two_timescale.ubar_s, R.UBAR_OF_V1)                                  # Eq. 17
+    assert_same(rig.two_timescale.fast, H.FAST)                                          # Eqs. 21-22
+    assert_same(rig.two_timescale.slow_psib_dd, R.SLOW_PSIB_DD)                          # Eq. 25, eps = 0
+    (n,) = rig.two_timescale.neglected
     assert n.order == 1
     assert_same(n.leading, R.SLOW_NEGLECTED_LEADING)
     assert n.term.subs(EPS, 0) == 0 or sp.simplify(n.term.subs(EPS, 0)) == 0
@@ -76,32 +78,32 @@ def test_fast_loop_exact_slow_model_on_the_fast_manifold(rig):
 def test_epsilon_zero_is_exact():
     """At epsilon = 0 no step drops anything: the law is the exact two-timescale law."""
     d0 = slow_steps(quanser_rig_plant().subs({EPS: 0}))
-    assert d0.fo.neglected == () and d0.tt.neglected == ()
-    assert_same(d0.tt.slow_psib_dd, R.SLOW_PSIB_DD)
+    assert d0.flat_outputs.neglected == () and d0.two_timescale.neglected == ()
+    assert_same(d0.two_timescale.slow_psib_dd, R.SLOW_PSIB_DD)
 
 
 def test_lie_chain_in_the_slow_gain(rig):
-    assert_same([e for _, e in rig.lc.gain], R.GAIN)                          # a_c, a_c', a_c''
+    assert_same([e for _, e in rig.lie_chain.gain], R.GAIN)                          # a_c, a_c', a_c''
     lf, lglf3, u_d = R.lie_chain(GAIN)
-    assert_same(rig.lc.lf, lf)                                                # Eqs. 25, 27, 28
-    assert rig.lc.relative_degree == 4
-    assert_same(rig.lc.lglf[3], lglf3)
-    assert_same(rig.lc.u_d, u_d)                                              # Eq. 29
+    assert_same(rig.lie_chain.lf, lf)                                                # Eqs. 25, 27, 28
+    assert rig.lie_chain.relative_degree == 4
+    assert_same(rig.lie_chain.lglf[3], lglf3)
+    assert_same(rig.lie_chain.u_d, u_d)                                              # Eq. 29
     k3, k4, k5, k6 = sp.symbols("k3:7", real=True)
-    assert_same(rig.cl.dynamics, (H.EB4, H.EB5, H.EB6,                          # Eqs. 36-39
+    assert_same(rig.closed_loop.dynamics, (H.EB4, H.EB5, H.EB6,                          # Eqs. 36-39
                                   -k6 * H.EB6 - k5 * H.EB5 - k4 * H.EB4 - k3 * H.EB3))
-    assert_same(rig.cl.inverse[PHI], -sp.atan((H.EB5 + H.PSIB_C[2]) / GAIN[0]))  # Eq. 48
+    assert_same(rig.closed_loop.inverse[PHI], -sp.atan((H.EB5 + H.PSIB_C[2]) / GAIN[0]))  # Eq. 48
 
 
 def test_controller_closed_form(rig):
-    assert_same(rig.ctl.u(), R.controller_closed_form())                     # Eqs. 55-65
-    assert rig.ctl.p[:3] == quanser_rig_plant().params
+    assert_same(rig.controller.u(), R.controller_closed_form())                     # Eqs. 55-65
+    assert rig.controller.p[:3] == quanser_rig_plant().params
 
 
 @pytest.mark.derivation
 def test_paper_plant_is_untouched():
     d = derived("paper")
-    assert d.fo.neglected == () and d.tt.neglected == () and d.lc.gain == ()
+    assert d.flat_outputs.neglected == () and d.two_timescale.neglected == () and d.lie_chain.gain == ()
 
 
 @pytest.mark.derivation
@@ -122,9 +124,9 @@ def test_step_names_the_failed_assumption():
     # A slow model with a phi' term (what the rig's exact reduced model has at order epsilon):
     # u_d appears one derivative early, and the Lie chain says so.
     d = derived("paper")
-    early = dataclasses.replace(d.tt, slow_psib_dd=d.tt.slow_psib_dd + PHI_D)
+    early = dataclasses.replace(d.two_timescale, slow_psib_dd=d.two_timescale.slow_psib_dd + PHI_D)
     with pytest.raises(ValueError, match=r"Lie chain \(Eqs. 27-29\).*relative degree 3"):
-        derive_lie_chain(d.plant, d.fo, early)
+        derive_lie_chain(d.plant, d.flat_outputs, early)
 
 
 # --- closed loop on the rig, vector field typed by hand ------------------------------------
@@ -138,9 +140,9 @@ def rig_xdot(x, u, eps, om2, j):
 
 @pytest.fixture(scope="module")
 def rig_law(rig):
-    spec = controller_spec(rig.ctl)
+    spec = controller_spec(rig.controller)
     mod = types.ModuleType("rig_law")
-    text = emit_python([spec], algorithms_for([spec]), {}, rig.ctl.divisor_name)["__init__.py"]
+    text = emit_python([spec], algorithms_for([spec]), {}, rig.controller.divisor_name)["__init__.py"]
     exec(compile(text, "rig_law", "exec"), mod.__dict__)
     return mod
 
@@ -199,9 +201,9 @@ def test_comparison_laws_on_the_rig(rig):
 
     plant = quanser_rig_plant()
     with pytest.raises(ValueError, match=r"psib: derivative 2\): relative degree \(2, 4\)"):
-        derive_dynext_law(plant, rig.fo)          # u_d is in the rig's psib'' (neglected term)
-    ia = derive_integral_law(plant, rig.fo, rig.tt, rig.lc)
+        derive_dynext_law(plant, rig.flat_outputs)          # u_d is in the rig's psib'' (neglected term)
+    ia = derive_integral_law(plant, rig.flat_outputs, rig.two_timescale, rig.lie_chain)
     assert_same(ia.fast, L.INTEGRAL_FAST)
     assert_same(ia.slow[1:], L.INTEGRAL_SLOW)
     with pytest.raises(ValueError, match="not affine"):   # gravity ~ cos(theta)
-        derive_offsets(plant, rig.fo, rig.ctl.u(), ia)
+        derive_offsets(plant, rig.flat_outputs, rig.controller.u(), ia)

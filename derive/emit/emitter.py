@@ -26,16 +26,16 @@ def specs_for(d: Derivation):
     """The contract's functions, in header order (the printed law for the paper's plant only),
     then the Jacobians for linearization, the thrust maps and the comparison controllers
     (those that exist for the plant)."""
-    specs = [controller_spec(d.ctl), plant_spec(d.plant), flat_outputs_spec(d.plant, d.fo),
-             normal_form_spec(d.plant, d.nf), baseline_spec(d.plant, d.nf)]
+    specs = [controller_spec(d.controller), plant_spec(d.plant), flat_outputs_spec(d.plant, d.flat_outputs),
+             normal_form_spec(d.plant, d.normal_form), baseline_spec(d.plant, d.normal_form)]
     if d.plant.name == "paper":
-        specs.append(printed_controller_spec(d.ctl))
-    specs += plant_jacobian_specs(d.plant) + [controller_jacobian_spec(d.ctl)]
+        specs.append(printed_controller_spec(d.controller))
+    specs += plant_jacobian_specs(d.plant) + [controller_jacobian_spec(d.controller)]
     specs += [thrusts_spec(), inputs_from_thrusts_spec()]
-    if not isinstance(d.dx, NotDerived):
-        specs += [dynext_controller_spec(d.plant, d.dx), dynext_init_spec(d.plant, d.dx)]
-    if not isinstance(d.ia, NotDerived):
-        specs.append(integral_controller_spec(d.ctl, d.ia))
+    if not isinstance(d.dynext_law, NotDerived):
+        specs += [dynext_controller_spec(d.plant, d.dynext_law), dynext_init_spec(d.plant, d.dynext_law)]
+    if not isinstance(d.integral_law, NotDerived):
+        specs.append(integral_controller_spec(d.controller, d.integral_law))
     return specs
 
 
@@ -48,17 +48,17 @@ def report_text(d: Derivation) -> str:
     """generated/DERIVATION.md."""
     return render_template(
         "DERIVATION.md.j2", plant=d.plant.name, entries=build_report(d),
-        nf_b=latex(d.nf.decoupling), nf_det=latex(d.nf.decoupling.det().simplify()),
-        zd_eigs=", ".join(latex(v) for v in d.zd.eigenvalues), zd_cases=d.zd.classification,
-        de_b0=latex(d.de.decoupling_eps0), de_det=latex(d.de.determinant),
-        de_rel=d.de.relative_degree, de_dim=d.de.dimension,
-        lglf=[latex(v) for v in d.lc.lglf], rel=d.lc.relative_degree,
-        gravity=latex(d.fo.gravity), gain=[(latex(k), latex(v)) for k, v in d.lc.gain],
+        nf_b=latex(d.normal_form.decoupling), nf_det=latex(d.normal_form.decoupling.det().simplify()),
+        zd_eigs=", ".join(latex(v) for v in d.zero_dynamics.eigenvalues), zd_cases=d.zero_dynamics.classification,
+        de_b0=latex(d.eps0_extension.decoupling_eps0), de_det=latex(d.eps0_extension.determinant),
+        de_rel=d.eps0_extension.relative_degree, de_dim=d.eps0_extension.dimension,
+        lglf=[latex(v) for v in d.lie_chain.lglf], rel=d.lie_chain.relative_degree,
+        gravity=latex(d.flat_outputs.gravity), gain=[(latex(k), latex(v)) for k, v in d.lie_chain.gain],
         neglected=[replace(n, leading=latex(n.leading)) for n in d.neglected],
         physical=[(latex(k), latex(v)) for k, v in (INPUTS | DEFINITIONS).items()],
         thrusts=[(latex(k), latex(v)) for k, v in thrusts().items()],
         lab=[(latex(k), f"{v:.6g}", unit_or_unknown(str(k))) for k, v in LAB_HELICOPTER.items()],
-        p_units=[(n, unit_or_unknown(n)) for n in (plain_name(s) for s in d.ctl.p)],
+        p_units=[(n, unit_or_unknown(n)) for n in (plain_name(s) for s in d.controller.p)],
         lab_plant={k: f"{v:.6g}" for k, v in plant_parameters().items()},
         cmp=comparison_context(d))
 
@@ -77,12 +77,12 @@ def emit_all(d: Derivation, prefix: str = DEFAULT_PREFIX, log=None) -> Files:
                  lambda: algorithms_for(specs), log)
     files: Files = {}
     files.update(timed("C double + float (printer)",
-                       lambda: emit_c(specs, algs, prefix, d.ctl.divisor_name), log))
+                       lambda: emit_c(specs, algs, prefix, d.controller.divisor_name), log))
     defaults = plant_parameters()
     files.update(timed("Python NumPy module",
-                       lambda: emit_python(specs, algs, defaults, d.ctl.divisor_name, f"{prefix}.h"), log))
-    p_names = tuple(plain_name(s) for s in d.ctl.p)
+                       lambda: emit_python(specs, algs, defaults, d.controller.divisor_name, f"{prefix}.h"), log))
+    p_names = tuple(plain_name(s) for s in d.controller.p)
     files.update(timed("CasADi serialized functions",
-                       lambda: serialize_casadi(funcs, p_names, d.ctl.divisor_name), log))
+                       lambda: serialize_casadi(funcs, p_names, d.controller.divisor_name), log))
     files["DERIVATION.md"] = timed("derivation report", lambda: report_text(d), log)
     return files
