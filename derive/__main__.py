@@ -18,7 +18,7 @@ import sys
 import time
 from pathlib import Path
 
-from derive.emit.c_backend import DEFAULT_PREFIX, c_configs
+from derive.emit.config import DEFAULT_PREFIX, c_configs
 from derive.emit.emitter import emit_all
 from derive.emit.files import diff_files
 from derive.emit.render import IN_CHECKOUT, ROOT

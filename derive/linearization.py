@@ -1,9 +1,10 @@
 """Jacobians for linearization-based design (LQR, EKF): ``A = df/dx``, ``B = df/du``, ``du/dx``.
 
 Differentiated in SymPy from the derivation's own results: the plant's vector
-field (Eqs. 1-3) directly, the controller (Eqs. 55-65) through its ordered
-steps by the chain rule (forward mode), so the named intermediate quantities
-and their shared subexpressions carry over into the emitted derivative code.
+field (Eqs. 1-3) directly (``Matrix.jacobian``, derive/emit/jacobian_functions.py),
+the controller (Eqs. 55-65) through its ordered steps by the chain rule (forward
+mode, here), so the named intermediate quantities and their shared
+subexpressions carry over into the emitted derivative code.
 
 Layout: matrices are flattened row-major, ``J[i * n + j] = d out_i / d in_j``
 (``n`` = size of the differentiated argument).
@@ -14,15 +15,7 @@ from collections.abc import Sequence
 
 import sympy as sp
 
-from derive.model import Plant
-
 Steps = tuple[tuple[sp.Symbol, sp.Expr], ...]
-
-
-def plant_jacobians(plant: Plant) -> tuple[sp.Matrix, sp.Matrix]:
-    """``(A, B)``: the vector field of Eqs. 1-3 differentiated by ``x`` (6x6) and ``u`` (6x2)."""
-    f = sp.Matrix([plant.f[s] for s in plant.x])
-    return f.jacobian(plant.x), f.jacobian(plant.u)
 
 
 def chain_jacobian(steps: Steps, outputs: Sequence[sp.Symbol],

@@ -180,12 +180,12 @@ def test_changed_plant_emits_working_code():
     controller (p has omega2 after Omega2) equals its own closed-form law."""
     import types
 
-    from derive.emit.emitter import algorithms_for, specs_for
+    from derive.emit.emitter import algorithms_for, emit_constants, specs_for
     from derive.emit.python_backend import emit_python
 
     d = derived("roll_stiffness")
     specs = specs_for(d)
-    text = emit_python(specs, algorithms_for(specs), {})["__init__.py"]
+    text = emit_python(specs, algorithms_for(specs), emit_constants(), {})["__init__.py"]
     mod = types.ModuleType("variant")
     exec(compile(text, "variant", "exec"), mod.__dict__)
     ctl = d.controller

@@ -75,14 +75,14 @@ def test_roll_stiffness_plant_emits_working_comparison_laws():
 
     import numpy as np
 
-    from derive.emit.emitter import algorithms_for, specs_for
+    from derive.emit.emitter import algorithms_for, emit_constants, specs_for
     from derive.emit.python_backend import emit_python
     from derive.symbols import EPS, OMEGA2, OMEGA2_ROLL, PHI, PHI_D, PSI, PSI_D, THETA, THETA_D
 
     d = derived("roll_stiffness")
     specs = specs_for(d)
     mod = types.ModuleType("variant")
-    exec(compile(emit_python(specs, algorithms_for(specs), {})["__init__.py"], "variant",
+    exec(compile(emit_python(specs, algorithms_for(specs), emit_constants(), {})["__init__.py"], "variant",
                  "exec"), mod.__dict__)
     psib, thb = L.dynext_chains(True)
     args = [PSI, PSI_D, THETA, THETA_D, PHI, PHI_D, L.XI1, L.XI2, L.W, L.UD, EPS, OMEGA2, OMEGA2_ROLL]

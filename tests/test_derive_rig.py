@@ -20,7 +20,7 @@ import hand_entries_rig as R
 from derive.closed_loop import derive_closed_loop
 from derive.controller import assemble_controller
 from derive.emit.functions import controller_spec
-from derive.emit.emitter import algorithms_for
+from derive.emit.emitter import algorithms_for, emit_constants
 from derive.emit.python_backend import emit_python
 from derive.flat_outputs import derive_flat_outputs
 from derive.lie_chain import GAIN, derive_lie_chain
@@ -142,7 +142,8 @@ def rig_xdot(x, u, eps, om2, j):
 def rig_law(rig):
     spec = controller_spec(rig.controller)
     mod = types.ModuleType("rig_law")
-    text = emit_python([spec], algorithms_for([spec]), {}, rig.controller.divisor_name)["__init__.py"]
+    text = emit_python([spec], algorithms_for([spec]),
+                       emit_constants(rig.controller.divisor_name), {})["__init__.py"]
     exec(compile(text, "rig_law", "exec"), mod.__dict__)
     return mod
 

@@ -9,14 +9,12 @@ from dataclasses import replace
 
 import sympy as sp
 
-from derive.controller import REF, Controller
+from derive.controller import REF
 from derive.dynamic_extension_law import A_GAINS, B_GAINS, E_PSI, E_TH, V_PSI, V_TH, W, XI1, XI2, DynExtLaw
-from derive.emit.functions import (GAIN_MAX, STATUS, UBAR_MIN, FunctionSpec, controller_spec,
-                                   range_rule)
+from derive.emit.functions import GAIN_MAX, STATUS, UBAR_MIN, FunctionSpec, Symbols, range_rule
 from derive.emit.translate import CopySign
 from derive.integral_action import EB0, KI_PSI, KI_TH, Z_PSI, Z_TH, IntegralLaw
 from derive.lie_chain import S_VAR
-from derive.model import Plant
 from derive.symbols import U_D, U_S, V1, V2
 
 #: The decoupling determinant with |det| raised to UBAR_MIN (the law divides by it).
@@ -49,15 +47,15 @@ def _gain_flags(gains: tuple[sp.Symbol, ...]) -> tuple[tuple[int, sp.Basic], ...
     return tuple((STATUS["E_PARAM"], c) for g in gains for c in (sp.Le(g, 0), sp.Lt(GAIN_MAX, g)))
 
 
-def dynext_params(plant: Plant) -> tuple[sp.Symbol, ...]:
+def dynext_params(plant_params: Symbols) -> Symbols:
     """``p`` of the dynamic extension: the plant's parameters, then ``a0..a3, b0..b3``."""
-    return plant.params + A_GAINS + B_GAINS
+    return plant_params + A_GAINS + B_GAINS
 
 
-def dynext_controller_spec(plant: Plant, dx: DynExtLaw) -> FunctionSpec:
-    """The dynamic-extension law: ``(u, xi_dot)`` from ``(x, xi, ref, p)``."""
+def dynext_controller_spec(x: Symbols, p: Symbols, dx: DynExtLaw) -> FunctionSpec:
+    """The dynamic-extension law: ``(u, xi_dot)`` from ``(x, xi, ref, p)``, ``p`` from
+    :func:`dynext_params`."""
     det = dx.determinant
-    p = dynext_params(plant)
     steps = ((D_SAFE, sp.Piecewise((CopySign(UBAR_MIN, det), sp.Abs(det) < UBAR_MIN), (det, True))),
              *zip(E_PSI, dx.errors[0]), *zip(E_TH, dx.errors[1]),
              (V_PSI, dx.v[0]), (V_TH, dx.v[1]),
@@ -69,7 +67,7 @@ def dynext_controller_spec(plant: Plant, dx: DynExtLaw) -> FunctionSpec:
     return FunctionSpec(
         "dynext_controller",
         "Dynamic extension of the flat outputs (Remark 1): u and xi_dot, xi = (ubar_s, ubar_s')",
-        (("x", plant.x), ("xi", (XI1, XI2)), ("ref", REF), ("p", p)), ("u", ("u_s", "u_d")),
+        (("x", x), ("xi", (XI1, XI2)), ("ref", REF), ("p", p)), ("u", ("u_s", "u_d")),
         steps, (U_S, U_D, XI2, W),
         ((STATUS["E_UBAR_S"], sp.Abs(det) < UBAR_MIN), *_gain_flags(A_GAINS + B_GAINS)),
         f"p[{p.index(A_GAINS[0])}..{p.index(B_GAINS[-1])}] (a0..a3, b0..b3) must be in "
@@ -77,20 +75,21 @@ def dynext_controller_spec(plant: Plant, dx: DynExtLaw) -> FunctionSpec:
         notes=notes)
 
 
-def dynext_init_spec(plant: Plant, dx: DynExtLaw) -> FunctionSpec:
+def dynext_init_spec(x: Symbols, p: Symbols, dx: DynExtLaw) -> FunctionSpec:
     """A consistent starting ``xi``: the least-squares match of the commanded psib'', thb'' (and ''')."""
     det0 = dx.determinant.subs(XI1, dx.init[0])
     return FunctionSpec(
         "dynext_init",
         "Starting controller state xi of dynext_controller (least-squares match of ref's 2nd, 3rd derivatives)",
-        (("x", plant.x), ("ref", REF), ("p", dynext_params(plant))), ("xi", ("ubar_s", "ubar_s_dot")),
+        (("x", x), ("ref", REF), ("p", p)), ("xi", ("ubar_s", "ubar_s_dot")),
         (), dx.init, ((STATUS["E_UBAR_S"], sp.Abs(det0) < UBAR_MIN),))
 
 
-def integral_controller_spec(ctl: Controller, ia: IntegralLaw) -> FunctionSpec:
-    """Eqs. 55-65 with integrators on the flat-output errors: ``(u, z_dot)`` from ``(x, z, ref, p)``."""
-    base = controller_spec(ctl)
-    p = ctl.p + (KI_PSI, KI_TH)
+def integral_controller_spec(base: FunctionSpec, ia: IntegralLaw) -> FunctionSpec:
+    """Eqs. 55-65 (``base``, derive.emit.functions.controller_spec) with integrators on the
+    flat-output errors: ``(u, z_dot)`` from ``(x, z, ref, p)``."""
+    args = dict(base.inputs)
+    p = args["p"] + (KI_PSI, KI_TH)
     swap = {V1: ia.v1, V2: ia.v2}
     steps = tuple(s for sym, e in base.steps
                   for s in (((EB0, ia.ebar0),) if sym == V1 else ()) + ((sym, swap.get(sym, e)),))
@@ -100,8 +99,8 @@ def integral_controller_spec(ctl: Controller, ia: IntegralLaw) -> FunctionSpec:
     return replace(base, name="integral_controller",
                    summary="Two-timescale law (Eqs. 55-65) with integral action: u and z_dot, "
                            "z = integrals of the flat-output errors",
-                   inputs=(("x", ctl.x), ("z", (Z_PSI, Z_TH)), ("ref", ctl.ref), ("p", p)),
-                   steps=steps, result=ctl.outputs + ia.z_dot,
+                   inputs=(("x", args["x"]), ("z", (Z_PSI, Z_TH)), ("ref", args["ref"]), ("p", p)),
+                   steps=steps, result=base.result + ia.z_dot,
                    flags=base.flags + _gain_flags((KI_PSI, KI_TH)),
                    param_rule=f"{range_rule(p)}, and ki_psi, ki_th in (0, {GAIN_MAX:g}]",
                    extra_outputs=(("z_dot", ("psib_err", "thb_err")),), notes=notes)

@@ -4,17 +4,21 @@ from __future__ import annotations
 from dataclasses import replace
 
 from derive.emit.algorithm import walk
-from derive.emit.c_backend import DEFAULT_PREFIX, emit_c
-from derive.emit.comparison_specs import (dynext_controller_spec, dynext_init_spec,
+from derive.emit.c_backend import emit_c
+from derive.emit.comparison_specs import (dynext_controller_spec, dynext_init_spec, dynext_params,
                                           integral_controller_spec)
+from derive.emit.config import DEFAULT_PREFIX, EmitConstants
 from derive.emit.files import Files
+from derive.emit.functions import (A_MIN, COS_PHI_MIN, PARAM_LIMITS, STATUS, UBAR_MIN, FunctionSpec,
+                                   baseline_spec, controller_spec, flat_outputs_spec,
+                                   normal_form_spec, plant_spec, printed_controller_spec,
+                                   status_doc)
 from derive.emit.jacobian_functions import controller_jacobian_spec, plant_jacobian_specs
-from derive.emit.thrust_functions import inputs_from_thrusts_spec, thrusts_spec
-from derive.emit.functions import (baseline_spec, controller_spec, flat_outputs_spec,
-                                   normal_form_spec, plant_spec, printed_controller_spec)
 from derive.emit.python_backend import emit_python, serialize_casadi
 from derive.emit.render import render_template
-from derive.physical import DEFINITIONS, INPUTS, LAB_HELICOPTER, plant_parameters, thrusts
+from derive.emit.thrust_functions import inputs_from_thrusts_spec, thrusts_spec
+from derive.physical import (DEFINITIONS, INPUTS, LAB_HELICOPTER, lab_physical, plant_parameters,
+                             thrusts)
 from derive.pipeline import Derivation, NotDerived, timed
 from derive.report import build_report
 from derive.report_comparison import comparison_context
@@ -22,20 +26,36 @@ from derive.symbols import latex, plain_name
 from derive.units import unit_or_unknown
 
 
-def specs_for(d: Derivation):
+def emit_constants(divisor: str = "thb_c'' + Omega2") -> EmitConstants:
+    """The contract's constants for every backend (derive.emit.functions, derive.physical);
+    ``divisor`` names the plant's guarded divisor of Eq. 58."""
+    return EmitConstants(status=STATUS, status_doc=status_doc(divisor), cos_phi_min=COS_PHI_MIN,
+                         a_min=A_MIN, ubar_min=UBAR_MIN, param_limits=PARAM_LIMITS,
+                         lab_physical=lab_physical(), divisor=divisor)
+
+
+def specs_for(d: Derivation) -> list[FunctionSpec]:
     """The contract's functions, in header order (the printed law for the paper's plant only),
     then the Jacobians for linearization, the thrust maps and the comparison controllers
-    (those that exist for the plant)."""
-    specs = [controller_spec(d.controller), plant_spec(d.plant), flat_outputs_spec(d.plant, d.flat_outputs),
-             normal_form_spec(d.plant, d.normal_form), baseline_spec(d.plant, d.normal_form)]
-    if d.plant.name == "paper":
-        specs.append(printed_controller_spec(d.controller))
-    specs += plant_jacobian_specs(d.plant) + [controller_jacobian_spec(d.controller)]
+    (those that exist for the plant).
+
+    Each result of ``d`` is read here, once, and each builder gets what it needs; the
+    controller's and the plant's functions are built once and the others derived from them.
+    """
+    plant, ctl = d.plant, d.controller
+    x, p = plant.x, ctl.p                   # the state and the parameter symbols
+    control, field = controller_spec(ctl), plant_spec(plant, p)
+    specs = [control, field, flat_outputs_spec(x, p, d.flat_outputs),
+             normal_form_spec(x, p, d.normal_form), baseline_spec(x, p, d.normal_form)]
+    if plant.name == "paper":
+        specs.append(printed_controller_spec(ctl))
+    specs += plant_jacobian_specs(field) + [controller_jacobian_spec(control)]
     specs += [thrusts_spec(), inputs_from_thrusts_spec()]
     if not isinstance(d.dynext_law, NotDerived):
-        specs += [dynext_controller_spec(d.plant, d.dynext_law), dynext_init_spec(d.plant, d.dynext_law)]
+        p_dx = dynext_params(plant.params)
+        specs += [dynext_controller_spec(x, p_dx, d.dynext_law), dynext_init_spec(x, p_dx, d.dynext_law)]
     if not isinstance(d.integral_law, NotDerived):
-        specs.append(integral_controller_spec(d.controller, d.integral_law))
+        specs.append(integral_controller_spec(control, d.integral_law))
     return specs
 
 
@@ -44,21 +64,23 @@ def algorithms_for(specs) -> list:
     return [walk(s.kernel(), s.status_bits) for s in specs]
 
 
-def report_text(d: Derivation) -> str:
-    """generated/DERIVATION.md."""
+def report_text(d: Derivation, p_names: tuple[str, ...]) -> str:
+    """generated/DERIVATION.md: every result of ``d`` (the report is the derivation's)."""
+    nf, de, lc = d.normal_form, d.eps0_extension, d.lie_chain
     return render_template(
         "DERIVATION.md.j2", plant=d.plant.name, entries=build_report(d),
-        nf_b=latex(d.normal_form.decoupling), nf_det=latex(d.normal_form.decoupling.det().simplify()),
-        zd_eigs=", ".join(latex(v) for v in d.zero_dynamics.eigenvalues), zd_cases=d.zero_dynamics.classification,
-        de_b0=latex(d.eps0_extension.decoupling_eps0), de_det=latex(d.eps0_extension.determinant),
-        de_rel=d.eps0_extension.relative_degree, de_dim=d.eps0_extension.dimension,
-        lglf=[latex(v) for v in d.lie_chain.lglf], rel=d.lie_chain.relative_degree,
-        gravity=latex(d.flat_outputs.gravity), gain=[(latex(k), latex(v)) for k, v in d.lie_chain.gain],
+        nf_b=latex(nf.decoupling), nf_det=latex(nf.decoupling.det().simplify()),
+        zd_eigs=", ".join(latex(v) for v in d.zero_dynamics.eigenvalues),
+        zd_cases=d.zero_dynamics.classification,
+        de_b0=latex(de.decoupling_eps0), de_det=latex(de.determinant),
+        de_rel=de.relative_degree, de_dim=de.dimension,
+        lglf=[latex(v) for v in lc.lglf], rel=lc.relative_degree,
+        gravity=latex(d.flat_outputs.gravity), gain=[(latex(k), latex(v)) for k, v in lc.gain],
         neglected=[replace(n, leading=latex(n.leading)) for n in d.neglected],
         physical=[(latex(k), latex(v)) for k, v in (INPUTS | DEFINITIONS).items()],
         thrusts=[(latex(k), latex(v)) for k, v in thrusts().items()],
         lab=[(latex(k), f"{v:.6g}", unit_or_unknown(str(k))) for k, v in LAB_HELICOPTER.items()],
-        p_units=[(n, unit_or_unknown(n)) for n in (plain_name(s) for s in d.controller.p)],
+        p_units=[(n, unit_or_unknown(n)) for n in p_names],
         lab_plant={k: f"{v:.6g}" for k, v in plant_parameters().items()},
         cmp=comparison_context(d))
 
@@ -71,18 +93,19 @@ def emit_all(d: Derivation, prefix: str = DEFAULT_PREFIX, log=None) -> Files:
         prefix: Prefix of every C symbol, macro, include guard and header name.
         log: Receives one line per timed step.
     """
+    ctl = d.controller
     specs = specs_for(d)
+    constants = emit_constants(ctl.divisor_name)
+    p_names = tuple(plain_name(s) for s in ctl.p)
     funcs = timed("CasADi SX functions (one translator)", lambda: [s.to_casadi() for s in specs], log)
     algs = timed("SX algorithms walked for the printers",
                  lambda: algorithms_for(specs), log)
     files: Files = {}
     files.update(timed("C double + float (printer)",
-                       lambda: emit_c(specs, algs, prefix, d.controller.divisor_name), log))
-    defaults = plant_parameters()
-    files.update(timed("Python NumPy module",
-                       lambda: emit_python(specs, algs, defaults, d.controller.divisor_name, f"{prefix}.h"), log))
-    p_names = tuple(plain_name(s) for s in d.controller.p)
+                       lambda: emit_c(specs, algs, constants, prefix), log))
+    files.update(timed("Python NumPy module", lambda: emit_python(
+        specs, algs, constants, plant_parameters(), f"{prefix}.h"), log))
     files.update(timed("CasADi serialized functions",
-                       lambda: serialize_casadi(funcs, p_names, d.controller.divisor_name), log))
-    files["DERIVATION.md"] = timed("derivation report", lambda: report_text(d), log)
+                       lambda: serialize_casadi(funcs, p_names, constants.divisor), log))
+    files["DERIVATION.md"] = timed("derivation report", lambda: report_text(d, p_names), log)
     return files

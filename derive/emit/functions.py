@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 import casadi as ca
 import sympy as sp
 
-from derive.controller import A_SAFE, C_SAFE, Controller, parameters
+from derive.controller import A_SAFE, C_SAFE, Controller
 from derive.emit.translate import CopySign, to_casadi
 from derive.model import Plant
 from derive.normal_form import NormalForm
@@ -61,6 +61,7 @@ EPS1_MIN, EPS1_MAX = 1e-4, 1e4
 GAIN_MAX = 1e12
 PARAM_LIMITS = {"EPS1_MIN": EPS1_MIN, "EPS1_MAX": EPS1_MAX, "GAIN_MAX": GAIN_MAX}
 CMD = PSI_C[:3] + THETA_C[:3]       # original-output command (psi_c, psi_c', psi_c'', theta_c, ...)
+Symbols = tuple[sp.Symbol, ...]
 
 
 @dataclass(frozen=True)
@@ -201,39 +202,35 @@ def printed_controller_spec(ctl: Controller) -> FunctionSpec:
                            "reference only, does not linearize)")
 
 
-def plant_spec(plant: Plant) -> FunctionSpec:
-    """Eqs. 1-3 as ``x' = f(x, u)``."""
+def plant_spec(plant: Plant, p: Symbols) -> FunctionSpec:
+    """Eqs. 1-3 as ``x' = f(x, u)``; ``p`` is the controller's parameter vector."""
     f = plant.f
     return FunctionSpec("plant", "Plant vector field x' = f(x, u) of Eqs. 1-3",
-                        (("x", plant.x), ("u", plant.u), ("p", parameters(plant))),
+                        (("x", plant.x), ("u", plant.u), ("p", p)),
                         ("xdot", tuple(f"d_{s}" for s in plant.x)), (), tuple(f[s] for s in plant.x))
 
 
-def flat_outputs_spec(plant: Plant, fo: FlatOutputs) -> FunctionSpec:
-    """Eqs. 11-12 and their time derivatives."""
+def flat_outputs_spec(x: Symbols, p: Symbols, fo: FlatOutputs) -> FunctionSpec:
+    """Eqs. 11-12 and their time derivatives, of the state ``x`` and parameters ``p``."""
     return FunctionSpec("flat_outputs", "Flat outputs (psib, psib', thb, thb') of Eqs. 11-12",
-                        (("x", plant.x), ("p", parameters(plant))),
-                        ("y", ("psib", "psib_dot", "thb", "thb_dot")),
+                        (("x", x), ("p", p)), ("y", ("psib", "psib_dot", "thb", "thb_dot")),
                         (), (fo.psib, fo.psib_d, fo.thb, fo.thb_d))
 
 
-def normal_form_spec(plant: Plant, nf: NormalForm) -> FunctionSpec:
+def normal_form_spec(x: Symbols, p: Symbols, nf: NormalForm) -> FunctionSpec:
     """Eq. 4, defined for epsilon != 0."""
     return FunctionSpec("normal_form", "Normal-form coordinates (e1..e4, eta1, eta2) of Eq. 4",
-                        (("x", plant.x), ("cmd", CMD), ("p", parameters(plant))),
+                        (("x", x), ("cmd", CMD), ("p", p)),
                         ("z", ("e1", "e2", "e3", "e4", "eta1", "eta2")), (), nf.coords,
-                        ((STATUS["E_PARAM"], sp.Eq(EPS, 0)),),
-                        f"{_entry(parameters(plant), EPS)} must be nonzero")
+                        ((STATUS["E_PARAM"], sp.Eq(EPS, 0)),), f"{_entry(p, EPS)} must be nonzero")
 
 
-def baseline_spec(plant: Plant, nf: NormalForm) -> FunctionSpec:
+def baseline_spec(x: Symbols, p: Symbols, nf: NormalForm) -> FunctionSpec:
     """Eq. 5 with PD outer loops (the nonminimum-phase baseline, unstable roll for eps > 0)."""
     k1, k2 = K[0], K[1]
     e = nf.coords
     pd = ((V1, -k1 / EPS1**2 * e[0] - k2 / EPS1 * e[1]), (V2, -k1 / EPS1**2 * e[2] - k2 / EPS1 * e[3]))
     return FunctionSpec("baseline", "Exact input-output linearization of (psi, theta), Eq. 5",
-                        (("x", plant.x), ("cmd", CMD), ("p", parameters(plant))),
-                        ("u", ("u_s", "u_d")),
-                        pd, nf.u_of_v,
+                        (("x", x), ("cmd", CMD), ("p", p)), ("u", ("u_s", "u_d")), pd, nf.u_of_v,
                         ((STATUS["E_PARAM"], sp.Eq(EPS, 0)), *parameter_range_flags(K[:2])),
-                        f"{_entry(parameters(plant), EPS)} must be nonzero, " + range_rule(parameters(plant), K[:2]))
+                        f"{_entry(p, EPS)} must be nonzero, " + range_rule(p, K[:2]))

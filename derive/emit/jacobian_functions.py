@@ -7,10 +7,10 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from derive.controller import Controller
-from derive.emit.functions import FunctionSpec, controller_spec, plant_spec
-from derive.linearization import chain_jacobian, plant_jacobians
-from derive.model import Plant
+import sympy as sp
+
+from derive.emit.functions import FunctionSpec
+from derive.linearization import chain_jacobian
 
 
 def _layout(out: str, arg: str) -> str:
@@ -21,11 +21,13 @@ def _entries(name: str, rows: int, cols: int) -> tuple[str, ...]:
     return tuple(f"{name}[{i},{j}]" for i in range(rows) for j in range(cols))
 
 
-def plant_jacobian_specs(plant: Plant) -> list[FunctionSpec]:
-    """``A = d xdot / d x`` (6x6) and ``B = d xdot / d u`` (6x2) of Eqs. 1-3, same arguments as the plant."""
-    base = plant_spec(plant)
-    a, b = plant_jacobians(plant)
-    n, m = len(plant.x), len(plant.u)
+def plant_jacobian_specs(base: FunctionSpec) -> list[FunctionSpec]:
+    """``A = d xdot / d x`` (6x6) and ``B = d xdot / d u`` (6x2) of Eqs. 1-3, same arguments as
+    the plant: its vector field ``base`` (derive.emit.functions.plant_spec) differentiated."""
+    args = dict(base.inputs)
+    f = sp.Matrix(base.result)
+    a, b = f.jacobian(args["x"]), f.jacobian(args["u"])
+    n, m = len(args["x"]), len(args["u"])
     return [
         replace(base, name="plant_jacobian_x", output=("A", _entries("A", n, n)),
                 summary="State Jacobian A = d xdot / d x of the plant Eqs. 1-3 (linearization)",
@@ -36,8 +38,9 @@ def plant_jacobian_specs(plant: Plant) -> list[FunctionSpec]:
     ]
 
 
-def controller_jacobian_spec(ctl: Controller) -> FunctionSpec:
-    """``du/dx`` (2x6) of the guarded law of Eqs. 55-65, by the chain rule through its steps.
+def controller_jacobian_spec(base: FunctionSpec) -> FunctionSpec:
+    """``du/dx`` (2x6) of the guarded law of Eqs. 55-65 (``base``, derive.emit.functions.
+    controller_spec), by the chain rule through its steps.
 
     The guard's effect: where ``|cos phi| < COS_PHI_MIN`` the law uses the constant
     ``+-COS_PHI_MIN`` instead of ``cos phi`` in Eqs. 56, 58-65, so those terms contribute
@@ -46,8 +49,7 @@ def controller_jacobian_spec(ctl: Controller) -> FunctionSpec:
     this is its one-sided derivative from the unguarded side). ``thb_c'' + Omega2`` does
     not depend on ``x``: its clamp changes values, not which terms are differentiated.
     """
-    base = controller_spec(ctl)
-    steps, jac = chain_jacobian(base.steps, ctl.outputs, ctl.x)
+    steps, jac = chain_jacobian(base.steps, base.result, dict(base.inputs)["x"])
     rows, cols = jac.shape
     return replace(base, name="controller_jacobian_x", steps=steps, result=tuple(jac),
                    summary="State Jacobian du/dx of the tracking law of Eqs. 55-65 "

@@ -12,10 +12,10 @@ from pathlib import Path
 import casadi as ca
 
 from derive.emit.algorithm import Algorithm
-from derive.emit.functions import A_MIN, COS_PHI_MIN, PARAM_LIMITS, STATUS, UBAR_MIN, FunctionSpec
+from derive.emit.config import EmitConstants
+from derive.emit.functions import FunctionSpec
 from derive.emit.printers import numpy_printer, python_scalar_printer, render
 from derive.emit.render import render_template
-from derive.physical import lab_physical
 from derive.units import unit_or_unknown
 
 
@@ -31,28 +31,24 @@ def _kernels(spec: FunctionSpec, alg: Algorithm) -> dict:
                                  for i in range(len(names))]}
 
 
-def emit_python(specs: list[FunctionSpec], algorithms: list[Algorithm],
-                defaults: dict[str, float], divisor: str = "thb_c'' + Omega2",
-                header: str = "heli3dof.h") -> dict[str, str]:
+def emit_python(specs: list[FunctionSpec], algorithms: list[Algorithm], constants: EmitConstants,
+                defaults: dict[str, float], header: str = "heli3dof.h") -> dict[str, str]:
     """``generated/__init__.py``: validated API over the rendered kernels.
 
     Args:
         specs: The emitted functions.
         algorithms: Their walked algorithms (derive.emit.algorithm.walk), same order.
+        constants: The contract's constants (status bits, guards, limits, lab values).
         defaults: Plant parameters of the documented lab helicopter (derive.physical).
-        divisor: The guarded divisor of Eq. 58, in words (documentation).
         header: Name of the double-precision C header emitted beside it.
     """
     fns = [{**spec.describe(), **_kernels(spec, alg)} for spec, alg in zip(specs, algorithms)]
     p_arg = next(a for a in fns[0]["inputs"] if a["name"] == "p")
-    text = render_template("python_module.py.j2", functions=fns, status=STATUS, header=header,
+    text = render_template("python_module.py.j2", functions=fns, header=header,
                            p_names=p_arg["entries"], p_labels=p_arg["labels"],
                            p_units={n: unit_or_unknown(n) for n in p_arg["entries"]},
-                           cos_phi_min=repr(COS_PHI_MIN), a_min=repr(A_MIN), divisor=divisor,
-                           ubar_min=repr(UBAR_MIN),
-                           limits={k: repr(v) for k, v in PARAM_LIMITS.items()},
-                           defaults={k: repr(v) for k, v in sorted(defaults.items())},
-                           lab_physical=[repr(v) for v in lab_physical()])
+                           divisor=constants.divisor, **constants.printed(repr),
+                           defaults={k: repr(v) for k, v in sorted(defaults.items())})
     return {"__init__.py": text}
 
 
