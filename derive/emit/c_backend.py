@@ -10,7 +10,7 @@ from dataclasses import replace
 
 from derive.emit.algorithm import Algorithm, walk
 from derive.emit.config import DEFAULT_PREFIX, CConfig, EmitConstants, c_configs
-from derive.emit.functions import FunctionSpec
+from derive.emit.spec import FunctionSpec
 from derive.emit.param_ranges import ParamRange, c_range_checks, split_ranges
 from derive.emit.printers import c_printer, flags, name, render
 from derive.emit.render import render_template

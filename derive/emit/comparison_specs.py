@@ -11,7 +11,9 @@ import sympy as sp
 
 from derive.controller import REF
 from derive.dynamic_extension_law import A_GAINS, B_GAINS, E_PSI, E_TH, V_PSI, V_TH, W, XI1, XI2, DynExtLaw
-from derive.emit.functions import GAIN_MAX, STATUS, UBAR_MIN, FunctionSpec, Symbols, range_rule
+from derive.emit.contract import GAIN_MAX, STATUS, UBAR_MIN
+from derive.emit.functions import range_rule
+from derive.emit.spec import FunctionSpec, Symbols
 from derive.emit.translate import CopySign
 from derive.integral_action import EB0, KI_PSI, KI_TH, Z_PSI, Z_TH, IntegralLaw
 from derive.lie_chain import S_VAR

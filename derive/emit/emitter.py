@@ -9,13 +9,13 @@ from derive.emit.comparison_specs import (dynext_controller_spec, dynext_init_sp
                                           integral_controller_spec)
 from derive.emit.config import DEFAULT_PREFIX, EmitConstants
 from derive.emit.files import Files
-from derive.emit.functions import (A_MIN, COS_PHI_MIN, PARAM_LIMITS, STATUS, UBAR_MIN, FunctionSpec,
-                                   baseline_spec, controller_spec, flat_outputs_spec,
-                                   normal_form_spec, plant_spec, printed_controller_spec,
-                                   status_doc)
+from derive.emit.contract import A_MIN, COS_PHI_MIN, PARAM_LIMITS, STATUS, UBAR_MIN, status_doc
+from derive.emit.functions import (baseline_spec, controller_spec, flat_outputs_spec,
+                                   normal_form_spec, plant_spec, printed_controller_spec)
 from derive.emit.jacobian_functions import controller_jacobian_spec, plant_jacobian_specs
 from derive.emit.python_backend import emit_python, serialize_casadi
 from derive.emit.render import render_template
+from derive.emit.spec import FunctionSpec
 from derive.emit.thrust_functions import inputs_from_thrusts_spec, thrusts_spec
 from derive.physical import (DEFINITIONS, INPUTS, LAB_HELICOPTER, lab_physical, plant_parameters,
                              thrusts)
@@ -27,7 +27,7 @@ from derive.units import unit_or_unknown
 
 
 def emit_constants(divisor: str = "thb_c'' + Omega2") -> EmitConstants:
-    """The contract's constants for every backend (derive.emit.functions, derive.physical);
+    """The contract's constants for every backend (derive.emit.contract, derive.physical);
     ``divisor`` names the plant's guarded divisor of Eq. 58."""
     return EmitConstants(status=STATUS, status_doc=status_doc(divisor), cos_phi_min=COS_PHI_MIN,
                          a_min=A_MIN, ubar_min=UBAR_MIN, param_limits=PARAM_LIMITS,

@@ -9,7 +9,7 @@ from dataclasses import replace
 
 import sympy as sp
 
-from derive.emit.functions import FunctionSpec
+from derive.emit.spec import FunctionSpec
 from derive.linearization import chain_jacobian
 
 

@@ -27,7 +27,8 @@ from dataclasses import dataclass, replace
 
 import sympy as sp
 
-from derive.emit.functions import STATUS, FunctionSpec
+from derive.emit.contract import STATUS
+from derive.emit.spec import FunctionSpec
 
 _FORMATS = {"double": ("<d", "<Q", 64, "UINT64_C"), "float": ("<f", "<I", 32, "UINT32_C")}
 

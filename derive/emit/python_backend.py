@@ -13,9 +13,9 @@ import casadi as ca
 
 from derive.emit.algorithm import Algorithm
 from derive.emit.config import EmitConstants
-from derive.emit.functions import FunctionSpec
 from derive.emit.printers import numpy_printer, python_scalar_printer, render
 from derive.emit.render import render_template
+from derive.emit.spec import FunctionSpec
 from derive.units import unit_or_unknown
 
 

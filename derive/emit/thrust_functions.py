@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import sympy as sp
 
-from derive.emit.functions import STATUS, FunctionSpec
+from derive.emit.contract import STATUS
+from derive.emit.spec import FunctionSpec
 from derive.physical import F1, F2, INPUTS, PHYSICAL, PHYSICAL_NAMES, thrusts
 from derive.symbols import U_D, U_S
 
