@@ -54,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="regenerate in memory; fail with a unified diff if the output is stale")
     ap.add_argument("--plant", choices=sorted(PLANTS), default="paper",
                     help="plant to derive (default: the paper's Eqs. 1-3, the contract's model)")
-    ap.add_argument("--out", type=Path, default=None,
+    ap.add_argument("--out", type=Path, default=None, metavar="DIR",
                     help="output folder (default generated/ in a source checkout; use another "
                          "one for a non-default plant or prefix). A manifest, "
                          f"DIR/{MANIFEST}, lists what was written; a later run deletes only "
@@ -62,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--force", action="store_true",
                     help="write into a non-empty folder that has no manifest (overwriting "
                          "files of the emitted names); nothing it did not write is deleted")
-    ap.add_argument("--prefix", default=DEFAULT_PREFIX,
+    ap.add_argument("--prefix", default=DEFAULT_PREFIX, metavar="PFX",
                     help="prefix of every C symbol, status macro, include guard and header "
                          f"(PFX.h, PFX_f32.h, PFX_controller, PFX_E_NONFINITE; default {DEFAULT_PREFIX})")
     args = ap.parse_args(argv)
