@@ -13,6 +13,10 @@ A folder that is not empty and has no manifest of the tool is refused (the calle
 still deletes nothing it did not write. A path that is an existing regular file is
 refused always.
 
+Where several tools write into one folder (the studies into docs/ and docs/figures/,
+beside hand-written pages), each keeps its own manifest, ``.heli3dof-manifest-TOOL``
+(``shared=True``): a tool then reads and deletes only what its own manifest lists.
+
 generated/ (the checkout's default output of ``python -m derive``) is not special: it
 carries its manifest, committed with it, and the drift check compares the manifest too
 (the emitted files stay byte-identical; the manifest is the one file more).
@@ -42,9 +46,14 @@ def manifest_text(tool: str, paths: Iterable[str]) -> str:
     return "\n".join([_HEADER.format(tool=tool), *sorted(set(paths))]) + "\n"
 
 
-def read_manifest(folder: Path) -> tuple[str, list[str]] | None:
+def manifest_name(tool: str, shared: bool = False) -> str:
+    """The manifest's file name: :data:`MANIFEST`, or ``MANIFEST-tool`` in a shared folder."""
+    return f"{MANIFEST}-{tool}" if shared else MANIFEST
+
+
+def read_manifest(folder: Path, name: str = MANIFEST) -> tuple[str, list[str]] | None:
     """``(tool, paths)`` of ``folder``'s manifest, or None where it has none (or not one of ours)."""
-    path = Path(folder) / MANIFEST
+    path = Path(folder) / name
     if not path.is_file():
         return None
     lines = path.read_text(encoding="utf-8").splitlines()
@@ -57,7 +66,8 @@ def read_manifest(folder: Path) -> tuple[str, list[str]] | None:
 def _is_safe(rel: str) -> bool:
     """A relative path inside the folder (a hand-edited manifest never reaches outside it)."""
     p = PurePosixPath(rel)
-    return bool(rel) and not p.is_absolute() and ".." not in p.parts and rel != MANIFEST
+    return (bool(rel) and not p.is_absolute() and ".." not in p.parts
+            and not p.name.startswith(MANIFEST))
 
 
 class OutputDir:
@@ -71,10 +81,14 @@ class OutputDir:
         path: The folder (created with its parents where missing).
         force: Write into a non-empty folder without this tool's manifest.
         tool: The tool's name, on the manifest's first line (``derive``, ``sweep``, ...).
+        shared: The folder is shared with other tools and hand-written files (docs/):
+            the manifest is ``.heli3dof-manifest-TOOL``.
     """
 
-    def __init__(self, path: Path | str, force: bool = False, tool: str = "derive") -> None:
+    def __init__(self, path: Path | str, force: bool = False, tool: str = "derive",
+                 shared: bool = False) -> None:
         self.path, self.force, self.tool = Path(path), force, tool
+        self.manifest = manifest_name(tool, shared)
         self.previous: set[str] = set()
         self.written: set[str] = set()
 
@@ -86,11 +100,12 @@ class OutputDir:
                 manifest (and ``force`` is not given).
         """
         self.check_not_a_file()
-        manifest = read_manifest(self.path) if self.path.is_dir() else None
+        manifest = read_manifest(self.path, self.manifest) if self.path.is_dir() else None
         if manifest and manifest[0] == self.tool:
             self.previous = set(manifest[1])
         elif not self.force and self._content():
-            owner = f"written by {manifest[0]}, not {self.tool}" if manifest else f"no {MANIFEST}"
+            owner = (f"written by {manifest[0]}, not {self.tool}" if manifest
+                     else f"no {self.manifest}")
             raise OutputError(f"{self.path} is not empty and not an output folder of {self.tool} "
                               f"({owner}): nothing written; pass --force to write into it "
                               "(it deletes only files it wrote)")
@@ -147,7 +162,7 @@ class OutputDir:
             if target.is_file() or target.is_symlink():
                 target.unlink()
                 self._prune(target.parent)
-        (self.path / MANIFEST).write_text(manifest_text(self.tool, self.written),
+        (self.path / self.manifest).write_text(manifest_text(self.tool, self.written),
                                           encoding="utf-8", newline="\n")
         return stale
 

@@ -155,3 +155,23 @@ def test_cli_program_name_and_help(monkeypatch, capsys):
     assert text.startswith("usage: heli3dof-derive ")
     assert "deletes only listed files it no longer emits, never other files" in text
     assert "nothing it did not write is deleted" in text
+
+
+def test_a_shared_folder_keeps_one_manifest_per_tool(tmp_path):
+    # Two studies write into docs/ beside a hand-written page: each deletes only its own.
+    (tmp_path / "install.md").write_text("hand-written\n")
+    for tool, files in (("robustness", {"robustness.md": "r1"}), ("comparison", {"comparison.md": "c"})):
+        out = OutputDir(tmp_path, force=True, tool=tool, shared=True)
+        out.prepare()
+        out.write_files(files)
+        out.finish()
+    again = OutputDir(tmp_path, tool="robustness", shared=True)
+    again.prepare()                      # its own manifest: no --force needed
+    again.write_files({"robustness2.md": "r2"})
+    assert again.finish() == ["robustness.md"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        ".heli3dof-manifest-comparison", ".heli3dof-manifest-robustness", "comparison.md",
+        "install.md", "robustness2.md"]
+    assert read_manifest(tmp_path, ".heli3dof-manifest-comparison") == ("comparison", ["comparison.md"])
+    with pytest.raises(OutputError, match="no .heli3dof-manifest-figures"):
+        OutputDir(tmp_path, tool="figures", shared=True).prepare()
