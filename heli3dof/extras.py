@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import importlib.util
+import os
 import sys
 from typing import Sequence
 
@@ -24,9 +25,12 @@ def require_extra(extra: str, *modules: str) -> None:
 
 def sim_main(argv: Sequence[str] | None = None) -> int:
     """``heli3dof-sim``: the simulation command line, or one line naming the missing extra."""
+    prog = os.path.basename(sys.argv[0]) or "heli3dof-sim"
+    if not prog.startswith("heli3dof-sim"):  # called from Python, not as the script
+        prog = "heli3dof-sim"
     try:
         from sim.cli.main import main
     except MissingExtra as exc:
-        print(f"heli3dof-sim: {exc}", file=sys.stderr)
+        print(f"{prog}: {exc}", file=sys.stderr)
         return 2
-    return main(argv)
+    return main(argv, prog=prog)

@@ -320,7 +320,7 @@ def test_cli_rejects_bad_arguments(argv, message, capsys):
 
 def test_cli_simulate_prints_summary(capsys):
     assert main(["simulate", "--scenario", "step", "--params", "vtol", "--t-final", "1",
-                 "--integrator", "rk4", "--rate", "200"]) == 0
+                 "--integrator", "rk4", "--rate", "200", "--track-tol", "10"]) == 0
     out = capsys.readouterr().out
     assert "max |roll|" in out and "planar VTOL" in out
 

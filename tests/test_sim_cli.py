@@ -33,12 +33,14 @@ def test_known_loss_of_control_cases_exit_1(capsys):
 
 
 def test_printed_law_loses_control_where_the_derived_one_tracks(capsys):
-    # From 1.2 rad (69 deg) of initial roll the derived law peaks at 71 deg and tracks; with
+    # From 1.2 rad (69 deg) of initial roll the derived law peaks at 71 deg and keeps control
+    # (the yaw is still 3.6 rad behind after 3 s: bounded, not yet tracking, exit 4); with
     # the printed +2 phi'^2 tan(phi) of Eq. 58 the state grows without bound within 1.3 s.
     argv = ["simulate", "--scenario", "sine", "--t-final", "3", "--x0", "0,0,0,0,1.2,0"]
-    assert main(argv) == 0
-    out = capsys.readouterr().out
+    assert main(argv) == 4
+    out, err = capsys.readouterr()
     assert "max |roll| = 70.96 deg" in out and "lab 3DOF" in out
+    assert err.startswith("not tracking: |psib - psib_c| reaches 3.59 rad after t = 2.25 s")
     assert main(argv + ["--law", "printed"]) == 1
     assert capsys.readouterr().err.startswith("loss of control: the adaptive integrator stopped")
 
@@ -63,7 +65,7 @@ def test_summary_and_out_report_the_input_as_applied(tmp_path, capsys):
     path = tmp_path / "run.csv"
     argv = ["simulate", "--scenario", "step", "--integrator", "rk4", "--rate", "50", "--hold",
             "--delay", "2", "--t-final", "2", "--out", str(path)]
-    assert main(argv) == 0
+    assert main(argv) == 4  # 2 s of a step: bounded, not yet within 1e-2 rad
     out = capsys.readouterr().out
     assert path.read_text().splitlines()[0] == ",".join(COLUMNS)
     data = np.loadtxt(path, delimiter=",", skiprows=1)
@@ -80,7 +82,8 @@ def test_summary_and_out_report_the_input_as_applied(tmp_path, capsys):
 
 def test_npz_has_the_same_columns(tmp_path):
     path = tmp_path / "run.npz"
-    assert main(["simulate", "--scenario", "step", "--t-final", "1", "--out", str(path)]) == 0
+    assert main(["simulate", "--scenario", "step", "--t-final", "1", "--out", str(path),
+                 "--track-tol", "10"]) == 0
     with np.load(path) as z:
         assert tuple(z.files) == COLUMNS and z["t"].shape == (101,)
 
@@ -145,7 +148,8 @@ def test_monte_carlo_is_seeded_and_writes_results(tmp_path, capsys):
     assert main(argv) == 0
     lines = (tmp_path / "results.csv").read_text().splitlines()
     assert lines[0] == ("phi0_deg,Omega2_scale,final_err_psib,final_err_thb,rms_err_psib,"
-                        "rms_err_thb,max_abs_phi_deg,lost_control")
+                        "rms_err_thb,max_abs_phi_deg,lost_control,max_err_psib,max_err_thb,"
+                        "tracked")
     assert len(lines) == 7 and (tmp_path / "histograms.png").stat().st_size > 10_000
     a = np.loadtxt(tmp_path / "results.csv", delimiter=",", skiprows=1)
     assert np.all(np.abs(a[:, 0]) <= 80) and len(np.unique(a[:, 0])) == 6
@@ -188,7 +192,8 @@ def test_thrust_limits_clamp_the_applied_input_and_feasibility_warns(capsys):
     assert f.max() == pytest.approx(f_max)  # the limit is reached (clamped, not avoided)
     free = run(opts.replace(thrust_limits=None))
     assert apply_matrix(a, free.u).max() > 5 * hover[0]
-    argv = ["simulate", "--scenario", "sine", "--t-final", "2", "--thrust-limits"]
+    argv = ["simulate", "--scenario", "sine", "--t-final", "2", "--track-tol", "10",
+            "--thrust-limits"]
     assert main(argv + [f"0,{1.2 * hover[0]}"]) == 0
     assert "infeasible" not in capsys.readouterr().err
     # Below hover thrust no command can be followed: warned before simulating, exit 3 or 1.

@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
+import re
 import sys
 
 from sim.model.laws import LAWS
@@ -14,8 +16,24 @@ from sim.run.options import PLANT_NAMES, RunOptions
 from sim.model.scenarios import SCENARIOS
 
 
+#: What argparse takes for a negative number rather than an option: also comma lists
+#: (``-5,-5,-1``), exponents and complex values (``-1e-3``, ``-1+2j``).
+NEGATIVE = re.compile(r"^-\.?\d[\d.,:eE+\-j]*$")
+
+
+def program_name(argv0: str | None = None) -> str:
+    """``heli3dof-sim`` when run as the console script, else ``python -m sim``."""
+    name = os.path.basename(sys.argv[0] if argv0 is None else argv0)
+    return name if name.startswith("heli3dof-sim") else "python -m sim"
+
+
 class Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose usage errors are one line on stderr, exit status 2."""
+    """An ArgumentParser whose usage errors are one line on stderr, exit status 2, and
+    which takes values starting with a negative number (``--poles -5,-5,...``) as values."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE
 
     def error(self, message: str):
         print(f"{self.prog}: error: {message}", file=sys.stderr)
@@ -82,7 +100,7 @@ def add_run_options(p: argparse.ArgumentParser, integrator: str) -> None:
     tune.add_argument("--gains", type=numbers(6), default=None, metavar="k1,...,k6")
     tune.add_argument("--poles", type=numbers(6, complex), default=None,
                       metavar="f1,f2,s1,s2,s3,s4",
-                      help="2 fast (pitch) and 4 slow (yaw-roll) poles in rad/s, written with = as in --poles=-5,-5,-1,-1,-1,-1")
+                      help="2 fast (pitch) and 4 slow (yaw-roll) poles in rad/s, e.g. -5,-5,-1,-1,-1,-1")
     p.add_argument("--ki", type=numbers(2), default=None, metavar="KI_PSI,KI_TH",
                    help="--law integral: integral gains (default: placed on each loop's slowest pole)")
     p.add_argument("--integrator", default=integrator, choices=("adaptive", "rk4"))
@@ -95,6 +113,9 @@ def add_run_options(p: argparse.ArgumentParser, integrator: str) -> None:
     p.add_argument("--thrust-limits", type=numbers(2), default=None, metavar="FMIN,FMAX",
                    help="per-rotor thrust limits in N (lab set)")
     p.add_argument("--t-final", type=positive, default=None, help="duration in s")
+    p.add_argument("--track-tol", type=positive, default=1e-2, metavar="RAD",
+                   help="tracked: flat-output errors within this over the last quarter "
+                        "of the run (default 1e-2 rad; above: exit status 4)")
     p.add_argument("--remark3", action="store_true",
                    help="treat the commands as (psi_c, theta_c) and convert them (Remark 3)")
 

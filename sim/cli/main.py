@@ -1,20 +1,33 @@
-"""Command line: ``python -m sim {simulate,sweep}``.
+"""Command line: ``python -m sim {simulate,sweep}`` (also ``heli3dof-sim``).
 
 ``simulate`` runs one closed loop and prints a summary; ``sweep`` runs grids and
-Monte Carlo sets of runs together.
-Exit status: 0 tracked and bounded, 1 loss of control, 2 usage error, 3 the
-command needs more rotor thrust than ``--thrust-limits`` allow.
+Monte Carlo sets of runs together. Progress goes to stderr (a bar on a terminal).
+
+Exit status of ``simulate``:
+  0  tracked: control kept, flat-output errors within ``--track-tol`` over the
+     last quarter of the run;
+  1  loss of control (``|phi| >= 90 deg`` or ``|theta| >= 90 deg`` at any time,
+     a non-finite state, a singular dynamic extension), one line saying when;
+  2  usage error, one line (a bad value, an output path that cannot be written);
+  3  the command needs thrusts or voltages outside the limits;
+  4  bounded but not tracking: a flat-output error above ``--track-tol`` in the
+     last quarter of the run, one line saying which.
+``sweep`` exits 0 once it has run (the per-run outcomes are in results.csv), 2 on
+a usage error.
 """
 from __future__ import annotations
 
+import argparse
+import os
 import sys
 from typing import Sequence
 
-from sim.cli.args import Parser, add_run_options, nonnegative_int, positive, run_options
+from sim.cli.args import Parser, add_run_options, nonnegative_int, positive, program_name, run_options
 
 
-def _parser() -> Parser:
-    parser = Parser(prog="python -m sim", description=__doc__)
+def _parser(prog: str | None = None) -> Parser:
+    parser = Parser(prog=prog or program_name(), description=__doc__,
+                    formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     run = sub.add_parser("simulate", help="simulate one run and print a summary")
     add_run_options(run, integrator="adaptive")
@@ -38,9 +51,15 @@ def _parser() -> Parser:
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the process exit status."""
-    parser = _parser()
+def main(argv: Sequence[str] | None = None, prog: str | None = None) -> int:
+    """Entry point; returns the process exit status (usage errors exit 2 via SystemExit).
+
+    Args:
+        argv: The arguments (default ``sys.argv[1:]``).
+        prog: The program name of the messages (default: ``heli3dof-sim`` when run as
+            the console script, else ``python -m sim``).
+    """
+    parser = _parser(prog)
     args = parser.parse_args(argv)
     sub = parser._subparsers._group_actions[0].choices[args.command]
     opts = run_options(args, sub)
@@ -48,13 +67,27 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "simulate":
             from sim.cli.simulate import simulate_command
 
-            return simulate_command(opts, args.plot, args.out)
+            return simulate_command(opts, args.plot, args.out, track_tol=args.track_tol)
         from sim.cli.sweep import sweep_command
 
         return sweep_command(opts, args, sub)
-    except ValueError as exc:
-        sub.error(str(exc))
+    except (ValueError, OSError) as exc:
+        sub.error(_one_line(exc))
+    except Exception as exc:  # a bug or an unforeseen environment: still one line
+        if os.environ.get("HELI3DOF_TRACEBACK"):
+            raise
+        sub.error(f"unexpected {type(exc).__name__}: {_one_line(exc)} "
+                  f"(HELI3DOF_TRACEBACK=1 shows the traceback)")
     return 2  # not reached: error() exits
+
+
+def _one_line(exc: BaseException) -> str:
+    """The message of ``exc`` on one line (OSError: its strerror and file name)."""
+    if isinstance(exc, OSError) and exc.strerror:
+        text = f"{exc.filename}: {exc.strerror}" if exc.filename else exc.strerror
+    else:
+        text = str(exc) or type(exc).__name__
+    return " ".join(text.split())
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -1,35 +1,173 @@
-"""A progress bar on stderr for long sweeps: redrawn in place on a terminal, one line
-per 10% otherwise (logs)."""
+"""Progress of long work on stderr (never stdout), for the commands and the studies.
+
+:class:`Progress` counts units of work towards a known total and redraws
+``label: [####....]  45% 12 s, ETA 15 s`` in place, at most every ``interval``
+seconds, when its stream is a terminal. When it is not (CI logs, pipes, tests)
+it writes only a start line and an end line with the elapsed time (or nothing
+at all with ``lines=False``). :class:`Sections` times the sections of a study: one
+line per section with its elapsed time, a bar inside a section whose count is
+known, and the total at the end. Every class takes the stream to write to
+(default ``sys.stderr``), so tests can inject one.
+"""
 from __future__ import annotations
 
+import contextlib
 import sys
 import time
+from typing import Callable, Iterator, TextIO
+
+
+def is_tty(stream) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):  # no isatty, or a closed stream
+        return False
+
+
+def _seconds(s: float) -> str:
+    if s < 60.0:
+        return f"{s:.1f} s"
+    m, s = divmod(int(round(s)), 60)
+    return f"{m} min {s:02d} s" if m < 60 else f"{m // 60} h {m % 60:02d} min"
 
 
 class Progress:
-    """Counts units of work (run-steps) and redraws ``[####....] 45% ETA 12 s`` on stderr."""
+    """Units of work (run-steps, simulated seconds, items) done out of ``total``.
 
-    def __init__(self, total: int, label: str = "sweep", enabled: bool = True, width: int = 30):
+    Args:
+        total: Units of the whole job.
+        label: First word of every line (the command or section).
+        stream: Where to write (default ``sys.stderr``).
+        enabled: False: write nothing at all.
+        lines: Write the start and end lines (also when the stream is not a terminal).
+        start: Text of the start line (``label: start``), written when the first work
+            is reported (so that an error before any work stays the only line); None:
+            no start line.
+        detail: ``detail(done, total)`` -> text shown after the percentage (e.g. the
+            simulated time); default nothing.
+        interval: Least time between two redraws in s (keeps the overhead negligible).
+    """
+
+    def __init__(self, total: float, label: str = "sweep", stream: TextIO | None = None,
+                 enabled: bool = True, width: int = 30, lines: bool = True,
+                 start: str | None = None, detail: Callable[[float, float], str] | None = None,
+                 interval: float = 0.2):
         self.total, self.label, self.enabled, self.width = max(total, 1), label, enabled, width
-        self.done, self.start, self.shown = 0, time.perf_counter(), -1
-        self.tty = sys.stderr.isatty()
+        self.stream = sys.stderr if stream is None else stream
+        self.tty = enabled and is_tty(self.stream)
+        self.lines, self.detail, self.interval = enabled and lines, detail, interval
+        self.done, self.start, self.shown, self._next = 0, time.perf_counter(), False, 0.0
+        self._start_line = f"{label}: {start}\n" if self.lines and start else None
 
-    def advance(self, units: int) -> None:
+    def _write(self, text: str) -> None:
+        self.stream.write(text)
+        self.stream.flush()
+
+    def _begin(self) -> None:
+        if self._start_line:
+            self._write(self._start_line)
+            self._start_line = None
+
+    def advance(self, units: float) -> None:
+        """``units`` more done."""
         self.done += units
-        percent = min(100, int(100 * self.done / self.total))
-        if not self.tty:
-            percent -= percent % 10
-        if self.enabled and percent != self.shown:
-            self.shown = percent
-            elapsed = time.perf_counter() - self.start
-            eta = elapsed * (self.total - self.done) / max(self.done, 1)
-            bar = "#" * (percent * self.width // 100)
-            head, tail = ("\r", "") if self.tty else ("", "\n")
-            sys.stderr.write(f"{head}{self.label}: [{bar:<{self.width}}] {percent:3d}% "
-                             f"{elapsed:5.0f} s, ETA {eta:4.0f} s{tail}")
-            sys.stderr.flush()
+        if self._start_line:
+            self._begin()
+        if self.tty:
+            self._draw()
 
-    def close(self) -> None:
-        if self.enabled and self.shown >= 0 and self.tty:
-            sys.stderr.write("\n")
-            sys.stderr.flush()
+    def to(self, done: float) -> None:
+        """``done`` units done in all (never goes back)."""
+        if done > self.done:
+            self.done = done
+            if self._start_line:
+                self._begin()
+            if self.tty:
+                self._draw()
+
+    def _draw(self, force: bool = False) -> None:
+        now = time.perf_counter()
+        if now < self._next and not force:
+            return
+        self._next = now + self.interval
+        frac = min(1.0, self.done / self.total)
+        elapsed = now - self.start
+        eta = elapsed * (self.total - self.done) / self.done if self.done > 0 else float("nan")
+        bar = "#" * int(frac * self.width)
+        extra = f" {self.detail(self.done, self.total)}" if self.detail else ""
+        eta_text = f", ETA {_seconds(max(eta, 0.0))}" if eta == eta else ""
+        self._write(f"\r{self.label}: [{bar:<{self.width}}] {100 * frac:3.0f}%{extra} "
+                    f"{_seconds(elapsed)}{eta_text}\033[K")
+        self.shown = True
+
+    @property
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.start
+
+    def close(self, end: str | None = "done") -> float:
+        """Ends the bar; writes ``label: end in T`` (when ``lines``); returns T in s."""
+        elapsed = self.elapsed
+        if self.tty and self.shown:
+            self._write("\r\033[K")
+        if self.lines and end:
+            self._begin()
+            self._write(f"{self.label}: {end} in {_seconds(elapsed)}\n")
+        return elapsed
+
+
+class _Count:
+    """Counts items of a section when there is no bar to draw."""
+
+    def advance(self, units: float = 1) -> None:
+        pass
+
+    def to(self, done: float) -> None:
+        pass
+
+
+class Sections:
+    """The sections of a long job (a study): a line per section with its elapsed time,
+    a bar inside a section whose count is known, the total at the end.
+
+    Use as::
+
+        job = Sections("robustness")
+        with job.section("Monte Carlo", total=200) as bar:
+            for ...: ...; bar.advance(1)
+        job.close()
+    """
+
+    def __init__(self, label: str, stream: TextIO | None = None, enabled: bool = True):
+        self.label, self.enabled = label, enabled
+        self.stream = sys.stderr if stream is None else stream
+        self.start = time.perf_counter()
+        self.count = 0
+        if enabled:
+            self._write(f"{label}: started\n")
+
+    def _write(self, text: str) -> None:
+        self.stream.write(text)
+        self.stream.flush()
+
+    @contextlib.contextmanager
+    def section(self, name: str, total: float | None = None) -> Iterator[Progress | _Count]:
+        """Times the section ``name``; yields a :class:`Progress` of ``total`` units
+        (drawn on a terminal only) or, without a total, a counter that draws nothing."""
+        t0 = time.perf_counter()
+        bar = (Progress(total, f"{self.label}: {name}", self.stream, self.enabled, lines=False)
+               if total else _Count())
+        try:
+            yield bar
+        finally:
+            if isinstance(bar, Progress):
+                bar.close(None)
+            self.count += 1
+            if self.enabled:
+                self._write(f"{self.label}: {name}: {_seconds(time.perf_counter() - t0)}\n")
+
+    def close(self) -> float:
+        """Writes ``label: done in T`` (T the total elapsed time); returns T in s."""
+        elapsed = time.perf_counter() - self.start
+        if self.enabled:
+            self._write(f"{self.label}: done in {_seconds(elapsed)}\n")
+        return elapsed

@@ -2,23 +2,35 @@
 from __future__ import annotations
 
 import argparse
+import bisect
+import itertools
 import sys
 import time
+from typing import TextIO
 
 import numpy as np
 
 from sim.run.feasibility import infeasible_rows
+from sim.cli.outputs import check_folder
 from sim.cli.progress import Progress
+from sim.run.metrics import TRACK_TOL, tracked
 from sim.run.options import RunOptions
 from sim.sweeps.runner import chunks, design, parse_assignment, run_sweep, work
 
 
-def sweep_command(opts: RunOptions, args: argparse.Namespace, parser) -> int:
+def sweep_command(opts: RunOptions, args: argparse.Namespace, parser,
+                  stream: TextIO | None = None) -> int:
     """Runs the sweep of ``args``; returns the exit status (0 once it has run).
 
+    ``stream`` receives the progress (default stderr): a start and an end line, and a
+    bar of the batches and runs done with an ETA on a terminal.
+
     Raises:
-        ValueError: A malformed design (reported as a usage error).
+        ValueError: A malformed design or an output folder that cannot be written
+            (reported as a usage error).
     """
+    if args.out:
+        check_folder("--out", args.out)
     if opts.integrator != "rk4":
         raise ValueError("sweep runs the batched fixed-step engine: use --integrator rk4")
     if opts.law == "baseline" and opts.controller_params.epsilon == 0.0:
@@ -33,8 +45,17 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser) -> int:
               f"need rotor thrusts outside their limits", file=sys.stderr)
     batch = int(args.batch)
     plan = list(chunks(opts, table, batch))  # also checks the values
-    total = sum(work(o, rows) for o, _, rows in plan)
-    progress = Progress(total)
+    sizes = [work(o, rows) for o, _, rows in plan]
+    ends = list(itertools.accumulate(sizes))
+    counts = list(itertools.accumulate(len(rows) for _, _, rows in plan))
+    total, n_runs = ends[-1], counts[-1]
+
+    def detail(done: float, _total: float) -> str:
+        k = bisect.bisect_right(ends, done + 1e-9)
+        return f"batch {min(k + 1, len(plan))}/{len(plan)}, {counts[k - 1] if k else 0}/{n_runs} runs done,"
+
+    progress = Progress(total, "sweep", stream, detail=detail,
+                        start=f"{n_runs} runs in {len(plan)} batch{'es' if len(plan) > 1 else ''}")
     start = time.perf_counter()
     if args.dask:
         from sim.sweeps.distributed import run_sweep_dask
@@ -44,11 +65,14 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser) -> int:
         results = run_sweep(opts, table, batch, progress)
     progress.close()
     wall = time.perf_counter() - start
+    tol = getattr(args, "track_tol", TRACK_TOL)
+    results["tracked"] = tracked(results, tol)
     r = len(results["lost_control"])
     lost = results["lost_control"].astype(bool)
     print(f"{r} runs of {opts.scenario} / {opts.law} / {opts.params}, rk4, "
           f"{wall:.1f} s wall ({'dask ' + args.dask if args.dask else 'in process'})")
-    print(f"lost control: {int(lost.sum())} of {r}")
+    print(f"lost control: {int(lost.sum())} of {r}; tracked to {tol:g} rad over the last "
+          f"quarter: {int(results['tracked'].sum())} of {r}")
     for key in ("final_err_psib", "final_err_thb"):
         v = np.abs(results[key][~lost])
         if v.size:

@@ -15,7 +15,7 @@ from scipy.integrate import solve_ivp
 
 from heli3dof.generated import plant
 
-from sim.run.engine import run_batch
+from sim.run.engine import run_batch, steps
 from heli3dof.models import DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, Gains, PlantParams
 from sim.model.laws import LAWS
 from sim.run.result import SimResult, SimulationError
@@ -62,8 +62,13 @@ def simulate(scenario: Scenario, plant_params: PlantParams = LAB_HELICOPTER_DEFA
     return run(opts, rtol=rtol, atol=atol)
 
 
-def run(opts: RunOptions, rtol: float = 1e-10, atol: float = 1e-12) -> SimResult:
-    """Simulates one run described by ``opts`` (see :func:`simulate`)."""
+def run(opts: RunOptions, rtol: float = 1e-10, atol: float = 1e-12, progress=None) -> SimResult:
+    """Simulates one run described by ``opts`` (see :func:`simulate`).
+
+    ``progress``, if given, is told the simulated time reached: ``progress.to(t)``
+    (adaptive) or ``progress.advance(steps)`` (rk4, in steps of ``1 / opts.rate``);
+    see :func:`progress_total` for its total.
+    """
     if opts.integrator not in INTEGRATORS:
         raise ValueError(f"unknown integrator {opts.integrator!r}; choose one of {list(INTEGRATORS)}")
     if not (opts.rate > 0.0 and math.isfinite(opts.rate)) or not (opts.dt_out > 0.0):
@@ -81,10 +86,11 @@ def run(opts: RunOptions, rtol: float = 1e-10, atol: float = 1e-12) -> SimResult
     start = time.perf_counter()
     if opts.integrator == "rk4":
         out = run_batch(law, commands, batch, metrics, sc.t_final, opts.rate, opts.hold,
-                        record=True, dt_out=opts.dt_out)
+                        record=True, dt_out=opts.dt_out,
+                        progress=None if progress is None else progress.advance)
         t, x, u, xc = out["t"], out["x"][0], out["u"][0], out["s"][0]
     else:
-        t, x, u, xc = _adaptive(opts, law, batch, metrics, rtol, atol)
+        t, x, u, xc = _adaptive(opts, law, batch, metrics, rtol, atol, progress)
     wall = time.perf_counter() - start
     ctrl = opts.controller_params
     ref, cmd = sc.reference(t, ctrl), sc.command(t)
@@ -98,7 +104,13 @@ def run(opts: RunOptions, rtol: float = 1e-10, atol: float = 1e-12) -> SimResult
                      status, wall, batch.p_plant[0], summary, xc)
 
 
-def _adaptive(opts: RunOptions, law, batch, metrics, rtol: float, atol: float):
+def progress_total(opts: RunOptions) -> float:
+    """The total of the ``progress`` of :func:`run`: steps (rk4) or seconds (adaptive)."""
+    t_final = opts.scenario_obj.t_final
+    return steps(t_final, opts.rate) if opts.integrator == "rk4" else t_final
+
+
+def _adaptive(opts: RunOptions, law, batch, metrics, rtol: float, atol: float, progress=None):
     sc, ctrl = opts.scenario_obj, opts.controller_params
     pc, pp, lim = batch.p_law[0], batch.p_plant[0], batch.limits
     command = (lambda t: sc.reference(t, ctrl)) if law.kind == "ref" else sc.command
@@ -108,6 +120,8 @@ def _adaptive(opts: RunOptions, law, batch, metrics, rtol: float, atol: float):
         return (u if lim is None else lim.apply(u)), s_dot
 
     def f(t: float, y: np.ndarray) -> np.ndarray:
+        if progress is not None:
+            progress.to(t)
         u, s_dot = control(y[None, :6], y[None, 6:], command(t)[0])
         if not np.all(np.isfinite(u)):  # the generated functions reject non-finite states
             raise SimulationError(f"closed loop diverged at t = {t:.4g} s")

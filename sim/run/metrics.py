@@ -6,8 +6,12 @@ apart at the default rates): flat outputs minus the flat-output command
 computes from measurements when the true epsilon is unknown)
 and original outputs minus the original-output command. Peaks of the applied
 inputs and thrusts are taken at every step. Loss of control is the first time
-``|phi| >= 90 deg``, a non-finite state, or (dynamic extension) ``|ubar_s| <
-UBAR_MIN``, the singularity of its decoupling matrix (``t_singular``).
+``|phi| >= 90 deg`` or ``|theta| >= 90 deg``, a non-finite state, or (dynamic
+extension) ``|ubar_s| < UBAR_MIN``, the singularity of its decoupling matrix
+(``t_singular``); ``lost_why`` says which (``LOST_REASONS``). Tracking is judged
+on the last quarter of the run: ``max_err_psib``, ``max_err_thb`` are the largest
+absolute flat-output errors at the samples with ``t >= 3/4 t_final``
+(:func:`tracked` compares them with a tolerance).
 """
 from __future__ import annotations
 
@@ -21,18 +25,32 @@ from sim.model.thrust import apply_matrix
 
 SETTLE_TOL = 1e-3  # rad: settling time = last time an error exceeds this
 HALF_PI = 0.5 * math.pi
+TRACK_TOL = 1e-2  # rad: default --track-tol
+#: ``lost_why`` codes: 0 not lost.
+LOST_REASONS = {1: "|phi| reached 90 deg", 2: "|theta| reached 90 deg",
+                3: "the state became non-finite", 4: "the controller became singular"}
+
+
+def tracked(summary: dict[str, np.ndarray], tol: float = TRACK_TOL) -> np.ndarray:
+    """Runs that kept control and whose flat-output errors over the last quarter of
+    the run stay within ``tol`` rad (exit status 0 of ``simulate``); bool array."""
+    with np.errstate(invalid="ignore"):
+        ok = (np.asarray(summary["max_err_psib"]) <= tol) & (np.asarray(summary["max_err_thb"]) <= tol)
+    return ok & ~np.asarray(summary["lost_control"], bool)
 
 
 class Metrics:
     """Running RMS, final values, settling times, peaks and loss of control of R runs."""
 
     def __init__(self, ref: np.ndarray, cmd: np.ndarray, p_ctrl: np.ndarray,
-                 thrust_matrix: np.ndarray | None = None):
+                 thrust_matrix: np.ndarray | None = None, t_tail: float = 0.0):
         """Args:
             ref: Flat-output command at the sample times, (Ns, 10).
             cmd: Original-output command at the sample times, (Ns, 6).
             p_ctrl: Controller parameter rows (R, 9); their epsilon defines the flat outputs.
             thrust_matrix: ``F = A u`` to report thrust peaks, or None.
+            t_tail: Start of the last quarter of the run (s): ``max_err_*`` are taken
+                over the error samples from then on.
         """
         r = len(p_ctrl)
         self.ref, self.cmd, self.p, self.A = ref, cmd, p_ctrl, thrust_matrix
@@ -41,6 +59,10 @@ class Metrics:
         self.last = np.full((r, 4), np.nan)
         self.settle = np.zeros((r, 4))
         self.peak_phi = np.zeros(r)
+        self.peak_theta = np.zeros(r)
+        self.t_tail = t_tail
+        self.tail = np.zeros((r, 2))  # largest |flat error| over the last quarter
+        self.why = np.zeros(r, int)
         self.peak_u = np.zeros((r, 2))
         self.f_range = np.tile([np.inf, -np.inf], (r, 2)) if thrust_matrix is not None else None
         self.t_lost = np.full(r, np.nan)
@@ -76,6 +98,8 @@ class Metrics:
             self.sq += np.where(np.isnan(e), 0.0, e * e)
         self.count += 1
         self.last = e
+        if t >= self.t_tail - 1e-12:
+            np.fmax(self.tail, np.abs(e[:, :2]), out=self.tail)
         self.settle = np.where(np.abs(e) > SETTLE_TOL, t, self.settle)
 
     def check(self, x: np.ndarray, t: float) -> np.ndarray:
@@ -86,9 +110,14 @@ class Metrics:
         x = np.where(self.dead[:, None], self.frozen, x)
         self.frozen = x
         phi = np.where(self.dead, 0.0, np.abs(x[:, 4]))
+        theta = np.where(self.dead, 0.0, np.abs(x[:, 2]))
         self.peak_phi = np.maximum(self.peak_phi, phi)
-        lost = (phi >= HALF_PI) | newly
-        self.t_lost = np.where(lost & np.isnan(self.t_lost), t, self.t_lost)
+        self.peak_theta = np.maximum(self.peak_theta, theta)
+        first = np.isnan(self.t_lost)
+        why = np.select([newly, phi >= HALF_PI, theta >= HALF_PI], [3, 1, 2], 0)
+        lost = why > 0
+        self.why = np.where(lost & first, why, self.why)
+        self.t_lost = np.where(lost & first, t, self.t_lost)
         return x
 
     def singular(self, mask: np.ndarray, t: float) -> None:
@@ -96,6 +125,7 @@ class Metrics:
         mask = mask & ~self.dead
         if mask.any():
             self.t_singular = np.where(mask & np.isnan(self.t_singular), t, self.t_singular)
+            self.why = np.where(mask & np.isnan(self.t_lost), 4, self.why)
             self.t_lost = np.where(mask & np.isnan(self.t_lost), t, self.t_lost)
 
     def summary(self) -> dict[str, np.ndarray]:
@@ -103,12 +133,16 @@ class Metrics:
 
         Errors and settling times of runs whose state became non-finite are NaN.
         """
+        tail = np.where(self.dead[:, None], np.nan, self.tail)
         rms = np.sqrt(self.sq / max(self.count, 1))
         rms[self.dead] = np.nan
         settle = np.where(self.dead[:, None], np.nan, self.settle)
         out = {"lost_control": ~np.isnan(self.t_lost), "t_lost": self.t_lost,
                "t_singular": self.t_singular,
+               "lost_why": self.why,
                "nonfinite": self.dead, "max_abs_phi_deg": np.degrees(self.peak_phi),
+               "max_abs_theta_deg": np.degrees(self.peak_theta),
+               "max_err_psib": tail[:, 0], "max_err_thb": tail[:, 1],
                "max_abs_u_s": self.peak_u[:, 0], "max_abs_u_d": self.peak_u[:, 1]}
         for i, name in enumerate(("psib", "thb", "psi", "theta")):
             out[f"final_err_{name}"] = self.last[:, i]

@@ -139,7 +139,7 @@ def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
     commands = sc.reference(t_half, ctrl) if law.kind == "ref" else sc.command(t_half)
     t_s = sample_steps(sc.t_final, opts.rate, opts.dt_out) * h
     metrics = Metrics(sc.reference(t_s, ctrl), sc.command(t_s), p_ctrl,
-                      _thrust_matrix_or_none(ctrl.name))
+                      _thrust_matrix_or_none(ctrl.name), t_tail=0.75 * t_s[-1])
     return law, commands, batch, metrics
 
 

@@ -1,8 +1,11 @@
 """The summary ``simulate`` prints, and its exit status.
 
-Exit status: 0 tracked and bounded; 1 loss of control (``|phi| >= 90 deg`` at
-any time, a non-finite state, or the dynamic extension's ``|ubar_s| < UBAR_MIN``); 3 the command needs more thrust than the
-limits allow (reported before simulating; 1 takes precedence).
+Exit status (:func:`exit_status`): 0 tracked; 1 loss of control (``|phi| >= 90
+deg`` or ``|theta| >= 90 deg`` at any time, a non-finite state, or the dynamic
+extension's ``|ubar_s| < UBAR_MIN``); 2 usage error (the command line's); 3 the
+command needs more thrust than the limits allow (reported before simulating);
+4 bounded but not tracking: a flat-output error above the tolerance in the last
+quarter of the run. 1 takes precedence over 3, 3 over 4.
 """
 from __future__ import annotations
 
@@ -13,7 +16,9 @@ from heli3dof.generated import UBAR_MIN
 from sim.run.result import SimResult
 from sim.run.options import RunOptions
 
-EXIT_OK, EXIT_LOST, EXIT_USAGE, EXIT_INFEASIBLE = 0, 1, 2, 3
+from sim.run.metrics import LOST_REASONS, TRACK_TOL, tracked
+
+EXIT_OK, EXIT_LOST, EXIT_USAGE, EXIT_INFEASIBLE, EXIT_NOT_TRACKING = 0, 1, 2, 3, 4
 ROWS = (("flat", "psib", "psib - psib_c"), ("flat", "thb", "thb - thb_c"),
         ("original", "psi", "psi - psi_c"), ("original", "theta", "theta - theta_c"))
 
@@ -40,6 +45,9 @@ def summary_lines(r: SimResult, opts: RunOptions) -> list[str]:
     for kind, key, label in ROWS:
         lines.append(f"{kind + ' ' + label:<27}{s[f'final_err_{key}']:>12.3e}"
                      f"{s[f'rms_err_{key}']:>12.3e}   {_settled(s[f'settle_{key}'], tf)}")
+    if not s["nonfinite"]:
+        lines.append(f"max |flat error| over the last quarter (t >= {0.75 * tf:.4g} s): "
+                     f"psib {s['max_err_psib']:.3e}, thb {s['max_err_thb']:.3e} rad")
     applied = "held input, as applied" if opts.hold else "as applied"
     lines.append(f"max |roll| = {s['max_abs_phi_deg']:.4g} deg, max |u_s| = {s['max_abs_u_s']:.4g}, "
                  f"max |u_d| = {s['max_abs_u_d']:.4g} rad/s^2 ({applied})")
@@ -56,8 +64,30 @@ def loss_line(r: SimResult) -> str | None:
     """One line saying when control was lost, or None."""
     if r.lost_at is None:
         return None
-    phi = r.summary["max_abs_phi_deg"] >= 90.0
-    what = "|phi| reached 90 deg" if phi else "the state became non-finite"
-    if r.summary.get("t_singular") == r.lost_at:
+    why = int(r.summary.get("lost_why", 0))
+    what = LOST_REASONS.get(why, "the state became non-finite")
+    if why == 4 or r.summary.get("t_singular") == r.lost_at:
         what = f"|ubar_s| fell below {UBAR_MIN:g} (the dynamic extension is singular)"
     return f"loss of control: {what} at t = {r.lost_at:.4g} s"
+
+
+def tracking_line(r: SimResult, tol: float = TRACK_TOL) -> str | None:
+    """One line saying which flat-output error exceeds ``tol`` over the last quarter of
+    the run, or None when the run tracks (or lost control: :func:`loss_line`)."""
+    s = r.summary
+    if r.lost_at is not None or bool(tracked(s, tol)):
+        return None
+    worst = max(("psib", "thb"), key=lambda k: -np.inf if np.isnan(s[f"max_err_{k}"])
+                else s[f"max_err_{k}"])
+    t0 = 0.75 * r.t[-1]
+    return (f"not tracking: |{worst} - {worst}_c| reaches {s[f'max_err_{worst}']:.3g} rad "
+            f"after t = {t0:.4g} s (the last quarter of the run), above --track-tol {tol:g} rad")
+
+
+def exit_status(r: SimResult, tol: float = TRACK_TOL, infeasible: bool = False) -> int:
+    """The exit status of ``simulate`` for the run ``r`` (see the module docstring)."""
+    if r.lost_at is not None:
+        return EXIT_LOST
+    if infeasible:
+        return EXIT_INFEASIBLE
+    return EXIT_OK if bool(tracked(r.summary, tol)) else EXIT_NOT_TRACKING

@@ -2,7 +2,10 @@
 
 ``results.csv``: one row per run, the swept names, then ``OUTPUTS`` (errors of
 the flat outputs at ``t_final`` and over the run in rad, peak ``|phi|`` in deg,
-``lost_control`` 0/1). Figures: with two or more grid names, heat maps of the
+``lost_control`` 0/1, the largest absolute flat-output errors over the last
+quarter of the run ``max_err_psib, max_err_thb`` in rad, ``tracked`` 0/1 as exit
+status 0 of ``simulate``; ``tracked`` is added by the ``sweep`` command with its
+``--track-tol``). Figures: with two or more grid names, heat maps of the
 final errors and of the share of lost runs over the first two; with one, the
 same as curves; with Monte Carlo draws, histograms.
 """
@@ -16,15 +19,15 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sim.sweeps.runner import OUTPUTS  # noqa: E402
+from sim.sweeps.runner import FLAGS, OUTPUTS  # noqa: E402
 
 _TINY = 1e-16
 
 
 def write_results(results: dict[str, np.ndarray], names: list[str], path: Path) -> Path:
-    cols = names + list(OUTPUTS)
+    cols = names + [c for c in OUTPUTS if c in results]
     data = np.column_stack([results[c].astype(float) for c in cols])
-    fmt = ["%.17g"] * (len(cols) - 1) + ["%d"]
+    fmt = ["%d" if c in FLAGS else "%.17g" for c in cols]
     np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt=fmt)
     return path
 
