@@ -6,7 +6,7 @@ checked at tight tolerances in tests/test_sim.py.
 from __future__ import annotations
 
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Sequence
 
@@ -78,13 +78,14 @@ def _job(index: int, out: Path) -> tuple[Path, float]:
 
 
 def make_figures(out: str | Path, workers: int = 2,
-                 only: Sequence[str] | None = None) -> list[tuple[Path, float]]:
+                 only: Sequence[str] | None = None, on_done=None) -> list[tuple[Path, float]]:
     """Writes the figures into ``out``; returns (path, seconds) per figure.
 
     Args:
         out: Output directory (created).
         workers: Parallel processes; 1 runs in this process.
         only: Subset of ``FIGURES`` (file names); default all.
+        on_done: Called as ``on_done(path, seconds)`` as each figure is written.
 
     Raises:
         ValueError: A name in ``only`` that is not in ``FIGURES``.
@@ -95,10 +96,19 @@ def make_figures(out: str | Path, workers: int = 2,
     jobs = [i for i, name in enumerate(FIGURES) if only is None or name in only]
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    report = on_done or (lambda path, seconds: None)
+    done: dict[int, tuple[Path, float]] = {}
     if workers <= 1 or len(jobs) == 1:
-        return [_job(i, out) for i in jobs]
+        for i in jobs:
+            done[i] = _job(i, out)
+            report(*done[i])
+        return [done[i] for i in jobs]
     with ProcessPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(_job, jobs, [out] * len(jobs)))
+        futures = {pool.submit(_job, i, out): i for i in jobs}
+        for future in as_completed(futures):
+            done[futures[future]] = future.result()
+            report(*done[futures[future]])
+    return [done[i] for i in jobs]
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -111,10 +121,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.workers < 1:
         ap.error("--workers must be >= 1")
-    start = time.perf_counter()
-    for path, seconds in make_figures(args.out, workers=args.workers):
-        print(f"wrote {path} ({seconds:.1f} s)")
-    print(f"figures done in {time.perf_counter() - start:.1f} s")
+    from sim.cli.progress import Sections
+
+    job = Sections("figures", total=len(FIGURES))
+    for path, _ in make_figures(args.out, workers=args.workers,
+                                on_done=lambda path, seconds: job.done(path.name, seconds)):
+        print(f"wrote {path}")
+    job.close()
     return 0
 
 

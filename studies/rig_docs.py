@@ -20,8 +20,12 @@ BEGIN, END = "<!-- rig-table:begin -->", "<!-- rig-table:end -->"
 T_FINAL = 40.0
 
 
-def table(law_dir: Path) -> str:
-    """The Markdown table of errors (last 10 s of 40 s) and peak roll, both laws."""
+def table(law_dir: Path, job=None) -> str:
+    """The Markdown table of errors (last 10 s of 40 s) and peak roll, both laws;
+    ``job`` (:class:`sim.cli.progress.Sections`) is told of each command's rows."""
+    from sim.cli.progress import Sections
+
+    job = Sections("rig_docs", enabled=False) if job is None else job
     rig_law = load_law(law_dir)
     om2 = LAB_HELICOPTER["Omega2"]
     rows = ["| command | J | epsilon | yaw error, paper law | yaw error, rig law | ratio "
@@ -29,9 +33,11 @@ def table(law_dir: Path) -> str:
             "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for name in ("sine", "step"):
         scenario = get_scenario(name, t_final=T_FINAL)
-        for j in (1.0, 0.5):
-            for eps in (LAB_HELICOPTER["epsilon"], 0.0):
+        cases = [(j, eps) for j in (1.0, 0.5) for eps in (LAB_HELICOPTER["epsilon"], 0.0)]
+        with job.section(f"{name} runs", total=len(cases)) as bar:
+            for j, eps in cases:
                 paper, rig = (run(law, scenario, eps, om2, j, rig_law) for law in ("paper", "rig"))
+                bar.advance(1)
                 ratio = paper.err_psib / rig.err_psib
                 rows.append(f"| {name} | {j:g} | {eps:.4g} | {paper.err_psib:.3g} deg "
                             f"| {rig.err_psib:.2g} deg | {ratio:.3g} "
@@ -50,8 +56,13 @@ def main(argv: list[str] | None = None) -> int:
     text = args.out.read_text()
     if BEGIN not in text or END not in text:
         ap.error(f"{args.out} has no {BEGIN} ... {END} markers")
+    from sim.cli.progress import Sections
+
     head, rest = text.split(BEGIN, 1)
-    args.out.write_text(f"{head}{BEGIN}\n{table(args.law_dir)}\n{END}{rest.split(END, 1)[1]}")
+    job = Sections("rig_docs", total=2)
+    rows = table(args.law_dir, job)
+    args.out.write_text(f"{head}{BEGIN}\n{rows}\n{END}{rest.split(END, 1)[1]}")
+    job.close()
     print(f"studies.rig_docs: wrote the table of {args.out}")
     return 0
 

@@ -11,10 +11,11 @@ from pathlib import Path
 
 import numpy as np
 
+from sim.cli.progress import Progress, Sections
 from sim.run.feasibility import infeasible_rows
 from sim.run.options import RunOptions
 from sim.model.thrust import apply_matrix, thrust_matrix
-from sim.sweeps.runner import design, run_sweep
+from sim.sweeps.runner import chunks, design, run_sweep, work
 from sim.sweeps.figures import curves, heat_maps, histograms
 
 SINE = RunOptions(scenario="sine", integrator="rk4", t_final=40.0)
@@ -37,7 +38,11 @@ def _cmd(opts: RunOptions, grid=(), vary=(), runs=None) -> str:
 
 def _sweep(opts, grid=(), vary=(), runs=None):
     start = time.perf_counter()
-    res = run_sweep(opts, design(list(grid), list(vary), runs, opts.seed))
+    table = design(list(grid), list(vary), runs, opts.seed)
+    bar = Progress(sum(work(o, rows) for o, _, rows in chunks(opts, table, 1000)),
+                   "robustness: sweep", lines=False)  # drawn on a terminal only
+    res = run_sweep(opts, table, progress=bar)
+    bar.close(None)
     return res, _cmd(opts, grid, vary, runs), time.perf_counter() - start
 
 
@@ -223,15 +228,20 @@ state became non-finite (then its errors are nan). The whole report took
 """
 
 
-def write(out: str | Path = "docs/robustness.md") -> Path:
-    """Runs every section and writes the report (figures next to it in figures/)."""
+def write(out: str | Path = "docs/robustness.md", job: Sections | None = None) -> Path:
+    """Runs every section and writes the report (figures next to it in figures/);
+    ``job`` reports each section's elapsed time (default: none)."""
     out = Path(out)
     figs = out.parent / "figures"
     figs.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     findings, body = [], []
     for section in SECTIONS:
-        result = section(figs)
+        if job is None:
+            result = section(figs)
+        else:
+            with job.section(section.__name__.replace("_", " ")):
+                result = section(figs)
         if result is None:  # a section that needs what the generated package lacks
             continue
         finding, lines = result
@@ -245,13 +255,14 @@ def write(out: str | Path = "docs/robustness.md") -> Path:
 def main(argv: list[str] | None = None) -> int:
     """``python -m studies.robustness [--out FILE]`` (``make robustness``)."""
     import argparse
-    import time
 
     ap = argparse.ArgumentParser(prog="python -m studies.robustness", description=__doc__)
     ap.add_argument("--out", default="docs/robustness.md", help="report (figures go next to it)")
     args = ap.parse_args(argv)
-    start = time.perf_counter()
-    print(f"wrote {write(args.out)} in {time.perf_counter() - start:.0f} s")
+    job = Sections("robustness", total=len(SECTIONS))
+    path = write(args.out, job)
+    job.close()
+    print(f"wrote {path}")
     return 0
 
 

@@ -131,14 +131,16 @@ class Sections:
 
     Use as::
 
-        job = Sections("robustness")
+        job = Sections("robustness", total=6)
         with job.section("Monte Carlo", total=200) as bar:
             for ...: ...; bar.advance(1)
         job.close()
     """
 
-    def __init__(self, label: str, stream: TextIO | None = None, enabled: bool = True):
-        self.label, self.enabled = label, enabled
+    def __init__(self, label: str, total: int | None = None, stream: TextIO | None = None,
+                 enabled: bool = True):
+        """``total``: the number of sections, when known (lines then read ``[k/total]``)."""
+        self.label, self.enabled, self.total = label, enabled, total
         self.stream = sys.stderr if stream is None else stream
         self.start = time.perf_counter()
         self.count = 0
@@ -161,9 +163,14 @@ class Sections:
         finally:
             if isinstance(bar, Progress):
                 bar.close(None)
-            self.count += 1
-            if self.enabled:
-                self._write(f"{self.label}: {name}: {_seconds(time.perf_counter() - t0)}\n")
+            self.done(name, time.perf_counter() - t0)
+
+    def done(self, name: str, seconds: float) -> None:
+        """Reports a section timed elsewhere (e.g. in a worker process)."""
+        self.count += 1
+        if self.enabled:
+            k = f"[{self.count}/{self.total}] " if self.total else ""
+            self._write(f"{self.label}: {k}{name}: {_seconds(seconds)}\n")
 
     def close(self) -> float:
         """Writes ``label: done in T`` (T the total elapsed time); returns T in s."""

@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 from typing import TextIO
 
-from sim.cli.outputs import check_file
+from sim.cli.outputs import check_file, written
 from sim.cli.progress import Progress
 from sim.run.export import write_run
 from sim.run.feasibility import check
@@ -52,9 +52,9 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
     if plot:
         from sim.run.plots import plot_run
 
-        print(f"wrote {plot_run(r, plot)}")
+        print(f"wrote {written('--plot', plot, lambda: plot_run(r, plot))}")
     if out:
-        print(f"wrote {write_run(r, out)}")
+        print(f"wrote {written('--out', out, lambda: write_run(r, out))}")
     status = exit_status(r, track_tol, bool(infeasible))
     if status == EXIT_LOST:
         print(loss_line(r), file=sys.stderr)

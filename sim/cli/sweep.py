@@ -11,7 +11,7 @@ from typing import TextIO
 import numpy as np
 
 from sim.run.feasibility import infeasible_rows
-from sim.cli.outputs import check_folder
+from sim.cli.outputs import check_folder, written
 from sim.cli.progress import Progress
 from sim.run.metrics import TRACK_TOL, tracked
 from sim.run.options import RunOptions
@@ -83,6 +83,6 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser,
 
         grid = [parse_assignment(g, ",")[0] for g in args.grid]
         vary = [parse_assignment(v, ":")[0] for v in args.vary]
-        for path in write_outputs(results, grid, vary, args.out):
+        for path in written("--out", args.out, lambda: write_outputs(results, grid, vary, args.out)):
             print(f"wrote {path}")
     return 0

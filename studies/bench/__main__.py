@@ -63,10 +63,14 @@ def _c_part(calls: int) -> tuple[dict[str, callgrind.Count], dict[str, float], b
 
 def main(argv: list[str] | None = None) -> int:
     """Runs the benchmark; returns the exit status described in the module docstring."""
+    from sim.cli.progress import Sections
+
     ns = _args(argv)
+    job = Sections("bench", total=2 + (not ns.no_python) + (ns.sweep_runs > 0))
     try:
         callgrind.require_valgrind()
-        counts, diffs, agree, times = _c_part(ns.calls)
+        with job.section("C: build, callgrind counts, timings"):
+            counts, diffs, agree, times = _c_part(ns.calls)
     except (callgrind.ValgrindMissing, cbuild.BuildError, RuntimeError) as exc:
         print(f"bench: {exc}", file=sys.stderr)
         return 2
@@ -88,21 +92,24 @@ def main(argv: list[str] | None = None) -> int:
     print(verdict, flush=True)
     t_lines = report.ctime_table(times)
     print("\n".join(t_lines), flush=True)
-    try:
-        with tempfile.TemporaryDirectory(prefix="heli3dof-m4-") as tmp:
-            m4_lines = report.m4_table(m4count.build_and_count(Path(tmp)))
-    except (m4count.M4Missing, RuntimeError) as exc:
-        m4_lines = [f"(skipped: {exc})"]
+    with job.section("Cortex-M4 counts"):
+        try:
+            with tempfile.TemporaryDirectory(prefix="heli3dof-m4-") as tmp:
+                m4_lines = report.m4_table(m4count.build_and_count(Path(tmp)))
+        except (m4count.M4Missing, RuntimeError) as exc:
+            m4_lines = [f"(skipped: {exc})"]
     print("\n".join(m4_lines), flush=True)
     py_lines = ["(skipped: --no-python)"]
     if not ns.no_python:
-        py_lines = report.py_table(pytime.run(batch_rows=ns.batch_rows,
-                                                batch_repeats=ns.batch_repeats))
+        with job.section("NumPy wall time"):
+            py_lines = report.py_table(pytime.run(batch_rows=ns.batch_rows,
+                                                    batch_repeats=ns.batch_repeats))
         print("\n".join(py_lines))
     if ns.sweep_runs > 0:
         from studies.bench import sweep
 
-        sweep_lines = sweep.run(ns.sweep_runs)
+        with job.section(f"batched sweep of {ns.sweep_runs} runs"):
+            sweep_lines = sweep.run(ns.sweep_runs)
         print("\n".join(sweep_lines))
         py_lines = py_lines + [""] + sweep_lines
     settings = (f"settings: {cbuild.TABLE_ROWS}-row input table (seed {cbuild.SEED}), "
@@ -110,6 +117,7 @@ def main(argv: list[str] | None = None) -> int:
                 f"{ns.calls}; flags {' '.join(cbuild.CFLAGS)}")
     ns.out.write_text(report.document(c_lines, t_lines, m4_lines, py_lines, verdict, settings))
     print(f"wrote {ns.out}")
+    job.close()
     return 0 if ok else 1
 
 

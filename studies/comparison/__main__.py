@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import argparse
 
+from sim.cli.progress import Sections
+from studies.comparison.measure import sweeps
 from studies.comparison.report import write
 
 
@@ -13,7 +15,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--cost", default="build/comparison_cost.json", metavar="FILE",
                     help="instruction counts from python -m studies.bench.comparison --json FILE")
     args = ap.parse_args(argv)
-    print(f"wrote {write(args.out, args.cost)}")
+    job = Sections("comparison", total=4 + len(sweeps()))
+    path = write(args.out, args.cost, job=job)
+    job.close()
+    print(f"wrote {path}")
     return 0
 
 

@@ -96,23 +96,36 @@ def fast_dynext() -> dict:
     return {k: v[0] for k, v in metrics.summary().items()}
 
 
-def collect(cost: str | Path, progress=print) -> dict:
+def collect(cost: str | Path, job=None) -> dict:
     """Every measurement of the document (a few minutes on two cores).
 
     Args:
         cost: JSON of the instruction counts, written by ``python -m studies.bench.comparison --json``.
-        progress: Called with one line per finished sweep.
+        job: A :class:`sim.cli.progress.Sections` told of each section (stderr), or None.
     """
+    from sim.cli.progress import Sections
+
+    job = Sections("comparison", enabled=False) if job is None else job
     counts = json.loads(Path(cost).read_text())
     data: dict = {"wall": {}, "instructions": counts["x86"], "m4": counts["m4"]}
     start = time.perf_counter()
-    data["flash"] = code_size()
-    data["tracking"] = {(law, sc): tracking(law, sc) for law in LAWS for sc in SCENARIOS}
-    data["fast_dynext"] = fast_dynext()
+    with job.section("code size"):
+        data["flash"] = code_size()
+    runs = [(law, sc) for law in LAWS for sc in SCENARIOS]
+    with job.section("tracking", total=len(runs)) as bar:
+        data["tracking"] = {}
+        for law, sc in runs:
+            data["tracking"][(law, sc)] = tracking(law, sc)
+            bar.advance(1)
+    with job.section("fast dynext"):
+        data["fast_dynext"] = fast_dynext()
     data["wall"]["tracking"] = time.perf_counter() - start
     for name in sweeps():
         t0 = time.perf_counter()
-        data[name] = {law: sweep(law, name) for law in LAWS}
+        with job.section(f"{name} sweeps", total=len(LAWS)) as bar:
+            data[name] = {}
+            for law in LAWS:
+                data[name][law] = sweep(law, name)
+                bar.advance(1)
         data["wall"][name] = time.perf_counter() - t0
-        progress(f"{name}: {data['wall'][name]:.0f} s")
     return data

@@ -5,6 +5,8 @@ are computed from those numbers (:func:`findings`).
 """
 from __future__ import annotations
 
+import contextlib
+
 import math
 import time
 from pathlib import Path
@@ -48,14 +50,16 @@ def findings(d: dict) -> dict[str, float]:
 
 
 def write(out: str | Path = "docs/comparison.md", cost: str | Path = "build/comparison_cost.json",
-          data: dict | None = None) -> Path:
-    """Writes the report and its figures; ``cost`` is ``python -m studies.bench.comparison --json``'s file."""
+          data: dict | None = None, job=None) -> Path:
+    """Writes the report and its figures; ``cost`` is ``python -m studies.bench.comparison --json``'s file;
+    ``job`` (:class:`sim.cli.progress.Sections`) is told of each section."""
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
-    d = collect(cost) if data is None else data
+    d = collect(cost, job) if data is None else data
     f = findings(d)
-    figs = doc.figures(d, out.parent / "figures")
+    with job.section("figures") if job is not None else contextlib.nullcontext():
+        figs = doc.figures(d, out.parent / "figures")
     L = ["# Comparison: two-timescale law, dynamic extension, integral action", "",
          "Written by `make comparison` (`python -m studies.comparison`); every number below is "
          "measured by that command. Lab set (the 3DOF helicopter), RK4 at "
