@@ -92,12 +92,12 @@ class Progress:
         self._next = now + self.interval
         frac = min(1.0, self.done / self.total)
         elapsed = now - self.start
-        eta = elapsed * (self.total - self.done) / self.done if self.done > 0 else float("nan")
         bar = "#" * int(frac * self.width)
-        extra = f" {self.detail(self.done, self.total)}" if self.detail else ""
-        eta_text = f", ETA {_seconds(max(eta, 0.0))}" if eta == eta else ""
-        self._write(f"\r{self.label}: [{bar:<{self.width}}] {100 * frac:3.0f}%{extra} "
-                    f"{_seconds(elapsed)}{eta_text}\033[K")
+        parts = [f"{100 * frac:3.0f}%"] + ([self.detail(self.done, self.total)] if self.detail else [])
+        parts.append(f"{_seconds(elapsed)} elapsed")
+        if frac >= 0.01:  # an ETA from less than 1 % of the work is noise
+            parts.append(f"ETA {_seconds(elapsed * (1.0 - frac) / frac)}")
+        self._write(f"\r{self.label}: [{bar:<{self.width}}] {parts[0]} {', '.join(parts[1:])}\033[K")
         self.shown = True
 
     @property

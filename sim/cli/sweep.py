@@ -52,7 +52,7 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser,
 
     def detail(done: float, _total: float) -> str:
         k = bisect.bisect_right(ends, done + 1e-9)
-        return f"batch {min(k + 1, len(plan))}/{len(plan)}, {counts[k - 1] if k else 0}/{n_runs} runs done,"
+        return f"batch {min(k + 1, len(plan))}/{len(plan)}, {counts[k - 1] if k else 0}/{n_runs} runs done"
 
     progress = Progress(total, "sweep", stream, detail=detail,
                         start=f"{n_runs} runs in {len(plan)} batch{'es' if len(plan) > 1 else ''}")
