@@ -220,8 +220,8 @@ from batched sweeps of `python -m sim sweep` with the default gains
 (eps1 = 0.2, k1 = 1, k2 = 2, slow poles at -1 rad/s) and RK4 at 1 kHz unless
 a table says otherwise; each section gives the command that reproduces its
 table. Errors are flat output minus command (rad, the controller's epsilon) at
-the end of the run; a run has lost control when |phi| reached 90 deg or the
-state became non-finite (then its errors are nan). The whole report took
+the end of the run; a run has lost control when |phi| or |theta| reached 90 deg
+or the state became non-finite (then its errors are nan). The whole report took
 {total:.0f} s on this 2-core machine.
 
 ## What to conclude

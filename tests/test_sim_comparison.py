@@ -68,12 +68,15 @@ def test_integral_law_removes_the_omega2_offset_through_the_cli(capsys):
     # Plant Omega2 = 1.2 x the controller's (vtol): the plain law leaves
     # (Omega2_c - Omega2_p) eps1^2 / k1 = -0.2 * 9.81 * 0.04 = -7.848e-2 rad of pitch; the
     # integral law removes it (its (s+5)^3 pitch transient is e^-50 gone after 10 s; the
-    # sine command moves, so the bound 1e-8 rad leaves room for the RK4 error).
+    # sine command moves, so the bound 1e-8 rad leaves room for the RK4 error). With
+    # --track-tol 0.05 rad (the yaw, on its -1 rad/s poles, is within 0.042 rad over the last
+    # quarter) the offset alone makes the plain law's exit status 4, bounded but not tracking.
     base = ["simulate", "--scenario", "sine", "--params", "vtol", "--plant-params",
-            f"Omega2={1.2 * 9.81!r}", "--t-final", "10", "--integrator", "rk4", "--rate", "200"]
+            f"Omega2={1.2 * 9.81!r}", "--t-final", "10", "--integrator", "rk4", "--rate", "200",
+            "--track-tol", "0.05"]
     finals = {}
-    for law in ("two-timescale", "integral"):
-        assert main(base + ["--law", law]) == 0
+    for law, status in (("two-timescale", 4), ("integral", 0)):
+        assert main(base + ["--law", law]) == status
         finals[law] = _final(capsys.readouterr().out, "thb")
     assert finals["two-timescale"] == pytest.approx(-0.2 * 9.81 * 0.2**2, rel=1e-5)
     assert abs(finals["integral"]) < 1e-8

@@ -41,8 +41,8 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         else:
             print(f"feasible: {need.needs()}, inside the limits {list(opts.thrust_limits)} N")
     progress = _progress(opts, stream)
-    try:
-        r = run(opts, progress=progress)
+    try:  # off a terminal the bar draws nothing: not even its calls are made
+        r = run(opts, progress=progress if progress.tty else None)
     except SimulationError as exc:
         progress.close(None)
         print(f"loss of control: {exc}", file=sys.stderr)

@@ -18,7 +18,7 @@ decoupling matrix is singular and the law is no longer the designed one) counts
 as loss of control, recorded as ``t_singular``.
 
 A run whose state becomes non-finite is frozen (lost); runs that pass
-``|phi| = 90 deg`` are flagged lost but keep being integrated. Every row is
+``|phi| = 90 deg`` or ``|theta| = 90 deg`` are flagged lost but keep being integrated. Every row is
 computed exactly as it would be alone, so one run gives the same numbers in a
 batch of one (``simulate``) and in a sweep.
 """

@@ -22,7 +22,8 @@ class SimResult:
     ``u`` is the input as applied to the plant (after the zero-order hold, the
     delay and the thrust limits). ``summary`` holds the run's figures of merit
     (:meth:`sim.run.metrics.Metrics.summary`, one value each); ``lost_at`` is the
-    first time ``|phi| >= 90 deg`` or the state became non-finite, else None.
+    first time ``|phi| >= 90 deg`` or ``|theta| >= 90 deg`` or the state became
+    non-finite, else None (``summary["lost_why"]`` says which).
     """
 
     t: np.ndarray  # (N,)
