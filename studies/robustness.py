@@ -11,12 +11,13 @@ from pathlib import Path
 
 import numpy as np
 
+from sim.cli.progress import Progress, Sections
 from sim.run.feasibility import infeasible_rows
 from sim.run.options import RunOptions
 from studies.footer import footer
 from sim.model.thrust import apply_matrix, thrust_matrix
-from sim.sweeps.runner import design, run_sweep
 from sim.sweeps.outputs import curves, heat_maps, histograms
+from sim.sweeps.runner import chunks, design, run_sweep, work
 
 SINE = RunOptions(scenario="sine", integrator="rk4", t_final=40.0)
 STEP = RunOptions(scenario="step", integrator="rk4", t_final=20.0)
@@ -38,7 +39,11 @@ def _cmd(opts: RunOptions, grid=(), vary=(), runs=None) -> str:
 
 def _sweep(opts, grid=(), vary=(), runs=None):
     start = time.perf_counter()
-    res = run_sweep(opts, design(list(grid), list(vary), runs, opts.seed))
+    table = design(list(grid), list(vary), runs, opts.seed)
+    bar = Progress(sum(work(o, rows) for o, _, rows in chunks(opts, table, 1000)),
+                   "robustness: sweep", lines=False)  # drawn on a terminal only
+    res = run_sweep(opts, table, progress=bar)
+    bar.close(None)
     return res, _cmd(opts, grid, vary, runs), time.perf_counter() - start
 
 
@@ -216,22 +221,27 @@ from batched sweeps of `python -m sim sweep` with the default gains
 (eps1 = 0.2, k1 = 1, k2 = 2, slow poles at -1 rad/s) and RK4 at 1 kHz unless
 a table says otherwise; each section gives the command that reproduces its
 table. Errors are flat output minus command (rad, the controller's epsilon) at
-the end of the run; a run has lost control when |phi| reached 90 deg or the
-state became non-finite (then its errors are nan).
+the end of the run; a run has lost control when |phi| or |theta| reached 90 deg
+or the state became non-finite (then its errors are nan).
 
 ## What to conclude
 """
 
 
-def write(out: str | Path = "docs/robustness.md") -> Path:
-    """Runs every section and writes the report (figures next to it in figures/)."""
+def write(out: str | Path = "docs/robustness.md", job: Sections | None = None) -> Path:
+    """Runs every section and writes the report (figures next to it in figures/);
+    ``job`` reports each section's elapsed time (default: none)."""
     out = Path(out)
     figs = out.parent / "figures"
     figs.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     findings, body = [], []
     for section in SECTIONS:
-        result = section(figs)
+        if job is None:
+            result = section(figs)
+        else:
+            with job.section(section.__name__.replace("_", " ")):
+                result = section(figs)
         if result is None:  # a section that needs what the generated package lacks
             continue
         finding, lines = result
@@ -245,13 +255,14 @@ def write(out: str | Path = "docs/robustness.md") -> Path:
 def main(argv: list[str] | None = None) -> int:
     """``python -m studies.robustness [--out FILE]`` (``make robustness``)."""
     import argparse
-    import time
 
     ap = argparse.ArgumentParser(prog="python -m studies.robustness", description=__doc__)
     ap.add_argument("--out", default="docs/robustness.md", help="report (figures go next to it)")
     args = ap.parse_args(argv)
-    start = time.perf_counter()
-    print(f"wrote {write(args.out)} in {time.perf_counter() - start:.0f} s")
+    job = Sections("robustness", total=len(SECTIONS))
+    path = write(args.out, job)
+    job.close()
+    print(f"wrote {path}")
     return 0
 
 
