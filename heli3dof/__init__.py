@@ -9,6 +9,8 @@ This is the canonical namespace of the installed toolchain:
   the parameter vector ``p`` by name (:mod:`heli3dof.parameters`, NumPy only);
 - :class:`PlantParams`, :class:`Gains`, :func:`design_gains`: the same model as objects,
   the simulator's too (:mod:`heli3dof.models`);
+- :func:`rig_parameters`: ``epsilon``, ``Omega2``, ``J_ratio`` and the physical set
+  (thrust geometry and limits) of a rig from its masses and lengths (:mod:`heli3dof.rig`);
 - :mod:`heli3dof.iosys`: the plant and the closed loop as python-control systems
   (extra ``[control]``).
 
@@ -22,12 +24,14 @@ from heli3dof.models import (DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL
                              PlantParams, design_gains, get_params)
 from heli3dof.parameters import (LAB, LAB_P, P_NAMES, UNITS, check_ranges, gains_from_poles,
                                  parameter_vector)
+from heli3dof.rig import RigParameters, rig_parameters
 
 generated = own_package("generated")
 
 __all__ = ["generated", "LAB", "LAB_P", "P_NAMES", "UNITS", "check_ranges", "gains_from_poles",
            "parameter_vector", "DEFAULT_GAINS", "LAB_HELICOPTER_DEFAULTS", "PLANAR_VTOL", "Gains",
-           "PlantParams", "design_gains", "get_params", *generated.__all__]
+           "PlantParams", "design_gains", "get_params", "RigParameters", "rig_parameters",
+           *generated.__all__]
 
 
 def __getattr__(name: str):

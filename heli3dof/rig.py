@@ -1,0 +1,115 @@
+"""From a rig's masses, lengths and inertias to the model parameters (NumPy/stdlib only).
+
+The definitions printed under Eq. 3 (``derive/physical.py``, ``generated/DERIVATION.md``)::
+
+    Omega2  = g (M l0 - M_c l_c + 2 m_r l1) / I_thetatheta
+    omega2  = 2 m_r g h / I_phiphi
+    epsilon = l1 I_phiphi kappa / (I_thetatheta d)
+
+and, for the lab-rig plant of ``python -m derive --plant quanser_rig``, the yaw gain
+``J_ratio = I_thetatheta / I_psipsi``. The physical set ``(l1, d, I_thetatheta,
+I_phiphi, F_min, F_max)`` is what the emitted thrust functions take
+(``generated.LAB_PHYSICAL`` for the lab helicopter).
+
+The defaults are the lab table of ``derive/physical.py``; :func:`rig_parameters`
+with no arguments gives ``generated.LAB_HELICOPTER`` and ``generated.LAB_PHYSICAL``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+#: The lab table of derive/physical.py (MIT OCW 16.30 Lab 1 rig, see there for sources).
+LAB_MR = 0.575  # kg, one rotor assembly (half of 1.15 kg)
+LAB_TABLE = {"l1": 0.66, "d": 0.177, "h": 0.004, "m_r": LAB_MR, "I_thetatheta": 0.93,
+             "I_phiphi": 0.036, "M": 0.92, "l0": 0.0, "M_c": 1.5,
+             "l_c": (2 * LAB_MR * 0.66 - 0.04998) / 1.5, "g": 9.81, "kappa": 0.05,
+             "F_min": 0.0, "F_max": 0.1188 * 24.0}
+
+PHYSICAL_NAMES = ("l1", "d", "I_thetatheta", "I_phiphi", "F_min", "F_max")
+
+
+@dataclass(frozen=True)
+class RigParameters:
+    """Model parameters and physical set of a rig.
+
+    Attributes:
+        epsilon: Coupling of the roll input into yaw and pitch (1).
+        Omega2: Gravity term of Eq. 1, rad/s^2.
+        omega2: Roll pendulum stiffness, rad/s^2 (the ``roll_stiffness`` plant).
+        J_ratio: Yaw gain ``I_thetatheta / I_psipsi`` (1; the ``quanser_rig`` plant).
+        physical: ``(l1, d, I_thetatheta, I_phiphi, F_min, F_max)`` in m, m, kg m^2,
+            kg m^2, N, N: the argument of the emitted thrust functions.
+    """
+
+    epsilon: float
+    Omega2: float
+    omega2: float
+    J_ratio: float
+    physical: tuple
+
+    def model(self) -> dict[str, float]:
+        """``{"epsilon", "Omega2", "omega2", "J_ratio"}`` by name."""
+        return {"epsilon": self.epsilon, "Omega2": self.Omega2, "omega2": self.omega2,
+                "J_ratio": self.J_ratio}
+
+
+def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
+                   h: float = LAB_TABLE["h"], m_r: float = LAB_TABLE["m_r"],
+                   I_thetatheta: float = LAB_TABLE["I_thetatheta"],
+                   I_phiphi: float = LAB_TABLE["I_phiphi"], M: float = LAB_TABLE["M"],
+                   l0: float = LAB_TABLE["l0"], M_c: float = LAB_TABLE["M_c"],
+                   l_c: float = LAB_TABLE["l_c"], g: float = LAB_TABLE["g"],
+                   kappa: float = LAB_TABLE["kappa"], F_min: float = LAB_TABLE["F_min"],
+                   F_max: float = LAB_TABLE["F_max"],
+                   I_psipsi: float | None = None) -> RigParameters:
+    """The model parameters of a rig from its geometry, masses and inertias.
+
+    Args:
+        l1: Pitch axis to rotor, along the arm, m.
+        d: Roll axis to rotor, m.
+        h: Roll axis to the rotor bar's centre of mass (below the axis), m.
+        m_r: Mass of one rotor assembly, kg.
+        I_thetatheta: Pitch inertia, kg m^2.
+        I_phiphi: Roll inertia, kg m^2.
+        M: Mass of the rest of the rig (beam), kg, at ``l0`` from the pitch axis.
+        l0: Pitch axis to the centre of mass of ``M``, m (rotor side positive).
+        M_c: Counterweight mass, kg.
+        l_c: Pitch axis to the counterweight, m (opposite side).
+        g: Gravitational acceleration, m/s^2.
+        kappa: Thrust misalignment, rad.
+        F_min: Lowest thrust one rotor delivers, N.
+        F_max: Highest thrust one rotor delivers, N.
+        I_psipsi: Yaw inertia, kg m^2; None takes ``I_thetatheta`` (J_ratio = 1, the
+            paper's unit yaw gain: the lab table gives no yaw inertia).
+
+    Returns:
+        The :class:`RigParameters`; with the defaults, ``generated.LAB_HELICOPTER``
+        and ``generated.LAB_PHYSICAL``.
+
+    Raises:
+        ValueError: A non-finite value, a nonpositive length ``l1``, ``d``, inertia or
+            ``g``, ``F_min >= F_max``, or ``Omega2 <= 0`` (the counterweight outweighs
+            the rotors: the rig cannot hover).
+    """
+    values = dict(l1=l1, d=d, h=h, m_r=m_r, I_thetatheta=I_thetatheta, I_phiphi=I_phiphi, M=M,
+                  l0=l0, M_c=M_c, l_c=l_c, g=g, kappa=kappa, F_min=F_min, F_max=F_max)
+    if I_psipsi is not None:
+        values["I_psipsi"] = I_psipsi
+    for name, v in values.items():
+        if not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise ValueError(f"rig parameter {name} must be a finite number, got {v!r}")
+    for name in ("l1", "d", "I_thetatheta", "I_phiphi", "g", "I_psipsi"):
+        if name in values and not values[name] > 0.0:
+            raise ValueError(f"rig parameter {name} must be > 0, got {values[name]!r}")
+    if not F_min < F_max:
+        raise ValueError(f"rig thrust limits: need F_min < F_max, got {F_min!r}, {F_max!r}")
+    Omega2 = g * (M * l0 - M_c * l_c + 2.0 * m_r * l1) / I_thetatheta
+    if not Omega2 > 0.0:
+        raise ValueError(f"Omega2 = {Omega2:.4g} <= 0: gravity does not pull the rotor side down")
+    omega2 = 2.0 * m_r * g * h / I_phiphi
+    epsilon = l1 * I_phiphi * kappa / (I_thetatheta * d)
+    J_ratio = I_thetatheta / (I_thetatheta if I_psipsi is None else I_psipsi)
+    physical = (float(l1), float(d), float(I_thetatheta), float(I_phiphi), float(F_min),
+                float(F_max))
+    return RigParameters(float(epsilon), float(Omega2), float(omega2), float(J_ratio), physical)
