@@ -35,7 +35,10 @@ def test_known_loss_of_control_cases_exit_1(capsys):
 def test_printed_law_loses_control_where_the_derived_one_tracks(capsys):
     # From 1.2 rad (69 deg) of initial roll the derived law peaks at 71 deg and tracks; with
     # the printed +2 phi'^2 tan(phi) of Eq. 58 the state grows without bound within 1.3 s.
-    argv = ["simulate", "--scenario", "sine", "--t-final", "3", "--x0", "0,0,0,0,1.2,0"]
+    # (From rest or from 69 deg the lab transient needs more than the lab rotors' 2.85 N:
+    # --allow-infeasible keeps the exit status that of the simulation.)
+    argv = ["simulate", "--scenario", "sine", "--t-final", "3", "--x0", "0,0,0,0,1.2,0",
+            "--allow-infeasible"]
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "max |roll| = 70.96 deg" in out and "lab 3DOF" in out
@@ -62,8 +65,8 @@ def test_summary_and_out_report_the_input_as_applied(tmp_path, capsys):
     # was applied (at 50 Hz every step is recorded).
     path = tmp_path / "run.csv"
     argv = ["simulate", "--scenario", "step", "--integrator", "rk4", "--rate", "50", "--hold",
-            "--delay", "2", "--t-final", "2", "--out", str(path)]
-    assert main(argv) == 0
+            "--delay", "2", "--t-final", "2", "--out", str(path), "--allow-infeasible"]
+    assert main(argv) == 0  # the step's transient needs more than the lab rotors give: warned
     out = capsys.readouterr().out
     assert path.read_text().splitlines()[0] == ",".join(COLUMNS)
     data = np.loadtxt(path, delimiter=",", skiprows=1)
@@ -80,7 +83,8 @@ def test_summary_and_out_report_the_input_as_applied(tmp_path, capsys):
 
 def test_npz_has_the_same_columns(tmp_path):
     path = tmp_path / "run.npz"
-    assert main(["simulate", "--scenario", "step", "--t-final", "1", "--out", str(path)]) == 0
+    assert main(["simulate", "--scenario", "step", "--t-final", "1", "--out", str(path),
+                 "--allow-infeasible"]) == 0
     with np.load(path) as z:
         assert tuple(z.files) == COLUMNS and z["t"].shape == (101,)
 

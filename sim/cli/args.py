@@ -67,11 +67,28 @@ def assignments(text: str) -> dict[str, float]:
     return out
 
 
+def model_assignments(text: str) -> dict[str, float]:
+    """``NAME=VALUE,...`` of the controller's model (names checked against the law later)."""
+    out = {}
+    for item in text.split(","):
+        name, eq, value = item.partition("=")
+        if not eq or not name.isidentifier():
+            raise argparse.ArgumentTypeError(f"expected NAME=VALUE,..., got {item!r}")
+        out[name] = numbers(1)(value)[0]
+    return out
+
+
 def add_run_options(p: argparse.ArgumentParser, integrator: str) -> None:
     """The options of one run (the ``simulate`` table of the docs)."""
     p.add_argument("--scenario", required=True, choices=sorted(SCENARIOS))
     p.add_argument("--params", default="lab", choices=sorted(PARAM_SETS),
                    help="physical parameter set of the controller (and plant) (default lab)")
+    p.add_argument("--rig", default=None, metavar="FILE.toml",
+                   help="the controller's model ([model]) and the physical set ([physical]: "
+                        "thrust geometry and limits) of your rig, over --params")
+    p.add_argument("--model", type=model_assignments, default={}, metavar="NAME=VALUE,...",
+                   help="entries of the controller's model (epsilon, Omega2, ...) over "
+                        "--params and --rig")
     p.add_argument("--law", default="two-timescale", choices=LAWS)
     p.add_argument("--plant-params", type=assignments, default={}, metavar="NAME=VALUE,...",
                    help="the plant's epsilon, Omega2 where they differ from the controller's")
@@ -93,7 +110,9 @@ def add_run_options(p: argparse.ArgumentParser, integrator: str) -> None:
                    help="std of white noise on measured angles (rad) and rates (rad/s)")
     p.add_argument("--seed", type=nonnegative_int, default=0, help="noise (and Monte Carlo) seed")
     p.add_argument("--thrust-limits", type=numbers(2), default=None, metavar="FMIN,FMAX",
-                   help="per-rotor thrust limits in N (lab set)")
+                   help="per-rotor thrust limits in N, applied through the thrust allocation "
+                        "of the physical set (default: no clipping; the command is checked "
+                        "against the physical set's F_min, F_max)")
     p.add_argument("--t-final", type=positive, default=None, help="duration in s")
     p.add_argument("--remark3", action="store_true",
                    help="treat the commands as (psi_c, theta_c) and convert them (Remark 3)")
@@ -110,10 +129,18 @@ def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Ru
     if args.thrust_limits and not args.thrust_limits[0] < args.thrust_limits[1]:
         parser.error(f"--thrust-limits: need FMIN < FMAX, got {args.thrust_limits}")
     poles = None if args.poles is None else tuple(args.poles)
+    rig = None
+    if args.rig is not None:
+        from sim.model.rigfile import base_rig, load_rig
+
+        try:
+            rig = load_rig(args.rig, base_rig(args.params))
+        except ValueError as exc:
+            parser.error(str(exc))
     return RunOptions(
         scenario=args.scenario, params=args.params, law=args.law, plant_params=args.plant_params,
         x0=args.x0, eps1=args.eps1, gains=args.gains, poles=poles, ki=args.ki,
         integrator=args.integrator,
         rate=args.rate or 1000.0, hold=args.hold, delay=args.delay, noise=args.noise,
         seed=args.seed, thrust_limits=args.thrust_limits, t_final=args.t_final,
-        remark3=args.remark3)
+        remark3=args.remark3, rig=rig, model=args.model)

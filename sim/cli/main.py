@@ -3,7 +3,8 @@
 ``simulate`` runs one closed loop and prints a summary; ``sweep`` runs grids and
 Monte Carlo sets of runs together.
 Exit status: 0 tracked and bounded, 1 loss of control, 2 usage error, 3 the
-command needs more rotor thrust than ``--thrust-limits`` allow.
+command needs rotor thrusts outside ``--thrust-limits`` or, without it, outside
+``F_min, F_max`` of the physical set (``--allow-infeasible``: warn only).
 """
 from __future__ import annotations
 
@@ -20,6 +21,9 @@ def _parser() -> Parser:
     add_run_options(run, integrator="adaptive")
     run.add_argument("--plot", default=None, metavar="FILE.png", help="write a PNG of the run")
     run.add_argument("--out", default=None, metavar="FILE.csv|FILE.npz", help="write the run")
+    run.add_argument("--allow-infeasible", action="store_true",
+                     help="a command that needs thrusts outside the physical set's limits "
+                          "still warns, but the exit status is that of the simulation")
     sw = sub.add_parser("sweep", help="grids and Monte Carlo sets of runs, simulated together")
     add_run_options(sw, integrator="rk4")
     sw.add_argument("--grid", action="append", default=[], metavar="NAME=V1,V2,...",
@@ -48,7 +52,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if args.command == "simulate":
             from sim.cli.simulate import simulate_command
 
-            return simulate_command(opts, args.plot, args.out)
+            return simulate_command(opts, args.plot, args.out, args.allow_infeasible)
         from sim.cli.sweep import sweep_command
 
         return sweep_command(opts, args, sub)

@@ -18,21 +18,29 @@ from heli3dof import generated
 _UNLIMITED = 1e300  # N: thrust bounds that never clamp (the generated code wants finite ones)
 
 
-def physical_rig(params_name: str) -> np.ndarray:
-    """``(l1, d, I_thth, I_phph, F_min, F_max)`` of a parameter set with a physical rig.
+def physical_rig(rig: str | tuple | np.ndarray | None) -> np.ndarray:
+    """``(l1, d, I_thth, I_phph, F_min, F_max)``: the given physical set, or that of a named set.
+
+    Args:
+        rig: A physical set (6 numbers), or the name of a parameter set ("lab": the
+            lab helicopter's ``generated.LAB_PHYSICAL``), or None (no physical set).
 
     Raises:
-        ValueError: The set has no rig (only the lab helicopter has one).
+        ValueError: The set has no physical rig.
     """
-    if params_name != "lab":
-        raise ValueError(f"thrust limits are in N and need a physical rig; parameter set "
-                         f"{params_name!r} has none (use --params lab)")
-    return np.asarray(generated.LAB_PHYSICAL, dtype=float)
+    if rig is None or isinstance(rig, str):
+        if rig != "lab":
+            what = "this parameter set" if rig is None else f"parameter set {rig!r}"
+            raise ValueError(f"thrust limits are in N and need a physical rig; {what} has none "
+                             f"(use --params lab) or give a [physical] section in --rig FILE")
+        rig = generated.LAB_PHYSICAL
+    return np.array(rig, dtype=float)
 
 
-def thrust_matrix(params_name: str) -> np.ndarray:
-    """``A`` with ``(F1, F2) = A (u_s, u_d)``, in N per rad/s^2 (no limits)."""
-    rig = physical_rig(params_name)
+def thrust_matrix(rig: str | tuple | np.ndarray | None) -> np.ndarray:
+    """``A`` with ``(F1, F2) = A (u_s, u_d)``, in N per rad/s^2 (no limits), of a
+    physical set or a named set (see :func:`physical_rig`)."""
+    rig = physical_rig(rig)
     rig[4:] = -_UNLIMITED, _UNLIMITED
     return np.asarray(generated.thrusts(np.eye(2), rig)).T
 
@@ -56,11 +64,13 @@ class ThrustLimits:
     rig: np.ndarray
 
     @classmethod
-    def of(cls, params_name: str, f_min: np.ndarray, f_max: np.ndarray) -> "ThrustLimits":
+    def of(cls, rig: str | tuple | np.ndarray | None, f_min: np.ndarray,
+           f_max: np.ndarray) -> "ThrustLimits":
+        """Limits ``f_min, f_max`` (R,) on the geometry of ``rig`` (see :func:`physical_rig`)."""
         if np.any(f_max <= f_min):
             raise ValueError(f"thrust limits: need FMIN < FMAX, got FMIN {np.max(f_min):g} and "
                              f"FMAX down to {np.min(f_max):g} N")
-        rig = np.tile(physical_rig(params_name), (len(f_max), 1))
+        rig = np.tile(physical_rig(rig), (len(f_max), 1))
         rig[:, 4], rig[:, 5] = f_min, np.minimum(f_max, _UNLIMITED)
         return cls(rig)
 

@@ -2,7 +2,8 @@
 
 The flat-output model (Eqs. 11-16) gives the inputs that hold the plant exactly
 on the command; through the thrust allocation they are rotor thrusts, which are
-compared with ``--thrust-limits``.
+compared with the limits: ``--thrust-limits`` when given, else ``F_min, F_max`` of
+the physical set (the lab set's, or the ``[physical]`` section of ``--rig FILE``).
 """
 from __future__ import annotations
 
@@ -31,15 +32,19 @@ class Feasibility:
                 f"{self.thrust.max():.4g}] N")
 
     def violation(self, f_min: float, f_max: float) -> str | None:
-        """One line naming the first and worst violation of the limits, or None."""
+        """One line naming the rotors outside the limits, the range each needs, and
+        the first time, or None."""
         if self.thrust is None:
             return None
-        over = np.maximum(self.thrust - f_max, f_min - self.thrust).max(axis=1)
+        over = np.maximum(self.thrust - f_max, f_min - self.thrust)  # (N, 2)
         if not np.any(over > 0.0):
             return None
-        k = int(np.argmax(over > 0.0))
-        return (f"{self.needs()}, outside the limits [{f_min:g}, {f_max:g}] N "
-                f"from t = {self.t[k]:.4g} s")
+        k = int(np.argmax(over.max(axis=1) > 0.0))
+        rotors = ", ".join(f"F{j + 1} in [{self.thrust[:, j].min():.4g}, "
+                           f"{self.thrust[:, j].max():.4g}] N"
+                           for j in range(2) if np.any(over[:, j] > 0.0))
+        return (f"the command needs rotor thrusts {rotors}, outside the limits "
+                f"[{f_min:g}, {f_max:g}] N from t = {self.t[k]:.4g} s")
 
 
 def nominal_inputs(ref: np.ndarray, epsilon: float, Omega2: float) -> np.ndarray:
@@ -61,7 +66,8 @@ def nominal_inputs(ref: np.ndarray, epsilon: float, Omega2: float) -> np.ndarray
 def check(opts: RunOptions, dt: float = 1e-3) -> Feasibility:
     """The nominal inputs and thrusts of the run's command on a ``dt`` grid.
 
-    The plant's epsilon and Omega2 are used (what the real rig needs).
+    The plant's epsilon and Omega2 are used (what the real rig needs); the thrusts
+    come from the run's physical set (:attr:`RunOptions.physical`), when it has one.
 
     Raises:
         ValueError: Thrust limits on a parameter set without a rig.
@@ -70,8 +76,8 @@ def check(opts: RunOptions, dt: float = 1e-3) -> Feasibility:
     t = np.linspace(0.0, sc.t_final, int(round(sc.t_final / dt)) + 1)
     u = nominal_inputs(sc.reference(t, opts.controller_params), pl.epsilon, pl.Omega2)
     thrust = None
-    if opts.thrust_limits is not None:
-        thrust = apply_matrix(thrust_matrix(opts.controller_params.name), u)
+    if opts.thrust_limits is not None or opts.physical is not None:
+        thrust = apply_matrix(thrust_matrix(opts.physical), u)
     return Feasibility(t, u, thrust)
 
 

@@ -17,6 +17,7 @@ from heli3dof.parameters import check_ranges
 from sim.model.laws import Law, get_law
 from sim.run.metrics import Metrics
 from sim.model.scenarios import Scenario, get_scenario
+from sim.model.rigfile import Rig, base_rig, model_values
 from sim.model.thrust import ThrustLimits, thrust_matrix
 
 SWEEP_NAMES = ("epsilon_scale", "Omega2_scale", "phi0_deg", "psi0", "theta0", "eps1", "rate",
@@ -47,13 +48,39 @@ class RunOptions:
     t_final: float | None = None
     remark3: bool = False
     dt_out: float = 0.01  # s, sample period of errors and recorded trajectories
+    rig: Rig | None = None  # --rig FILE: the controller's model and the physical set
+    model: dict = field(default_factory=dict)  # --model: entries of the controller's model
+
+    @property
+    def rig_obj(self) -> Rig:
+        """The rig: ``--rig FILE`` (read over ``--params``), else the named set."""
+        if self.rig is not None:
+            return self.rig
+        if isinstance(self.params, PlantParams):
+            return Rig(self.params.name, self.params.description, self.params.named(),
+                       thrust_physical(self.params.name))
+        return base_rig(self.params)
+
+    @property
+    def model_values(self) -> dict[str, float]:
+        """The controller's plant-parameter entries actually used, by name."""
+        return model_values(self.rig_obj, PLANT_NAMES, self.model, self.law)
+
+    @property
+    def physical(self) -> tuple | None:
+        """``(l1, d, I_thetatheta, I_phiphi, F_min, F_max)`` of the rig, or None."""
+        return self.rig_obj.physical
 
     def replace(self, **changes) -> "RunOptions":
         return dataclasses.replace(self, **changes)
 
     @property
     def controller_params(self) -> PlantParams:
-        return get_params(self.params) if isinstance(self.params, str) else self.params
+        if self.rig is None and not self.model:
+            return get_params(self.params) if isinstance(self.params, str) else self.params
+        rig, mv = self.rig_obj, self.model_values
+        values = ", ".join(f"{k} = {v:.6g}" for k, v in mv.items())
+        return PlantParams(rig.name, mv["epsilon"], mv["Omega2"], f"{rig.description} ({values})")
 
     @property
     def plant(self) -> PlantParams:
@@ -122,7 +149,7 @@ def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
     limits = None
     if opts.thrust_limits or "thrust_max" in over:
         f_min, f_max = opts.thrust_limits or (0.0, np.inf)
-        limits = ThrustLimits.of(ctrl.name, np.full(r, float(f_min)),
+        limits = ThrustLimits.of(opts.physical, np.full(r, float(f_min)),
                                  _column(over, "thrust_max", f_max, r))
     seeds = np.full(r, opts.seed, dtype=np.int64) if seeds is None else np.asarray(seeds)
     for eps1 in np.unique(p_ctrl[:, 2]):
@@ -139,12 +166,14 @@ def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
     commands = sc.reference(t_half, ctrl) if law.kind == "ref" else sc.command(t_half)
     t_s = sample_steps(sc.t_final, opts.rate, opts.dt_out) * h
     metrics = Metrics(sc.reference(t_s, ctrl), sc.command(t_s), p_ctrl,
-                      _thrust_matrix_or_none(ctrl.name))
+                      _thrust_matrix_or_none(opts.physical))
     return law, commands, batch, metrics
 
 
-def _thrust_matrix_or_none(params: str) -> np.ndarray | None:
-    try:
-        return thrust_matrix(params)
-    except ValueError:
-        return None
+def _thrust_matrix_or_none(physical: tuple | None) -> np.ndarray | None:
+    return None if physical is None else thrust_matrix(physical)
+
+
+def thrust_physical(name: str) -> tuple | None:
+    """The physical set of a named parameter set (the lab's), or None."""
+    return base_rig(name).physical if name == "lab" else None

@@ -1,8 +1,9 @@
 """The summary ``simulate`` prints, and its exit status.
 
 Exit status: 0 tracked and bounded; 1 loss of control (``|phi| >= 90 deg`` at
-any time, a non-finite state, or the dynamic extension's ``|ubar_s| < UBAR_MIN``); 3 the command needs more thrust than the
-limits allow (reported before simulating; 1 takes precedence).
+any time, a non-finite state, or the dynamic extension's ``|ubar_s| < UBAR_MIN``); 3 the command needs thrusts outside the
+limits (``--thrust-limits``, else the physical set's ``F_min, F_max``; reported
+before simulating; 1 takes precedence).
 """
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import numpy as np
 
 from heli3dof.generated import UBAR_MIN
 
+from sim.model.rigfile import PHYSICAL_NAMES, PHYSICAL_UNITS
 from sim.run.result import SimResult
 from sim.run.options import RunOptions
 
@@ -31,6 +33,16 @@ def summary_lines(r: SimResult, opts: RunOptions) -> list[str]:
         + (f", noise {opts.noise[0]:g} rad, {opts.noise[1]:g} rad/s" if any(opts.noise) else ""))
     lines = [f"{r.scenario.name} / {r.law} / {r.plant.description} / {how}, "
              f"t = 0..{tf:g} s, {r.wall_time:.2f} s wall"]
+    if opts.rig is not None or opts.model:
+        rig = opts.rig_obj
+        lines.append(f"rig: {rig.name}" + (f" ({rig.source})" if rig.source else "")
+                     + f": {rig.description}")
+        lines.append("controller model: " + ", ".join(f"{k} = {v:.6g}"
+                                                      for k, v in opts.model_values.items()))
+    if opts.physical is not None:
+        lines.append("physical set: " + ", ".join(
+            f"{n} = {v:.6g} {u}" for n, v, u in zip(PHYSICAL_NAMES, opts.physical,
+                                                    PHYSICAL_UNITS)))
     if r.p_plant is not None and np.any(r.p_plant[:2] != r.p[:2]):
         lines.append(f"plant: epsilon = {r.p_plant[0]:.6g}, Omega^2 = {r.p_plant[1]:.6g} "
                      f"(controller: {r.p[0]:.6g}, {r.p[1]:.6g})")

@@ -1,0 +1,135 @@
+"""simulate with your own rig: --rig FILE (TOML), --model, the physical set's thrust
+geometry and limits, and feasibility against them by default (exit 3)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from heli3dof import generated
+from sim.cli.main import main
+from sim.model.rigfile import base_rig, load_rig
+from sim.model.thrust import apply_matrix, thrust_matrix
+from sim.run.feasibility import check
+from sim.run.options import RunOptions
+
+BENCH = """name = "bench"
+description = "bench rig, short arm"
+[model]
+epsilon = 0.01
+Omega2 = 0.8
+[physical]
+l1 = 0.5
+d = 0.15
+I_thetatheta = 0.6
+I_phiphi = 0.03
+F_min = -20.0
+F_max = 20.0
+"""
+
+
+@pytest.fixture
+def bench(tmp_path):
+    path = tmp_path / "bench.toml"
+    path.write_text(BENCH)
+    return path
+
+
+def test_rig_file_sets_model_geometry_title_and_summary(bench, tmp_path, capsys, monkeypatch):
+    rig = load_rig(bench, base_rig("lab"))
+    opts = RunOptions(scenario="sine", t_final=2.0, rig=rig, model={"Omega2": 0.9})
+    assert opts.model_values == {"epsilon": 0.01, "Omega2": 0.9}
+    c = opts.controller_params
+    assert (c.name, c.epsilon, c.Omega2) == ("bench", 0.01, 0.9)
+    # Hover on the bench geometry: F1 = F2 = Omega2 I_thth / (2 l1) = 0.9 * 0.6 / 1.0 N.
+    f = apply_matrix(thrust_matrix(opts.physical), np.array([[0.9, 0.0]]))[0]
+    assert f == pytest.approx([0.54, 0.54], rel=1e-14)
+    assert check(opts).thrust.mean() == pytest.approx(0.54, rel=1e-3)
+    lab_f = apply_matrix(thrust_matrix("lab"), np.array([[0.9, 0.0]]))[0]
+    assert abs(lab_f[0] - 0.54) > 0.05  # the lab geometry would give another number
+    titles = []
+    import matplotlib.figure
+    monkeypatch.setattr(matplotlib.figure.Figure, "suptitle",
+                        lambda self, t, **kw: titles.append(t))
+    argv = ["simulate", "--scenario", "sine", "--t-final", "2", "--rig", str(bench),
+            "--model", "Omega2=0.9", "--plot", str(tmp_path / "run.png")]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "feasible: the command needs rotor thrusts in [0.5398, 0.54] N, inside the limits [-20.0, 20.0] N" in out
+    assert "sine / two-timescale / bench rig, short arm (epsilon = 0.01, Omega2 = 0.9)" in out
+    assert f"rig: bench ({bench}): bench rig, short arm" in out
+    assert "controller model: epsilon = 0.01, Omega2 = 0.9" in out
+    assert "physical set: l1 = 0.5 m, d = 0.15 m, I_thetatheta = 0.6 kg m^2" in out
+    assert "lab" not in out
+    assert titles == ["sine: two-timescale law, bench rig, short arm (epsilon = 0.01, Omega2 = 0.9)"]
+
+
+def test_model_override_on_the_lab_set_changes_the_controller(capsys):
+    a = RunOptions(scenario="step", t_final=1.0)
+    b = a.replace(model={"epsilon": 0.02})
+    assert b.controller_params.epsilon == 0.02 and b.controller_params.Omega2 == a.controller_params.Omega2
+    assert b.physical == tuple(generated.LAB_PHYSICAL)
+    assert main(["simulate", "--scenario", "step", "--t-final", "1", "--model", "epsilon=0.02",
+                 "--allow-infeasible"]) == 0
+    out = capsys.readouterr().out
+    assert "lab 3DOF helicopter (epsilon = 0.02, Omega2 = 0.527208)" in out
+
+
+@pytest.mark.parametrize("text, message", [
+    ("name = \n", "invalid TOML"),
+    ("[model]\nepsilon = nan\n", "[model]: epsilon must be finite"),
+    ("[model]\nmass = 2.0\n", "unknown model parameter(s) ['mass']"),
+    ("[physical]\nl1 = 0.5\n", "[physical]: missing ['d', 'I_thetatheta'"),
+    ("[physical]\nl1 = 0.5\nd = 0.1\nI_thetatheta = 1\nI_phiphi = 1\nF_min = 3\nF_max = 2\n",
+     "need F_min < F_max"),
+    ("colour = 'red'\n", "unknown key(s) ['colour']"),
+    ("[model]\nepsilon = 'x'\n", "epsilon must be a number"),
+])
+def test_bad_rig_file_one_line_exit_2(tmp_path, capsys, text, message):
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "--scenario", "step", "--t-final", "1", "--rig", str(path)])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0] and err[0].startswith("python -m sim simulate: error: "), err
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--rig", "/nonexistent/rig.toml"], "--rig /nonexistent/rig.toml: no such file"),
+    (["--model", "J_ratio=0.5"], "--model: unknown model parameter(s) ['J_ratio']"),
+    (["--model", "epsilon=inf"], "values must be finite"),
+    (["--model", "epsilon"], "expected NAME=VALUE"),
+])
+def test_bad_model_options_one_line_exit_2(argv, message, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "--scenario", "step", "--t-final", "1"] + argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0], err
+
+
+def test_lab_sine_is_infeasible_for_the_lab_rotors(capsys):
+    """The lab sine from rest: the command itself needs 0.37 N per rotor, but the transient
+    asks for F1 up to 6.4 N and negative thrust, outside [0, 2.85] N: exit 3 with the
+    warning; --allow-infeasible gives the simulation's status; clipping with
+    --thrust-limits gives a run whose applied thrusts stay inside."""
+    argv = ["simulate", "--scenario", "sine", "--t-final", "3"]
+    assert main(argv) == 3
+    err = capsys.readouterr().err
+    assert ("warning: infeasible run: the run needs rotor thrusts F1 in [-0.4587, 6.4] N, "
+            "F2 in [-0.4323, 6.771] N as applied, outside the limits [0, 2.8512] N of the "
+            "physical set (lab)") in err
+    assert main(argv + ["--allow-infeasible"]) == 0
+    assert "warning: infeasible run" in capsys.readouterr().err
+    assert main(argv + ["--thrust-limits", "0,2.8512"]) in (0, 4)
+    assert "infeasible" not in capsys.readouterr().err
+
+
+def test_command_outside_the_rig_limits_exit_3(bench, tmp_path, capsys):
+    # Hover on the bench needs 0.48 N per rotor (Omega2 = 0.8): F_max = 0.4 N cannot hold it.
+    low = tmp_path / "low.toml"
+    low.write_text(BENCH.replace("F_max = 20.0", "F_max = 0.4"))
+    assert main(["simulate", "--scenario", "step", "--t-final", "1", "--rig", str(low)]) == 3
+    err = capsys.readouterr().err
+    assert "warning: infeasible command: the command needs rotor thrusts F1 in [0.48" in err
+    assert "outside the limits [-20, 0.4] N" in err
