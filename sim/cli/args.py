@@ -56,11 +56,12 @@ def nonnegative_int(text: str) -> int:
 
 
 def assignments(text: str) -> dict[str, float]:
-    """``NAME=VALUE,...`` of the plant parameters."""
+    """``NAME=VALUE,...`` of the plant parameters (``PLANT_NAMES``; with ``--law-dir``
+    any identifier, checked against that law's names when the run is built)."""
     out = {}
     for item in text.split(","):
         name, eq, value = item.partition("=")
-        if not eq or name not in PLANT_NAMES:
+        if not eq or not name.isidentifier():
             raise argparse.ArgumentTypeError(
                 f"expected NAME=VALUE with NAME one of {list(PLANT_NAMES)}, got {item!r}")
         out[name] = numbers(1)(value)[0]
@@ -90,8 +91,13 @@ def add_run_options(p: argparse.ArgumentParser, integrator: str) -> None:
                    help="entries of the controller's model (epsilon, Omega2, ...) over "
                         "--params and --rig")
     p.add_argument("--law", default="two-timescale", choices=LAWS)
+    p.add_argument("--law-dir", default=None, metavar="DIR",
+                   help="simulate the two-timescale law emitted with python -m derive --plant "
+                        "PLANT --out DIR, on that folder's plant (its P_NAMES name the model "
+                        "entries: give the missing ones in --rig FILE or --model)")
     p.add_argument("--plant-params", type=assignments, default={}, metavar="NAME=VALUE,...",
-                   help="the plant's epsilon, Omega2 where they differ from the controller's")
+                   help="the plant's epsilon, Omega2 (with --law-dir, any model entry of "
+                        "its law, e.g. J_ratio) where they differ from the controller's")
     p.add_argument("--x0", type=numbers(6), default=(0.0,) * 6,
                    metavar="psi,psi',theta,theta',phi,phi'", help="initial state, rad and rad/s")
     p.add_argument("--eps1", type=positive, default=None, help="timescale constant of Eq. 18")
@@ -129,6 +135,18 @@ def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Ru
     if args.thrust_limits and not args.thrust_limits[0] < args.thrust_limits[1]:
         parser.error(f"--thrust-limits: need FMIN < FMAX, got {args.thrust_limits}")
     poles = None if args.poles is None else tuple(args.poles)
+    if args.law_dir is None:
+        for name, value in args.plant_params.items():
+            if name not in PLANT_NAMES:
+                parser.error(f"argument --plant-params: expected NAME=VALUE with NAME one of "
+                             f"{list(PLANT_NAMES)}, got '{name}={value:g}'")
+    else:
+        from sim.model.laws import folder_law
+
+        try:
+            folder_law(args.law_dir, args.law)
+        except ValueError as exc:
+            parser.error(str(exc))
     rig = None
     if args.rig is not None:
         from sim.model.rigfile import base_rig, load_rig
@@ -137,10 +155,15 @@ def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Ru
             rig = load_rig(args.rig, base_rig(args.params))
         except ValueError as exc:
             parser.error(str(exc))
-    return RunOptions(
+    opts = RunOptions(
         scenario=args.scenario, params=args.params, law=args.law, plant_params=args.plant_params,
         x0=args.x0, eps1=args.eps1, gains=args.gains, poles=poles, ki=args.ki,
         integrator=args.integrator,
         rate=args.rate or 1000.0, hold=args.hold, delay=args.delay, noise=args.noise,
         seed=args.seed, thrust_limits=args.thrust_limits, t_final=args.t_final,
-        remark3=args.remark3, rig=rig, model=args.model)
+        remark3=args.remark3, rig=rig, model=args.model, law_dir=args.law_dir)
+    try:  # the model and plant entries against the law's names, before anything runs
+        opts.controller_params, opts.plant_values
+    except ValueError as exc:
+        parser.error(str(exc))
+    return opts

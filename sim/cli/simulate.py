@@ -30,7 +30,10 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         raise ValueError(f"--out {out}: the file name must end in .csv or .npz")
     infeasible = None
     limits = opts.thrust_limits or (opts.physical[4:] if opts.physical is not None else None)
-    if limits is not None:
+    if limits is not None and opts.law_dir is not None:
+        print("feasibility: with --law-dir the command is not checked before the run (the "
+              "check uses the flat-output model of Eqs. 11-16); the thrusts as applied are")
+    elif limits is not None:
         need = check(opts)
         infeasible = need.violation(*limits)
         if infeasible:

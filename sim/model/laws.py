@@ -12,6 +12,7 @@ baseline of Eq. 5).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -41,6 +42,12 @@ class Law:
         n_state: Controller states (0 for a static law).
         init: ``s0 = init(x, ref, p)`` for a stateful law started from the plant state,
             None if it starts at s = 0.
+        plant, plant_status: The plant ``x' = plant(x, u, p)`` the law was derived for
+            (with the law's ``p``), and its status function.
+        flat_outputs: ``(psib, psib', thb, thb') = flat_outputs(x, p)`` of that plant.
+        p_names: The entries of the law's parameter vector (its module's ``P_NAMES``).
+        folder: The folder of a law emitted with ``python -m derive --out`` (``--law-dir``),
+            None for the laws of the generated package.
     """
 
     name: str
@@ -49,6 +56,16 @@ class Law:
     kind: str
     n_state: int = 0
     init: Callable[..., np.ndarray] | None = None
+    plant: Callable[..., np.ndarray] = generated.plant
+    plant_status: Callable[..., np.ndarray] = generated.plant_status
+    flat_outputs: Callable[..., np.ndarray] = generated.flat_outputs
+    p_names: tuple = tuple(generated.P_NAMES)
+    folder: str | None = None
+
+    @property
+    def label(self) -> str:
+        """The name, and the folder of an emitted law (``--law-dir``)."""
+        return self.name if self.folder is None else f"{self.name} law of {self.folder}"
 
     def start(self, x: np.ndarray, c: np.ndarray, p: np.ndarray) -> np.ndarray:
         """The controller state at t = 0 for rows x (R, 6), shape (R, n_state)."""
@@ -89,6 +106,46 @@ def get_law(name: str) -> Law:
     fn, kind, n_state, init = _LAWS[name]
     return Law(name, getattr(generated, fn), getattr(generated, fn + "_status"), kind, n_state,
                getattr(generated, init) if init else None)
+
+
+_FOLDER_LAWS: dict = {}
+_NEEDED = ("controller", "controller_status", "plant", "plant_status", "flat_outputs", "P_NAMES")
+
+
+def folder_law(folder: str, name: str = "two-timescale") -> Law:
+    """The two-timescale law of a folder emitted by ``python -m derive --plant P --out folder``,
+    with that folder's plant (its NumPy module, loaded by path; read once per process).
+
+    Raises:
+        ValueError: One line: the folder holds no emitted law, the module does not load,
+            or ``name`` is not the two-timescale law.
+    """
+    if name != "two-timescale":
+        raise ValueError(f"--law-dir simulates the two-timescale law of the folder; "
+                         f"--law {name} is not available with it")
+    key = str(Path(folder).resolve())
+    if key not in _FOLDER_LAWS:
+        from sim.model.rig import load_law
+
+        if not Path(folder).is_dir():
+            raise ValueError(f"--law-dir {folder}: no such folder")
+        try:
+            module = load_law(Path(folder))
+        except FileNotFoundError:
+            raise ValueError(f"--law-dir {folder}: holds no emitted law (no __init__.py; emit "
+                             f"one with python -m derive --plant PLANT --out {folder})") from None
+        except Exception as exc:  # noqa: BLE001 - any import failure is one line
+            raise ValueError(f"--law-dir {folder}: its __init__.py does not load as an emitted "
+                             f"law ({type(exc).__name__}: {exc})".splitlines()[0]) from None
+        missing = [n for n in _NEEDED if not hasattr(module, n)]
+        if missing:
+            raise ValueError(f"--law-dir {folder}: holds no emitted law (its module lacks "
+                             f"{missing})")
+        _FOLDER_LAWS[key] = Law("two-timescale", module.controller, module.controller_status,
+                                "ref", plant=module.plant, plant_status=module.plant_status,
+                                flat_outputs=module.flat_outputs,
+                                p_names=tuple(module.P_NAMES), folder=str(folder))
+    return _FOLDER_LAWS[key]
 
 
 def guarded(function: Callable[..., np.ndarray], status: Callable[..., np.ndarray],

@@ -142,7 +142,7 @@ def model_values(rig: Rig, names: tuple[str, ...], overrides: dict[str, float],
         rig: The rig (base set or file).
         names: The law's plant-parameter names (its ``P_NAMES`` without the gains).
         overrides: ``--model`` values.
-        law: The law's name, for the messages.
+        law: The law, for the messages ("the two-timescale law").
 
     Raises:
         ValueError: A name the law does not have, or one it needs that nobody gave.
@@ -150,11 +150,11 @@ def model_values(rig: Rig, names: tuple[str, ...], overrides: dict[str, float],
     for what, given in (("--model", overrides), (f"--rig {rig.source} [model]", rig.model)):
         unknown = sorted(set(given) - set(names))
         if unknown:
-            raise ValueError(f"{what}: unknown model parameter(s) {unknown}; the {law} law has "
+            raise ValueError(f"{what}: unknown model parameter(s) {unknown}; {law} has "
                              f"{list(names)}")
     values = {**rig.model, **overrides}
     missing = [n for n in names if n not in values]
     if missing:
-        raise ValueError(f"the {law} law needs model parameter(s) {missing}: give them in the "
+        raise ValueError(f"{law} needs model parameter(s) {missing}: give them in the "
                          f"[model] section of --rig FILE or with --model NAME=VALUE")
     return {n: values[n] for n in names}

@@ -29,8 +29,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from heli3dof.generated import plant, plant_status
-
 from sim.model.laws import Law, guarded
 from sim.run.metrics import Metrics
 from sim.model.thrust import ThrustLimits
@@ -113,7 +111,7 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
         return (u if lim is None else lim.apply(u)), s_dot
 
     def f(y: np.ndarray, u: np.ndarray) -> np.ndarray:
-        return guarded(plant, plant_status, y, u, pp)
+        return guarded(law.plant, law.plant_status, y, u, pp)
 
     x = metrics.check(batch.x0.astype(float).copy(), 0.0)
     s = None

@@ -13,8 +13,6 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from heli3dof.generated import plant
-
 from sim.run.engine import run_batch
 from heli3dof.models import DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, Gains, PlantParams
 from sim.model.laws import LAWS
@@ -94,8 +92,9 @@ def run(opts: RunOptions, rtol: float = 1e-10, atol: float = 1e-12) -> SimResult
                                    ref[finite] if law.kind == "ref" else cmd[finite],
                                    batch.p_law[0])
     summary = {k: v[0] for k, v in metrics.summary().items()}
-    return SimResult(t, x, u, ref, cmd, batch.p_ctrl[0], sc, ctrl, law.name, opts.integrator,
-                     status, wall, batch.p_plant[0], summary, xc)
+    p = batch.p_ctrl[0] if law.folder is None else batch.p_law[0]
+    return SimResult(t, x, u, ref, cmd, p, sc, ctrl, law.name, opts.integrator,
+                     status, wall, batch.p_plant[0], summary, xc, law.flat_outputs, law.folder)
 
 
 def _adaptive(opts: RunOptions, law, batch, metrics, rtol: float, atol: float):
@@ -111,7 +110,7 @@ def _adaptive(opts: RunOptions, law, batch, metrics, rtol: float, atol: float):
         u, s_dot = control(y[None, :6], y[None, 6:], command(t)[0])
         if not np.all(np.isfinite(u)):  # the generated functions reject non-finite states
             raise SimulationError(f"closed loop diverged at t = {t:.4g} s")
-        return np.concatenate([plant(y[:6], u[0], pp), s_dot[0]])
+        return np.concatenate([law.plant(y[:6], u[0], pp), s_dot[0]])
 
     n_out = int(round(sc.t_final / opts.dt_out))
     t = np.linspace(0.0, n_out * opts.dt_out, n_out + 1)

@@ -27,15 +27,17 @@ class Metrics:
     """Running RMS, final values, settling times, peaks and loss of control of R runs."""
 
     def __init__(self, ref: np.ndarray, cmd: np.ndarray, p_ctrl: np.ndarray,
-                 thrust_matrix: np.ndarray | None = None):
+                 thrust_matrix: np.ndarray | None = None, flat=flat_outputs):
         """Args:
             ref: Flat-output command at the sample times, (Ns, 10).
             cmd: Original-output command at the sample times, (Ns, 6).
             p_ctrl: Controller parameter rows (R, 9); their epsilon defines the flat outputs.
             thrust_matrix: ``F = A u`` to report thrust peaks, or None.
+            flat: ``flat(x, p)``, the flat outputs of the law's plant (default Eqs. 11-12).
         """
         r = len(p_ctrl)
         self.ref, self.cmd, self.p, self.A = ref, cmd, p_ctrl, thrust_matrix
+        self.flat = flat
         self.sq = np.zeros((r, 4))  # sums of squares: flat psib, thb, original psi, theta
         self.count = 0
         self.last = np.full((r, 4), np.nan)
@@ -50,7 +52,7 @@ class Metrics:
 
     def errors(self, j: int, x: np.ndarray) -> np.ndarray:
         """(flat psib, thb, original psi, theta) errors of states x (R, 6) at sample j."""
-        y = flat_outputs(np.where(self.dead[:, None], 0.0, x), self.p)
+        y = self.flat(np.where(self.dead[:, None], 0.0, x), self.p)
         ref, cmd = self.ref[j], self.cmd[j]
         e = np.stack([y[:, 0] - ref[0], y[:, 2] - ref[5], x[:, 0] - cmd[0], x[:, 2] - cmd[3]], 1)
         return np.where(self.dead[:, None], np.nan, e)

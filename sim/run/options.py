@@ -14,10 +14,10 @@ from sim.model.law_gains import law_params
 from sim.run.engine import Batch, sample_steps, steps
 from heli3dof.models import DEFAULT_GAINS, Gains, PlantParams, design_gains, get_params
 from heli3dof.parameters import check_ranges
-from sim.model.laws import Law, get_law
+from sim.model.laws import Law, folder_law, get_law
 from sim.run.metrics import Metrics
 from sim.model.scenarios import Scenario, get_scenario
-from sim.model.rigfile import Rig, base_rig, model_values
+from sim.model.rigfile import GAIN_NAMES, Rig, base_rig, model_values
 from sim.model.thrust import ThrustLimits, thrust_matrix
 
 SWEEP_NAMES = ("epsilon_scale", "Omega2_scale", "phi0_deg", "psi0", "theta0", "eps1", "rate",
@@ -50,6 +50,19 @@ class RunOptions:
     dt_out: float = 0.01  # s, sample period of errors and recorded trajectories
     rig: Rig | None = None  # --rig FILE: the controller's model and the physical set
     model: dict = field(default_factory=dict)  # --model: entries of the controller's model
+    law_dir: str | None = None  # --law-dir: a law emitted with python -m derive --out DIR
+
+    @property
+    def law_obj(self) -> Law:
+        """The law: one of the generated package, or the one emitted into ``law_dir``."""
+        return get_law(self.law) if self.law_dir is None else folder_law(self.law_dir, self.law)
+
+    @property
+    def model_names(self) -> tuple[str, ...]:
+        """The law's plant-parameter names (its ``P_NAMES`` without the gains)."""
+        if self.law_dir is None:
+            return PLANT_NAMES
+        return tuple(n for n in self.law_obj.p_names if n not in GAIN_NAMES)
 
     @property
     def rig_obj(self) -> Rig:
@@ -64,7 +77,9 @@ class RunOptions:
     @property
     def model_values(self) -> dict[str, float]:
         """The controller's plant-parameter entries actually used, by name."""
-        return model_values(self.rig_obj, PLANT_NAMES, self.model, self.law)
+        law = self.law_obj
+        label = f"the {law.label}" + (" law" if law.folder is None else "")
+        return model_values(self.rig_obj, self.model_names, self.model, label)
 
     @property
     def physical(self) -> tuple | None:
@@ -76,7 +91,7 @@ class RunOptions:
 
     @property
     def controller_params(self) -> PlantParams:
-        if self.rig is None and not self.model:
+        if self.rig is None and not self.model and self.law_dir is None:
             return get_params(self.params) if isinstance(self.params, str) else self.params
         rig, mv = self.rig_obj, self.model_values
         values = ", ".join(f"{k} = {v:.6g}" for k, v in mv.items())
@@ -88,16 +103,26 @@ class RunOptions:
         c = self.controller_params
         if isinstance(self.plant_params, PlantParams):
             return self.plant_params
-        unknown = sorted(set(self.plant_params) - set(PLANT_NAMES))
+        names = self.model_names
+        unknown = sorted(set(self.plant_params) - set(names))
         if unknown:
-            raise ValueError(f"plant parameter(s) {unknown} unknown; the plant of Eqs. 1-3 has "
-                             f"{list(PLANT_NAMES)}")
+            plant = "the plant of Eqs. 1-3" if self.law_dir is None else \
+                f"the plant of {self.law_dir}"
+            raise ValueError(f"plant parameter(s) {unknown} unknown; {plant} has {list(names)}")
         if not self.plant_params:
             return c
         return PlantParams(f"{c.name}-plant", self.plant_params.get("epsilon", c.epsilon),
                            self.plant_params.get("Omega2", c.Omega2),
                            f"plant epsilon = {self.plant_params.get('epsilon', c.epsilon):.4g}, "
                            f"Omega^2 = {self.plant_params.get('Omega2', c.Omega2):.4g}")
+
+    @property
+    def plant_values(self) -> dict[str, float]:
+        """The plant's plant-parameter entries by name: the controller's with ``plant_params``."""
+        pl = self.plant
+        over = self.plant_params.named() if isinstance(self.plant_params, PlantParams) else \
+            self.plant_params
+        return {**self.model_values, "epsilon": pl.epsilon, "Omega2": pl.Omega2, **over}
 
     @property
     def scenario_obj(self) -> Scenario:
@@ -133,7 +158,7 @@ def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
         r: Number of runs.
         seeds: Noise seed per run; default ``opts.seed`` for all.
     """
-    law, sc, ctrl, pl = get_law(opts.law), opts.scenario_obj, opts.controller_params, opts.plant
+    law, sc, ctrl, pl = opts.law_obj, opts.scenario_obj, opts.controller_params, opts.plant
     p_ctrl = np.tile(opts.gains_obj.vector(ctrl), (r, 1))
     p_ctrl[:, 2] = _column(over, "eps1", p_ctrl[0, 2], r)
     p_plant = p_ctrl.copy()
@@ -159,15 +184,40 @@ def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
         raise ValueError(f"Omega2 of the plant must be > 0, got {bad[:3].tolist()}")
     if np.any(delay < 0) or np.any(noise < 0):
         raise ValueError("delay and noise standard deviations must be >= 0")
-    batch = Batch(p_ctrl, p_plant, x0, delay, noise, seeds, limits,
-                  law_params(law.name, opts, p_ctrl, over))
+    p_law = law_params(law.name, opts, p_ctrl, over)
+    p_flat = p_ctrl
+    if law.folder is not None:  # the emitted law's own p, by name, and its plant's
+        p_law, p_plant = _folder_rows(law, opts, p_ctrl, p_plant)
+        p_flat = p_law
+    batch = Batch(p_ctrl, p_plant, x0, delay, noise, seeds, limits, p_law)
     h = 1.0 / opts.rate
     t_half = np.arange(2 * steps(sc.t_final, opts.rate) + 1) * (h / 2)
     commands = sc.reference(t_half, ctrl) if law.kind == "ref" else sc.command(t_half)
     t_s = sample_steps(sc.t_final, opts.rate, opts.dt_out) * h
-    metrics = Metrics(sc.reference(t_s, ctrl), sc.command(t_s), p_ctrl,
-                      _thrust_matrix_or_none(opts.physical))
+    metrics = Metrics(sc.reference(t_s, ctrl), sc.command(t_s), p_flat,
+                      _thrust_matrix_or_none(opts.physical), law.flat_outputs)
     return law, commands, batch, metrics
+
+
+def _folder_rows(law: Law, opts: RunOptions, p_ctrl: np.ndarray,
+                 p_plant: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The rows of an emitted law's ``p`` (by its ``P_NAMES``) for the controller and the plant.
+
+    The gains are those of ``p_ctrl`` (eps1, k1..k6 by name); the plant rows take the
+    plant's values, epsilon and Omega2 per run from ``p_plant`` (the sweep's scales).
+    """
+    tuning = dict(zip(("eps1", "k1", "k2", "k3", "k4", "k5", "k6"), p_ctrl[:, 2:].T))
+    missing = [n for n in law.p_names if n not in GAIN_NAMES and n not in opts.model_names
+               or n in GAIN_NAMES and n not in tuning]
+    if missing:
+        raise ValueError(f"--law-dir {law.folder}: its p has entries {missing} that the "
+                         f"simulator cannot set")
+    r = len(p_ctrl)
+    ctrl, plant = opts.model_values, {**opts.plant_values, "epsilon": p_plant[:, 0],
+                                      "Omega2": p_plant[:, 1]}
+    col = lambda values, n: np.broadcast_to(np.asarray(values.get(n, tuning.get(n)), float), (r,))
+    p_law = np.stack([col(ctrl, n) for n in law.p_names], axis=1)
+    return p_law, np.stack([col(plant, n) for n in law.p_names], axis=1)
 
 
 def _thrust_matrix_or_none(physical: tuple | None) -> np.ndarray | None:

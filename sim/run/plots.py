@@ -10,8 +10,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from heli3dof.generated import flat_outputs  # noqa: E402
-
 from sim.run.result import SimResult  # noqa: E402
 
 RAD2DEG = 180.0 / np.pi
@@ -39,7 +37,7 @@ def plot_run(r: SimResult, path: str | Path, title: str | None = None) -> Path:
     """
     fig, ax = plt.subplots(2, 2, figsize=FIGSIZE, sharex=True)
     flat = r.law == "two-timescale"  # plot flat outputs psib, thb (Eqs. 11-12)
-    y = flat_outputs(r.x, r.p)[:, [0, 2]] if flat else r.x[:, [0, 2]]
+    y = r.flat(r.x, r.p)[:, [0, 2]] if flat else r.x[:, [0, 2]]
     c = r.ref[:, [0, 5]] if flat else r.cmd[:, [0, 3]]
     names = (r"$\bar\psi$", r"$\bar\theta$") if flat else (r"$\psi$", r"$\theta$")
     a = ax[0, 0]
@@ -69,7 +67,8 @@ def plot_run(r: SimResult, path: str | Path, title: str | None = None) -> Path:
     a.legend(fontsize=8)
     for a in ax.flat:
         a.grid(True, alpha=0.3)
-    fig.suptitle(title or f"{r.scenario.name}: {r.law} law, {r.plant.description}")
+    fig.suptitle(title or f"{r.scenario.name}: {r.law_label}"
+                 + (" law" if r.law_dir is None else "") + f", {r.plant.description}")
     return _finish(fig, path)
 
 

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 
@@ -30,7 +31,7 @@ class SimResult:
     u: np.ndarray  # (N, 2) u_s, u_d as applied
     ref: np.ndarray  # (N, 10) flat-output command
     cmd: np.ndarray  # (N, 6) original-output command
-    p: np.ndarray  # (9,) controller parameters
+    p: np.ndarray  # (9,) controller parameters (an emitted law's own p with --law-dir)
     scenario: Scenario
     plant: PlantParams  # the controller's parameter set
     law: str
@@ -40,6 +41,13 @@ class SimResult:
     p_plant: np.ndarray | None = None  # (9,) the plant's parameters (default p)
     summary: dict = field(default_factory=dict, repr=False)
     xc: np.ndarray | None = field(default=None, repr=False)  # (N, n) controller state, if any
+    flat: Callable = field(default=flat_outputs, repr=False)  # flat outputs of the law's plant
+    law_dir: str | None = None  # the folder of an emitted law (--law-dir), else None
+
+    @property
+    def law_label(self) -> str:
+        """The law's name, and its folder when it was emitted into one."""
+        return self.law if self.law_dir is None else f"{self.law} law of {self.law_dir}"
 
     @property
     def lost_at(self) -> float | None:
@@ -49,7 +57,7 @@ class SimResult:
     @property
     def flat_error(self) -> np.ndarray:
         """(psib - psib_c, thb - thb_c) with the controller's epsilon, shape (N, 2)."""
-        y = flat_outputs(self.x, self.p)
+        y = self.flat(self.x, self.p)
         return np.stack([y[:, 0] - self.ref[:, 0], y[:, 2] - self.ref[:, 5]], axis=1)
 
     @property

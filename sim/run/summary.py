@@ -31,9 +31,9 @@ def summary_lines(r: SimResult, opts: RunOptions) -> list[str]:
         f"rk4 {opts.rate:g} Hz" + (", held" if opts.hold else "")
         + (f", delay {opts.delay}" if opts.delay else "")
         + (f", noise {opts.noise[0]:g} rad, {opts.noise[1]:g} rad/s" if any(opts.noise) else ""))
-    lines = [f"{r.scenario.name} / {r.law} / {r.plant.description} / {how}, "
+    lines = [f"{r.scenario.name} / {r.law_label} / {r.plant.description} / {how}, "
              f"t = 0..{tf:g} s, {r.wall_time:.2f} s wall"]
-    if opts.rig is not None or opts.model:
+    if opts.rig is not None or opts.model or opts.law_dir is not None:
         rig = opts.rig_obj
         lines.append(f"rig: {rig.name}" + (f" ({rig.source})" if rig.source else "")
                      + f": {rig.description}")
@@ -43,7 +43,13 @@ def summary_lines(r: SimResult, opts: RunOptions) -> list[str]:
         lines.append("physical set: " + ", ".join(
             f"{n} = {v:.6g} {u}" for n, v, u in zip(PHYSICAL_NAMES, opts.physical,
                                                     PHYSICAL_UNITS)))
-    if r.p_plant is not None and np.any(r.p_plant[:2] != r.p[:2]):
+    if opts.law_dir is not None:
+        ctrl, plant = opts.model_values, opts.plant_values
+        diff = [k for k in ctrl if plant[k] != ctrl[k]]
+        if diff:
+            lines.append("plant: " + ", ".join(f"{k} = {plant[k]:.6g}" for k in diff)
+                         + " (controller: " + ", ".join(f"{ctrl[k]:.6g}" for k in diff) + ")")
+    elif r.p_plant is not None and np.any(r.p_plant[:2] != r.p[:2]):
         lines.append(f"plant: epsilon = {r.p_plant[0]:.6g}, Omega^2 = {r.p_plant[1]:.6g} "
                      f"(controller: {r.p[0]:.6g}, {r.p[1]:.6g})")
     lines.append(f"{'error (rad)':<27}{'final':>12}{'RMS':>12}   settled to 1e-3 rad")
