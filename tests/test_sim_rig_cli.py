@@ -133,3 +133,80 @@ def test_command_outside_the_rig_limits_exit_3(bench, tmp_path, capsys):
     err = capsys.readouterr().err
     assert "warning: infeasible command: the command needs rotor thrusts F1 in [0.48" in err
     assert "outside the limits [-20, 0.4] N" in err
+
+
+# --- a law emitted for another plant: --law-dir --------------------------------------------
+
+@pytest.fixture(scope="module")
+def rig_law_dir(tmp_path_factory):
+    """``python -m derive --plant quanser_rig --prefix rig --out DIR`` (once per module)."""
+    import subprocess
+    import sys
+
+    out = tmp_path_factory.mktemp("rig_law") / "law"
+    subprocess.run([sys.executable, "-m", "derive", "--plant", "quanser_rig", "--prefix", "rig",
+                    "--out", str(out)], check=True, capture_output=True, timeout=900)
+    return out
+
+
+def test_law_dir_runs_the_folders_law_on_its_plant_and_tracks(rig_law_dir, tmp_path, capsys,
+                                                              monkeypatch):
+    rig = tmp_path / "quanser.toml"
+    rig.write_text('name = "quanser"\ndescription = "yaw inertia twice the pitch inertia"\n'
+                   '[model]\nJ_ratio = 0.5\n')
+    titles = []
+    import matplotlib.figure
+    monkeypatch.setattr(matplotlib.figure.Figure, "suptitle",
+                        lambda self, t, **kw: titles.append(t))
+    argv = ["simulate", "--scenario", "sine", "--t-final", "40", "--law-dir", str(rig_law_dir),
+            "--rig", str(rig), "--plot", str(tmp_path / "run.png"), "--allow-infeasible"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    law = f"two-timescale law of {rig_law_dir}"
+    model = "epsilon = 0.00721706, Omega2 = 0.527208, J_ratio = 0.5"
+    assert f"sine / {law} / yaw inertia twice the pitch inertia ({model}) / adaptive" in out
+    assert f"controller model: {model}" in out
+    assert titles == [f"sine: {law}, yaw inertia twice the pitch inertia ({model})"]
+    # The rig's own flat output psib = psi - J eps cos(theta) sin(phi) settles: 7.7e-4 rad
+    # measured at 40 s (the O(epsilon) terms its slow model drops); the paper's law on this
+    # plant leaves tens of degrees (tests/test_derive_rig.py).
+    opts = RunOptions(scenario="sine", t_final=40.0, law_dir=str(rig_law_dir),
+                      model={"J_ratio": 0.5})
+    from sim.run.integrate import run
+
+    r = run(opts)
+    assert abs(r.summary["final_err_psib"]) < 2e-3 and abs(r.summary["final_err_thb"]) < 1e-6
+    psib = r.x[:, 0] - 0.5 * r.p[0] * np.cos(r.x[:, 2]) * np.sin(r.x[:, 4])
+    assert r.flat_error[-1, 0] == pytest.approx(psib[-1] - r.ref[-1, 0], abs=1e-12)
+    # The plant is the folder's: J_ratio of the plant changes the run.
+    other = run(opts.replace(plant_params={"J_ratio": 0.6}))
+    assert other.p_plant[2] == 0.6 and not np.allclose(other.x[:, 0], r.x[:, 0])
+
+
+@pytest.mark.parametrize("extra, message", [
+    ([], "the two-timescale law of {d} needs model parameter(s) ['J_ratio']"),
+    (["--model", "J_ratio=0.5", "--law", "dynext"], "--law dynext is not available with it"),
+    (["--model", "J_ratio=0.5", "--plant-params", "mass=2"],
+     "plant parameter(s) ['mass'] unknown; the plant of {d} has ['epsilon', 'Omega2', 'J_ratio']"),
+])
+def test_law_dir_usage_errors(rig_law_dir, extra, message, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "--scenario", "step", "--t-final", "1", "--law-dir", str(rig_law_dir)]
+             + extra)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message.format(d=rig_law_dir) in err[0], err
+
+
+def test_law_dir_without_an_emitted_law_is_refused(tmp_path, capsys):
+    for folder, message in ((tmp_path / "none", "no such folder"),
+                            (tmp_path, "holds no emitted law (no __init__.py")):
+        with pytest.raises(SystemExit) as exc:
+            main(["simulate", "--scenario", "step", "--law-dir", str(folder)])
+        assert exc.value.code == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and f"--law-dir {folder}: {message}" in err[0], err
+    (tmp_path / "__init__.py").write_text("X = 1\n")
+    with pytest.raises(SystemExit):
+        main(["simulate", "--scenario", "step", "--law-dir", str(tmp_path)])
+    assert "holds no emitted law (its module lacks ['controller'" in capsys.readouterr().err
