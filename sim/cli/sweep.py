@@ -46,7 +46,8 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser) -> int:
     wall = time.perf_counter() - start
     r = len(results["lost_control"])
     lost = results["lost_control"].astype(bool)
-    print(f"{r} runs of {opts.scenario} / {opts.law} / {opts.params}, rk4, "
+    law = opts.law_obj.label
+    print(f"{r} runs of {opts.scenario} / {law} / {opts.controller_params.description}, rk4, "
           f"{wall:.1f} s wall ({'dask ' + args.dask if args.dask else 'in process'})")
     print(f"lost control: {int(lost.sum())} of {r}")
     for key in ("final_err_psib", "final_err_thb"):
