@@ -1,6 +1,6 @@
 """The controller's model and the physical set of a rig: ``--params``, ``--rig FILE``, ``--model``.
 
-A rig file is TOML::
+A rig file is TOML (read with :mod:`tomllib`, Python >= 3.11, or ``tomli``)::
 
     name = "bench"                          # optional: titles and summaries
     description = "bench rig, short arm"    # optional
@@ -24,7 +24,6 @@ raises ValueError with one line naming it (the command line's exit status 2).
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -84,6 +83,14 @@ def load_rig(path: str | Path, base: Rig) -> Rig:
             ``[physical]`` section or ``F_min >= F_max``.
     """
     where = f"--rig {path}"
+    try:
+        import tomllib  # Python >= 3.11
+    except ModuleNotFoundError:  # pragma: no cover - Python 3.10
+        try:
+            import tomli as tomllib
+        except ModuleNotFoundError:
+            raise ValueError(f"{where}: reading TOML needs Python >= 3.11 (tomllib) or the "
+                             f"tomli package") from None
     try:
         with open(path, "rb") as f:
             data = tomllib.load(f)
