@@ -59,7 +59,8 @@ def main(work: Path) -> int:
         ("derive_script", [str(bin_ / "heli3dof-derive"), "--help"], work),
         ("sim_without_extra", [str(bin_ / "heli3dof-sim"), "--help"], work),
         ("install_sim", [*pip, "heli3dof[sim]"], work),
-        ("sim", [str(bin_ / "heli3dof-sim"), "simulate", "--scenario", "step", "--t-final", "2"], work),
+        ("sim", [str(bin_ / "heli3dof-sim"), "simulate", "--scenario", "step", "--t-final", "2",
+                 "--allow-infeasible"], work),  # the lab step needs more than the lab rotors (exit 3)
     ]
     record = []
     for name, cmd, cwd, *extra_env in steps:

@@ -52,7 +52,9 @@ def test_make_figures_subset_and_names(tmp_path):
 
 def test_cli_simulate_plot(tmp_path):
     out = tmp_path / "cli.png"
-    assert main(["simulate", "--scenario", "sine", "--t-final", "2", "--plot", str(out)]) == 0
+    # --allow-infeasible: the lab sine from rest needs more than the lab rotors give (exit 3)
+    assert main(["simulate", "--scenario", "sine", "--t-final", "2", "--plot", str(out),
+                 "--allow-infeasible"]) == 0
     assert png_size(out) == (int(FIGSIZE[0] * DPI), int(FIGSIZE[1] * DPI))
 
 
