@@ -1,6 +1,6 @@
 """The controller's model and the physical set of a rig: ``--params``, ``--rig FILE``, ``--model``.
 
-A rig file is TOML (read with :mod:`tomllib`, Python >= 3.11, or ``tomli``)::
+A rig file is TOML (read with :mod:`tomllib`, Python >= 3.11)::
 
     name = "bench"                          # optional: titles and summaries
     description = "bench rig, short arm"    # optional
@@ -86,11 +86,7 @@ def load_rig(path: str | Path, base: Rig) -> Rig:
     try:
         import tomllib  # Python >= 3.11
     except ModuleNotFoundError:  # pragma: no cover - Python 3.10
-        try:
-            import tomli as tomllib
-        except ModuleNotFoundError:
-            raise ValueError(f"{where}: reading TOML needs Python >= 3.11 (tomllib) or the "
-                             f"tomli package") from None
+        raise ValueError(f"{where}: reading a rig file needs Python >= 3.11 (tomllib)") from None
     try:
         with open(path, "rb") as f:
             data = tomllib.load(f)

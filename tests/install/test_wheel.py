@@ -7,6 +7,7 @@ extra, and the name clash with a user's own ``generated`` package.
 """
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -83,6 +84,9 @@ def test_console_scripts(steps):
     # the installed simulation prints what the checkout's prints (all but the wall time)
     here = subprocess.run([sys.executable, "-m", "sim", *record["sim"]["cmd"][1:]], cwd=REPO,
                           capture_output=True, text=True, check=True).stdout
-    assert record["sim"]["stdout"].splitlines()[1:] == here.splitlines()[1:]
+    def no_wall(text):  # the feasibility line comes first, then the summary with the wall time
+        return [re.sub(r", [0-9.]+ s wall", "", line) for line in text.splitlines()]
+
+    assert no_wall(record["sim"]["stdout"]) == no_wall(here)
     assert len(here.splitlines()) > 3
 
