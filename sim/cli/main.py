@@ -9,7 +9,8 @@ Exit status of ``simulate``:
   1  loss of control (``|phi| >= 90 deg`` or ``|theta| >= 90 deg`` at any time,
      a non-finite state, a singular dynamic extension), one line saying when;
   2  usage error, one line (a bad value, an output path that cannot be written);
-  3  the command needs thrusts or voltages outside the limits;
+  3  the command, or the thrusts as applied, outside ``--thrust-limits`` or, without
+     it, outside ``F_min, F_max`` of the physical set (``--allow-infeasible``: warn only);
   4  bounded but not tracking: a flat-output error above ``--track-tol`` in the
      last quarter of the run, one line saying which.
 ``sweep`` exits 0 once it has run (the per-run outcomes are in results.csv), 2 on
@@ -33,6 +34,9 @@ def _parser(prog: str | None = None) -> Parser:
     add_run_options(run, integrator="adaptive")
     run.add_argument("--plot", default=None, metavar="FILE.png", help="write a PNG of the run")
     run.add_argument("--out", default=None, metavar="FILE.csv|FILE.npz", help="write the run")
+    run.add_argument("--allow-infeasible", action="store_true",
+                     help="a command that needs thrusts outside the physical set's limits "
+                          "still warns, but the exit status is that of the simulation")
     sw = sub.add_parser("sweep", help="grids and Monte Carlo sets of runs, simulated together")
     add_run_options(sw, integrator="rk4")
     sw.add_argument("--grid", action="append", default=[], metavar="NAME=V1,V2,...",
@@ -67,7 +71,8 @@ def main(argv: Sequence[str] | None = None, prog: str | None = None) -> int:
         if args.command == "simulate":
             from sim.cli.simulate import simulate_command
 
-            return simulate_command(opts, args.plot, args.out, track_tol=args.track_tol)
+            return simulate_command(opts, args.plot, args.out, track_tol=args.track_tol,
+                                    allow_infeasible=args.allow_infeasible)
         from sim.cli.sweep import sweep_command
 
         return sweep_command(opts, args, sub)

@@ -17,11 +17,18 @@ from sim.run.options import RunOptions
 
 
 def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
-                     track_tol: float = TRACK_TOL, stream: TextIO | None = None) -> int:
+                     track_tol: float = TRACK_TOL, allow_infeasible: bool = False,
+                     stream: TextIO | None = None) -> int:
     """Runs ``opts``; returns the exit status (see :mod:`sim.cli.main`).
 
-    ``stream`` receives the progress of the integration (default stderr; drawn only
-    on a terminal).
+    The command is checked against the thrust limits before simulating:
+    ``opts.thrust_limits`` when given, else ``F_min, F_max`` of the physical set
+    (none for a set without one, vtol). Outside them: a warning line on stderr and
+    exit status 3 after the run (1 takes precedence), or only the warning with
+    ``allow_infeasible``. Without ``opts.thrust_limits`` nothing clips the thrusts:
+    a run whose applied thrusts (the transient from ``x0`` included) leave the
+    physical set's limits is infeasible too, with its own warning line. ``stream``
+    receives the progress of the integration (default stderr; drawn only on a terminal).
 
     Raises:
         ValueError: An inconsistent option or an output path that cannot be written
@@ -33,13 +40,19 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         if path is not None:
             check_file(option, path)
     infeasible = None
-    if opts.thrust_limits is not None:
+    limits = opts.thrust_limits or (opts.physical[4:] if opts.physical is not None else None)
+    if limits is not None and opts.law_dir is not None:
+        print("feasibility: with --law-dir the command is not checked before the run (the "
+              "check uses the flat-output model of Eqs. 11-16); the thrusts as applied are")
+    elif limits is not None:
         need = check(opts)
-        infeasible = need.violation(*opts.thrust_limits)
+        infeasible = need.violation(*limits)
         if infeasible:
             print(f"warning: infeasible command: {infeasible}", file=sys.stderr)
         else:
-            print(f"feasible: {need.needs()}, inside the limits {list(opts.thrust_limits)} N")
+            print(f"feasible: {need.needs()}, inside the limits {list(limits)} N")
+        if allow_infeasible:
+            infeasible = None
     progress = _progress(opts, stream)
     try:  # off a terminal the bar draws nothing: not even its calls are made
         r = run(opts, progress=progress if progress.tty else None)
@@ -55,6 +68,12 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         print(f"wrote {written('--plot', plot, lambda: plot_run(r, plot))}")
     if out:
         print(f"wrote {written('--out', out, lambda: write_run(r, out))}")
+    applied = None if opts.thrust_limits or limits is None else applied_violation(r, limits)
+    if applied:
+        print(f"warning: infeasible run: {applied} ({opts.rig_obj.name}); clip them with "
+              f"--thrust-limits FMIN,FMAX or pass --allow-infeasible", file=sys.stderr)
+        if not allow_infeasible:
+            infeasible = applied
     status = exit_status(r, track_tol, bool(infeasible))
     if status == EXIT_LOST:
         print(loss_line(r), file=sys.stderr)
@@ -63,6 +82,19 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         if line:
             print(line, file=sys.stderr)
     return status
+
+
+def applied_violation(r, limits) -> str | None:
+    """One line naming the rotors whose thrusts as applied left ``limits``, or None."""
+    s, (f_min, f_max) = r.summary, limits
+    if "max_F1" not in s:
+        return None
+    bad = [f"F{j} in [{s[f'min_F{j}']:.4g}, {s[f'max_F{j}']:.4g}] N" for j in (1, 2)
+           if s[f"min_F{j}"] < f_min or s[f"max_F{j}"] > f_max]
+    if not bad:
+        return None
+    return (f"the run needs rotor thrusts {', '.join(bad)} as applied, outside the limits "
+            f"[{f_min:g}, {f_max:g}] N of the physical set")
 
 
 def _progress(opts: RunOptions, stream: TextIO | None) -> Progress:

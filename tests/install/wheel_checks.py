@@ -74,7 +74,7 @@ def main(work: Path) -> int:
         ("sim_without_extra", [str(bin_ / "heli3dof-sim"), "--help"], work),
         ("install_sim", [*pip, "heli3dof[sim]"], work),
         ("sim", [str(bin_ / "heli3dof-sim"), "simulate", "--scenario", "step", "--t-final", "2",
-                 "--track-tol", "10"], work),  # 2 s of a step: tracked only that loosely
+                 "--track-tol", "10", "--allow-infeasible"], work),  # 2 s of a step: tracked only loosely; its transient needs more than the lab rotors (exit 3)
     ]
     record = []
     for name, cmd, cwd, *extra_env in steps:
