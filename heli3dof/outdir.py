@@ -129,11 +129,7 @@ class OutputDir:
             OutputError: Without ``force``, one of the paths is a file this tool did not
                 write (checked for all before anything is written).
         """
-        if not self.force:
-            for rel in sorted(files):
-                if rel not in self.previous and (self.path / rel).exists():
-                    raise OutputError(f"{self.path / rel} exists and was not written by "
-                                      f"{self.tool}: nothing written; move it or pass --force")
+        self.claim(files)
         for rel, content in sorted(files.items()):
             target = self.path / rel
             target.parent.mkdir(parents=True, exist_ok=True)
@@ -142,6 +138,20 @@ class OutputDir:
             else:
                 target.write_text(content, encoding="utf-8", newline="\n")
         self.record(files)
+
+    def claim(self, paths: Iterable[str]) -> None:
+        """Check, before writing them, that the files ``paths`` (relative) may be written.
+
+        Raises:
+            OutputError: Without ``force``, one of them exists and this tool's manifest
+                does not list it (checked for all before anything is written).
+        """
+        if self.force:
+            return
+        for rel in sorted(paths):
+            if rel not in self.previous and (self.path / rel).exists():
+                raise OutputError(f"{self.path / rel} exists and was not written by "
+                                  f"{self.tool}: nothing written; move it or pass --force")
 
     def record(self, paths: Iterable[str]) -> None:
         """Record files (relative POSIX paths) the caller wrote into the folder itself."""

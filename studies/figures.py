@@ -10,7 +10,9 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Sequence
 
+from heli3dof.outdir import OutputDir, OutputError
 from sim.run.plots import plot_baseline_comparison, plot_remark3, plot_run
+from studies.pages import add_force_option
 from sim.run.integrate import SimResult, simulate
 from heli3dof.models import PLANAR_VTOL, PlantParams, get_params
 from sim.model.scenarios import get_scenario
@@ -118,15 +120,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m studies.figures", description=__doc__)
     ap.add_argument("--out", default="docs/figures", help="output directory (default docs/figures)")
     ap.add_argument("--workers", type=int, default=2, help="parallel processes (default 2)")
+    add_force_option(ap)
     args = ap.parse_args(argv)
     if args.workers < 1:
         ap.error("--workers must be >= 1")
+    folder = OutputDir(args.out, args.force, "figures", shared=True)
+    try:
+        folder.prepare()
+        folder.claim(FIGURES)
+    except OutputError as exc:
+        ap.error(str(exc))
     from sim.cli.progress import Sections
 
     job = Sections("figures", total=len(FIGURES))
     for path, _ in make_figures(args.out, workers=args.workers,
                                 on_done=lambda path, seconds: job.done(path.name, seconds)):
         print(f"wrote {path}")
+        folder.record([path.name])
+    folder.finish()
     job.close()
     return 0
 

@@ -14,7 +14,9 @@ import numpy as np
 from sim.cli.progress import Progress, Sections
 from sim.run.feasibility import infeasible_rows
 from sim.run.options import RunOptions
+from heli3dof.outdir import OutputError
 from studies.footer import footer
+from studies.pages import Page, add_force_option
 from sim.model.thrust import apply_matrix, thrust_matrix
 from sim.sweeps.outputs import curves, heat_maps, histograms
 from sim.sweeps.runner import chunks, design, run_sweep, work
@@ -228,12 +230,15 @@ or the state became non-finite (then its errors are nan).
 """
 
 
-def write(out: str | Path = "docs/robustness.md", job: Sections | None = None) -> Path:
+def write(out: str | Path = "docs/robustness.md", job: Sections | None = None,
+          force: bool = False) -> Path:
     """Runs every section and writes the report (figures next to it in figures/);
-    ``job`` reports each section's elapsed time (default: none)."""
+    ``job`` reports each section's elapsed time (default: none); ``force``: see
+    :class:`studies.pages.Page` (raises its OutputError before any run)."""
     out = Path(out)
-    figs = out.parent / "figures"
-    figs.mkdir(parents=True, exist_ok=True)
+    page = Page(out, "robustness", force)
+    page.prepare()
+    figs = page.figures
     start = time.perf_counter()
     findings, body = [], []
     for section in SECTIONS:
@@ -248,7 +253,7 @@ def write(out: str | Path = "docs/robustness.md", job: Sections | None = None) -
         findings.append(f"- {finding}")
         body += lines
     foot = footer("make robustness", time.perf_counter() - start)
-    out.write_text("\n".join([INTRO] + findings + [""] + body + foot))
+    page.finish("\n".join([INTRO] + findings + [""] + body + foot))
     return out
 
 
@@ -258,9 +263,13 @@ def main(argv: list[str] | None = None) -> int:
 
     ap = argparse.ArgumentParser(prog="python -m studies.robustness", description=__doc__)
     ap.add_argument("--out", default="docs/robustness.md", help="report (figures go next to it)")
+    add_force_option(ap)
     args = ap.parse_args(argv)
     job = Sections("robustness", total=len(SECTIONS))
-    path = write(args.out, job)
+    try:
+        path = write(args.out, job, args.force)
+    except OutputError as exc:
+        ap.error(str(exc))
     job.close()
     print(f"wrote {path}")
     return 0

@@ -164,7 +164,8 @@ def test_negative_comma_lists_are_values(argv, key, value):
 
 
 def test_negative_poles_run(capsys):
-    assert main(["simulate", *SHORT, "--poles", "-5,-5,-1,-1,-1,-1", "--track-tol", "10"]) == 0
+    assert main(["simulate", *SHORT, "--poles", "-5,-5,-1,-1,-1,-1", "--track-tol", "10",
+                 "--allow-infeasible"]) == 0
 
 
 # --- exit 1 and 4, results.csv ----------------------------------------------------------
@@ -252,7 +253,8 @@ def test_simulate_progress_in_simulated_time(capsys):
     for integrator in ("rk4", "adaptive"):
         term = Terminal()
         opts = RunOptions(scenario="step", integrator=integrator, t_final=1.0)
-        assert simulate_command(opts, None, None, track_tol=10.0, stream=term) == 0
+        assert simulate_command(opts, None, None, track_tol=10.0, allow_infeasible=True,
+                                stream=term) == 0
         text = term.getvalue()
         assert text.startswith("\rsimulate: [") and " / 1 s" in text, text
         assert text.endswith("\r\033[K")  # the bar is wiped: the summary stands alone
@@ -261,7 +263,7 @@ def test_simulate_progress_in_simulated_time(capsys):
     # Not a terminal (logs, tests): simulate writes no progress at all.
     plain = io.StringIO()
     assert simulate_command(RunOptions(scenario="step", integrator="rk4", t_final=0.2), None,
-                            None, track_tol=10.0, stream=plain) == 0
+                            None, track_tol=10.0, allow_infeasible=True, stream=plain) == 0
     assert plain.getvalue() == ""
 
 

@@ -43,7 +43,9 @@ def test_printed_law_loses_control_where_the_derived_one_tracks(capsys):
     assert main(argv) == 4
     out, err = capsys.readouterr()
     assert "max |roll| = 70.96 deg" in out and "lab 3DOF" in out
-    assert err.startswith("not tracking: |psib - psib_c| reaches 3.59 rad after t = 2.25 s")
+    assert err.splitlines()[0].startswith("warning: infeasible run: ")   # --allow-infeasible: warned
+    assert err.splitlines()[1].startswith(
+        "not tracking: |psib - psib_c| reaches 3.59 rad after t = 2.25 s")
     assert main(argv + ["--law", "printed"]) == 1
     assert capsys.readouterr().err.startswith("loss of control: the adaptive integrator stopped")
 

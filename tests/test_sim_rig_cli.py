@@ -51,7 +51,7 @@ def test_rig_file_sets_model_geometry_title_and_summary(bench, tmp_path, capsys,
     monkeypatch.setattr(matplotlib.figure.Figure, "suptitle",
                         lambda self, t, **kw: titles.append(t))
     argv = ["simulate", "--scenario", "sine", "--t-final", "2", "--rig", str(bench),
-            "--model", "Omega2=0.9", "--plot", str(tmp_path / "run.png")]
+            "--model", "Omega2=0.9", "--plot", str(tmp_path / "run.png"), "--track-tol", "10"]
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "feasible: the command needs rotor thrusts in [0.5398, 0.54] N, inside the limits [-20.0, 20.0] N" in out
@@ -69,7 +69,7 @@ def test_model_override_on_the_lab_set_changes_the_controller(capsys):
     assert b.controller_params.epsilon == 0.02 and b.controller_params.Omega2 == a.controller_params.Omega2
     assert b.physical == tuple(generated.LAB_PHYSICAL)
     assert main(["simulate", "--scenario", "step", "--t-final", "1", "--model", "epsilon=0.02",
-                 "--allow-infeasible"]) == 0
+                 "--allow-infeasible", "--track-tol", "10"]) == 0
     out = capsys.readouterr().out
     assert "lab 3DOF helicopter (epsilon = 0.02, Omega2 = 0.527208)" in out
 
@@ -119,7 +119,7 @@ def test_lab_sine_is_infeasible_for_the_lab_rotors(capsys):
     assert ("warning: infeasible run: the run needs rotor thrusts F1 in [-0.4587, 6.4] N, "
             "F2 in [-0.4323, 6.771] N as applied, outside the limits [0, 2.8512] N of the "
             "physical set (lab)") in err
-    assert main(argv + ["--allow-infeasible"]) == 0
+    assert main(argv + ["--allow-infeasible"]) == 4   # 3 s of the sine: not yet tracking
     assert "warning: infeasible run" in capsys.readouterr().err
     assert main(argv + ["--thrust-limits", "0,2.8512"]) in (0, 4)
     assert "infeasible" not in capsys.readouterr().err

@@ -34,6 +34,8 @@ def _parser(prog: str | None = None) -> Parser:
     add_run_options(run, integrator="adaptive")
     run.add_argument("--plot", default=None, metavar="FILE.png", help="write a PNG of the run")
     run.add_argument("--out", default=None, metavar="FILE.csv|FILE.npz", help="write the run")
+    run.add_argument("--force", action="store_true",
+                     help="overwrite an existing --out or --plot file (refused without it)")
     run.add_argument("--allow-infeasible", action="store_true",
                      help="a command that needs thrusts outside the physical set's limits "
                           "still warns, but the exit status is that of the simulation")
@@ -44,7 +46,13 @@ def _parser(prog: str | None = None) -> Parser:
     sw.add_argument("--vary", action="append", default=[], metavar="NAME=LO:HI",
                     help="uniform random values of one name (repeatable), with --runs")
     sw.add_argument("--runs", type=nonnegative_int, default=None, help="Monte Carlo runs")
-    sw.add_argument("--out", default=None, metavar="DIR", help="write DIR/results.csv and figures")
+    sw.add_argument("--out", default=None, metavar="DIR",
+                    help="write DIR/results.csv and figures, and DIR/.heli3dof-manifest: a later "
+                         "sweep into DIR deletes only files it lists; a non-empty folder without "
+                         "it is refused unless --force")
+    sw.add_argument("--force", action="store_true",
+                    help="write into a non-empty --out folder without a sweep's manifest "
+                         "(nothing it did not write is deleted)")
     sw.add_argument("--batch", type=positive, default=1000,
                     help="runs integrated together as one array (default 1000)")
     sw.add_argument("--dask", default=None, metavar="local|ADDRESS",
@@ -72,7 +80,7 @@ def main(argv: Sequence[str] | None = None, prog: str | None = None) -> int:
             from sim.cli.simulate import simulate_command
 
             return simulate_command(opts, args.plot, args.out, track_tol=args.track_tol,
-                                    allow_infeasible=args.allow_infeasible)
+                                    allow_infeasible=args.allow_infeasible, force=args.force)
         from sim.cli.sweep import sweep_command
 
         return sweep_command(opts, args, sub)

@@ -2,7 +2,9 @@
 after the work is done.
 
 The folder that receives an output must exist: ``simulate --out/--plot FILE``
-writes into FILE's folder, ``sweep --out DIR`` creates DIR (not its parents).
+writes into FILE's folder (an existing FILE only with ``--force``), ``sweep --out
+DIR`` creates DIR (not its parents) and keeps a manifest in it
+(:class:`heli3dof.outdir.OutputDir`).
 """
 from __future__ import annotations
 
@@ -19,15 +21,19 @@ def _writable_folder(option: str, path: str, folder: Path) -> None:
         raise ValueError(f"{option} {path}: cannot write into {folder} (permission denied)")
 
 
-def check_file(option: str, path: str) -> None:
-    """``path`` can be written as a file.
+def check_file(option: str, path: str, force: bool = False) -> None:
+    """``path`` can be written as a file (an existing one only with ``force``).
 
     Raises:
-        ValueError: It is a folder, or its folder is missing, a file or not writable.
+        ValueError: It is a folder, an existing file (without ``force``), or its folder
+            is missing, a file or not writable.
     """
     p = Path(path)
     if p.is_dir():
         raise ValueError(f"{option} {path}: is a folder, not a file")
+    if p.exists() and not force:
+        raise ValueError(f"{option} {path}: the file exists: nothing written; pass --force "
+                         "to overwrite it")
     _writable_folder(option, path, p.parent)
 
 

@@ -18,7 +18,7 @@ from sim.run.options import RunOptions
 
 def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
                      track_tol: float = TRACK_TOL, allow_infeasible: bool = False,
-                     stream: TextIO | None = None) -> int:
+                     stream: TextIO | None = None, force: bool = False) -> int:
     """Runs ``opts``; returns the exit status (see :mod:`sim.cli.main`).
 
     The command is checked against the thrust limits before simulating:
@@ -29,6 +29,7 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
     a run whose applied thrusts (the transient from ``x0`` included) leave the
     physical set's limits is infeasible too, with its own warning line. ``stream``
     receives the progress of the integration (default stderr; drawn only on a terminal).
+    An existing ``--out`` or ``--plot`` file is refused unless ``force``.
 
     Raises:
         ValueError: An inconsistent option or an output path that cannot be written
@@ -38,7 +39,7 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         raise ValueError(f"--out {out}: the file name must end in .csv or .npz")
     for option, path in (("--out", out), ("--plot", plot)):
         if path is not None:
-            check_file(option, path)
+            check_file(option, path, force)
     infeasible = None
     limits = opts.thrust_limits or (opts.physical[4:] if opts.physical is not None else None)
     if limits is not None and opts.law_dir is not None:
@@ -68,7 +69,8 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         print(f"wrote {written('--plot', plot, lambda: plot_run(r, plot))}")
     if out:
         print(f"wrote {written('--out', out, lambda: write_run(r, out))}")
-    applied = None if opts.thrust_limits or limits is None else applied_violation(r, limits)
+    applied = (None if opts.thrust_limits or limits is None or r.lost_at is not None
+               else applied_violation(r, limits))  # a lost run's thrusts say nothing more
     if applied:
         print(f"warning: infeasible run: {applied} ({opts.rig_obj.name}); clip them with "
               f"--thrust-limits FMIN,FMAX or pass --allow-infeasible", file=sys.stderr)

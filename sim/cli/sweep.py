@@ -6,13 +6,15 @@ import bisect
 import itertools
 import sys
 import time
+from pathlib import Path
 from typing import TextIO
 
 import numpy as np
 
-from sim.run.feasibility import infeasible_rows
+from heli3dof.outdir import OutputDir, OutputError
 from sim.cli.outputs import check_folder, written
 from sim.cli.progress import Progress
+from sim.run.feasibility import infeasible_rows
 from sim.run.metrics import TRACK_TOL, tracked
 from sim.run.options import RunOptions
 from sim.sweeps.runner import chunks, design, parse_assignment, run_sweep, work
@@ -29,8 +31,17 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser,
         ValueError: A malformed design or an output folder that cannot be written
             (reported as a usage error).
     """
+    folder = None
     if args.out:
+        from sim.sweeps.outputs import OUTPUT_NAMES
+
         check_folder("--out", args.out)
+        folder = OutputDir(args.out, args.force, "sweep")
+        try:
+            folder.prepare()
+            folder.claim(OUTPUT_NAMES)
+        except OutputError as exc:
+            raise ValueError(f"--out {exc}") from None
     if opts.integrator != "rk4":
         raise ValueError("sweep runs the batched fixed-step engine: use --integrator rk4")
     if opts.law == "baseline" and opts.controller_params.epsilon == 0.0:
@@ -85,5 +96,8 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser,
         grid = [parse_assignment(g, ",")[0] for g in args.grid]
         vary = [parse_assignment(v, ":")[0] for v in args.vary]
         for path in written("--out", args.out, lambda: write_outputs(results, grid, vary, args.out)):
+            folder.record([path.name])
             print(f"wrote {path}")
+        for stale in written("--out", args.out, folder.finish):
+            print(f"removed {Path(args.out) / stale} (written by an earlier sweep, not by this one)")
     return 0

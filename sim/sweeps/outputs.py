@@ -100,6 +100,10 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
+#: Every file :func:`write_outputs` may write into its folder.
+OUTPUT_NAMES = ("results.csv", "heatmap.png", "curves.png", "histograms.png")
+
+
 def write_outputs(results, grid_names: list[str], vary_names: list[str], out: str) -> list[Path]:
     """Writes ``results.csv`` and the figures into ``out``; returns the paths."""
     d = Path(out)

@@ -13,6 +13,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from heli3dof.outdir import OutputDir, OutputError
+from studies.pages import add_force_option
 from studies.bench import callgrind, cbuild, ctime, m4count, pytime, report
 
 RESULTS = Path(__file__).resolve().parents[2] / "docs" / "bench-results.md"
@@ -33,9 +35,16 @@ def _args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--sweep-runs", type=int, default=1000,
                     help="runs of the batched sweep benchmark (0 skips it; default 1000)")
     ap.add_argument("--out", type=Path, default=RESULTS, help="results file (docs/bench-results.md)")
+    add_force_option(ap)
     ns = ap.parse_args(argv)
     if ns.calls <= 0 or ns.calls % cbuild.TABLE_ROWS:
         ap.error(f"--calls must be a positive multiple of {cbuild.TABLE_ROWS}")
+    ns.folder = OutputDir(ns.out.parent, ns.force, "bench", shared=True)
+    try:
+        ns.folder.prepare()
+        ns.folder.claim([ns.out.name])
+    except OutputError as exc:
+        ap.error(str(exc))
     return ns
 
 
@@ -115,7 +124,9 @@ def main(argv: list[str] | None = None) -> int:
     settings = (f"settings: {cbuild.TABLE_ROWS}-row input table (seed {cbuild.SEED}), "
                 f"{ns.calls} and {2 * ns.calls} calls per function, per call = difference / "
                 f"{ns.calls}; flags {' '.join(cbuild.CFLAGS)}")
-    ns.out.write_text(report.document(c_lines, t_lines, m4_lines, py_lines, verdict, settings))
+    ns.folder.write_files({ns.out.name: report.document(c_lines, t_lines, m4_lines, py_lines,
+                                                         verdict, settings)})
+    ns.folder.finish()
     print(f"wrote {ns.out}")
     job.close()
     return 0 if ok else 1

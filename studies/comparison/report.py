@@ -19,6 +19,7 @@ import studies.comparison.doc as doc
 from studies.comparison.measure import LAWS, RATE, SCENARIOS, T_SWEEP, collect, sweep_command, sweeps
 from sim.run.options import RunOptions
 from studies.footer import footer
+from studies.pages import Page
 
 SECTIONS = {
     "mismatch": "Model mismatch (plant Omega2 and epsilon / the controller's; final |e_psib| / |e_thb|, rad)",
@@ -51,11 +52,13 @@ def findings(d: dict) -> dict[str, float]:
 
 
 def write(out: str | Path = "docs/comparison.md", cost: str | Path = "build/comparison_cost.json",
-          data: dict | None = None, job=None) -> Path:
+          data: dict | None = None, job=None, force: bool = False) -> Path:
     """Writes the report and its figures; ``cost`` is ``python -m studies.bench.comparison --json``'s file;
-    ``job`` (:class:`sim.cli.progress.Sections`) is told of each section."""
+    ``job`` (:class:`sim.cli.progress.Sections`) is told of each section; ``force``: see
+    :class:`studies.pages.Page` (raises its OutputError before any run)."""
     out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
+    page = Page(out, "comparison", force)
+    page.prepare()
     start = time.perf_counter()
     d = collect(cost, job) if data is None else data
     f = findings(d)
@@ -88,7 +91,7 @@ def write(out: str | Path = "docs/comparison.md", cost: str | Path = "build/comp
         if name == "mismatch":
             L += [f"![pitch offset under Omega2 mismatch](figures/{figs[1]})", ""]
     L += findings_text(f, d) + footer("make comparison", time.perf_counter() - start)
-    out.write_text("\n".join(L))
+    page.finish("\n".join(L))
     return out
 
 
