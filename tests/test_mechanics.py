@@ -1,0 +1,97 @@
+"""quanser_full from the rig's Lagrangian (derive/mechanics.py): the reduction is exact.
+
+The rigid-body model of sympy.physics.mechanics, under the stated assumptions, minus
+the contract's quanser_full (typed from its text), minus quanser_rig at nu = 0
+without friction: all zero in an exact canonical form. The parameters agree with the
+lab table of derive/physical.py.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+import pytest
+import sympy as sp
+
+import derive.mechanics as mech
+from derive.physical import LAB_HELICOPTER, plant_parameters
+from derive.symbols import EPS, I_PP, I_TT, J_RATIO, OMEGA2, THETA
+
+pytestmark = pytest.mark.xdist_group("mechanics")
+
+
+def test_rigid_body_model_reduces_to_quanser_full():
+    assert mech.reduction_residual() == (0, 0, 0)
+
+
+def test_reduces_to_quanser_rig_at_nu_zero_without_friction():
+    assert sp.simplify(mech.PARAMETERS[mech.NU].subs(mech.NO_NU_NO_FRICTION)) == 0
+    assert mech.rig_residual() == (0, 0, 0)
+
+
+def test_roll_travel_coupling_is_an_assumption():
+    """With the rigid body's roll-travel coupling kept (and every other reduction made), travel
+    and roll accelerations differ from quanser_full at a random point, and so does elevation
+    (the cross term's I_phiphi cos(theta) phi' psi')."""
+    cant = {sp.cos(mech.KAPPA): 1, sp.sin(mech.KAPPA): mech.KAPPA}
+    coupled = [sp.sympify(a).subs(mech.REDUCTION).subs(cant).subs(mech.thrust_of_inputs())
+               for a in mech.rigid_body_model(coupling=True)]
+    full = [sp.sympify(a).subs(mech.PARAMETERS) for a in mech.quanser_full_field()]
+    rng = np.random.default_rng(3)
+    point = {s: float(rng.uniform(0.1, 1.0)) for s in set().union(*(c.free_symbols for c in coupled))}
+    res = [float((c - f).subs(point)) for c, f in zip(coupled, full)]
+    assert min(abs(r) for r in res) > 1e-3
+
+
+def test_a_wrong_parameter_expression_is_caught():
+    """The canonical form is not blind: nu without the roll inertia leaves a residual."""
+    wrong = dict(mech.PARAMETERS)
+    wrong[mech.NU] = (mech.I_PSI0 - mech.A_X) / mech.I_PSI0
+    reduced = [a.subs(mech.thrust_of_inputs()) for a in mech.reduced_model()]
+    full = [sp.sympify(a).subs(wrong) for a in mech.quanser_full_field()]
+    assert mech.trig_zero(reduced[0] - full[0]) != 0
+
+
+def test_lab_parameters():
+    p = mech.full_rig_parameters()
+    assert set(p) == {"epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi"}
+    lab = plant_parameters()
+    assert p["epsilon"] == pytest.approx(lab["epsilon"], rel=1e-12)
+    assert p["Omega2"] == pytest.approx(lab["Omega2"], rel=1e-12)
+    assert p["J_ratio"] == pytest.approx(1.0, rel=1e-12)          # slender-rod arm
+    assert p["nu"] == pytest.approx(1 - LAB_HELICOPTER[I_PP] / LAB_HELICOPTER[I_TT], rel=1e-12)
+    assert p["c_theta"] == 0 and p["c_psi"] == 0
+    # I_theta of the completed table is the lab table's I_thetatheta
+    assert float(mech.I_THETA.subs(mech.LAB_FULL_RIG)) == pytest.approx(LAB_HELICOPTER[I_TT])
+
+
+def test_parameters_by_name_and_errors():
+    p = mech.full_rig_parameters({"A_z": 0.2 + mech.LAB_FULL_RIG[mech.A_Z], "b_theta": 0.186,
+                                  "b_psi": 0.113})
+    i_theta = float(mech.I_THETA.subs(mech.LAB_FULL_RIG))
+    assert p["J_ratio"] == pytest.approx(i_theta / (i_theta + 0.2))
+    assert p["c_theta"] == pytest.approx(0.186 / i_theta)
+    assert p["c_psi"] == pytest.approx(0.113 / (i_theta + 0.2))
+    with pytest.raises(ValueError, match="unknown rig quantity"):
+        mech.full_rig_parameters({"I_psipsi": 1.0})
+    with pytest.raises(ValueError, match="Omega2"):
+        mech.full_rig_parameters({"M_c": 10.0})
+
+
+def test_against_heli3dof_rig_parameters():
+    """heli3dof.rig_parameters (NumPy) gives the same numbers as the SymPy expressions."""
+    rig_parameters = getattr(pytest.importorskip("heli3dof"), "rig_parameters", None)
+    if rig_parameters is None:
+        pytest.skip("heli3dof.rig_parameters not on this branch")
+    theirs, ours = rig_parameters(), mech.full_rig_parameters()
+    common = set(theirs) & set(ours)
+    assert {"epsilon", "Omega2", "J_ratio"} <= common
+    for k in common:
+        assert theirs[k] == pytest.approx(ours[k], rel=1e-9, abs=1e-12), k
+
+
+def test_report_lists_every_assumption():
+    text = mech.mechanics_report()
+    for name, _ in mech.ASSUMPTIONS:
+        assert name in text
+    assert "nu      = " in text and "J_ratio = " in text and "LagrangesMethod" in text
+    assert f"`nu = {1 - 0.036 / 0.93:.4g}`" in text
