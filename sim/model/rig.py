@@ -1,17 +1,20 @@
-"""Closed-loop runs on the lab-rig model: the paper's law against the law derived for the rig.
+"""Closed-loop runs on the lab-rig model: the paper's law against the laws derived for the rig.
 
-The rig (``python -m derive --plant quanser_rig``) has pitch-dependent gravity and
-yaw gain::
+The rig model is ``quanser_full`` (docs/DESIGN.md: pitch-dependent gravity and yaw
+gain, travel inertia ``I_psi0 (1 - nu sin^2 theta)``, viscous friction)::
 
     theta'' = u_s cos(phi) + epsilon u_d sin(phi) - Omega2 cos(theta)
-    psi''   = J_ratio cos(theta) (-u_s sin(phi) + epsilon u_d cos(phi))
+              - (nu / J_ratio) sin(theta) cos(theta) psi'^2 - c_theta theta'
+    psi''   = [J_ratio cos(theta) (-u_s sin(phi) + epsilon u_d cos(phi))
+               + 2 nu sin(theta) cos(theta) theta' psi' - c_psi psi'] / (1 - nu sin^2 theta)
     phi''   = u_d
 
-:func:`rig_field` is that vector field typed from the equations above (not taken
-from the derivation), so a run checks the emitted law against an independent model.
-The rig law is imported from a folder emitted by
-``python -m derive --plant quanser_rig --out DIR`` (:func:`load_law`); the paper's
-law is ``generated.controller``.
+which is ``quanser_rig`` (``python -m derive --plant quanser_rig``) at
+``nu = c_theta = c_psi = 0``. :func:`rig_field` is that vector field typed from the
+equations above (not taken from the derivation), so a run checks an emitted law
+against an independent model. The rig laws are imported from folders emitted by
+``python -m derive --plant quanser_rig --out DIR`` or ``--plant quanser_full``
+(:func:`load_law`); the paper's law is ``generated.controller``.
 """
 from __future__ import annotations
 
@@ -33,20 +36,30 @@ DEG = 180.0 / math.pi
 
 
 def rig_field(x: np.ndarray, u: np.ndarray, epsilon: float, omega2: float,
-              j_ratio: float) -> np.ndarray:
-    """``x' = f(x, u)`` of the rig, ``x = (psi, psi', theta, theta', phi, phi')``."""
+              j_ratio: float, nu: float = 0.0, c_theta: float = 0.0,
+              c_psi: float = 0.0) -> np.ndarray:
+    """``x' = f(x, u)`` of the rig, ``x = (psi, psi', theta, theta', phi, phi')``.
+
+    ``nu, c_theta, c_psi`` of ``quanser_full``; all zero (the default) is ``quanser_rig``.
+    """
     _, psi_d, theta, theta_d, phi, phi_d = x
     u_s, u_d = u
     c, s = math.cos(phi), math.sin(phi)
-    return np.array([psi_d, j_ratio * math.cos(theta) * (-u_s * s + epsilon * u_d * c),
-                     theta_d, u_s * c + epsilon * u_d * s - omega2 * math.cos(theta),
-                     phi_d, u_d])
+    ct, st = math.cos(theta), math.sin(theta)
+    theta_dd = (u_s * c + epsilon * u_d * s - omega2 * ct
+                - (nu / j_ratio) * st * ct * psi_d**2 - c_theta * theta_d)
+    psi_dd = ((j_ratio * ct * (-u_s * s + epsilon * u_d * c) + 2.0 * nu * st * ct * theta_d * psi_d
+               - c_psi * psi_d) / (1.0 - nu * st * st))
+    return np.array([psi_d, psi_dd, theta_d, theta_dd, phi_d, u_d])
 
 
-def rig_flat_outputs(x: np.ndarray, epsilon: float, j_ratio: float) -> tuple[np.ndarray, np.ndarray]:
-    """The rig's flat outputs ``psib = psi - J eps cos(theta) sin(phi)``, ``thb = theta + eps cos(phi)``."""
+def rig_flat_outputs(x: np.ndarray, epsilon: float, j_ratio: float,
+                     nu: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """The rig's flat outputs ``psib = psi - J eps cos(theta) sin(phi) / (1 - nu sin^2 theta)``,
+    ``thb = theta + eps cos(phi)`` (the ``u_d`` ratio of yaw to roll integrated over roll)."""
     psi, theta, phi = x[..., 0], x[..., 2], x[..., 4]
-    return psi - j_ratio * epsilon * np.cos(theta) * np.sin(phi), theta + epsilon * np.cos(phi)
+    yaw = j_ratio * epsilon * np.cos(theta) * np.sin(phi) / (1.0 - nu * np.sin(theta) ** 2)
+    return psi - yaw, theta + epsilon * np.cos(phi)
 
 
 def load_law(folder: Path) -> ModuleType:
@@ -58,7 +71,7 @@ def load_law(folder: Path) -> ModuleType:
     path = Path(folder) / "__init__.py"
     if not path.is_file():
         raise FileNotFoundError(f"{path} not found: run python -m derive --plant quanser_rig "
-                                f"--out {folder} first")
+                                f"(or quanser_full) --out {folder} first")
     spec = importlib.util.spec_from_file_location(f"emitted_{abs(hash(str(path)))}", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
@@ -80,30 +93,48 @@ class RigRun:
     max_phi: float
 
 
+LAWS = ("paper", "rig", "full")
+
+
 def run(law: str, scenario: Scenario, epsilon: float, omega2: float, j_ratio: float,
-        rig_law: ModuleType, gains: Gains = DEFAULT_GAINS, window: float = 10.0) -> RigRun:
+        rig_law: ModuleType | None = None, gains: Gains = DEFAULT_GAINS, window: float = 10.0,
+        *, nu: float = 0.0, c_theta: float = 0.0, c_psi: float = 0.0,
+        full_law: ModuleType | None = None) -> RigRun:
     """Simulate the rig in closed loop from rest at the origin.
 
     Args:
         law: ``"paper"`` (the generated law, which assumes constant gravity and
-            unit yaw gain) or ``"rig"`` (the law derived for the rig).
+            unit yaw gain), ``"rig"`` (the law derived for ``quanser_rig``) or
+            ``"full"`` (the law derived for ``quanser_full``).
         scenario: Flat-output commands and duration.
         epsilon, omega2, j_ratio: The rig's parameters (the laws get the same values).
-        rig_law: The emitted rig package (:func:`load_law`).
+        rig_law: The emitted quanser_rig package (:func:`load_law`), for ``law="rig"``.
         gains: ``eps1, k1..k6``.
         window: The errors are the maxima over the last ``window`` seconds.
+        nu, c_theta, c_psi: The rig's travel-inertia fall and friction (``quanser_full``);
+            the ``"full"`` law gets the same values, the others know nothing of them.
+        full_law: The emitted quanser_full package, for ``law="full"``.
+
+    Raises:
+        ValueError: An unknown law, or the package it needs not given.
+        RuntimeError: The integration failed.
     """
     tail = list(gains.vector(epsilon, omega2)[2:])
     params = PlantParams("rig", epsilon, omega2)
     if law == "paper":
         ctl, p = generated.controller, np.array([epsilon, omega2] + tail)
-    elif law == "rig":
+    elif law == "rig" and rig_law is not None:
         ctl, p = rig_law.controller, np.array([epsilon, omega2, j_ratio] + tail)
+    elif law == "full" and full_law is not None:
+        ctl, p = full_law.controller, np.array([epsilon, omega2, j_ratio, nu, c_theta, c_psi] + tail)
+    elif law in LAWS:
+        raise ValueError(f"law {law!r} needs its emitted package ({law}_law=...)")
     else:
-        raise ValueError(f"unknown law {law!r}; choose 'paper' or 'rig'")
+        raise ValueError(f"unknown law {law!r}; choose one of {', '.join(LAWS)}")
 
     def f(t: float, x: np.ndarray) -> np.ndarray:
-        return rig_field(x, ctl(x, scenario.reference(t, params)[0], p), epsilon, omega2, j_ratio)
+        return rig_field(x, ctl(x, scenario.reference(t, params)[0], p), epsilon, omega2, j_ratio,
+                         nu, c_theta, c_psi)
 
     t = np.linspace(0.0, scenario.t_final, int(round(scenario.t_final * 100)) + 1)
     sol = solve_ivp(f, (0.0, t[-1]), np.zeros(6), method="DOP853", t_eval=t, rtol=1e-9, atol=1e-11)
@@ -111,7 +142,7 @@ def run(law: str, scenario: Scenario, epsilon: float, omega2: float, j_ratio: fl
         raise RuntimeError(f"{law} law on the rig: integration failed ({sol.message})")
     x = sol.y.T
     ref = scenario.reference(t, params)
-    psib, thb = rig_flat_outputs(x, epsilon, j_ratio)
+    psib, thb = rig_flat_outputs(x, epsilon, j_ratio, nu)
     late = t >= t[-1] - window
     return RigRun(float(np.max(np.abs(psib - ref[:, 0])[late]) * DEG),
                   float(np.max(np.abs(thb - ref[:, 5])[late]) * DEG),
