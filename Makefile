@@ -47,10 +47,15 @@ comparison: $(STAMP)
 	$(PY) -m studies.bench.comparison --json build/comparison_cost.json
 	$(PY) -m studies.comparison --out docs/comparison.md --cost build/comparison_cost.json
 
-## make rig-docs: emit the lab-rig law into build/quanser_rig, measure it on the rig model (docs/quanser_rig.md)
+## make rig-docs: emit the lab-rig laws into build/quanser_rig and build/quanser_full (when derive
+## has that plant), measure them and the paper's law on the quanser_full rig model (docs/quanser_rig.md)
 rig-docs: $(STAMP)
 	$(PY) -m derive --plant quanser_rig --prefix rig --out build/quanser_rig
-	$(PY) -m studies.rig_docs --law-dir build/quanser_rig --out docs/quanser_rig.md
+	rm -rf build/quanser_full
+	if $(PY) -c "import sys, derive.__main__ as m; sys.exit('quanser_full' not in m.PLANTS)"; then \
+	  $(PY) -m derive --plant quanser_full --prefix full --out build/quanser_full; \
+	else echo "rig-docs: derive has no plant quanser_full here; its column is skipped"; fi
+	$(PY) -m studies.rig_docs --rig-law build/quanser_rig --full-law build/quanser_full --out docs/quanser_rig.md
 
 ## make docs: regenerate every measured page: figures, robustness, comparison, rig-docs, bench
 docs: figures robustness comparison rig-docs bench

@@ -48,15 +48,21 @@ B_THETA, B_PSI = sp.symbols("b_theta b_psi", nonnegative=True)    # bearing fric
 I_THETA = A_Y + I_C + M * L0**2 + MC * LC**2 + 2 * MR * L1**2
 I_PSI0 = A_Z + I_C + M * L0**2 + MC * LC**2 + 2 * MR * L1**2
 
-#: quanser_full's parameters in the rig's masses, lengths, inertias and friction coefficients.
-PARAMETERS: dict[sp.Symbol, sp.Expr] = {
-    EPS: L1 * I_PP * KAPPA / (D * I_THETA),
-    OMEGA2: G * (M * L0 - MC * LC + 2 * MR * L1) / I_THETA,
-    J_RATIO: I_THETA / I_PSI0,
-    NU: (I_PSI0 - A_X - I_PP) / I_PSI0,
-    C_THETA: B_THETA / I_THETA,
-    C_PSI: B_PSI / I_PSI0,
+#: The two inertias as symbols, for printing the parameters.
+I_THETA_S, I_PSI0_S = sp.symbols("I_theta I_psi0", positive=True)
+#: quanser_full's parameters in the total inertias (:data:`I_THETA`, :data:`I_PSI0`) and the
+#: rig's masses, lengths, arm and rotor inertias and friction coefficients.
+PARAMETERS_IN_INERTIAS: dict[sp.Symbol, sp.Expr] = {
+    EPS: L1 * I_PP * KAPPA / (D * I_THETA_S),
+    OMEGA2: G * (M * L0 - MC * LC + 2 * MR * L1) / I_THETA_S,
+    J_RATIO: I_THETA_S / I_PSI0_S,
+    NU: (I_PSI0_S - A_X - I_PP) / I_PSI0_S,
+    C_THETA: B_THETA / I_THETA_S,
+    C_PSI: B_PSI / I_PSI0_S,
 }
+#: The same, fully in the rig's quantities.
+PARAMETERS: dict[sp.Symbol, sp.Expr] = {
+    k: v.subs({I_THETA_S: I_THETA, I_PSI0_S: I_PSI0}) for k, v in PARAMETERS_IN_INERTIAS.items()}
 
 #: The lab table (derive.physical.LAB_HELICOPTER) completed for this model. The table gives
 #: the total pitch inertia I_thetatheta = 0.93 kg m^2; the arm is taken as a slender rod
@@ -273,8 +279,9 @@ def mechanics_report() -> str:
         "thrusts `F_1, F_2` at `+-d` on the rotor bar, each canted outward by `kappa` (their "
         "difference is the roll coupling `epsilon`); viscous friction `b_theta, b_psi` in the "
         "elevation and travel bearings. `LagrangesMethod` gives its equations of motion. Under "
-        "these assumptions they are exactly `quanser_full` (tests/test_mechanics.py: "
-        "`sympy.simplify` of the difference is zero), and `quanser_rig` at `nu = 0` without friction:",
+        "these assumptions they are exactly `quanser_full` (tests/test_mechanics.py: the "
+        "difference, numerators as polynomials in the sines and cosines of `theta, phi` reduced "
+        "modulo `sin^2 + cos^2 = 1`, is zero), and `quanser_rig` at `nu = 0` without friction:",
         "",
     ]
     lines += [f"{k}. **{name}**: {text}." for k, (name, text) in enumerate(ASSUMPTIONS, 1)]
@@ -282,7 +289,8 @@ def mechanics_report() -> str:
               "psi'^2 + 1/2 I_phiphi phi'^2`, with", "",
               "    I_theta = A_y + I_c + M l_0^2 + M_c l_c^2 + 2 m_r l_1^2",
               "    I_psi0  = A_z + I_c + M l_0^2 + M_c l_c^2 + 2 m_r l_1^2", ""]
-    lines += [f"    {str(k):8s}= {sp.sstr(v)}" for k, v in PARAMETERS.items()]
+    lines += [f"    {str(k):8s}= {sp.sstr(v).replace(str(I_PP), 'I_phiphi')}"
+              for k, v in PARAMETERS_IN_INERTIAS.items()]
     lines += ["", "The lab table (`derive/physical.py`) with a slender-rod arm (`A_x = 0`, "
               f"`A_y = A_z = {LAB_FULL_RIG[A_Y]:.4g} kg m^2`, the table's `I_thetatheta` less the point "
               "masses), `I_c = 0` and no friction gives "
