@@ -95,3 +95,19 @@ def test_report_lists_every_assumption():
         assert name in text
     assert "nu      = " in text and "J_ratio = " in text and "LagrangesMethod" in text
     assert f"`nu = {1 - 0.036 / 0.93:.4g}`" in text
+
+
+def test_the_derivations_quanser_full_is_the_lagrangian_model():
+    """derive.model's quanser_full plant (where this tree has it) is the contract's model."""
+    import derive.model as model
+
+    make = getattr(model, "quanser_full_plant", None)
+    if make is None:
+        pytest.skip("derive.model has no quanser_full_plant here")
+    plant = make()
+    by_name = {str(s): s for s in (mech.NU, mech.C_THETA, mech.C_PSI)}
+    rename = {s: by_name[str(s)] for s in plant.params if str(s) in by_name}
+    assert [str(s) for s in plant.params] == ["epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi"]
+    from derive.symbols import PHI, PSI
+    for q, want in zip((PSI, THETA, PHI), mech.quanser_full_field()):
+        assert mech.trig_zero(sp.sympify(plant.acc(q)).subs(rename) - want) == 0
