@@ -6,8 +6,14 @@ The definitions printed under Eq. 3 (``derive/physical.py``, ``generated/DERIVAT
     omega2  = 2 m_r g h / I_phiphi
     epsilon = l1 I_phiphi kappa / (I_thetatheta d)
 
-and, for the lab-rig plant of ``python -m derive --plant quanser_rig``, the yaw gain
-``J_ratio = I_thetatheta / I_psipsi``. The physical set ``(l1, d, I_thetatheta,
+and, for the lab-rig plants of ``python -m derive --plant quanser_rig`` and
+``quanser_full``, the yaw gain ``J_ratio = I_thetatheta / I_psipsi``, the fall of the
+travel inertia with elevation ``nu = (I_psipsi - A_x - I_phiphi) / I_psipsi``
+(``I_psi(theta) = I_psipsi (1 - nu sin^2 theta)``: with the arm vertical only the
+arm's own axial inertia ``A_x`` and the rotor assembly's ``I_phiphi`` are left about
+the travel axis) and the viscous friction ``c_theta = b_theta / I_thetatheta``,
+``c_psi = b_psi / I_psipsi`` (``derive/mechanics.py`` derives them from the rig's
+Lagrangian). The physical set ``(l1, d, I_thetatheta,
 I_phiphi, F_min, F_max)`` is what the emitted thrust functions take
 (``generated.LAB_PHYSICAL`` for the lab helicopter).
 
@@ -38,6 +44,9 @@ class RigParameters:
         Omega2: Gravity term of Eq. 1, rad/s^2.
         omega2: Roll pendulum stiffness, rad/s^2 (the ``roll_stiffness`` plant).
         J_ratio: Yaw gain ``I_thetatheta / I_psipsi`` (1; the ``quanser_rig`` plant).
+        nu: Fall of the travel inertia with elevation (1; ``quanser_full``).
+        c_theta: Elevation friction, 1/s (``quanser_full``).
+        c_psi: Travel friction, 1/s (``quanser_full``).
         physical: ``(l1, d, I_thetatheta, I_phiphi, F_min, F_max)`` in m, m, kg m^2,
             kg m^2, N, N: the argument of the emitted thrust functions.
     """
@@ -47,11 +56,15 @@ class RigParameters:
     omega2: float
     J_ratio: float
     physical: tuple
+    nu: float = 0.0
+    c_theta: float = 0.0
+    c_psi: float = 0.0
 
     def model(self) -> dict[str, float]:
-        """``{"epsilon", "Omega2", "omega2", "J_ratio"}`` by name."""
+        """``{"epsilon", "Omega2", "omega2", "J_ratio", "nu", "c_theta", "c_psi"}`` by name."""
         return {"epsilon": self.epsilon, "Omega2": self.Omega2, "omega2": self.omega2,
-                "J_ratio": self.J_ratio}
+                "J_ratio": self.J_ratio, "nu": self.nu, "c_theta": self.c_theta,
+                "c_psi": self.c_psi}
 
 
 def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
@@ -62,7 +75,8 @@ def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
                    l_c: float = LAB_TABLE["l_c"], g: float = LAB_TABLE["g"],
                    kappa: float = LAB_TABLE["kappa"], F_min: float = LAB_TABLE["F_min"],
                    F_max: float = LAB_TABLE["F_max"],
-                   I_psipsi: float | None = None) -> RigParameters:
+                   I_psipsi: float | None = None, A_x: float = 0.0, b_theta: float = 0.0,
+                   b_psi: float = 0.0) -> RigParameters:
     """The model parameters of a rig from its geometry, masses and inertias.
 
     Args:
@@ -82,6 +96,9 @@ def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
         F_max: Highest thrust one rotor delivers, N.
         I_psipsi: Yaw inertia, kg m^2; None takes ``I_thetatheta`` (J_ratio = 1, the
             paper's unit yaw gain: the lab table gives no yaw inertia).
+        A_x: The arm's inertia about its own long axis, kg m^2 (0: a slender arm).
+        b_theta: Viscous friction of the elevation bearing, N m s/rad.
+        b_psi: Viscous friction of the travel bearing, N m s/rad.
 
     Returns:
         The :class:`RigParameters`; with the defaults, ``generated.LAB_HELICOPTER``
@@ -89,11 +106,13 @@ def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
 
     Raises:
         ValueError: A non-finite value, a nonpositive length ``l1``, ``d``, inertia or
-            ``g``, ``F_min >= F_max``, or ``Omega2 <= 0`` (the counterweight outweighs
-            the rotors: the rig cannot hover).
+            ``g``, a negative ``A_x`` or friction, ``F_min >= F_max``, ``Omega2 <= 0``
+            (the counterweight outweighs the rotors: the rig cannot hover), or
+            ``A_x + I_phiphi > I_psipsi`` (``nu < 0``: no rigid rig has it).
     """
     values = dict(l1=l1, d=d, h=h, m_r=m_r, I_thetatheta=I_thetatheta, I_phiphi=I_phiphi, M=M,
-                  l0=l0, M_c=M_c, l_c=l_c, g=g, kappa=kappa, F_min=F_min, F_max=F_max)
+                  l0=l0, M_c=M_c, l_c=l_c, g=g, kappa=kappa, F_min=F_min, F_max=F_max,
+                  A_x=A_x, b_theta=b_theta, b_psi=b_psi)
     if I_psipsi is not None:
         values["I_psipsi"] = I_psipsi
     for name, v in values.items():
@@ -102,6 +121,9 @@ def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
     for name in ("l1", "d", "I_thetatheta", "I_phiphi", "g", "I_psipsi"):
         if name in values and not values[name] > 0.0:
             raise ValueError(f"rig parameter {name} must be > 0, got {values[name]!r}")
+    for name in ("A_x", "b_theta", "b_psi"):
+        if values[name] < 0.0:
+            raise ValueError(f"rig parameter {name} must be >= 0, got {values[name]!r}")
     if not F_min < F_max:
         raise ValueError(f"rig thrust limits: need F_min < F_max, got {F_min!r}, {F_max!r}")
     Omega2 = g * (M * l0 - M_c * l_c + 2.0 * m_r * l1) / I_thetatheta
@@ -109,7 +131,13 @@ def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
         raise ValueError(f"Omega2 = {Omega2:.4g} <= 0: gravity does not pull the rotor side down")
     omega2 = 2.0 * m_r * g * h / I_phiphi
     epsilon = l1 * I_phiphi * kappa / (I_thetatheta * d)
-    J_ratio = I_thetatheta / (I_thetatheta if I_psipsi is None else I_psipsi)
+    i_psi = I_thetatheta if I_psipsi is None else I_psipsi
+    J_ratio = I_thetatheta / i_psi
+    nu = (i_psi - A_x - I_phiphi) / i_psi
+    if nu < 0.0:
+        raise ValueError(f"A_x + I_phiphi = {A_x + I_phiphi:.4g} kg m^2 exceeds the travel "
+                         f"inertia {i_psi:.4g} kg m^2 (nu = {nu:.4g} < 0)")
     physical = (float(l1), float(d), float(I_thetatheta), float(I_phiphi), float(F_min),
                 float(F_max))
-    return RigParameters(float(epsilon), float(Omega2), float(omega2), float(J_ratio), physical)
+    return RigParameters(float(epsilon), float(Omega2), float(omega2), float(J_ratio), physical,
+                         float(nu), b_theta / I_thetatheta, b_psi / i_psi)

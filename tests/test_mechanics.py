@@ -79,13 +79,20 @@ def test_parameters_by_name_and_errors():
 
 def test_against_heli3dof_rig_parameters():
     """heli3dof.rig_parameters (NumPy) gives the same numbers as the SymPy expressions."""
-    rig_parameters = getattr(pytest.importorskip("heli3dof"), "rig_parameters", None)
-    if rig_parameters is None:
-        pytest.skip("heli3dof.rig_parameters not on this branch")
-    theirs, ours = rig_parameters(), mech.full_rig_parameters()
+    from heli3dof import rig_parameters
+
+    theirs, ours = rig_parameters().model(), mech.full_rig_parameters()
     common = set(theirs) & set(ours)
-    assert {"epsilon", "Omega2", "J_ratio"} <= common
+    assert {"epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi"} <= common
     for k in common:
+        assert theirs[k] == pytest.approx(ours[k], rel=1e-9, abs=1e-12), k
+    # a rig with a yaw inertia, an arm with axial inertia and friction, by name on both sides
+    i_theta = float(mech.I_THETA.subs(mech.LAB_FULL_RIG))
+    a_x = float(mech.A_X.subs(mech.LAB_FULL_RIG)) + 0.01
+    ours = mech.full_rig_parameters({"A_z": float(mech.A_Z.subs(mech.LAB_FULL_RIG)) + 0.2,
+                                     "A_x": a_x, "b_theta": 0.186, "b_psi": 0.113})
+    theirs = rig_parameters(I_psipsi=i_theta + 0.2, A_x=a_x, b_theta=0.186, b_psi=0.113).model()
+    for k in ("epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi"):
         assert theirs[k] == pytest.approx(ours[k], rel=1e-9, abs=1e-12), k
 
 
