@@ -47,9 +47,9 @@ def check_ranges(named: Mapping[str, float]) -> None:
     bad = []
     eps1 = named.get("eps1")
     if eps1 is not None and not _generated.EPS1_MIN <= eps1 <= _generated.EPS1_MAX:
-        bad.append(f"eps1 = {eps1!r} s is outside [{_generated.EPS1_MIN:g}, "
+        bad.append(f"eps1 = {float(eps1)!r} s is outside [{_generated.EPS1_MIN:g}, "
                    f"{_generated.EPS1_MAX:g}]")
-    ks = [f"{k} = {named[k]!r}" for k in GAIN_NAMES
+    ks = [f"{k} = {float(named[k])!r}" for k in GAIN_NAMES
           if k in named and not 0.0 < named[k] <= _generated.GAIN_MAX]
     if ks:
         bad.append(f"{', '.join(ks)}: gains must be in (0, {_generated.GAIN_MAX:g}] "

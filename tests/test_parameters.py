@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import generated
-from heli3dof import LAB, LAB_P, P_NAMES, gains_from_poles, parameter_vector
+from heli3dof import (DEFAULT_GAINS, LAB, LAB_P, P_NAMES, Gains, gains_from_poles,
+                      parameter_vector)
 
 
 def test_names_follow_the_generated_package():
@@ -67,3 +68,18 @@ def test_needs_numpy_only():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     p = parameter_vector(LAB, **gains_from_poles((-8, -8)))
     assert float(out.stdout) == generated.controller(np.zeros(6), np.zeros(10), p)[0]
+
+
+@pytest.mark.parametrize("named, message", [
+    ({"eps1": -0.2}, "eps1 = -0.2 s is outside [0.0001, 10000]"),
+    ({"eps1": 2e4}, "eps1 = 20000.0 s is outside"),
+    ({"k3": 0.0}, "k3 = 0.0: gains must be in (0, 1e+12]"),
+    ({"k6": 2e12, "k1": -1.0}, "k1 = -1.0, k6 = 2000000000000.0: gains must be in"),
+])
+def test_parameter_vector_refuses_what_the_generated_law_would_call_invalid(named, message):
+    # The generated controller's E_PARAM rule, at build time: one line naming each entry.
+    with pytest.raises(ValueError) as exc:
+        parameter_vector(LAB, **named)
+    assert message in str(exc.value) and "\n" not in str(exc.value)
+    with pytest.raises(ValueError, match="outside|gains must be"):
+        Gains(**{**DEFAULT_GAINS.named(), **named})
