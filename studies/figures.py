@@ -10,6 +10,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Sequence
 
+from sim.cli.args import Parser
 from heli3dof.outdir import OutputDir, OutputError
 from sim.run.plots import plot_baseline_comparison, plot_remark3, plot_run
 from studies.pages import add_force_option
@@ -115,9 +116,7 @@ def make_figures(out: str | Path, workers: int = 2,
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m studies.figures [--out DIR] [--workers N]`` (``make figures``)."""
-    import argparse
-
-    ap = argparse.ArgumentParser(prog="python -m studies.figures", description=__doc__)
+    ap = Parser(prog="python -m studies.figures", description=__doc__)
     ap.add_argument("--out", default="docs/figures", help="output directory (default docs/figures)")
     ap.add_argument("--workers", type=int, default=2, help="parallel processes (default 2)")
     add_force_option(ap)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from heli3dof.outdir import OutputDir
+from heli3dof.outdir import OutputDir, OutputError
 
 _FIGURE = re.compile(r"\]\(figures/([^)\s]+)\)")
 
@@ -59,3 +59,28 @@ def add_force_option(parser) -> None:
                         help="overwrite a page or figure that this study's manifests "
                              "(.heli3dof-manifest-STUDY in docs/ and docs/figures/) do not "
                              "list; nothing it did not write is ever deleted")
+
+
+def page_main(parser, argv, name: str, sections: int, write) -> int:
+    """The entry of a study that writes one page: ``--force``, progress on stderr, and a
+    refused output folder as one usage line (exit 2).
+
+    Args:
+        parser: The study's ``argparse`` parser (its own options added).
+        argv: The arguments (None: ``sys.argv``).
+        name: The study's name in its progress lines.
+        sections: How many sections it reports.
+        write: ``write(args, job) -> Path``, the study itself.
+    """
+    from sim.cli.progress import Sections
+
+    add_force_option(parser)
+    args = parser.parse_args(argv)
+    job = Sections(name, total=sections)
+    try:
+        path = write(args, job)
+    except OutputError as exc:
+        parser.error(str(exc))
+    job.close()
+    print(f"wrote {path}")
+    return 0

@@ -12,7 +12,6 @@ One progress line per row goes to stderr.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from pathlib import Path
@@ -20,6 +19,7 @@ from types import ModuleType
 
 from derive.mechanics import full_rig_parameters, mechanics_report
 
+from sim.cli.args import Parser
 from studies.footer import footer
 from sim.model.rig import load_law, run
 from sim.model.scenarios import get_scenario
@@ -85,14 +85,17 @@ def _between(text: str, begin: str, end: str, body: str) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     """Replace the table of ``--out`` (between its markers) with a fresh measurement."""
-    ap = argparse.ArgumentParser(prog="python -m studies.rig_docs", description=__doc__)
+    ap = Parser(prog="python -m studies.rig_docs", description=__doc__)
     ap.add_argument("--rig-law", "--law-dir", dest="rig_law", type=Path,
                     help="folder emitted by python -m derive --plant quanser_rig --out DIR")
     ap.add_argument("--full-law", type=Path,
                     help="folder emitted by python -m derive --plant quanser_full --out DIR")
     ap.add_argument("--out", type=Path, required=True, help="Markdown page with the markers")
     args = ap.parse_args(argv)
-    text = args.out.read_text()
+    try:
+        text = args.out.read_text()
+    except OSError as exc:
+        ap.error(f"--out {args.out}: {exc.strerror} (the page with the table's markers)")
     for begin, end in ((BEGIN, END), (MECH_BEGIN, MECH_END)):
         if begin not in text or end not in text:
             ap.error(f"{args.out} has no {begin} ... {end} markers")

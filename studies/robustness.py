@@ -11,12 +11,12 @@ from pathlib import Path
 
 import numpy as np
 
+from sim.cli.args import Parser
 from sim.cli.progress import Progress, Sections
 from sim.run.feasibility import infeasible_rows
 from sim.run.options import RunOptions
-from heli3dof.outdir import OutputError
 from studies.footer import footer
-from studies.pages import Page, add_force_option
+from studies.pages import Page, page_main
 from sim.model.thrust import apply_matrix, thrust_matrix
 from sim.sweeps.outputs import curves, heat_maps, histograms
 from sim.sweeps.runner import chunks, design, run_sweep, work
@@ -259,20 +259,10 @@ def write(out: str | Path = "docs/robustness.md", job: Sections | None = None,
 
 def main(argv: list[str] | None = None) -> int:
     """``python -m studies.robustness [--out FILE]`` (``make robustness``)."""
-    import argparse
-
-    ap = argparse.ArgumentParser(prog="python -m studies.robustness", description=__doc__)
+    ap = Parser(prog="python -m studies.robustness", description=__doc__)
     ap.add_argument("--out", default="docs/robustness.md", help="report (figures go next to it)")
-    add_force_option(ap)
-    args = ap.parse_args(argv)
-    job = Sections("robustness", total=len(SECTIONS))
-    try:
-        path = write(args.out, job, args.force)
-    except OutputError as exc:
-        ap.error(str(exc))
-    job.close()
-    print(f"wrote {path}")
-    return 0
+    return page_main(ap, argv, "robustness", len(SECTIONS),
+                     lambda args, job: write(args.out, job, args.force))
 
 
 if __name__ == "__main__":

@@ -82,3 +82,15 @@ def test_a_study_page_beside_hand_written_pages(tmp_path):
     assert hand.read_text() == "hand-written\n"
     assert (again.figures / "gallery.png").read_bytes() == b"another study's figure"
     assert read_manifest(tmp_path / "figures", ".heli3dof-manifest-study") == ("study", ["study_b.png"])
+
+
+@pytest.mark.parametrize("module", ["studies.robustness", "studies.comparison.__main__"])
+def test_a_study_refuses_a_foreign_folder_in_one_line_before_any_work(module, tmp_path, capsys):
+    import importlib
+
+    (tmp_path / "notes.md").write_text("mine\n")
+    with pytest.raises(SystemExit) as exc:
+        importlib.import_module(module).main(["--out", str(tmp_path / "page.md")])
+    assert exc.value.code == 2
+    _one_error_line(capsys, "not an output folder of", "--force")   # no progress line before it
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.md"]

@@ -144,10 +144,13 @@ class Sections:
         self.stream = sys.stderr if stream is None else stream
         self.start = time.perf_counter()
         self.count = 0
-        if enabled:
-            self._write(f"{label}: started\n")
+        self._started = False     # the start line waits for the first section: a usage
+                                  # error found before any work stays the only line
 
     def _write(self, text: str) -> None:
+        if not self._started:
+            self._started = True
+            self.stream.write(f"{self.label}: started\n")
         self.stream.write(text)
         self.stream.flush()
 
@@ -156,6 +159,8 @@ class Sections:
         """Times the section ``name``; yields a :class:`Progress` of ``total`` units
         (drawn on a terminal only) or, without a total, a counter that draws nothing."""
         t0 = time.perf_counter()
+        if self.enabled and not self._started:
+            self._write("")
         bar = (Progress(total, f"{self.label}: {name}", self.stream, self.enabled, lines=False)
                if total else _Count())
         try:

@@ -13,6 +13,7 @@ import sys
 import tempfile
 from pathlib import Path
 
+from sim.cli.args import Parser
 from heli3dof.outdir import OutputDir, OutputError
 from studies.pages import add_force_option
 from studies.bench import callgrind, cbuild, ctime, m4count, pytime, report
@@ -22,7 +23,7 @@ DOUBLE_TOL = 1e-9  # max relative difference of generated vs hand-written double
 
 
 def _args(argv: list[str] | None) -> argparse.Namespace:
-    ap = argparse.ArgumentParser(prog="python -m studies.bench", description=__doc__.splitlines()[0])
+    ap = Parser(prog="python -m studies.bench", description=__doc__.splitlines()[0])
     ap.add_argument("--max-ratio", type=float, default=1.0,
                     help="fail if generated/hand-written Ir per call of the double controller "
                          "exceeds this (default 1.0)")
