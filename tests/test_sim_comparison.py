@@ -144,3 +144,22 @@ def test_comparison_generator_pieces():
     assert comparison.sweep_command(opts, ["delay=1"]) == (
         "python -m sim sweep --scenario step --integrator rk4 --rate 100 --t-final 0.5 "
         "--grid delay=1")
+
+
+def test_dynext_omega2_offset_has_the_plain_laws_sign():
+    # Plant Omega2 = controller's + dOmega2: the dynamic extension's pitch chain takes
+    # thb'' from its model, thb''_model = thb'' + dOmega2, so the error obeys
+    # e'''' + b3 e''' + b2 (e'' + dOmega2) + b1 e' + b0 e = 0 and settles at
+    # -b2 dOmega2 / b0: the sign of the plain law's -eps1^2 dOmega2 / k1 (a "+" fails).
+    omega2 = gen.LAB_HELICOPTER["Omega2"]
+    d_omega2 = 0.2 * omega2
+    opts = RunOptions(scenario="sine", law="dynext", integrator="rk4", rate=200.0,
+                      t_final=30.0, plant_params={"Omega2": omega2 + d_omega2})
+    b = dynext_gains(None)[4:]                         # b0..b3: (s+5)^2 (s+1)^2
+    predicted = -b[2] * d_omega2 / b[0]
+    assert predicted < 0
+    r = run(opts)
+    assert r.lost_at is None
+    assert r.summary["final_err_thb"] == pytest.approx(predicted, rel=1e-3)
+    plain = run(opts.replace(law="two-timescale"))
+    assert np.sign(plain.summary["final_err_thb"]) == np.sign(predicted)

@@ -142,7 +142,7 @@ def findings_text(f: dict, d: dict) -> list[str]:
         f"{abs(f[f'mm_thb_{tt}']):.1e} rad off in pitch and {abs(f[f'mm_psib_{tt}']):.1e} rad "
         f"in yaw; the dynamic extension keeps the yaw ({abs(f[f'mm_psib_{dx}']):.1e} rad: its "
         "yaw chain has no Omega2) but settles "
-        f"{abs(f[f'mm_thb_{dx}']):.1e} rad off in pitch (`b2 dOmega2 / b0`); the integral "
+        f"{abs(f[f'mm_thb_{dx}']):.1e} rad off in pitch (`-b2 dOmega2 / b0`); the integral "
         f"law removes the pitch offset ({abs(f[f'mm_thb_{it}']):.1e} rad) and leaves "
         f"{abs(f[f'mm_psib_{it}']):.1e} rad of yaw on the moving sine, at the price of 8 "
         "states too. Sampling, delay and noise separate the two 8-state designs from the "
