@@ -13,7 +13,6 @@ names it emits) and still deletes nothing it did not write.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 import time
 from pathlib import Path
@@ -24,6 +23,7 @@ from derive.emit.files import diff_files
 from derive.emit.render import IN_CHECKOUT, ROOT
 from derive.model import paper_plant, quanser_rig_plant, roll_stiffness_plant
 from derive.pipeline import run_derivation
+from heli3dof.cli import Parser, program_name
 from heli3dof.outdir import MANIFEST, OutputDir, OutputError, manifest_text
 
 GENERATED = ROOT / "generated"
@@ -33,22 +33,9 @@ PLANTS = {"paper": paper_plant, "roll_stiffness": roll_stiffness_plant,
 TOOL = "derive"
 
 
-class _Parser(argparse.ArgumentParser):
-    """Usage errors in one line (``PROG: error: ...``), exit status 2."""
-
-    def error(self, message: str):
-        self.exit(2, f"{self.prog}: error: {message}\n")
-
-
-def _prog() -> str:
-    """The program name as typed: the console script's, or ``python -m derive``."""
-    name = os.path.basename(sys.argv[0]) if sys.argv and sys.argv[0] else ""
-    return name if name.startswith("heli3dof-derive") else "python -m derive"
-
-
 def main(argv: list[str] | None = None) -> int:
     """Run the derivation and write (or, with ``--check``, compare) generated/."""
-    ap = _Parser(prog=_prog(), description=__doc__,
+    ap = Parser(prog=program_name("heli3dof-derive", "python -m derive"), description=__doc__,
                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--check", action="store_true",
                     help="regenerate in memory; fail with a unified diff if the output is stale")

@@ -2,9 +2,10 @@
 from __future__ import annotations
 
 import importlib.util
-import os
 import sys
 from typing import Sequence
+
+from heli3dof.cli import program_name
 
 #: The extras of pyproject.toml and what each provides.
 EXTRAS = {"derive": "the derivation and code generation (derive, heli3dof-derive)",
@@ -30,9 +31,7 @@ def require_extra(extra: str, *modules: str) -> None:
 
 def sim_main(argv: Sequence[str] | None = None) -> int:
     """``heli3dof-sim``: the simulation command line, or one line naming the missing extra."""
-    prog = os.path.basename(sys.argv[0]) or "heli3dof-sim"
-    if not prog.startswith("heli3dof-sim"):  # called from Python, not as the script
-        prog = "heli3dof-sim"
+    prog = program_name("heli3dof-sim", "heli3dof-sim")  # called from Python: the script's name
     try:
         from sim.cli.main import main
     except MissingExtra as exc:

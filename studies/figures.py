@@ -10,7 +10,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Sequence
 
-from sim.cli.args import Parser
+from heli3dof.cli import Parser
 from heli3dof.outdir import OutputDir, OutputError
 from sim.run.plots import plot_baseline_comparison, plot_remark3, plot_run
 from studies.pages import add_force_option

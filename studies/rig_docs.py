@@ -19,7 +19,7 @@ from types import ModuleType
 
 from derive.mechanics import full_rig_parameters, mechanics_report
 
-from sim.cli.args import Parser
+from heli3dof.cli import Parser
 from studies.footer import footer
 from sim.model.rig import load_law, run
 from sim.model.scenarios import get_scenario

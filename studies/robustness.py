@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.cli.args import Parser
+from heli3dof.cli import Parser
 from sim.cli.progress import Progress, Sections
 from sim.run.feasibility import infeasible_rows
 from sim.run.options import RunOptions

@@ -6,38 +6,17 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import re
-import sys
 
+from heli3dof.cli import program_name as shared_program_name
 from sim.model.laws import LAWS
 from heli3dof.models import PARAM_SETS
 from sim.run.options import PLANT_NAMES, RunOptions
 from sim.model.scenarios import SCENARIOS
 
 
-#: What argparse takes for a negative number rather than an option: also comma lists
-#: (``-5,-5,-1``), exponents and complex values (``-1e-3``, ``-1+2j``).
-NEGATIVE = re.compile(r"^-\.?\d[\d.,:eE+\-j]*$")
-
-
 def program_name(argv0: str | None = None) -> str:
     """``heli3dof-sim`` when run as the console script, else ``python -m sim``."""
-    name = os.path.basename(sys.argv[0] if argv0 is None else argv0)
-    return name if name.startswith("heli3dof-sim") else "python -m sim"
-
-
-class Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose usage errors are one line on stderr, exit status 2, and
-    which takes values starting with a negative number (``--poles -5,-5,...``) as values."""
-
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        self._negative_number_matcher = NEGATIVE
-
-    def error(self, message: str):
-        print(f"{self.prog}: error: {message}", file=sys.stderr)
-        sys.exit(2)
+    return shared_program_name("heli3dof-sim", "python -m sim", argv0)
 
 
 def numbers(n: int | None, kind=float, sep: str = ","):

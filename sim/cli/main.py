@@ -23,7 +23,8 @@ import os
 import sys
 from typing import Sequence
 
-from sim.cli.args import Parser, add_run_options, nonnegative_int, positive, program_name, run_options
+from heli3dof.cli import Parser
+from sim.cli.args import add_run_options, nonnegative_int, positive, program_name, run_options
 
 
 def _parser(prog: str | None = None) -> Parser:

@@ -13,7 +13,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from sim.cli.args import Parser
+from heli3dof.cli import Parser
 from heli3dof.outdir import OutputDir, OutputError
 from studies.pages import add_force_option
 from studies.bench import callgrind, cbuild, ctime, m4count, pytime, report

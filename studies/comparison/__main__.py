@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 
-from sim.cli.args import Parser
+from heli3dof.cli import Parser
 from studies.comparison.measure import sweeps
 from studies.comparison.report import write
 from studies.pages import page_main

@@ -1,0 +1,32 @@
+"""What every command line of the project shares (stdlib only): the program name as the
+user typed it, and a parser whose usage errors are one line with exit status 2."""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import sys
+
+#: What argparse takes for a negative number rather than an option: also comma lists
+#: (``-5,-5,-1``), exponents and complex values (``-1e-3``, ``-1+2j``).
+NEGATIVE = re.compile(r"^-\.?\d[\d.,:eE+\-j]*$")
+
+
+def program_name(script: str, module: str, argv0: str | None = None) -> str:
+    """``script`` (e.g. ``heli3dof-sim``) when run as that console script, else ``module``
+    (``python -m sim``, also when called from Python)."""
+    name = os.path.basename(sys.argv[0] if argv0 is None else argv0)
+    return name if name.startswith(script) else module
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line on stderr, exit status 2, and
+    which takes values starting with a negative number (``--poles -5,-5,...``) as values."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE
+
+    def error(self, message: str):
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        sys.exit(2)
