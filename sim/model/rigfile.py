@@ -29,8 +29,8 @@ from pathlib import Path
 
 from heli3dof import generated
 from heli3dof.models import get_params
+from heli3dof.rig import PHYSICAL_NAMES
 
-PHYSICAL_NAMES = ("l1", "d", "I_thetatheta", "I_phiphi", "F_min", "F_max")
 PHYSICAL_UNITS = ("m", "m", "kg m^2", "kg m^2", "N", "N")
 #: Entries of the laws' parameter vectors that are tuning, not plant parameters.
 GAIN_NAMES = frozenset({"eps1", "k1", "k2", "k3", "k4", "k5", "k6", "ki_psi", "ki_th",
@@ -58,12 +58,16 @@ class Rig:
     source: str | None = None
 
 
+def named_physical(name: str) -> tuple | None:
+    """The physical set of a named parameter set: the lab's, or None (vtol, or a set of
+    one's own without a rig)."""
+    return tuple(float(v) for v in generated.LAB_PHYSICAL) if name == "lab" else None
+
+
 def base_rig(params: str) -> Rig:
     """The named set (``--params``) as a :class:`Rig`."""
     p = get_params(params)
-    physical = tuple(float(v) for v in generated.LAB_PHYSICAL) if params == "lab" else None
-    return Rig(p.name, _BASE_LABELS.get(params, p.name), {"epsilon": p.epsilon,
-                                                           "Omega2": p.Omega2}, physical)
+    return Rig(p.name, _BASE_LABELS.get(params, p.name), p.named(), named_physical(params))
 
 
 def _finite(where: str, name: str, value) -> float:

@@ -13,11 +13,11 @@ import numpy as np
 from sim.model.law_gains import law_params
 from sim.run.engine import Batch, sample_steps, steps
 from heli3dof.models import DEFAULT_GAINS, Gains, PlantParams, design_gains, get_params
-from heli3dof.parameters import check_ranges
+from heli3dof.parameters import GAIN_NAMES as K_NAMES, check_ranges
 from sim.model.laws import Law, folder_law, get_law
 from sim.run.metrics import Metrics
 from sim.model.scenarios import Scenario, get_scenario
-from sim.model.rigfile import GAIN_NAMES, Rig, base_rig, model_values
+from sim.model.rigfile import GAIN_NAMES, Rig, base_rig, model_values, named_physical
 from sim.model.thrust import ThrustLimits, thrust_matrix
 
 SWEEP_NAMES = ("epsilon_scale", "Omega2_scale", "phi0_deg", "psi0", "theta0", "eps1", "rate",
@@ -71,7 +71,7 @@ class RunOptions:
             return self.rig
         if isinstance(self.params, PlantParams):
             return Rig(self.params.name, self.params.description, self.params.named(),
-                       thrust_physical(self.params.name))
+                       named_physical(self.params.name))
         return base_rig(self.params)
 
     @property
@@ -207,7 +207,7 @@ def _folder_rows(law: Law, opts: RunOptions, p_ctrl: np.ndarray,
     The gains are those of ``p_ctrl`` (eps1, k1..k6 by name); the plant rows take the
     plant's values, epsilon and Omega2 per run from ``p_plant`` (the sweep's scales).
     """
-    tuning = dict(zip(("eps1", "k1", "k2", "k3", "k4", "k5", "k6"), p_ctrl[:, 2:].T))
+    tuning = dict(zip(("eps1", *K_NAMES), p_ctrl[:, 2:].T))
     missing = [n for n in law.p_names if n not in GAIN_NAMES and n not in opts.model_names
                or n in GAIN_NAMES and n not in tuning]
     if missing:
@@ -224,7 +224,3 @@ def _folder_rows(law: Law, opts: RunOptions, p_ctrl: np.ndarray,
 def _thrust_matrix_or_none(physical: tuple | None) -> np.ndarray | None:
     return None if physical is None else thrust_matrix(physical)
 
-
-def thrust_physical(name: str) -> tuple | None:
-    """The physical set of a named parameter set (the lab's), or None."""
-    return base_rig(name).physical if name == "lab" else None
