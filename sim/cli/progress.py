@@ -147,10 +147,15 @@ class Sections:
         self._started = False     # the start line waits for the first section: a usage
                                   # error found before any work stays the only line
 
-    def _write(self, text: str) -> None:
+    def _start(self) -> None:
+        """Writes ``label: started`` once, before the first section's output."""
         if not self._started:
             self._started = True
             self.stream.write(f"{self.label}: started\n")
+            self.stream.flush()
+
+    def _write(self, text: str) -> None:
+        self._start()
         self.stream.write(text)
         self.stream.flush()
 
@@ -159,8 +164,8 @@ class Sections:
         """Times the section ``name``; yields a :class:`Progress` of ``total`` units
         (drawn on a terminal only) or, without a total, a counter that draws nothing."""
         t0 = time.perf_counter()
-        if self.enabled and not self._started:
-            self._write("")
+        if self.enabled:
+            self._start()
         bar = (Progress(total, f"{self.label}: {name}", self.stream, self.enabled, lines=False)
                if total else _Count())
         try:
