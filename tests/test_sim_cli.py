@@ -156,6 +156,11 @@ def test_monte_carlo_is_seeded_and_writes_results(tmp_path, capsys):
                         "rms_err_thb,max_abs_phi_deg,lost_control,max_err_psib,max_err_thb,"
                         "tracked")
     assert len(lines) == 7 and (tmp_path / "histograms.png").stat().st_size > 10_000
+    assert (tmp_path / "scatter.png").stat().st_size > 20_000  # each metric against each draw
+    from sim.sweeps.outputs import scatter_title
+
+    assert scatter_title({"phi0_deg": (-80, 80), "Omega2_scale": (0.8, 1.2)}, 6, 1) == (
+        "6 runs, uniform draws of phi0_deg in [-80, 80], Omega2_scale in [0.8, 1.2]; 1 lost control")
     a = np.loadtxt(tmp_path / "results.csv", delimiter=",", skiprows=1)
     assert np.all(np.abs(a[:, 0]) <= 80) and len(np.unique(a[:, 0])) == 6
     np.testing.assert_array_equal(a[:, 6] >= 90.0, a[:, 7] == 1)  # lost <=> |phi| >= 90 deg

@@ -85,17 +85,19 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser,
           f"{wall:.1f} s wall ({'dask ' + args.dask if args.dask else 'in process'})")
     print(f"lost control: {int(lost.sum())} of {r}; tracked to {tol:g} rad over the last "
           f"quarter: {int(results['tracked'].sum())} of {r}")
-    for key in ("final_err_psib", "final_err_thb"):
+    for key in ("max_err_psib", "max_err_thb"):
         v = np.abs(results[key][~lost])
         if v.size:
-            print(f"|{key}| of the runs that kept control: median {np.median(v):.3e}, "
-                  f"max {np.max(v):.3e} rad")
+            print(f"{key} (largest over the last quarter) of the runs that kept control: "
+                  f"median {np.median(v):.3e}, max {np.max(v):.3e} rad")
     if args.out:
         from sim.sweeps.outputs import write_outputs
 
         grid = [parse_assignment(g, ",")[0] for g in args.grid]
-        vary = [parse_assignment(v, ":")[0] for v in args.vary]
-        for path in written("--out", args.out, lambda: write_outputs(results, grid, vary, args.out)):
+        ranges = dict(parse_assignment(v, ":") for v in args.vary)
+        vary = list(ranges)
+        for path in written("--out", args.out,
+                            lambda: write_outputs(results, grid, vary, args.out, ranges)):
             folder.record([path.name])
             print(f"wrote {path}")
         for stale in written("--out", args.out, folder.finish):

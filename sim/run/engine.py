@@ -75,7 +75,8 @@ class _Noise:
 
 def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_final: float,
               rate: float, hold: bool, record: bool = False, dt_out: float = 0.01,
-              progress=None) -> dict[str, np.ndarray]:
+              progress=None, max_substep: float = MAX_SUBSTEP,
+              stop_when_lost: bool = False) -> dict[str, np.ndarray]:
     """Simulates the batch; feeds ``metrics`` at its sample times.
 
     Args:
@@ -88,6 +89,10 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
         hold: Sampled control (zero-order hold, delay, noise).
         dt_out: Sample period of errors and records in s.
         progress: Called as ``progress(units)`` with the run-steps done since the last call.
+        max_substep: Longest RK4 step of the plant under a held input (s).
+        stop_when_lost: End the run once every row has lost control (the final values
+            of lost rows are then those of that time; a study that reports lost runs
+            by their time of loss only).
         record: Also return the trajectory ``x`` (R, Ns, 6), applied ``u`` (R, Ns, 2)
             and controller state ``s`` (R, Ns, n_state) at the Ns sample times.
 
@@ -97,7 +102,7 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
     n = steps(t_final, rate)
     h, pp, lim = 1.0 / rate, batch.p_plant, batch.limits
     pc = batch.p_ctrl if batch.p_law is None else batch.p_law
-    sub = max(1, math.ceil(h / MAX_SUBSTEP - 1e-9)) if hold else 1
+    sub = max(1, math.ceil(h / max_substep - 1e-9)) if hold else 1
     rows = np.arange(len(batch))
     buf = np.zeros((int(batch.delay.max()) + 1, len(batch), 2))
     noise = _Noise(batch)
@@ -135,7 +140,8 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
             j += 1
         if k == n:
             break
-        if metrics.dead.all():  # every run blew up: the rest of the records stay frozen
+        all_lost = stop_when_lost and not np.isnan(metrics.t_lost).any()
+        if all_lost or metrics.dead.all():  # the rest of the records stay frozen
             if record:
                 xs[:, j:], us[:, j:], ss[:, j:] = x[:, None], np.nan, s[:, None]
             break

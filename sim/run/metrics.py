@@ -11,7 +11,8 @@ extension) ``|ubar_s| < UBAR_MIN``, the singularity of its decoupling matrix
 (``t_singular``); ``lost_why`` says which (``LOST_REASONS``). Tracking is judged
 on the last quarter of the run: ``max_err_psib``, ``max_err_thb`` are the largest
 absolute flat-output errors at the samples with ``t >= 3/4 t_final``
-(:func:`tracked` compares them with a tolerance).
+(:func:`tracked` compares them with a tolerance), ``tail_rms_err_psib``,
+``tail_rms_err_thb`` their RMS over those samples.
 """
 from __future__ import annotations
 
@@ -65,6 +66,8 @@ class Metrics:
         self.peak_theta = np.zeros(r)
         self.t_tail = t_tail
         self.tail = np.zeros((r, 2))  # largest |flat error| over the last quarter
+        self.tail_sq = np.zeros((r, 2))  # and its sums of squares
+        self.tail_count = 0
         self.why = np.zeros(r, int)
         self.peak_u = np.zeros((r, 2))
         self.f_range = np.tile([np.inf, -np.inf], (r, 2)) if thrust_matrix is not None else None
@@ -103,6 +106,9 @@ class Metrics:
         self.last = e
         if t >= self.t_tail - 1e-12:
             np.fmax(self.tail, np.abs(e[:, :2]), out=self.tail)
+            with np.errstate(over="ignore", invalid="ignore"):
+                self.tail_sq += np.where(np.isnan(e[:, :2]), 0.0, e[:, :2] ** 2)
+            self.tail_count += 1
         self.settle = np.where(np.abs(e) > SETTLE_TOL, t, self.settle)
 
     def check(self, x: np.ndarray, t: float) -> np.ndarray:
@@ -140,12 +146,15 @@ class Metrics:
         rms = np.sqrt(self.sq / max(self.count, 1))
         rms[self.dead] = np.nan
         settle = np.where(self.dead[:, None], np.nan, self.settle)
+        tail_rms = np.where(self.dead[:, None], np.nan,
+                            np.sqrt(self.tail_sq / max(self.tail_count, 1)))
         out = {"lost_control": ~np.isnan(self.t_lost), "t_lost": self.t_lost,
                "t_singular": self.t_singular,
                "lost_why": self.why,
                "nonfinite": self.dead, "max_abs_phi_deg": np.degrees(self.peak_phi),
                "max_abs_theta_deg": np.degrees(self.peak_theta),
                "max_err_psib": tail[:, 0], "max_err_thb": tail[:, 1],
+               "tail_rms_err_psib": tail_rms[:, 0], "tail_rms_err_thb": tail_rms[:, 1],
                "max_abs_u_s": self.peak_u[:, 0], "max_abs_u_d": self.peak_u[:, 1]}
         for i, name in enumerate(("psib", "thb", "psi", "theta")):
             out[f"final_err_{name}"] = self.last[:, i]

@@ -6,8 +6,10 @@ the flat outputs at ``t_final`` and over the run in rad, peak ``|phi|`` in deg,
 quarter of the run ``max_err_psib, max_err_thb`` in rad, ``tracked`` 0/1 as exit
 status 0 of ``simulate``; ``tracked`` is added by the ``sweep`` command with its
 ``--track-tol``). Figures: with two or more grid names, heat maps of the
-final errors and of the share of lost runs over the first two; with one, the
-same as curves; with Monte Carlo draws, histograms.
+largest errors over the last quarter and of the share of lost runs over the
+first two; with one, the same as curves; with Monte Carlo draws, each of those
+errors and the peak roll against each varied name (``scatter.png``, titled with
+what was varied over what range; lost runs marked), and histograms.
 """
 from __future__ import annotations
 
@@ -40,8 +42,8 @@ def _cell(results, mask, key, how):
 def heat_maps(results: dict[str, np.ndarray], x: str, y: str, path: Path) -> Path:
     """|final error| (worst over the other names, log10) and share of lost runs over (x, y)."""
     xs, ys = np.unique(results[x]), np.unique(results[y])
-    panels = (("final_err_psib", r"log10 worst |final $\bar\psi$ error| [rad]"),
-              ("final_err_thb", r"log10 worst |final $\bar\theta$ error| [rad]"),
+    panels = (("max_err_psib", r"log10 worst max $|\bar\psi$ error|, last quarter [rad]"),
+              ("max_err_thb", r"log10 worst max $|\bar\theta$ error|, last quarter [rad]"),
               ("lost_control", "share of runs that lost control"))
     fig, ax = plt.subplots(1, 3, figsize=(15.0, 4.5))
     for a, (key, title) in zip(ax, panels):
@@ -67,9 +69,9 @@ def heat_maps(results: dict[str, np.ndarray], x: str, y: str, path: Path) -> Pat
 def curves(results: dict[str, np.ndarray], x: str, path: Path) -> Path:
     xs = np.unique(results[x])
     fig, ax = plt.subplots(1, 2, figsize=(11.0, 4.0))
-    for key, label in (("final_err_psib", r"$\bar\psi$"), ("final_err_thb", r"$\bar\theta$")):
+    for key, label in (("max_err_psib", r"$\bar\psi$"), ("max_err_thb", r"$\bar\theta$")):
         worst = [max(np.max(np.abs(results[key][results[x] == v])), _TINY) for v in xs]
-        ax[0].semilogy(xs, worst, "o-", label=f"worst |final {label} error|")
+        ax[0].semilogy(xs, worst, "o-", label=f"worst max |{label} error|, last quarter")
     ax[0].set(xlabel=x, ylabel="rad")
     ax[0].legend()
     ax[1].plot(xs, [np.mean(results["lost_control"][results[x] == v]) for v in xs], "o-")
@@ -80,15 +82,44 @@ def curves(results: dict[str, np.ndarray], x: str, path: Path) -> Path:
 def histograms(results: dict[str, np.ndarray], path: Path) -> Path:
     lost = results["lost_control"].astype(bool)
     fig, ax = plt.subplots(1, 3, figsize=(15.0, 4.0))
-    for a, key in zip(ax[:2], ("final_err_psib", "final_err_thb")):
+    for a, key in zip(ax[:2], ("max_err_psib", "max_err_thb")):
         v = np.abs(results[key][~lost & np.isfinite(results[key])])
         a.hist(np.log10(np.maximum(v, _TINY)), bins=30)
-        a.set(xlabel=f"log10 |{key}| [rad]", ylabel="runs (kept control)")
+        a.set(xlabel=f"log10 {key} (last quarter) [rad]", ylabel="runs (kept control)")
     ax[2].hist(results["max_abs_phi_deg"][np.isfinite(results["max_abs_phi_deg"])].clip(0, 180),
                bins=36, range=(0, 180))
     ax[2].set(xlabel="max |phi| [deg] (clipped at 180)", ylabel="runs")
     fig.suptitle(f"{len(lost)} runs, {int(lost.sum())} lost control")
     return _save(fig, path)
+
+
+def scatter(results: dict[str, np.ndarray], varied: dict[str, tuple], path: Path) -> Path:
+    """Each metric against each varied name (one panel each); ``varied``: name -> (lo, hi)."""
+    keys = (("max_err_psib", r"max $|\bar\psi$ error|, last quarter [rad]"),
+            ("max_err_thb", r"max $|\bar\theta$ error|, last quarter [rad]"),
+            ("max_abs_phi_deg", "max |phi| [deg]"))
+    lost = results["lost_control"].astype(bool)
+    fig, ax = plt.subplots(len(keys), len(varied), figsize=(4.5 * len(varied), 9.0), squeeze=False)
+    for j, name in enumerate(varied):
+        for i, (key, label) in enumerate(keys):
+            a, v = ax[i, j], np.abs(results[key].astype(float))
+            if key != "max_abs_phi_deg":
+                a.set_yscale("log")
+                v = np.maximum(v, _TINY)
+            a.plot(results[name][~lost], v[~lost], ".", ms=4, label="kept control")
+            if lost.any():
+                a.plot(results[name][lost], np.where(np.isfinite(v[lost]), v[lost], np.nanmax(v, initial=1.0)),
+                       "rx", ms=5, label="lost control")
+            a.set(xlabel=name, ylabel=label)
+    ax[0, 0].legend()
+    fig.suptitle(scatter_title(varied, len(lost), int(lost.sum())))
+    return _save(fig, path)
+
+
+def scatter_title(varied: dict[str, tuple], runs: int, lost: int) -> str:
+    """What a Monte Carlo figure shows: the runs, what was drawn over what range, the losses."""
+    ranges = ", ".join(f"{n} in [{lo:g}, {hi:g}]" for n, (lo, hi) in varied.items())
+    return f"{runs} runs, uniform draws of {ranges}; {lost} lost control"
 
 
 def _save(fig, path: Path) -> Path:
@@ -101,11 +132,13 @@ def _save(fig, path: Path) -> Path:
 
 
 #: Every file :func:`write_outputs` may write into its folder.
-OUTPUT_NAMES = ("results.csv", "heatmap.png", "curves.png", "histograms.png")
+OUTPUT_NAMES = ("results.csv", "heatmap.png", "curves.png", "scatter.png", "histograms.png")
 
 
-def write_outputs(results, grid_names: list[str], vary_names: list[str], out: str) -> list[Path]:
-    """Writes ``results.csv`` and the figures into ``out``; returns the paths."""
+def write_outputs(results, grid_names: list[str], vary_names: list[str], out: str,
+                  ranges: dict[str, tuple] | None = None) -> list[Path]:
+    """Writes ``results.csv`` and the figures into ``out``; returns the paths
+    (``ranges``: the ``--vary`` name -> (lo, hi), default the drawn values' span)."""
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)
     paths = [write_results(results, grid_names + vary_names, d / "results.csv")]
@@ -114,5 +147,8 @@ def write_outputs(results, grid_names: list[str], vary_names: list[str], out: st
     elif len(grid_names) == 1:
         paths.append(curves(results, grid_names[0], d / "curves.png"))
     if vary_names:
+        ranges = ranges or {n: (float(np.min(results[n])), float(np.max(results[n])))
+                            for n in vary_names}
+        paths.append(scatter(results, {n: ranges[n] for n in vary_names}, d / "scatter.png"))
         paths.append(histograms(results, d / "histograms.png"))
     return paths
