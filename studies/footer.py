@@ -38,10 +38,22 @@ def revision() -> str:
     return first_line(["git", "describe", "--always", "--dirty"])
 
 
+def run_record(command: str, seconds: float | None = None, extra: list[str] = ()) -> dict:
+    """What a results file keeps of the run that wrote it (the footer's facts)."""
+    return {"command": command, "date": datetime.date.today().isoformat(), "seconds": seconds,
+            "machine": machine(), "python": platform.python_version(), "extra": list(extra),
+            "source": revision()}
+
+
+def footer_lines(run: dict) -> list[str]:
+    """The footer of a :func:`run_record`: a rule, then command, date, wall time, machine,
+    source (and its extra lines)."""
+    took = f", {run['seconds']:.0f} s" if run.get("seconds") is not None else ""
+    return ["", "---", "", f"Written by `{run['command']}` on {run['date']}{took}.",
+            "", f"- machine: {run['machine']}", f"- Python {run['python']}",
+            *(f"- {e}" for e in run["extra"]), f"- source: git {run['source']}", ""]
+
+
 def footer(command: str, seconds: float | None = None, extra: list[str] = ()) -> list[str]:
-    """The footer lines: a rule, then command, date, wall time, machine, source (and ``extra``)."""
-    took = f", {seconds:.0f} s" if seconds is not None else ""
-    return ["", "---", "",
-            f"Written by `{command}` on {datetime.date.today().isoformat()}{took}.",
-            "", f"- machine: {machine()}", f"- Python {platform.python_version()}",
-            *(f"- {e}" for e in extra), f"- source: git {revision()}", ""]
+    """The footer lines of a run that ends now (see :func:`footer_lines`)."""
+    return footer_lines(run_record(command, seconds, extra))

@@ -25,10 +25,12 @@ class Page:
             ``figures/`` beside it.
         tool: The study's name, in both manifests.
         force: Overwrite files that the study's manifests do not list.
+        extra: Other files the study writes beside the page (its results file).
     """
 
-    def __init__(self, page: Path | str, tool: str, force: bool = False) -> None:
+    def __init__(self, page: Path | str, tool: str, force: bool = False, extra=()) -> None:
         self.page = Path(page)
+        self.extra = list(extra)
         self.figures = self.page.parent / "figures"
         self._dirs = (OutputDir(self.page.parent, force, tool, shared=True),
                       OutputDir(self.figures, force, tool, shared=True))
@@ -42,7 +44,11 @@ class Page:
         """
         for out in self._dirs:
             out.prepare()
-        self._dirs[0].claim([self.page.name])
+        self._dirs[0].claim([self.page.name, *self.extra])
+
+    def write_extra(self, files: dict[str, str]) -> None:
+        """Writes files beside the page (named in ``extra``)."""
+        self._dirs[0].write_files(files)
 
     def finish(self, text: str) -> list[str]:
         """Write the page, record the figures it references (written by the study into
@@ -84,3 +90,58 @@ def page_main(parser, argv, name: str, sections: int, write) -> int:
     job.close()
     print(f"wrote {path}")
     return 0
+
+
+def write_study(out: Path | str, name: str, collect, render, figures=None, force: bool = False,
+                render_only: bool = False) -> Path:
+    """Measures, saves the results file beside the page and renders page and figures from it.
+
+    Args:
+        out: The page.
+        name: The study (its manifests, and ``make NAME`` in the page's footer).
+        collect: ``collect() -> dict``, the measurements (JSON-able).
+        render: ``render(results, footer_lines) -> str``, the page.
+        figures: ``figures(results, folder) -> names`` draws the page's figures, or None.
+        force: See :class:`Page`.
+        render_only: Render again from the existing results file, without measuring.
+
+    Raises:
+        OutputError: Before any run, for an output the study may not write.
+    """
+    from studies.footer import footer_lines, run_record
+    from studies.results import dumps, load, results_path
+
+    import time
+
+    out = Path(out)
+    page = Page(out, name, force, extra=[results_path(out).name])
+    page.prepare()
+    if render_only:
+        data = load(results_path(out))
+    else:
+        start = time.perf_counter()
+        data = collect()
+        data["run"] = run_record(f"make {name}", time.perf_counter() - start)
+        page.write_extra({results_path(out).name: dumps(data)})
+    if figures is not None:
+        page.figures.mkdir(parents=True, exist_ok=True)
+        figures(data, page.figures)
+    page.finish(render(data, footer_lines(data["run"])))
+    return out
+
+
+def study_parser(prog: str, doc: str, page: str):
+    """The shared command line of a results-file study: ``--out``, ``--size``, ``--render``,
+    ``--unclamped``."""
+    from heli3dof.cli import Parser
+
+    ap = Parser(prog=prog, description=doc)
+    ap.add_argument("--out", default=page, help="page (its results file and figures go beside it)")
+    ap.add_argument("--size", choices=("full", "smoke"), default="full",
+                    help="smoke: every sweep for about a second of simulated time (the tests')")
+    ap.add_argument("--render", action="store_true",
+                    help="render the page again from its results file, without running")
+    ap.add_argument("--unclamped", default=None, metavar="DIR",
+                    help="laws emitted with python -m derive --guard-floor V --out DIR "
+                         "(the rows without the clamps)")
+    return ap
