@@ -1,4 +1,4 @@
-"""``python -m derive [--check] [--plant NAME --prefix PFX --out DIR [--force]]``: re-derive the paper, emit.
+"""``python -m derive [--check] [--plant NAME --prefix PFX --out DIR [--force] [--guard-floor V]]``: re-derive the paper, emit.
 
 Also installed as ``heli3dof-derive``. In a source checkout the default output is
 generated/; an installed copy needs ``--out DIR`` (``--check`` alone compares the
@@ -9,6 +9,10 @@ later run deletes only listed files it no longer produces, never anything else
 (your main.c, drivers/ ... stay). A non-empty folder without that manifest is
 refused unless --force is given; --force writes into it (overwriting files of the
 names it emits) and still deletes nothing it did not write.
+
+--guard-floor V (with --out DIR, never generated/) emits the laws with V as the floor
+of all three singular-state guards (COS_PHI_MIN, A_MIN, UBAR_MIN): with a tiny V, such
+as 1e-12, the laws run practically without their clamps, for studies.
 """
 from __future__ import annotations
 
@@ -18,6 +22,7 @@ import time
 from pathlib import Path
 
 from derive.emit.config import DEFAULT_PREFIX, c_configs
+from derive.emit.contract import DEFAULT_FLOORS, Floors
 from derive.emit.emitter import emit_all
 from derive.emit.files import diff_files
 from derive.emit.render import IN_CHECKOUT, ROOT
@@ -52,7 +57,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--prefix", default=DEFAULT_PREFIX, metavar="PFX",
                     help="prefix of every C symbol, status macro, include guard and header "
                          f"(PFX.h, PFX_f32.h, PFX_controller, PFX_E_NONFINITE; default {DEFAULT_PREFIX})")
+    ap.add_argument("--guard-floor", type=float, default=None, metavar="V",
+                    help="floor of the singular-state guards COS_PHI_MIN, A_MIN and UBAR_MIN "
+                         "in what is emitted (default: the contract's 1e-2); only with --out "
+                         "DIR, never for generated/ (a tiny V such as 1e-12 runs the laws "
+                         "without their clamps, for studies)")
     args = ap.parse_args(argv)
+    floors = DEFAULT_FLOORS
+    if args.guard_floor is not None:
+        if args.out is None or args.out.resolve() == GENERATED.resolve():
+            ap.error("--guard-floor needs --out DIR: generated/ holds the contract's "
+                     "floors (1e-2)")
+        try:
+            floors = Floors.uniform(args.guard_floor)
+        except ValueError as exc:
+            ap.error(str(exc))
     if args.out is None:
         if not (IN_CHECKOUT or args.check):
             ap.error("give --out DIR (outside a source checkout the installed generated "
@@ -74,8 +93,9 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     print(f"derive: Eqs. 1-3 -> Eqs. 4-65 (plant '{args.plant}')")
     d = run_derivation(PLANTS[args.plant](), log=print)
-    print(f"emit: {args.out}/ (prefix '{args.prefix}')")
-    files = emit_all(d, args.prefix, log=print)
+    print(f"emit: {args.out}/ (prefix '{args.prefix}'"
+          + ("" if floors == DEFAULT_FLOORS else f", guard floor {args.guard_floor:g}") + ")")
+    files = emit_all(d, args.prefix, log=print, floors=floors)
     if args.check:
         diff = diff_files({**files, MANIFEST: manifest_text(TOOL, files)}, args.out)
         if diff:

@@ -17,6 +17,7 @@ import shutil
 import pytest
 
 from derive.__main__ import main as derive_main
+from derive.emit.contract import DEFAULT_FLOORS
 from derive.emit.emitter import emit_all
 from derive.emit.files import diff_files
 from heli3dof.outdir import MANIFEST, OutputDir, manifest_text
@@ -108,8 +109,9 @@ def session_cli(emitted, monkeypatch):
     """``python -m derive`` in-process on the session's derivation and its emission."""
     monkeypatch.setattr("derive.__main__.run_derivation",
                         lambda plant, log=None: derived(plant.name))
-    monkeypatch.setattr("derive.__main__.emit_all", lambda d, prefix, log=None: (
-        emitted if d is derived("paper") and prefix == "heli3dof" else emit_all(d, prefix, log)))
+    monkeypatch.setattr("derive.__main__.emit_all", lambda d, prefix, log=None, floors=None: (
+        emitted if d is derived("paper") and prefix == "heli3dof" and floors == DEFAULT_FLOORS
+        else emit_all(d, prefix, log, floors)))
     return derive_main
 
 

@@ -106,7 +106,7 @@ def cli(monkeypatch):
     ``cli.files`` is set to)."""
     state = {"files": V1}
     monkeypatch.setattr(derive_cli, "run_derivation", lambda plant, log=None: object())
-    monkeypatch.setattr(derive_cli, "emit_all", lambda d, prefix, log=None: state["files"])
+    monkeypatch.setattr(derive_cli, "emit_all", lambda d, prefix, log=None, floors=None: state["files"])
 
     def run(*args):
         return derive_cli.main(list(args))

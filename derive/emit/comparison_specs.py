@@ -11,7 +11,7 @@ import sympy as sp
 
 from derive.controller import REF
 from derive.dynamic_extension_law import A_GAINS, B_GAINS, E_PSI, E_TH, V_PSI, V_TH, W, XI1, XI2, DynExtLaw
-from derive.emit.contract import GAIN_MAX, STATUS, UBAR_MIN
+from derive.emit.contract import DEFAULT_FLOORS, GAIN_MAX, STATUS, Floors
 from derive.emit.functions import range_rule
 from derive.emit.spec import FunctionSpec, Symbols
 from derive.emit.translate import CopySign
@@ -19,7 +19,8 @@ from derive.integral_action import EB0, KI_PSI, KI_TH, Z_PSI, Z_TH, IntegralLaw
 from derive.lie_chain import S_VAR
 from derive.symbols import U_D, U_S, V1, V2
 
-#: The decoupling determinant with |det| raised to UBAR_MIN (the law divides by it).
+#: The decoupling determinant with |det| raised to UBAR_MIN (the law divides by it;
+#: ``Floors.ubar`` is its value).
 D_SAFE = sp.Symbol("det_safe", real=True)
 
 
@@ -54,11 +55,12 @@ def dynext_params(plant_params: Symbols) -> Symbols:
     return plant_params + A_GAINS + B_GAINS
 
 
-def dynext_controller_spec(x: Symbols, p: Symbols, dx: DynExtLaw) -> FunctionSpec:
+def dynext_controller_spec(x: Symbols, p: Symbols, dx: DynExtLaw,
+                           floors: Floors = DEFAULT_FLOORS) -> FunctionSpec:
     """The dynamic-extension law: ``(u, xi_dot)`` from ``(x, xi, ref, p)``, ``p`` from
-    :func:`dynext_params`."""
-    det = dx.determinant
-    steps = ((D_SAFE, sp.Piecewise((CopySign(UBAR_MIN, det), sp.Abs(det) < UBAR_MIN), (det, True))),
+    :func:`dynext_params`; its guard floor is ``floors.ubar``."""
+    det, floor = dx.determinant, floors.ubar
+    steps = ((D_SAFE, sp.Piecewise((CopySign(floor, det), sp.Abs(det) < floor), (det, True))),
              *zip(E_PSI, dx.errors[0]), *zip(E_TH, dx.errors[1]),
              (V_PSI, dx.v[0]), (V_TH, dx.v[1]),
              (W, _guard_division(dx.inputs[0], det)), (U_D, _guard_division(dx.inputs[1], det)),
@@ -71,20 +73,21 @@ def dynext_controller_spec(x: Symbols, p: Symbols, dx: DynExtLaw) -> FunctionSpe
         "Dynamic extension of the flat outputs (Remark 1): u and xi_dot, xi = (ubar_s, ubar_s')",
         (("x", x), ("xi", (XI1, XI2)), ("ref", REF), ("p", p)), ("u", ("u_s", "u_d")),
         steps, (U_S, U_D, XI2, W),
-        ((STATUS["E_UBAR_S"], sp.Abs(det) < UBAR_MIN), *_gain_flags(A_GAINS + B_GAINS)),
+        ((STATUS["E_UBAR_S"], sp.Abs(det) < floor), *_gain_flags(A_GAINS + B_GAINS)),
         f"p[{p.index(A_GAINS[0])}..{p.index(B_GAINS[-1])}] (a0..a3, b0..b3) must be in "
         f"(0, {GAIN_MAX:g}]", extra_outputs=(("xi_dot", ("ubar_s_dot", "ubar_s_ddot")),),
         notes=notes)
 
 
-def dynext_init_spec(x: Symbols, p: Symbols, dx: DynExtLaw) -> FunctionSpec:
+def dynext_init_spec(x: Symbols, p: Symbols, dx: DynExtLaw,
+                     floors: Floors = DEFAULT_FLOORS) -> FunctionSpec:
     """A consistent starting ``xi``: the least-squares match of the commanded psib'', thb'' (and ''')."""
     det0 = dx.determinant.subs(XI1, dx.init[0])
     return FunctionSpec(
         "dynext_init",
         "Starting controller state xi of dynext_controller (least-squares match of ref's 2nd, 3rd derivatives)",
         (("x", x), ("ref", REF), ("p", p)), ("xi", ("ubar_s", "ubar_s_dot")),
-        (), dx.init, ((STATUS["E_UBAR_S"], sp.Abs(det0) < UBAR_MIN),))
+        (), dx.init, ((STATUS["E_UBAR_S"], sp.Abs(det0) < floors.ubar),))
 
 
 def integral_controller_spec(base: FunctionSpec, ia: IntegralLaw) -> FunctionSpec:

@@ -4,6 +4,8 @@ them as derive.emit.config.EmitConstants by the emit entry point).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 #: Status bits, shared by every backend (C macros HELI3DOF_E_*, Python constants).
 STATUS = {"OK": 0, "E_NONFINITE": 1, "E_COS_PHI": 2, "E_THRUST": 4, "E_PARAM": 8,
           "E_OVERFLOW": 16, "E_NULL": 32, "E_UBAR_S": 64, "E_THRUST_LIMIT": 128}
@@ -35,6 +37,37 @@ COS_PHI_MIN = 1e-2
 A_MIN = 1e-2
 #: |ubar_s| below this (rad/s^2) is singular for the dynamic extension: its law uses +-UBAR_MIN.
 UBAR_MIN = 1e-2
+
+
+@dataclass(frozen=True)
+class Floors:
+    """The singular-state floors one emission uses (``python -m derive --guard-floor V``
+    sets all three to V; the contract's, and generated/'s, are the defaults).
+
+    Attributes:
+        cos_phi: :data:`COS_PHI_MIN`, the floor of ``|cos phi|`` (E_COS_PHI).
+        a: :data:`A_MIN`, the floor of the divisor of Eq. 58 (E_THRUST).
+        ubar: :data:`UBAR_MIN`, the floor of the dynamic extension's determinant (E_UBAR_S).
+    """
+
+    cos_phi: float = COS_PHI_MIN
+    a: float = A_MIN
+    ubar: float = UBAR_MIN
+
+    @classmethod
+    def uniform(cls, value: float) -> "Floors":
+        """All three floors set to ``value``.
+
+        Raises:
+            ValueError: ``value`` is not a positive finite number (one line).
+        """
+        if not 0.0 < value < float("inf"):
+            raise ValueError(f"--guard-floor: needs a positive finite value, got {value!r}")
+        return cls(value, value, value)
+
+
+#: The contract's floors (generated/ is emitted with these).
+DEFAULT_FLOORS = Floors()
 #: Valid range of eps1 (s), the fast loop's timescale (Eqs. 18-20): k/eps1^2 and
 #: k/eps1 neither overflow nor underflow in float or double for any gain in range, so
 #: E_OVERFLOW is reported only when the inputs themselves are huge.

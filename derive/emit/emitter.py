@@ -9,7 +9,7 @@ from derive.emit.comparison_specs import (dynext_controller_spec, dynext_init_sp
                                           integral_controller_spec)
 from derive.emit.config import DEFAULT_PREFIX, EmitConstants
 from derive.emit.files import Files
-from derive.emit.contract import A_MIN, COS_PHI_MIN, PARAM_LIMITS, STATUS, UBAR_MIN, status_doc
+from derive.emit.contract import DEFAULT_FLOORS, PARAM_LIMITS, STATUS, Floors, status_doc
 from derive.emit.functions import (baseline_spec, controller_spec, flat_outputs_spec,
                                    normal_form_spec, plant_spec, printed_controller_spec)
 from derive.emit.jacobian_functions import controller_jacobian_spec, plant_jacobian_specs
@@ -26,34 +26,38 @@ from derive.symbols import latex, plain_name
 from derive.units import unit_or_unknown
 
 
-def emit_constants(divisor: str = "thb_c'' + Omega2") -> EmitConstants:
+def emit_constants(divisor: str = "thb_c'' + Omega2",
+                   floors: Floors = DEFAULT_FLOORS) -> EmitConstants:
     """The contract's constants for every backend (derive.emit.contract, derive.physical);
-    ``divisor`` names the plant's guarded divisor of Eq. 58."""
-    return EmitConstants(status=STATUS, status_doc=status_doc(divisor), cos_phi_min=COS_PHI_MIN,
-                         a_min=A_MIN, ubar_min=UBAR_MIN, param_limits=PARAM_LIMITS,
+    ``divisor`` names the plant's guarded divisor of Eq. 58, ``floors`` the guards' floors."""
+    return EmitConstants(status=STATUS, status_doc=status_doc(divisor), cos_phi_min=floors.cos_phi,
+                         a_min=floors.a, ubar_min=floors.ubar, param_limits=PARAM_LIMITS,
                          lab_physical=lab_physical(), divisor=divisor)
 
 
-def specs_for(d: Derivation) -> list[FunctionSpec]:
+def specs_for(d: Derivation, floors: Floors = DEFAULT_FLOORS) -> list[FunctionSpec]:
     """The contract's functions, in header order (the printed law for the paper's plant only),
     then the Jacobians for linearization, the thrust maps and the comparison controllers
     (those that exist for the plant).
 
     Each result of ``d`` is read here, once, and each builder gets what it needs; the
     controller's and the plant's functions are built once and the others derived from them.
+    The guarded laws use ``floors`` (the controller's Jacobian and the integral law inherit
+    the controller's).
     """
     plant, ctl = d.plant, d.controller
     x, p = plant.x, ctl.p                   # the state and the parameter symbols
-    control, field = controller_spec(ctl), plant_spec(plant, p)
+    control, field = controller_spec(ctl, floors), plant_spec(plant, p)
     specs = [control, field, flat_outputs_spec(x, p, d.flat_outputs),
              normal_form_spec(x, p, d.normal_form), baseline_spec(x, p, d.normal_form)]
     if plant.name == "paper":
-        specs.append(printed_controller_spec(ctl))
+        specs.append(printed_controller_spec(ctl, floors))
     specs += plant_jacobian_specs(field) + [controller_jacobian_spec(control)]
     specs += [thrusts_spec(), inputs_from_thrusts_spec()]
     if not isinstance(d.dynext_law, NotDerived):
         p_dx = dynext_params(plant.params)
-        specs += [dynext_controller_spec(x, p_dx, d.dynext_law), dynext_init_spec(x, p_dx, d.dynext_law)]
+        specs += [dynext_controller_spec(x, p_dx, d.dynext_law, floors),
+                  dynext_init_spec(x, p_dx, d.dynext_law, floors)]
     if not isinstance(d.integral_law, NotDerived):
         specs.append(integral_controller_spec(control, d.integral_law))
     return specs
@@ -85,17 +89,19 @@ def report_text(d: Derivation, p_names: tuple[str, ...]) -> str:
         cmp=comparison_context(d))
 
 
-def emit_all(d: Derivation, prefix: str = DEFAULT_PREFIX, log=None) -> Files:
+def emit_all(d: Derivation, prefix: str = DEFAULT_PREFIX, log=None,
+             floors: Floors = DEFAULT_FLOORS) -> Files:
     """``{path relative to generated/: content}`` for every generated file.
 
     Args:
         d: The derivation of one plant.
         prefix: Prefix of every C symbol, macro, include guard and header name.
         log: Receives one line per timed step.
+        floors: The guards' floors (``--guard-floor``); the contract's by default.
     """
     ctl = d.controller
-    specs = specs_for(d)
-    constants = emit_constants(ctl.divisor_name)
+    specs = specs_for(d, floors)
+    constants = emit_constants(ctl.divisor_name, floors)
     p_names = tuple(plain_name(s) for s in ctl.p)
     funcs = timed("CasADi SX functions (one translator)", lambda: [s.to_casadi() for s in specs], log)
     algs = timed("SX algorithms walked for the printers",

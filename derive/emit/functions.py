@@ -11,7 +11,7 @@ from dataclasses import replace
 import sympy as sp
 
 from derive.controller import A_SAFE, C_SAFE, Controller
-from derive.emit.contract import A_MIN, COS_PHI_MIN, EPS1_MAX, EPS1_MIN, GAIN_MAX, STATUS
+from derive.emit.contract import DEFAULT_FLOORS, EPS1_MAX, EPS1_MIN, GAIN_MAX, STATUS, Floors
 from derive.emit.spec import FunctionSpec, Symbols
 from derive.emit.translate import CopySign
 from derive.flat_outputs import FlatOutputs
@@ -42,24 +42,26 @@ def range_rule(p: tuple[sp.Symbol, ...], gains: tuple[sp.Symbol, ...] = K) -> st
             f"{names} in (0, {GAIN_MAX:g}]")
 
 
-def controller_spec(ctl: Controller) -> FunctionSpec:
-    """Eqs. 55-65 with the singular-state guard (see :data:`COS_PHI_MIN`, :data:`A_MIN`)."""
+def controller_spec(ctl: Controller, floors: Floors = DEFAULT_FLOORS) -> FunctionSpec:
+    """Eqs. 55-65 with the singular-state guard (``COS_PHI_MIN``, ``A_MIN`` of
+    derive.emit.contract; ``floors`` gives their values, the contract's by default)."""
     c, a = sp.cos(ctl.x[4]), ctl.slow_gain
-    guard = ((C_SAFE, sp.Piecewise((CopySign(COS_PHI_MIN, c), sp.Abs(c) < COS_PHI_MIN), (c, True))),
-             (A_SAFE, sp.Piecewise((A_MIN, a < A_MIN), (a, True))))
+    c_min, a_min = floors.cos_phi, floors.a
+    guard = ((C_SAFE, sp.Piecewise((CopySign(c_min, c), sp.Abs(c) < c_min), (c, True))),
+             (A_SAFE, sp.Piecewise((a_min, a < a_min), (a, True))))
     return FunctionSpec(
         "controller", "Two-timescale tracking law u = (u_s, u_d) of Eqs. 55-65",
         (("x", ctl.x), ("ref", ctl.ref), ("p", ctl.p)), ("u", ("u_s", "u_d")),
         guard + ctl.guarded_steps(), ctl.outputs,
-        ((STATUS["E_COS_PHI"], sp.Abs(c) < COS_PHI_MIN), (STATUS["E_THRUST"], a < A_MIN),
+        ((STATUS["E_COS_PHI"], sp.Abs(c) < c_min), (STATUS["E_THRUST"], a < a_min),
          *parameter_range_flags(K)), range_rule(ctl.p))
 
 
-def printed_controller_spec(ctl: Controller) -> FunctionSpec:
+def printed_controller_spec(ctl: Controller, floors: Floors = DEFAULT_FLOORS) -> FunctionSpec:
     """The controller with Eq. 58 exactly as printed (``+2 phi'^2 tan(phi)``): a reference
     that shows the printed law's residual, with the same guard and statuses."""
     steps = tuple((sym, PRINTED_U_D if sym == U_D else expr) for sym, expr in ctl.steps)
-    return replace(controller_spec(replace(ctl, steps=steps)), name="printed_controller",
+    return replace(controller_spec(replace(ctl, steps=steps), floors), name="printed_controller",
                    summary="Eq. 58 exactly as printed (wrong sign of 2 phi'^2 tan phi; "
                            "reference only, does not linearize)")
 
