@@ -1,4 +1,6 @@
-"""The control laws a closed-loop run can use, all taken from the generated package.
+"""The control laws a closed-loop run can use, all taken from one emitted NumPy module:
+the generated package, or a folder emitted by ``python -m derive --out DIR``
+(:mod:`sim.model.folder_laws`, ``--law-dir``).
 
 A static law is ``u = function(x, command, p)``; a stateful one (the comparison
 controllers) is ``u, s_dot = function(x, s, ref, p)`` with a controller state
@@ -12,7 +14,7 @@ baseline of Eq. 5).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
+from types import ModuleType
 from typing import Callable
 
 import numpy as np
@@ -28,6 +30,11 @@ _LAWS = {  # name -> (generated function, command kind, controller states, start
     "integral": ("integral_controller", "ref", 2, None),  # z = error integrals, z(0) = 0
 }
 LAWS = tuple(_LAWS)
+#: The tuning entries of each law's ``p`` after the plant's parameters (the module's
+#: ``P_NAMES`` holds the main law's: the plant's, then ``eps1, k1..k6``).
+TUNING = {"dynext": ("a0", "a1", "a2", "a3", "b0", "b1", "b2", "b3"),
+          "integral": ("eps1", "k1", "k2", "k3", "k4", "k5", "k6", "ki_psi", "ki_th")}
+_MAIN_TUNING = ("eps1", "k1", "k2", "k3", "k4", "k5", "k6")
 
 
 @dataclass(frozen=True)
@@ -42,10 +49,14 @@ class Law:
         n_state: Controller states (0 for a static law).
         init: ``s0 = init(x, ref, p)`` for a stateful law started from the plant state,
             None if it starts at s = 0.
+        init_status: The status function of ``init``.
         plant, plant_status: The plant ``x' = plant(x, u, p)`` the law was derived for
-            (with the law's ``p``), and its status function.
+            (``p`` with the entries ``plant_p_names``), and its status function.
         flat_outputs: ``(psib, psib', thb, thb') = flat_outputs(x, p)`` of that plant.
-        p_names: The entries of the law's parameter vector (its module's ``P_NAMES``).
+        p_names: The entries of the law's own parameter vector.
+        plant_p_names: The entries of the plant's ``p`` (the module's ``P_NAMES``: the
+            plant's parameters, then the main law's ``eps1, k1..k6``).
+        ubar_min: The module's ``UBAR_MIN`` (the dynamic extension's singular rule).
         folder: The folder of a law emitted with ``python -m derive --out`` (``--law-dir``),
             None for the laws of the generated package.
     """
@@ -56,10 +67,13 @@ class Law:
     kind: str
     n_state: int = 0
     init: Callable[..., np.ndarray] | None = None
+    init_status: Callable[..., np.ndarray] | None = None
     plant: Callable[..., np.ndarray] = generated.plant
     plant_status: Callable[..., np.ndarray] = generated.plant_status
     flat_outputs: Callable[..., np.ndarray] = generated.flat_outputs
     p_names: tuple = tuple(generated.P_NAMES)
+    plant_p_names: tuple = tuple(generated.P_NAMES)
+    ubar_min: float = UBAR_MIN
     folder: str | None = None
 
     @property
@@ -71,7 +85,7 @@ class Law:
         """The controller state at t = 0 for rows x (R, 6), shape (R, n_state)."""
         if self.init is None:
             return np.zeros((len(x), self.n_state))
-        return guarded(self.init, getattr(generated, self.init.__name__ + "_status"), x, c, p)
+        return guarded(self.init, self.init_status, x, c, p)
 
     def evaluate(self, x: np.ndarray, s: np.ndarray, c: np.ndarray,
                  p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -85,10 +99,11 @@ class Law:
 
     def singular(self, s: np.ndarray) -> np.ndarray:
         """Rows whose controller state makes the law singular: the dynamic extension's
-        ``|ubar_s| = |xi[0]| < UBAR_MIN`` (status bit 64); none for the other laws."""
+        ``|ubar_s| = |xi[0]| < UBAR_MIN`` (the module's, :attr:`ubar_min`); none for the
+        other laws."""
         if self.name != "dynext":
             return np.zeros(len(s), dtype=bool)
-        return np.abs(s[:, 0]) < UBAR_MIN
+        return np.abs(s[:, 0]) < self.ubar_min
 
     def status_of(self, x: np.ndarray, s: np.ndarray, c: np.ndarray, p: np.ndarray):
         """Status bits of rows of states x and controller states s."""
@@ -96,56 +111,47 @@ class Law:
 
 
 def get_law(name: str) -> Law:
-    """Returns the named law.
+    """Returns the named law of the generated package.
 
     Raises:
         ValueError: Unknown name (the message lists the available ones).
     """
     if name not in LAWS:
         raise ValueError(f"unknown law {name!r}; choose one of {list(LAWS)}")
+    return law_of(generated, name)
+
+
+def module_function(name: str) -> str:
+    """The emitted function of law ``name`` (``controller``, ``dynext_controller`` ...)."""
+    return _LAWS[name][0]
+
+
+def law_of(module: ModuleType, name: str, folder: str | None = None) -> Law:
+    """Law ``name`` of an emitted NumPy module (which must define its functions)."""
     fn, kind, n_state, init = _LAWS[name]
-    return Law(name, getattr(generated, fn), getattr(generated, fn + "_status"), kind, n_state,
-               getattr(generated, init) if init else None)
-
-
-_FOLDER_LAWS: dict = {}
-_NEEDED = ("controller", "controller_status", "plant", "plant_status", "flat_outputs", "P_NAMES")
+    main = tuple(module.P_NAMES)
+    plant_names = tuple(n for n in main if n not in _MAIN_TUNING)
+    p_names = main if name not in TUNING else (
+        plant_names + TUNING[name] if name == "dynext" else main + TUNING[name][-2:])
+    return Law(name, getattr(module, fn), getattr(module, fn + "_status"), kind, n_state,
+               getattr(module, init) if init else None,
+               getattr(module, init + "_status") if init else None,
+               plant=module.plant, plant_status=module.plant_status,
+               flat_outputs=module.flat_outputs, p_names=p_names, plant_p_names=main,
+               ubar_min=float(getattr(module, "UBAR_MIN", UBAR_MIN)), folder=folder)
 
 
 def folder_law(folder: str, name: str = "two-timescale") -> Law:
-    """The two-timescale law of a folder emitted by ``python -m derive --plant P --out folder``,
-    with that folder's plant (its NumPy module, loaded by path; read once per process).
+    """Law ``name`` of a folder emitted by ``python -m derive [--plant P] --out folder``, with
+    that folder's plant (see :func:`sim.model.folder_laws.folder_law`).
 
     Raises:
         ValueError: One line: the folder holds no emitted law, the module does not load,
-            or ``name`` is not the two-timescale law.
+            or it does not emit law ``name``.
     """
-    if name != "two-timescale":
-        raise ValueError(f"--law-dir simulates the two-timescale law of the folder; "
-                         f"--law {name} is not available with it")
-    key = str(Path(folder).resolve())
-    if key not in _FOLDER_LAWS:
-        from sim.model.rig import load_law
+    from sim.model.folder_laws import load_folder_law
 
-        if not Path(folder).is_dir():
-            raise ValueError(f"--law-dir {folder}: no such folder")
-        try:
-            module = load_law(Path(folder))
-        except FileNotFoundError:
-            raise ValueError(f"--law-dir {folder}: holds no emitted law (no __init__.py; emit "
-                             f"one with python -m derive --plant PLANT --out {folder})") from None
-        except Exception as exc:  # noqa: BLE001 - any import failure is one line
-            raise ValueError(f"--law-dir {folder}: its __init__.py does not load as an emitted "
-                             f"law ({type(exc).__name__}: {exc})".splitlines()[0]) from None
-        missing = [n for n in _NEEDED if not hasattr(module, n)]
-        if missing:
-            raise ValueError(f"--law-dir {folder}: holds no emitted law (its module lacks "
-                             f"{missing})")
-        _FOLDER_LAWS[key] = Law("two-timescale", module.controller, module.controller_status,
-                                "ref", plant=module.plant, plant_status=module.plant_status,
-                                flat_outputs=module.flat_outputs,
-                                p_names=tuple(module.P_NAMES), folder=str(folder))
-    return _FOLDER_LAWS[key]
+    return load_folder_law(folder, name)
 
 
 def guarded(function: Callable[..., np.ndarray], status: Callable[..., np.ndarray],

@@ -17,6 +17,9 @@ extension with ``|ubar_s| < UBAR_MIN`` at a step (its status bit 64: the
 decoupling matrix is singular and the law is no longer the designed one) counts
 as loss of control, recorded as ``t_singular``.
 
+At each error sample (every ``dt_out``) the law's status is evaluated once, on what
+the law sees there, for the guard-activity fractions (:meth:`Metrics.guards`).
+
 A run whose state becomes non-finite is frozen (lost); runs that pass
 ``|phi| = 90 deg`` or ``|theta| = 90 deg`` are flagged lost but keep being integrated. Every row is
 computed exactly as it would be alone, so one run gives the same numbers in a
@@ -41,7 +44,7 @@ NOISE_BLOCK = 1 << 21  # noise values drawn per block (over all runs)
 class Batch:
     """R runs: controller and plant parameters, initial state, sampling imperfections."""
 
-    p_ctrl: np.ndarray  # (R, 9)
+    p_ctrl: np.ndarray  # (R, n) the plant's p with the controller's values (9 entries for Eqs. 1-3)
     p_plant: np.ndarray  # (R, 9) the plant's epsilon, Omega2 in entries 0, 1
     x0: np.ndarray  # (R, 6)
     delay: np.ndarray  # (R,) samples
@@ -130,6 +133,8 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
         else:
             u0, s_dot = control(x, s, c0)
         metrics.update(k * h, x, u0, is_sample[k])
+        if is_sample[k]:
+            metrics.guards(law.status_of(xm, s, c0, pc), k * h)
         if record and is_sample[k]:
             xs[:, j], us[:, j], ss[:, j] = x, u0, s
             j += 1

@@ -98,9 +98,10 @@ def run(opts: RunOptions, rtol: float = 1e-10, atol: float = 1e-12, progress=Non
                                    ref[finite] if law.kind == "ref" else cmd[finite],
                                    batch.p_law[0])
     summary = {k: v[0] for k, v in metrics.summary().items()}
-    p = batch.p_ctrl[0] if law.folder is None else batch.p_law[0]
+    p = batch.p_ctrl[0]
     return SimResult(t, x, u, ref, cmd, p, sc, ctrl, law.name, opts.integrator,
-                     status, wall, batch.p_plant[0], summary, xc, law.flat_outputs, law.folder)
+                     status, wall, batch.p_plant[0], summary, xc, law.flat_outputs, law.folder,
+                     law.ubar_min)
 
 
 def progress_total(opts: RunOptions) -> float:
@@ -141,8 +142,10 @@ def _adaptive(opts: RunOptions, law, batch, metrics, rtol: float, atol: float, p
     x, xc = sol.y.T[:, :6], sol.y.T[:, 6:]
     c = command(t)
     u = np.concatenate([control(x[j:j + 1], xc[j:j + 1], c[j])[0] for j in range(len(t))])
+    bits = np.atleast_1d(law.status_of(x, xc, c, pc))
     for j in range(len(t)):  # the same figures of merit as the fixed-step engine
         metrics.check(x[j:j + 1], t[j])
         metrics.singular(law.singular(xc[j:j + 1]), t[j])
         metrics.update(t[j], x[j:j + 1], u[j:j + 1], True)
+        metrics.guards(bits[j:j + 1], t[j])
     return t, x, u, xc

@@ -12,6 +12,16 @@ extension) ``|ubar_s| < UBAR_MIN``, the singularity of its decoupling matrix
 on the last quarter of the run: ``max_err_psib``, ``max_err_thb`` are the largest
 absolute flat-output errors at the samples with ``t >= 3/4 t_final``
 (:func:`tracked` compares them with a tolerance).
+
+Guard activity (``guard_cos_phi``, ``guard_a``, ``guard_ubar``): the fraction of the
+error samples at which the law's status carries ``E_COS_PHI`` (2: ``|cos phi| <
+COS_PHI_MIN``, the law runs with cos phi clamped), ``E_THRUST`` (4: the divisor of
+Eq. 58 floored at ``A_MIN``) or ``E_UBAR_S`` (64: the dynamic extension's
+determinant floored at ``UBAR_MIN``), one status evaluation per sample of the
+state, controller state and command the law sees there. Only the samples up to the
+loss of control count (``t <= t_lost``: a run that is lost at t = 0, the dynamic
+extension started inside its singularity, has one sample). A law without a guard
+reports 0 for it.
 """
 from __future__ import annotations
 
@@ -19,7 +29,7 @@ import math
 
 import numpy as np
 
-from heli3dof.generated import flat_outputs
+from heli3dof.generated import E_COS_PHI, E_THRUST, E_UBAR_S, flat_outputs
 
 from sim.model.thrust import apply_matrix
 
@@ -29,6 +39,10 @@ TRACK_TOL = 1e-2  # rad: default --track-tol
 #: ``lost_why`` codes: 0 not lost.
 LOST_REASONS = {1: "|phi| reached 90 deg", 2: "|theta| reached 90 deg",
                 3: "the state became non-finite", 4: "the controller became singular"}
+
+#: Guard-activity summary keys and the status bit each counts.
+GUARDS = {"guard_cos_phi": E_COS_PHI, "guard_a": E_THRUST, "guard_ubar": E_UBAR_S}
+_GUARD_BITS = np.array(list(GUARDS.values()))
 
 
 def tracked(summary: dict[str, np.ndarray], tol: float = TRACK_TOL) -> np.ndarray:
@@ -72,6 +86,8 @@ class Metrics:
         self.t_singular = np.full(r, np.nan)
         self.dead = np.zeros(r, bool)
         self.frozen = np.zeros((r, 6))
+        self.guard_samples = np.zeros(r)  # samples before loss of control
+        self.guard_on = np.zeros((r, len(GUARDS)))  # of those, with each guard's bit set
 
     def errors(self, j: int, x: np.ndarray) -> np.ndarray:
         """(flat psib, thb, original psi, theta) errors of states x (R, 6) at sample j."""
@@ -104,6 +120,14 @@ class Metrics:
         if t >= self.t_tail - 1e-12:
             np.fmax(self.tail, np.abs(e[:, :2]), out=self.tail)
         self.settle = np.where(np.abs(e) > SETTLE_TOL, t, self.settle)
+
+    def guards(self, bits: np.ndarray, t: float) -> None:
+        """Takes the law's status bits (R,) at the error sample at time t: counts, for the
+        runs not lost before t, the sample and each guard whose bit is set."""
+        with np.errstate(invalid="ignore"):
+            live = ~(self.t_lost < t - 1e-12)
+        self.guard_samples += live
+        self.guard_on += live[:, None] & ((np.asarray(bits)[:, None] & _GUARD_BITS) != 0)
 
     def check(self, x: np.ndarray, t: float) -> np.ndarray:
         """Flags runs lost at time t; returns x with blown-up runs frozen at their last state."""
@@ -151,6 +175,8 @@ class Metrics:
             out[f"final_err_{name}"] = self.last[:, i]
             out[f"rms_err_{name}"] = rms[:, i]
             out[f"settle_{name}"] = settle[:, i]
+        frac = self.guard_on / np.maximum(self.guard_samples, 1.0)[:, None]
+        out.update({name: frac[:, i] for i, name in enumerate(GUARDS)})
         if self.f_range is not None:
             out.update(min_F1=self.f_range[:, 0], max_F1=self.f_range[:, 1],
                        min_F2=self.f_range[:, 2], max_F2=self.f_range[:, 3])

@@ -14,7 +14,7 @@ from sim.model.law_gains import law_params
 from sim.run.engine import Batch, sample_steps, steps
 from heli3dof.models import DEFAULT_GAINS, Gains, PlantParams, design_gains, get_params
 from heli3dof.parameters import GAIN_NAMES as K_NAMES, check_ranges
-from sim.model.laws import Law, folder_law, get_law
+from sim.model.laws import TUNING, Law, folder_law, get_law
 from sim.run.metrics import Metrics
 from sim.model.scenarios import Scenario, get_scenario
 from sim.model.rigfile import GAIN_NAMES, Rig, base_rig, model_values, named_physical
@@ -187,8 +187,8 @@ def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
     p_law = law_params(law.name, opts, p_ctrl, over)
     p_flat = p_ctrl
     if law.folder is not None:  # the emitted law's own p, by name, and its plant's
-        p_law, p_plant = _folder_rows(law, opts, p_ctrl, p_plant)
-        p_flat = p_law
+        p_law, p_ctrl, p_plant = _folder_rows(law, opts, p_ctrl, p_law, p_plant)
+        p_flat = p_ctrl
     batch = Batch(p_ctrl, p_plant, x0, delay, noise, seeds, limits, p_law)
     h = 1.0 / opts.rate
     t_half = np.arange(2 * steps(sc.t_final, opts.rate) + 1) * (h / 2)
@@ -200,25 +200,31 @@ def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
     return law, commands, batch, metrics
 
 
-def _folder_rows(law: Law, opts: RunOptions, p_ctrl: np.ndarray,
-                 p_plant: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The rows of an emitted law's ``p`` (by its ``P_NAMES``) for the controller and the plant.
+def _folder_rows(law: Law, opts: RunOptions, p_ctrl: np.ndarray, p_law: np.ndarray,
+                 p_plant: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The rows of an emitted law's ``p`` (by its ``p_names``), and of its plant's ``p``
+    (by ``plant_p_names``) with the controller's and with the plant's values.
 
-    The gains are those of ``p_ctrl`` (eps1, k1..k6 by name); the plant rows take the
-    plant's values, epsilon and Omega2 per run from ``p_plant`` (the sweep's scales).
+    The tuning entries are those the generated law of the same name would get
+    (``p_ctrl``'s eps1, k1..k6; ``p_law``'s a0..b3 or eps1..ki_th after epsilon, Omega2);
+    the plant rows take the plant's values, epsilon and Omega2 per run from ``p_plant``
+    (the sweep's scales).
     """
     tuning = dict(zip(("eps1", *K_NAMES), p_ctrl[:, 2:].T))
-    missing = [n for n in law.p_names if n not in GAIN_NAMES and n not in opts.model_names
+    tuning.update(zip(TUNING.get(law.name, ()), p_law[:, 2:].T))
+    missing = [n for n in law.p_names + law.plant_p_names
+               if n not in GAIN_NAMES and n not in opts.model_names
                or n in GAIN_NAMES and n not in tuning]
     if missing:
-        raise ValueError(f"--law-dir {law.folder}: its p has entries {missing} that the "
-                         f"simulator cannot set")
+        raise ValueError(f"--law-dir {law.folder}: its p has entries {sorted(set(missing))} "
+                         f"that the simulator cannot set")
     r = len(p_ctrl)
     ctrl, plant = opts.model_values, {**opts.plant_values, "epsilon": p_plant[:, 0],
                                       "Omega2": p_plant[:, 1]}
     col = lambda values, n: np.broadcast_to(np.asarray(values.get(n, tuning.get(n)), float), (r,))
-    p_law = np.stack([col(ctrl, n) for n in law.p_names], axis=1)
-    return p_law, np.stack([col(plant, n) for n in law.p_names], axis=1)
+    rows = lambda values, names: np.stack([col(values, n) for n in names], axis=1)
+    return (rows(ctrl, law.p_names), rows(ctrl, law.plant_p_names),
+            rows(plant, law.plant_p_names))
 
 
 def _thrust_matrix_or_none(physical: tuple | None) -> np.ndarray | None:

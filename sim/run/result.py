@@ -6,7 +6,7 @@ from typing import Callable
 
 import numpy as np
 
-from heli3dof.generated import flat_outputs
+from heli3dof.generated import UBAR_MIN, flat_outputs
 
 from heli3dof.models import PlantParams
 from sim.model.scenarios import Scenario
@@ -44,6 +44,7 @@ class SimResult:
     xc: np.ndarray | None = field(default=None, repr=False)  # (N, n) controller state, if any
     flat: Callable = field(default=flat_outputs, repr=False)  # flat outputs of the law's plant
     law_dir: str | None = None  # the folder of an emitted law (--law-dir), else None
+    ubar_min: float = UBAR_MIN  # the law's UBAR_MIN (the dynamic extension's singular rule)
 
     @property
     def law_label(self) -> str:

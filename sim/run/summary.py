@@ -12,8 +12,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from heli3dof.generated import UBAR_MIN
-
 from sim.model.rigfile import PHYSICAL_NAMES, PHYSICAL_UNITS
 from sim.run.result import SimResult
 from sim.run.options import RunOptions
@@ -72,10 +70,19 @@ def summary_lines(r: SimResult, opts: RunOptions) -> list[str]:
     if "max_F1" in s:
         lines.append(f"rotor thrusts: F1 in [{s['min_F1']:.4g}, {s['max_F1']:.4g}] N, "
                      f"F2 in [{s['min_F2']:.4g}, {s['max_F2']:.4g}] N")
+    lines.append(guard_line(s, opts.dt_out))
     bits = sorted(set(np.unique(r.status).tolist()) - {0})
     if bits:
         lines.append(f"controller status bits seen: {bits}")
     return lines
+
+
+def guard_line(s: dict, dt_out: float) -> str:
+    """The guard-activity fractions of a run's summary (sampled every ``dt_out`` s), in one line."""
+    cut = " up to the loss of control" if not np.isnan(s["t_lost"]) else ""
+    return (f"guards active (share of the samples every {dt_out:g} s{cut}): "
+            f"|cos phi| < COS_PHI_MIN {s['guard_cos_phi']:.3g}, divisor < A_MIN "
+            f"{s['guard_a']:.3g}, |ubar_s| < UBAR_MIN {s['guard_ubar']:.3g}")
 
 
 def loss_line(r: SimResult) -> str | None:
@@ -85,7 +92,7 @@ def loss_line(r: SimResult) -> str | None:
     why = int(r.summary.get("lost_why", 0))
     what = LOST_REASONS.get(why, "the state became non-finite")
     if why == 4 or r.summary.get("t_singular") == r.lost_at:
-        what = f"|ubar_s| fell below {UBAR_MIN:g} (the dynamic extension is singular)"
+        what = f"|ubar_s| fell below {r.ubar_min:g} (the dynamic extension is singular)"
     return f"loss of control: {what} at t = {r.lost_at:.4g} s"
 
 

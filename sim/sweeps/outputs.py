@@ -5,7 +5,9 @@ the flat outputs at ``t_final`` and over the run in rad, peak ``|phi|`` in deg,
 ``lost_control`` 0/1, the largest absolute flat-output errors over the last
 quarter of the run ``max_err_psib, max_err_thb`` in rad, ``tracked`` 0/1 as exit
 status 0 of ``simulate``; ``tracked`` is added by the ``sweep`` command with its
-``--track-tol``). Figures: with two or more grid names, heat maps of the
+``--track-tol``), then, not in the contract, ``guard_cos_phi, guard_a, guard_ubar``:
+the fraction of the run before any loss of control during which each singular-state
+guard of the law was active (sim.run.metrics, sampled every ``dt_out``). Figures: with two or more grid names, heat maps of the
 final errors and of the share of lost runs over the first two; with one, the
 same as curves; with Monte Carlo draws, histograms.
 """

@@ -14,10 +14,14 @@ from typing import Callable, Iterable
 import numpy as np
 
 from sim.run.engine import run_batch, steps
+from sim.run.metrics import GUARDS
 from sim.run.options import SWEEP_NAMES, RunOptions, build
 
+#: results.csv's columns after the swept names: the contract's, then (not in the
+#: contract) the guard-activity fractions of sim.run.metrics.
 OUTPUTS = ("final_err_psib", "final_err_thb", "rms_err_psib", "rms_err_thb",
-           "max_abs_phi_deg", "lost_control", "max_err_psib", "max_err_thb", "tracked")
+           "max_abs_phi_deg", "lost_control", "max_err_psib", "max_err_thb", "tracked",
+           *GUARDS)
 FLAGS = ("lost_control", "tracked")  # 0/1 columns
 INTEGER_NAMES = ("delay",)
 MC_STREAM = 0x5EED  # Monte Carlo draws use seed (S, MC_STREAM), apart from the noise seeds
