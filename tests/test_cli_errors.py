@@ -202,7 +202,7 @@ def test_results_csv_tracking_columns_and_pitch_loss(tmp_path, capsys):
     cols = lines[0].split(",")
     assert cols == ["thrust_max", "final_err_psib", "final_err_thb", "rms_err_psib",
                     "rms_err_thb", "max_abs_phi_deg", "lost_control", "max_err_psib",
-                    "max_err_thb", "tracked"]
+                    "max_err_thb", "tracked", "guard_cos_phi", "guard_a", "guard_ubar"]
     a = np.loadtxt(tmp_path / "sw" / "results.csv", delimiter=",", skiprows=1)
     row = dict(zip(cols, a.T))
     # Half hover thrust: the pitch falls past 90 deg with phi at 0: lost, not tracked.
@@ -212,7 +212,9 @@ def test_results_csv_tracking_columns_and_pitch_loss(tmp_path, capsys):
     # 3 x hover: kept control, within 3 rad over the last quarter: tracked (by that tolerance).
     assert row["lost_control"][1] == 0 and row["tracked"][1] == 1
     assert 0 < row["max_err_psib"][1] <= 3.0
-    assert lines[1].split(",")[-1] == "0" and lines[2].split(",")[-1] == "1"  # integers
+    assert lines[1].split(",")[9] == "0" and lines[2].split(",")[9] == "1"  # integers
+    # Roll stays small (no guard fires); half hover thrust floors no divisor either.
+    assert np.all(a[:, 10:] == 0)
     out, err = capsys.readouterr()
     assert "tracked to 3 rad over the last quarter: 1 of 2" in out
 

@@ -149,3 +149,45 @@ def test_every_law_of_the_folder_runs_like_the_generated_one_off_the_guards(uncl
     ours, free = _step(law, 10.0, t_final=1.0), _step(law, 10.0, unclamped, t_final=1.0)
     np.testing.assert_array_equal(ours.x, free.x)
     assert free.law_label == f"{law} law of {unclamped}"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--guard-floor", "1e-12"], "--guard-floor needs --out DIR"),
+    (["--guard-floor", "1e-12", "--out", "generated"], "--guard-floor needs --out DIR"),
+    (["--guard-floor", "0", "--out", "{tmp}/x"], "--guard-floor: needs a positive finite value"),
+    (["--guard-floor", "inf", "--out", "{tmp}/x"], "--guard-floor: needs a positive finite value"),
+])
+def test_guard_floor_usage_errors(argv, message, capsys, tmp_path, monkeypatch):
+    import derive.__main__ as derive_cli
+    from derive.emit.render import ROOT
+
+    monkeypatch.chdir(ROOT)
+    with pytest.raises(SystemExit) as exc:
+        derive_cli.main([a.format(tmp=tmp_path) for a in argv])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0], err
+    assert not (tmp_path / "x").exists()
+
+
+def test_simulate_prints_and_sweep_writes_the_fractions(unclamped, tmp_path, capsys):
+    from sim.cli.main import main
+
+    argv = ["simulate", "--scenario", "step", "--t-final", "3", "--integrator", "rk4",
+            "--x0", f"0,0,0,0,{math.radians(89.7)!r},0"]
+    assert main(argv) == 1
+    share = _step("two-timescale", 89.7, t_final=3.0).summary["guard_cos_phi"]
+    assert (f"guards active (share of the samples every 0.01 s up to the loss of control): "
+            f"|cos phi| < COS_PHI_MIN {share:.3g}, divisor < A_MIN 0, |ubar_s| < UBAR_MIN 0"
+            in capsys.readouterr().out) and share > 0.1
+    for folder, lost in ((None, 1), (unclamped, 0)):
+        out = tmp_path / ("free" if folder else "clamped")
+        argv = ["sweep", "--scenario", "step", "--t-final", "3", "--grid", "phi0_deg=0,89.7",
+                "--out", str(out)] + (["--law-dir", str(folder)] if folder else [])
+        main(argv)
+        lines = (out / "results.csv").read_text().splitlines()
+        assert lines[0].endswith(",max_err_thb,tracked,guard_cos_phi,guard_a,guard_ubar")
+        a = np.loadtxt(out / "results.csv", delimiter=",", skiprows=1)
+        assert a[0, -4] == a[0, -3] == 0 and a[1, 6] == lost        # phi0 = 0: no guard
+        assert (a[1, -3] == share) if lost else (a[1, -3] == 0)    # rk4, as simulate's
+    capsys.readouterr()

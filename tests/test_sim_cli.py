@@ -154,7 +154,7 @@ def test_monte_carlo_is_seeded_and_writes_results(tmp_path, capsys):
     lines = (tmp_path / "results.csv").read_text().splitlines()
     assert lines[0] == ("phi0_deg,Omega2_scale,final_err_psib,final_err_thb,rms_err_psib,"
                         "rms_err_thb,max_abs_phi_deg,lost_control,max_err_psib,max_err_thb,"
-                        "tracked")
+                        "tracked,guard_cos_phi,guard_a,guard_ubar")
     assert len(lines) == 7 and (tmp_path / "histograms.png").stat().st_size > 10_000
     a = np.loadtxt(tmp_path / "results.csv", delimiter=",", skiprows=1)
     assert np.all(np.abs(a[:, 0]) <= 80) and len(np.unique(a[:, 0])) == 6
