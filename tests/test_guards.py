@@ -22,6 +22,8 @@ from sim.run.options import RunOptions
 pytestmark = pytest.mark.derivation
 FLOOR = 1e-12
 LAB = dict(generated.LAB_HELICOPTER)
+#: The contract's status bit of each guard (E_COS_PHI, E_THRUST, E_UBAR_S).
+BITS = {"guard_cos_phi": 2, "guard_a": 4, "guard_ubar": 64}
 P = np.array([LAB["epsilon"], LAB["Omega2"], 0.2, 25.0, 10.0, 1.0, 4.0, 6.0, 4.0])
 
 
@@ -117,7 +119,7 @@ def test_guard_fractions_count_each_bit_up_to_the_loss():
             m.t_lost[2] = 2.0                 # lost at t = 2: the sample at 2 counts, 3 not
         m.guards(np.array(bits), float(t))
     s = m.summary()
-    assert list(GUARDS) == ["guard_cos_phi", "guard_a", "guard_ubar"]
+    assert GUARDS == BITS
     np.testing.assert_array_equal(s["guard_cos_phi"], [3 / 4, 0, 1 / 3])
     np.testing.assert_array_equal(s["guard_a"], [1 / 4, 2 / 4, 0])
     np.testing.assert_array_equal(s["guard_ubar"], [0, 0, 1])
@@ -134,9 +136,10 @@ def test_a_step_from_89_7_deg_roll_with_and_without_the_clamps(unclamped):
         ours, free = _step(law, 89.7), _step(law, 89.7, unclamped)
         for r in (ours, free):   # the engine's fractions are the recorded status's
             keep = r.t <= (r.lost_at if r.lost_at is not None else np.inf) + 1e-12
-            for key, bit in GUARDS.items():
+            for key, bit in BITS.items():
                 assert r.summary[key] == pytest.approx(np.mean(r.status[keep] & bit != 0))
         assert ours.summary["guard_cos_phi"] > 0.1 and ours.lost_at is not None, law
+        assert ours.summary["guard_a"] == ours.summary["guard_ubar"] == 0, law
         assert free.summary["guard_cos_phi"] == 0 and free.lost_at is None, law
         assert free.summary["guard_a"] == free.summary["guard_ubar"] == 0
     ours, free = _step("dynext", 89.7), _step("dynext", 89.7, unclamped)

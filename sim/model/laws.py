@@ -131,8 +131,8 @@ def law_of(module: ModuleType, name: str, folder: str | None = None) -> Law:
     fn, kind, n_state, init = _LAWS[name]
     main = tuple(module.P_NAMES)
     plant_names = tuple(n for n in main if n not in _MAIN_TUNING)
-    p_names = main if name not in TUNING else (
-        plant_names + TUNING[name] if name == "dynext" else main + TUNING[name][-2:])
+    p_names = {"dynext": plant_names + TUNING["dynext"],        # (plant, a0..a3, b0..b3)
+               "integral": main + ("ki_psi", "ki_th")}.get(name, main)
     return Law(name, getattr(module, fn), getattr(module, fn + "_status"), kind, n_state,
                getattr(module, init) if init else None,
                getattr(module, init + "_status") if init else None,
@@ -143,7 +143,7 @@ def law_of(module: ModuleType, name: str, folder: str | None = None) -> Law:
 
 def folder_law(folder: str, name: str = "two-timescale") -> Law:
     """Law ``name`` of a folder emitted by ``python -m derive [--plant P] --out folder``, with
-    that folder's plant (see :func:`sim.model.folder_laws.folder_law`).
+    that folder's plant (see :func:`sim.model.folder_laws.load_folder_law`).
 
     Raises:
         ValueError: One line: the folder holds no emitted law, the module does not load,
