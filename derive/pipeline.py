@@ -10,6 +10,7 @@ from derive.controller import Controller, assemble_controller
 from derive.dynamic_extension_law import DynExtLaw, derive_dynext_law
 from derive.flat_outputs import FlatOutputs, derive_flat_outputs
 from derive.integral_action import IntegralLaw, derive_integral_law
+from derive.integral_antiwindup import AntiWindup, derive_antiwindup
 from derive.integral_offset import Offsets, derive_offsets
 from derive.lie_chain import LieChain, derive_lie_chain
 from derive.model import Plant, paper_plant
@@ -37,6 +38,7 @@ class Derivation:
         dynext_law: Comparison law: dynamic extension of the flat outputs (Remark 1).
         integral_law: Comparison law: integral action on the flat-output errors.
         integral_offsets: Equilibria of the plain and integral laws under a model error.
+        integral_antiwindup: Conditional integration of the integral law under saturation.
     """
 
     plant: Plant
@@ -51,6 +53,7 @@ class Derivation:
     dynext_law: DynExtLaw | NotDerived
     integral_law: IntegralLaw | NotDerived
     integral_offsets: Offsets | NotDerived
+    integral_antiwindup: AntiWindup | NotDerived
 
     @property
     def neglected(self) -> tuple[Neglected, ...]:
@@ -105,6 +108,9 @@ def run_derivation(plant: Plant | None = None,
     off = attempt("constant model error: equilibria of the plain and integral laws",
                   lambda: derive_offsets(pl, fo, ctl.u(), ia), log) \
         if isinstance(ia, IntegralLaw) else ia
+    aw = attempt("integral law: conditional integration (anti-windup)",
+                 lambda: derive_antiwindup(ia), log) if isinstance(ia, IntegralLaw) else ia
     return Derivation(plant=pl, normal_form=nf, zero_dynamics=zd, eps0_extension=de,
                       flat_outputs=fo, two_timescale=tt, lie_chain=lc, closed_loop=cl,
-                      controller=ctl, dynext_law=dx, integral_law=ia, integral_offsets=off)
+                      controller=ctl, dynext_law=dx, integral_law=ia, integral_offsets=off,
+                      integral_antiwindup=aw)

@@ -1,4 +1,5 @@
-"""The report section on the comparison laws: dynamic extension (Remark 1) and integral action."""
+"""The report section on the comparison laws: dynamic extension (Remark 1) and integral action
+(with its anti-windup rule)."""
 from __future__ import annotations
 
 import sympy as sp
@@ -7,7 +8,8 @@ from derive.pipeline import Derivation, NotDerived
 from derive.symbols import latex
 
 _NAMES = {"z_{th}": r"z_{\theta}", r"ki_{\psi}": r"k_{I\psi}", "ki_{th}": r"k_{I\theta}",
-          "v_{th}": r"v_{\theta}", r"\Omega_{2 plant}": r"\Omega^2_{plant}"}
+          "v_{th}": r"v_{\theta}",
+          r"u_{s applied}": r"u_{a,s}", r"u_{d applied}": r"u_{a,d}", r"\Omega_{2 plant}": r"\Omega^2_{plant}"}
 
 
 def _latex(expr: sp.Basic) -> str:
@@ -34,6 +36,10 @@ def _integral(ia) -> dict:
             "polys": [_latex(p) for p in ia.char_polys]}
 
 
+def _antiwindup(aw) -> dict:
+    return {"du_dz": _latex(aw.du_dz), "push": [_latex(v) for v in aw.push]}
+
+
 def _offsets(off) -> dict:
     return {"phi": _latex(off.phi), "plain": [_latex(v) for v in off.plain],
             "integral": [_latex(v) for v in off.integral], "z": [_latex(v) for v in off.z]}
@@ -46,4 +52,5 @@ def comparison_context(d: Derivation) -> dict:
     """
     return {key: {"missing": r.reason} if isinstance(r, NotDerived) else fn(r)
             for key, r, fn in (("dx", d.dynext_law, _dynext), ("ia", d.integral_law, _integral),
-                               ("off", d.integral_offsets, _offsets))}
+                               ("off", d.integral_offsets, _offsets),
+                               ("aw", d.integral_antiwindup, _antiwindup))}

@@ -32,7 +32,8 @@ PHYSICAL_UNITS = {"F1": "N", "F2": "N", "F_1": "N", "F_2": "N", "F_min": "N", "F
 _ANGLES = {"psi", "theta", "phi", "psib", "thb", "psib_c", "thb_c", "psi_c", "theta_c",
            "e1", "e3", "eta1"}
 #: Entries that are already a rate or an acceleration.
-_RATES = {"e2": 1, "e4": 1, "eta2": 1, "u_s": 2, "u_d": 2, "ubar_s": 2}
+_RATES = {"e2": 1, "e4": 1, "eta2": 1, "u_s": 2, "u_d": 2, "ubar_s": 2, "u_s_applied": 2,
+          "u_d_applied": 2}
 #: Controller states of the integral law (integrals of angle errors) and their rates.
 _INTEGRALS = {"z_psi": "rad s", "z_th": "rad s", "psib_err": "rad", "thb_err": "rad"}
 

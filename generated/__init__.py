@@ -40,7 +40,7 @@ import math as _m
 
 import numpy as np
 
-__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "printed_controller", "printed_controller_status", "plant_jacobian_x", "plant_jacobian_x_status", "plant_jacobian_u", "plant_jacobian_u_status", "controller_jacobian_x", "controller_jacobian_x_status", "thrusts", "thrusts_status", "inputs_from_thrusts", "inputs_from_thrusts_status", "dynext_controller", "dynext_controller_status", "dynext_init", "dynext_init_status", "integral_controller", "integral_controller_status", "COS_PHI_MIN", "A_MIN",
+__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "printed_controller", "printed_controller_status", "plant_jacobian_x", "plant_jacobian_x_status", "plant_jacobian_u", "plant_jacobian_u_status", "controller_jacobian_x", "controller_jacobian_x_status", "thrusts", "thrusts_status", "inputs_from_thrusts", "inputs_from_thrusts_status", "dynext_controller", "dynext_controller_status", "dynext_init", "dynext_init_status", "integral_controller", "integral_controller_status", "integral_antiwindup", "integral_antiwindup_status", "COS_PHI_MIN", "A_MIN",
 "EPS1_MIN", "EPS1_MAX", "GAIN_MAX",            "UBAR_MIN", "LAB_HELICOPTER", "LAB_PHYSICAL", "P_NAMES", "P_UNITS"]
 
 OK = 0
@@ -2170,3 +2170,261 @@ def integral_controller(x, z, ref, p):
 def integral_controller_status(x, z, ref, p):
     """C status bits of :func:`integral_controller` per row (int array, or int for one vector)."""
     return _status(_INTEGRAL_CONTROLLER, "integral_controller_status", (("x", x, 6), ("z", z, 2), ("ref", ref, 10), ("p", p, 11)))
+
+
+def _integral_antiwindup_chunk(x, z, ref, p, u_applied, out, flags, W, B, R):
+    w0 = 0.0
+    w1 = p[9]
+    w2 = x[4]
+    w3 = np.cos(w2, out=W[3])
+    w4 = np.absolute(w3, out=W[4])
+    w5 = 0.01
+    b4 = np.less(w4, w5, out=B[4])
+    w6 = np.copysign(w5, w3, out=W[6])
+    w6 = np.where(b4, w6, w3)
+    w7 = np.multiply(w6, w6, out=W[7])
+    w8 = np.multiply(w1, w7, out=W[8])
+    w9 = p[1]
+    w10 = ref[7]
+    w11 = np.add(w9, w10, out=W[11])
+    b12 = np.less(w11, w5, out=B[12])
+    w5 = np.where(b12, w5, w11)
+    r0 = np.divide(1.0, w5, out=R[0])
+    w8 = np.multiply(w8, r0, out=W[8])
+    w13 = -2.0
+    w11 = ref[8]
+    w14 = np.multiply(w13, w11, out=W[14])
+    w15 = x[5]
+    w14 = np.multiply(w14, w15, out=W[14])
+    w16 = ref[4]
+    w17 = x[0]
+    w18 = p[0]
+    w2 = np.sin(w2, out=W[2])
+    w19 = np.multiply(w18, w2, out=W[19])
+    w20 = np.subtract(w17, w19, out=W[20])
+    w21 = ref[0]
+    w20 = np.subtract(w20, w21, out=W[20])
+    w22 = p[5]
+    w20 = np.multiply(w20, w22, out=W[20])
+    w16 = np.subtract(w16, w20, out=W[16])
+    w20 = x[1]
+    w23 = np.multiply(w18, w15, out=W[23])
+    w24 = np.multiply(w23, w3, out=W[24])
+    w20 = np.subtract(w20, w24, out=W[20])
+    w24 = ref[1]
+    w20 = np.subtract(w20, w24, out=W[20])
+    w24 = p[6]
+    w20 = np.multiply(w20, w24, out=W[20])
+    w16 = np.subtract(w16, w20, out=W[16])
+    w20 = ref[2]
+    r1 = np.divide(1.0, w6, out=R[1])
+    w25 = np.multiply(w2, r1, out=W[25])
+    w26 = np.multiply(w5, w25, out=W[26])
+    w20 = np.add(w20, w26, out=W[20])
+    w26 = p[7]
+    w20 = np.multiply(w20, w26, out=W[20])
+    w16 = np.add(w16, w20, out=W[16])
+    w20 = ref[3]
+    w11 = np.multiply(w11, w25, out=W[11])
+    w20 = np.add(w20, w11, out=W[20])
+    w11 = np.multiply(w5, w15, out=W[11])
+    w27 = np.multiply(r1, r1, out=W[27])
+    w11 = np.multiply(w11, w27, out=W[11])
+    w20 = np.add(w20, w11, out=W[20])
+    w11 = p[8]
+    w20 = np.multiply(w20, w11, out=W[20])
+    w16 = np.add(w16, w20, out=W[16])
+    w20 = z[0]
+    w20 = np.multiply(w1, w20, out=W[20])
+    w16 = np.subtract(w16, w20, out=W[16])
+    w16 = np.multiply(w16, w7, out=W[16])
+    w14 = np.subtract(w14, w16, out=W[14])
+    w16 = ref[9]
+    w16 = np.multiply(w16, w6, out=W[16])
+    w16 = np.multiply(w16, w2, out=W[16])
+    w14 = np.subtract(w14, w16, out=W[14])
+    w14 = np.multiply(w14, r0, out=W[14])
+    w15 = np.multiply(w15, w15, out=W[15])
+    w13 = np.multiply(w13, w15, out=W[13])
+    w13 = np.multiply(w13, w25, out=W[13])
+    w14 = np.add(w14, w13, out=W[14])
+    w13 = u_applied[1]
+    w14 = np.subtract(w14, w13, out=W[14])
+    w8 = np.multiply(w8, w14, out=W[8])
+    w17 = np.subtract(w17, w21, out=W[17])
+    w17 = np.subtract(w17, w19, out=W[17])
+    w8 = np.multiply(w8, w17, out=W[8])
+    b8 = np.less(w0, w8, out=B[8])
+    b8 = np.logical_not(b8, out=B[8])
+    w8 = np.where(b8, w17, 0.0)
+    out[:, 0] = w8
+    w8 = p[2]
+    r2 = np.divide(1.0, w8, out=R[2])
+    w17 = np.multiply(r2, r2, out=W[17])
+    w19 = np.multiply(w17, r2, out=W[19])
+    w21 = p[10]
+    w14 = np.multiply(w19, w21, out=W[14])
+    w14 = np.multiply(w14, r1, out=W[14])
+    w13 = z[1]
+    w13 = np.multiply(w13, w19, out=W[13])
+    w13 = np.multiply(w13, w21, out=W[13])
+    w10 = np.subtract(w10, w13, out=W[10])
+    w13 = x[2]
+    w19 = ref[5]
+    w13 = np.subtract(w13, w19, out=W[13])
+    w3 = np.multiply(w18, w3, out=W[3])
+    w13 = np.add(w13, w3, out=W[13])
+    w17 = np.multiply(w13, w17, out=W[17])
+    w3 = p[3]
+    w17 = np.multiply(w17, w3, out=W[17])
+    w10 = np.subtract(w10, w17, out=W[10])
+    w17 = x[3]
+    w19 = ref[6]
+    w17 = np.subtract(w17, w19, out=W[17])
+    w23 = np.multiply(w23, w2, out=W[23])
+    w17 = np.subtract(w17, w23, out=W[17])
+    w17 = np.multiply(w17, r2, out=W[17])
+    w23 = p[4]
+    w17 = np.multiply(w17, w23, out=W[17])
+    w10 = np.subtract(w10, w17, out=W[10])
+    w9 = np.add(w9, w10, out=W[9])
+    w9 = np.multiply(w9, r1, out=W[9])
+    w18 = np.multiply(w18, w15, out=W[18])
+    w9 = np.add(w9, w18, out=W[9])
+    w18 = u_applied[0]
+    w9 = np.subtract(w9, w18, out=W[9])
+    w14 = np.multiply(w14, w9, out=W[14])
+    w14 = np.multiply(w14, w13, out=W[14])
+    w14 = np.negative(w14, out=W[14])
+    b14 = np.less(w0, w14, out=B[14])
+    b14 = np.logical_not(b14, out=B[14])
+    w14 = np.where(b14, w13, 0.0)
+    out[:, 1] = w14
+    np.bitwise_or(flags, 2, out=flags, where=b4)
+    np.bitwise_or(flags, 4, out=flags, where=b12)
+    w12 = 10000.0
+    b12 = np.less(w12, w8, out=B[12])
+    w4 = 1000000000000.0
+    w14 = np.fmax(w3, w23, out=W[14])
+    w14 = np.fmax(w14, w22, out=W[14])
+    w14 = np.fmax(w14, w24, out=W[14])
+    w14 = np.fmax(w14, w26, out=W[14])
+    w14 = np.fmax(w14, w11, out=W[14])
+    w14 = np.fmax(w14, w1, out=W[14])
+    w14 = np.fmax(w14, w21, out=W[14])
+    b4 = np.less(w4, w14, out=B[4])
+    b12 = np.logical_or(b12, b4, out=B[12])
+    w4 = 0.0001
+    b8 = np.less(w8, w4, out=B[8])
+    b12 = np.logical_or(b12, b8, out=B[12])
+    w3 = np.fmin(w3, w23, out=W[3])
+    w3 = np.fmin(w3, w22, out=W[3])
+    w3 = np.fmin(w3, w24, out=W[3])
+    w3 = np.fmin(w3, w26, out=W[3])
+    w3 = np.fmin(w3, w11, out=W[3])
+    w3 = np.fmin(w3, w1, out=W[3])
+    w3 = np.fmin(w3, w21, out=W[3])
+    b3 = np.less_equal(w3, w0, out=B[3])
+    b12 = np.logical_or(b12, b3, out=B[12])
+    np.bitwise_or(flags, 8, out=flags, where=b12)
+
+
+def _integral_antiwindup_scalar(x, z, ref, p, u_applied):
+    if not (_m.isfinite(x[0]) and _m.isfinite(x[1]) and _m.isfinite(x[2]) and _m.isfinite(x[3]) and _m.isfinite(x[4]) and _m.isfinite(x[5]) and _m.isfinite(z[0]) and _m.isfinite(z[1]) and _m.isfinite(ref[0]) and _m.isfinite(ref[1]) and _m.isfinite(ref[2]) and _m.isfinite(ref[3]) and _m.isfinite(ref[4]) and _m.isfinite(ref[5]) and _m.isfinite(ref[6]) and _m.isfinite(ref[7]) and _m.isfinite(ref[8]) and _m.isfinite(ref[9]) and _m.isfinite(p[0]) and _m.isfinite(p[1]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8]) and _m.isfinite(p[9]) and _m.isfinite(p[10]) and _m.isfinite(u_applied[0]) and _m.isfinite(u_applied[1])):
+        return None
+    flags = 0
+    w2 = x[4]
+    w3 = _m.cos(w2)
+    w31 = _m.sin(w2)
+    w5 = 0.01
+    b6 = (abs(w3)<w5)
+    w11 = (_m.copysign(w5, w3) if b6 else w3)
+    w12 = (w11*w11)
+    w1 = p[9]
+    w14 = p[1]
+    w15 = ref[7]
+    w16 = (w14+w15)
+    b17 = (w16<w5)
+    w21 = (w5 if b17 else w16)
+    r0 = (1.0/w21)
+    w23 = -2.0
+    w24 = ref[8]
+    w26 = x[5]
+    w30 = p[0]
+    w32 = (w30*w31)
+    w29 = x[0]
+    w34 = ref[0]
+    w36 = p[5]
+    w40 = (w30*w26)
+    w45 = p[6]
+    r1 = (1.0/w11)
+    w49 = (w31*r1)
+    w52 = p[7]
+    w63 = p[8]
+    w76 = (w26*w26)
+    w84 = ((w29-w34)-w32)
+    w0 = 0.0
+    o0 = (w84 if (not (w0<((((w1*w12)*r0)*(((((((w23*w24)*w26)-((((((ref[4]-(((w29-w32)-w34)*w36))-(((x[1]-(w40*w3))-ref[1])*w45))+((ref[2]+(w21*w49))*w52))+(((ref[3]+(w24*w49))+((w21*w26)*(r1*r1)))*w63))-(w1*z[0]))*w12))-((ref[9]*w11)*w31))*r0)+((w23*w76)*w49))-u_applied[1]))*w84))) else 0.0)
+    w90 = p[2]
+    r2 = (1.0/w90)
+    w92 = (r2*r2)
+    w93 = (w92*r2)
+    w94 = p[10]
+    w105 = ((x[2]-ref[5])+(w30*w3))
+    w107 = p[3]
+    w116 = p[4]
+    o1 = (w105 if (not (w0<(-((((w93*w94)*r1)*((((w14+(((w15-((z[1]*w93)*w94))-((w105*w92)*w107))-((((x[3]-ref[6])-(w40*w31))*r2)*w116)))*r1)+(w30*w76))-u_applied[0]))*w105)))) else 0.0)
+    if b6: flags |= 2
+    if b17: flags |= 4
+    w137 = (w107 if w107 > w116 else w116)
+    w138 = (w137 if w137 > w36 else w36)
+    w139 = (w138 if w138 > w45 else w45)
+    w140 = (w139 if w139 > w52 else w52)
+    w141 = (w140 if w140 > w63 else w63)
+    w142 = (w141 if w141 > w1 else w1)
+    w149 = (w107 if w107 < w116 else w116)
+    w150 = (w149 if w149 < w36 else w36)
+    w151 = (w150 if w150 < w45 else w45)
+    w152 = (w151 if w151 < w52 else w52)
+    w153 = (w152 if w152 < w63 else w63)
+    w154 = (w153 if w153 < w1 else w1)
+    if ((((10000.0<w90) or (1000000000000.0<(w142 if w142 > w94 else w94))) or (w90<0.0001)) or ((w154 if w154 < w94 else w94)<=w0)): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1)):
+        return None
+    return [o0, o1]
+
+
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
+_INTEGRAL_ANTIWINDUP = (_integral_antiwindup_chunk, 2, (28, 15, 3), [(0, 1, 2, 3, 4, 5), (0, 1), (0, 1, 2, 3, 4, 5, 6, 7, 8, 9), (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10), (0, 1)])
+
+
+def integral_antiwindup(x, z, ref, p, u_applied):
+    """Anti-windup of the integral law (conditional integration): z_dot with an integrator stopped where it drives u further past the limit.
+
+    p[9] ki_psi: yaw (slow) error polynomial s^5 + k6 s^4 + k5 s^3 + k4 s^2 + k3 s + ki_psi = 0
+    p[10] ki_th: pitch (fast) error polynomial, s = eps1 d/dt: s^3 + k2 s^2 + k1 s + ki_th = 0
+    u_applied: the input the rotors deliver for u = integral_controller(x, z, ref, p); pass u itself where no limit acts (then z_dot is integral_controller's exactly).
+    Integrator i stops (z_dot_i = 0) where (u - u_applied) . (du/dz_i) z_dot_i > 0.
+
+    Args:
+        x: (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        z: (2,) or (N, 2): z_psi [rad s], z_th [rad s].
+        ref: (10,) or (N, 10): psib_c [rad], psib_c' [rad/s], psib_c'' [rad/s^2], psib_c''' [rad/s^3], psib_c'''' [rad/s^4], thb_c [rad], thb_c' [rad/s], thb_c'' [rad/s^2], thb_c''' [rad/s^3], thb_c'''' [rad/s^4].
+        p: (11,) or (N, 11): epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1], ki_psi [s^-5], ki_th [1].
+        u_applied: (2,) or (N, 2): u_s_applied [rad/s^2], u_d_applied [rad/s^2].
+
+    Returns:
+        z_dot, (2,) or (N, 2): psib_err [rad], thb_err [rad].
+
+    Raises:
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (p[2] (eps1) must be in [0.0001, 10000] and the gains k1..k6 in (0, 1e+12], and ki_psi, ki_th in (0, 1e+12]) or an overflowed result.
+    """
+    out = _scalar(_integral_antiwindup_scalar, ((x, 6), (z, 2), (ref, 10), (p, 11), (u_applied, 2), ))
+    if out is None:
+        out = _evaluate(_INTEGRAL_ANTIWINDUP, "integral_antiwindup", (("x", x, 6), ("z", z, 2), ("ref", ref, 10), ("p", p, 11), ("u_applied", u_applied, 2)), "p[2] (eps1) must be in [0.0001, 10000] and the gains k1..k6 in (0, 1e+12], and ki_psi, ki_th in (0, 1e+12]")
+    return out
+
+
+def integral_antiwindup_status(x, z, ref, p, u_applied):
+    """C status bits of :func:`integral_antiwindup` per row (int array, or int for one vector)."""
+    return _status(_INTEGRAL_ANTIWINDUP, "integral_antiwindup_status", (("x", x, 6), ("z", z, 2), ("ref", ref, 10), ("p", p, 11), ("u_applied", u_applied, 2)))

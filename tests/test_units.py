@@ -17,7 +17,8 @@ from studies.reference.compare import assert_close
 from studies.reference.sampling import argument_samples
 
 FUNCTIONS = ["controller", "plant", "flat_outputs", "normal_form", "baseline", "thrusts",
-             "inputs_from_thrusts", "dynext_controller", "dynext_init", "integral_controller"]
+             "inputs_from_thrusts", "dynext_controller", "dynext_init", "integral_controller",
+             "integral_antiwindup"]
 C = 3.0     # new time unit: 1/3 s
 
 

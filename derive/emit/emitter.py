@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 from derive.emit.algorithm import walk
+from derive.emit.antiwindup_spec import integral_antiwindup_spec
 from derive.emit.c_backend import emit_c
 from derive.emit.comparison_specs import (dynext_controller_spec, dynext_init_spec, dynext_params,
                                           integral_controller_spec)
@@ -55,7 +56,10 @@ def specs_for(d: Derivation) -> list[FunctionSpec]:
         p_dx = dynext_params(plant.params)
         specs += [dynext_controller_spec(x, p_dx, d.dynext_law), dynext_init_spec(x, p_dx, d.dynext_law)]
     if not isinstance(d.integral_law, NotDerived):
-        specs.append(integral_controller_spec(control, d.integral_law))
+        integral = integral_controller_spec(control, d.integral_law)
+        specs.append(integral)
+        if not isinstance(d.integral_antiwindup, NotDerived):
+            specs.append(integral_antiwindup_spec(integral, d.integral_antiwindup))
     return specs
 
 

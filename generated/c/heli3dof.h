@@ -213,6 +213,22 @@ int heli3dof_dynext_init(const double x[6], const double ref[10], const double p
  */
 int heli3dof_integral_controller(const double x[6], const double z[2], const double ref[10], const double p[11], double u[2], double z_dot[2]);
 
+/**
+ * Anti-windup of the integral law (conditional integration): z_dot with an integrator stopped where it drives u further past the limit.
+ * p[9] ki_psi: yaw (slow) error polynomial s^5 + k6 s^4 + k5 s^3 + k4 s^2 + k3 s + ki_psi = 0
+ * p[10] ki_th: pitch (fast) error polynomial, s = eps1 d/dt: s^3 + k2 s^2 + k1 s + ki_th = 0
+ * u_applied: the input the rotors deliver for u = integral_controller(x, z, ref, p); pass u itself where no limit acts (then z_dot is integral_controller's exactly).
+ * Integrator i stops (z_dot_i = 0) where (u - u_applied) . (du/dz_i) z_dot_i > 0.
+ * @param x [6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param z [2] z_psi [rad s], z_th [rad s]
+ * @param ref [10] psib_c [rad], psib_c' [rad/s], psib_c'' [rad/s^2], psib_c''' [rad/s^3], psib_c'''' [rad/s^4], thb_c [rad], thb_c' [rad/s], thb_c'' [rad/s^2], thb_c''' [rad/s^3], thb_c'''' [rad/s^4]
+ * @param p [11] epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1], ki_psi [s^-5], ki_th [1]
+ * @param u_applied [2] u_s_applied [rad/s^2], u_d_applied [rad/s^2]
+ * @param z_dot [out, 2] psib_err [rad], thb_err [rad]
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_COS_PHI, HELI3DOF_E_THRUST, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
+ */
+int heli3dof_integral_antiwindup(const double x[6], const double z[2], const double ref[10], const double p[11], const double u_applied[2], double z_dot[2]);
+
 #ifdef __cplusplus
 }
 #endif

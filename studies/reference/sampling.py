@@ -50,4 +50,5 @@ def argument_samples(rng: np.random.Generator, n: int) -> dict[tuple[str, int], 
             ("F", 2): rng.uniform(-0.5, 3.5, (n, 2)),            # some outside [F_min, F_max]
             ("p", 10): np.hstack([p[:, :2], gains]), ("p", 11): np.hstack([p, gains[:, :2]]),
             ("xi", 2): np.c_[rng.uniform(0.5, 5, n), rng.uniform(-1, 1, n)],
-            ("z", 2): rng.uniform(-1, 1, (n, 2))}
+            ("z", 2): rng.uniform(-1, 1, (n, 2)),
+            ("u_applied", 2): rng.uniform(-5, 5, (n, 2))}      # applied input of the anti-windup rule
