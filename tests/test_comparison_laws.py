@@ -21,16 +21,20 @@ CDIR = REPO / "generated" / "c"
 # name -> (keys of `data` in call order, output sizes)
 CASES = {"dynext_controller": (("x", "xi", "ref", "pd"), (2, 2)),
          "dynext_init": (("x", "ref", "pd"), 2),
-         "integral_controller": (("x", "z", "ref", "pi"), (2, 2))}
+         "integral_controller": (("x", "z", "ref", "pi"), (2, 2)),
+         "integral_antiwindup": (("x", "z", "ref", "pi", "ua"), 2)}
 # Double: same argument as tests/test_codegen_python.py (roundoff 1e-16 times a condition
 # below ~1e4 in the sampled region; the integral term adds ki z/eps1^3 <= 10/1.25e-4 = 8e4,
 # one product, no cancellation). Measured max (relative, floor max(1, |ref|)) on these
-# rows: dynext_controller 1.4e-14, dynext_init 1.3e-15, integral_controller 2.5e-14;
+# rows: dynext_controller 1.4e-14, dynext_init 1.3e-15, integral_controller 2.5e-14,
+# integral_antiwindup 8.9e-16 (z_dot is the flat-output error, no gain acts on it);
 # generated C double equals generated NumPy bit for bit.
 TOL = 1e-12
 # Float: unit roundoff 6e-8 times the same conditions. Measured max: dynext_controller
-# 7.0e-6, dynext_init 6.8e-7, integral_controller 9.9e-6; tolerances ~10x.
-TOL_F32 = {"dynext_controller": 7e-5, "dynext_init": 7e-6, "integral_controller": 1e-4}
+# 7.0e-6, dynext_init 6.8e-7, integral_controller 9.9e-6, integral_antiwindup 1.2e-7 (the
+# flat-output error; no row's stop condition is within roundoff of 0); tolerances ~10x.
+TOL_F32 = {"dynext_controller": 7e-5, "dynext_init": 7e-6, "integral_controller": 1e-4,
+           "integral_antiwindup": 2e-6}
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +45,9 @@ def data():
                           rng.uniform(-2.0, 2.0, N)])
     pd = np.column_stack([p9[:, :2], rng.uniform(0.1, 10.0, (N, 8))])
     pi = np.column_stack([p9, rng.uniform(0.1, 10.0, (N, 2))])
-    return dict(x=x, ref=ref, xi=xi, z=rng.uniform(-1.0, 1.0, (N, 2)), pd=pd, pi=pi)
+    # applied inputs of the anti-windup rule: about half of each integrator's rows stop
+    ua = rng.uniform(-20.0, 20.0, (N, 2))
+    return dict(x=x, ref=ref, xi=xi, z=rng.uniform(-1.0, 1.0, (N, 2)), pd=pd, pi=pi, ua=ua)
 
 
 def args_of(name, data):

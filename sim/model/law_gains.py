@@ -11,7 +11,7 @@ yaw-roll quadruple of Eq. 31. The comparison laws place theirs from them:
   pole: ``(s - f1)(s - f2)(s - s_slow)^2``. Default: ``(s+1)^4`` and
   ``(s+5)^2 (s+1)^2``. (All four pitch poles fast, ``(s+5)^4``, asks the lab
   helicopter for more than 90 deg of roll on the paper's step: docs/comparison.md.)
-- Integral law, ``p = (epsilon, Omega2, eps1, k1..k6, ki_psi, ki_th)``: each loop
+- Integral law (also ``integral-aw``), ``p = (epsilon, Omega2, eps1, k1..k6, ki_psi, ki_th)``: each loop
   gains one pole, placed on its slowest pole: pitch ``(s - f1)(s - f2)(s - f_slow)``
   in real time (``s^3 + k2 s^2 + k1 s + ki_th`` in fast time ``eps1 d/dt``), yaw
   the four slow poles and ``s_slow``. Default: ``(s+5)^3`` and ``(s+1)^5``, eps1 = 0.2.
@@ -26,6 +26,7 @@ import numpy as np
 
 from heli3dof.models import Gains
 from heli3dof.parameters import DEFAULT_FAST_POLES, DEFAULT_SLOW_POLES, default_eps1, hurwitz_poly
+from sim.model.laws import INTEGRAL_LAWS
 
 
 def _slowest(poles) -> complex:
@@ -76,17 +77,17 @@ def law_params(name: str, opts, p_ctrl: np.ndarray, over: dict) -> np.ndarray:
     Raises:
         ValueError: An option that does not apply to the law, or integral gains <= 0.
     """
-    if opts.ki is not None and name != "integral":
-        raise ValueError("--ki (integral gains) applies to --law integral only")
+    if opts.ki is not None and name not in INTEGRAL_LAWS:
+        raise ValueError("--ki (integral gains) applies to --law integral or integral-aw only")
     if name == "dynext":
         if opts.gains is not None or opts.eps1 is not None or "eps1" in over:
             raise ValueError("the dynamic extension has no eps1 or k1..k6: tune it with --poles "
                              "(its gains a0..a3, b0..b3 are placed from them)")
         return np.column_stack([p_ctrl[:, :2], np.tile(dynext_gains(opts.poles), (len(p_ctrl), 1))])
-    if name != "integral":
+    if name not in INTEGRAL_LAWS:
         return p_ctrl
     if opts.gains is not None and opts.ki is None:
-        raise ValueError("--law integral with --gains k1..k6 needs --ki KI_PSI,KI_TH "
+        raise ValueError(f"--law {name} with --gains k1..k6 needs --ki KI_PSI,KI_TH "
                          "(or use --poles to place all of its poles)")
     if opts.ki is not None and not all(0.0 < k < math.inf for k in opts.ki):
         raise ValueError(f"--ki: integral gains must be positive, got {list(opts.ki)}")

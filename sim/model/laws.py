@@ -4,7 +4,10 @@ A static law is ``u = function(x, command, p)``; a stateful one (the comparison
 controllers) is ``u, s_dot = function(x, s, ref, p)`` with a controller state
 ``s`` of ``n_state`` entries that the run integrates with the plant: ``xi =
 (ubar_s, ubar_s')`` of the dynamic extension, started by ``dynext_init``, and the
-error integrals ``z`` of the integral law, started at 0. Each law comes with its
+error integrals ``z`` of the integral law, started at 0. ``integral-aw`` is the
+integral law with its anti-windup rule (``integral_antiwindup``, conditional
+integration): under thrust limits the run passes it the applied input at every
+evaluation and integrates the rule's ``z_dot``. Each law comes with its
 status function (the C status bits per row) and the kind of command it takes:
 the flat-output ``ref`` (10 entries) or the original-output ``cmd`` (6, the
 baseline of Eq. 5).
@@ -20,13 +23,17 @@ import numpy as np
 from heli3dof import generated
 from heli3dof.generated import E_NONFINITE, E_OVERFLOW, E_PARAM, UBAR_MIN
 
-_LAWS = {  # name -> (generated function, command kind, controller states, start function)
+_LAWS = {  # name -> (generated function, command kind, controller states, start function[,
+    #           anti-windup rule])
     "two-timescale": ("controller", "ref", 0, None),
     "printed": ("printed_controller", "ref", 0, None),  # Eq. 58 as printed: the wrong-sign law
     "baseline": ("baseline", "cmd", 0, None),
     "dynext": ("dynext_controller", "ref", 2, "dynext_init"),  # Remark 1, xi = (ubar_s, ubar_s')
     "integral": ("integral_controller", "ref", 2, None),  # z = error integrals, z(0) = 0
+    "integral-aw": ("integral_controller", "ref", 2, None, "integral_antiwindup"),
 }
+#: The laws whose parameters are the integral law's (eps1, k1..k6, ki_psi, ki_th).
+INTEGRAL_LAWS = ("integral", "integral-aw")
 LAWS = tuple(_LAWS)
 
 
@@ -35,7 +42,8 @@ class Law:
     """A control law of the generated package.
 
     Attributes:
-        name: Command-line name ("two-timescale", "printed", "baseline", "dynext", "integral").
+        name: Command-line name ("two-timescale", "printed", "baseline", "dynext", "integral",
+            "integral-aw").
         function: The generated function, batched over rows.
         status: The matching ``<function>_status`` (C status bits per row).
         kind: "ref" (flat-output command, 10) or "cmd" (original outputs, 6).
@@ -48,6 +56,8 @@ class Law:
         p_names: The entries of the law's parameter vector (its module's ``P_NAMES``).
         folder: The folder of a law emitted with ``python -m derive --out`` (``--law-dir``),
             None for the laws of the generated package.
+        antiwindup: ``s_dot = antiwindup(x, s, ref, p, u_applied)``, the rule that replaces
+            the law's ``s_dot`` where the applied input differs from the law's; None: none.
     """
 
     name: str
@@ -61,6 +71,7 @@ class Law:
     flat_outputs: Callable[..., np.ndarray] = generated.flat_outputs
     p_names: tuple = tuple(generated.P_NAMES)
     folder: str | None = None
+    antiwindup: Callable[..., np.ndarray] | None = None
 
     @property
     def label(self) -> str:
@@ -83,6 +94,15 @@ class Law:
                       x, s, c, p)
         return out[:, :2], out[:, 2:]
 
+    def antiwindup_rates(self, x: np.ndarray, s: np.ndarray, c: np.ndarray, p: np.ndarray,
+                         u_applied: np.ndarray) -> np.ndarray:
+        """The anti-windup rule's ``s_dot`` for rows given the input ``u_applied`` (R, 2)
+        the rotors deliver (blown-up rows come back NaN, see :func:`guarded`)."""
+        rule = self.antiwindup
+        status = getattr(generated, rule.__name__ + "_status")
+        return guarded(lambda *a: rule(*a[:3], a[4], a[3]), lambda *a: status(*a[:3], a[4], a[3]),
+                       x, s, c, u_applied, p)  # p last, as guarded wants it
+
     def singular(self, s: np.ndarray) -> np.ndarray:
         """Rows whose controller state makes the law singular: the dynamic extension's
         ``|ubar_s| = |xi[0]| < UBAR_MIN`` (status bit 64); none for the other laws."""
@@ -103,9 +123,10 @@ def get_law(name: str) -> Law:
     """
     if name not in LAWS:
         raise ValueError(f"unknown law {name!r}; choose one of {list(LAWS)}")
-    fn, kind, n_state, init = _LAWS[name]
+    fn, kind, n_state, init, *aw = _LAWS[name]
     return Law(name, getattr(generated, fn), getattr(generated, fn + "_status"), kind, n_state,
-               getattr(generated, init) if init else None)
+               getattr(generated, init) if init else None,
+               antiwindup=getattr(generated, aw[0]) if aw else None)
 
 
 _FOLDER_LAWS: dict = {}

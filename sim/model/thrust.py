@@ -74,6 +74,12 @@ class ThrustLimits:
         rig[:, 4], rig[:, 5] = f_min, np.minimum(f_max, _UNLIMITED)
         return cls(rig)
 
+    def saturated(self, u: np.ndarray) -> np.ndarray:
+        """Rows (R,) of u (R, 2) where a rotor thrust is outside the limits (status bit
+        E_THRUST_LIMIT of ``thrusts``): there :meth:`apply` changes the input."""
+        bits = np.atleast_1d(generated.thrusts_status(u, self.rig))
+        return (bits & generated.E_THRUST_LIMIT) != 0
+
     def apply(self, u: np.ndarray) -> np.ndarray:
         """The inputs the rotors deliver when u (R, 2) is commanded (thrusts clamped)."""
         from sim.model.laws import guarded  # rows that blew up come back as NaN, as in the laws

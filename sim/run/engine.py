@@ -12,7 +12,11 @@ A stateful law's controller state ``s`` (``law.n_state`` entries) starts at
 part of the RK4 state (its derivative from the law at every stage); under
 sampled control it is updated once per sample by forward Euler, ``s += s_dot / rate``
 with ``s_dot`` computed at the sample from the measured state (what a firmware
-loop does); the delay acts on the applied input only, not on ``s``. A dynamic
+loop does); the delay acts on the applied input only, not on ``s``. A law with an
+anti-windup rule (``integral-aw``) under thrust limits gets, at every evaluation
+(each RK4 stage, each sample), the input the rotors deliver for the ``u`` it just
+computed (``u`` itself where no rotor saturates) and integrates the rule's
+``s_dot`` instead of the law's; without limits it is the law. A dynamic
 extension with ``|ubar_s| < UBAR_MIN`` at a step (its status bit 64: the
 decoupling matrix is singular and the law is no longer the designed one) counts
 as loss of control, recorded as ``t_singular``.
@@ -107,8 +111,7 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
     ss = np.empty((len(batch), ns, law.n_state)) if record else None
 
     def control(y: np.ndarray, s: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        u, s_dot = law.evaluate(y, s, c, pc)
-        return (u if lim is None else lim.apply(u)), s_dot
+        return limited_control(law, lim, y, s, c, pc)
 
     def f(y: np.ndarray, u: np.ndarray) -> np.ndarray:
         return guarded(law.plant, law.plant_status, y, u, pp)
@@ -165,6 +168,20 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
     if record:
         out.update(x=xs, u=us, s=ss)
     return out
+
+
+def limited_control(law: Law, lim: ThrustLimits | None, x: np.ndarray, s: np.ndarray,
+                    c: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(u_applied, s_dot)`` of rows: the law's input as the rotors deliver it, and the
+    controller state's rate (the anti-windup rule's, given ``u_applied``, for a law that
+    has one; it gets ``u`` itself where no rotor saturates)."""
+    u, s_dot = law.evaluate(x, s, c, p)
+    if lim is None:
+        return u, s_dot
+    u_a = lim.apply(u)
+    if law.antiwindup is not None:
+        s_dot = law.antiwindup_rates(x, s, c, p, np.where(lim.saturated(u)[:, None], u_a, u))
+    return u_a, s_dot
 
 
 def steps(t_final: float, rate: float) -> int:

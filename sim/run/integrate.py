@@ -13,7 +13,7 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from sim.run.engine import run_batch, steps
+from sim.run.engine import limited_control, run_batch, steps
 from heli3dof.models import DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, Gains, PlantParams
 from sim.model.laws import LAWS
 from sim.run.result import SimResult, SimulationError
@@ -37,7 +37,8 @@ def simulate(scenario: Scenario, plant_params: PlantParams = LAB_HELICOPTER_DEFA
             of the plant unless ``plant_params=...`` is among ``options``.
         gains: Controller gains; the baseline uses eps1, k1, k2 on both channels.
         law: One of ``LAWS``: "two-timescale" (Eqs. 55-65), "printed" (Eq. 58 as
-            printed), "baseline" (Eq. 5), "dynext" (Remark 1), "integral".
+            printed), "baseline" (Eq. 5), "dynext" (Remark 1), "integral",
+            "integral-aw" (the integral law with its anti-windup rule under thrust limits).
         integrator: "adaptive" (solve_ivp DOP853) or "rk4" (fixed step).
         rate: RK4 step (and control sample) rate in Hz.
         hold: RK4 only: sampled control, u held over each sample period.
@@ -115,8 +116,7 @@ def _adaptive(opts: RunOptions, law, batch, metrics, rtol: float, atol: float, p
     command = (lambda t: sc.reference(t, ctrl)) if law.kind == "ref" else sc.command
 
     def control(x: np.ndarray, s: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        u, s_dot = law.evaluate(x, s, c, pc)
-        return (u if lim is None else lim.apply(u)), s_dot
+        return limited_control(law, lim, x, s, c, pc)
 
     def f(t: float, y: np.ndarray) -> np.ndarray:
         if progress is not None:

@@ -91,3 +91,26 @@ def integral_controller(x: ArrayLike, zs: ArrayLike, ref: ArrayLike, p: ArrayLik
     bad = (status & (E_NONFINITE | E_PARAM)) != 0
     z = lambda v: np.where(bad, 0.0, v)  # noqa: E731
     return _pack(single, z(us), z(ud)), _pack(single, z(zdot[0]), z(zdot[1])), status
+
+
+def integral_antiwindup(x: ArrayLike, zs: ArrayLike, ref: ArrayLike, p: ArrayLike,
+                        u_applied: ArrayLike):
+    """Conditional integration of the integral law: (z_dot, status).
+
+    By hand: u_s carries -ki_th z_th / (eps1^3 c_safe), u_d carries
+    +ki_psi c_safe^2 z_psi / a_safe, so du_s/dz_th = -ki_th / (eps1^3 c_safe) and
+    du_d/dz_psi = ki_psi c_safe^2 / a_safe (the cross terms are zero). Integrator i
+    stops where (u - u_applied) . du/dz_i z_dot_i > 0.
+    """
+    single, (x, zs, r, p, ua) = _rows(x, zs, ref, p, u_applied)
+    u, zdot, status = integral_controller(x, zs, r, p)
+    c = np.cos(x[:, 4])
+    c_safe = np.copysign(np.maximum(np.abs(c), 1e-2), c)
+    a_safe = np.maximum(r[:, 7] + p[:, 1], 1e-2)
+    with np.errstate(all="ignore"):
+        push_psi = (u[:, 1] - ua[:, 1]) * p[:, 9] * c_safe**2 / a_safe * zdot[:, 0]
+        push_th = (u[:, 0] - ua[:, 0]) * (-p[:, 10] / (p[:, 2]**3 * c_safe)) * zdot[:, 1]
+    status = np.where(_finite(ua), status, E_NONFINITE)
+    bad = (status & (E_NONFINITE | E_PARAM)) != 0
+    out = np.where((push_psi > 0) | bad, 0.0, zdot[:, 0]), np.where((push_th > 0) | bad, 0.0, zdot[:, 1])
+    return _pack(single, *out), status
