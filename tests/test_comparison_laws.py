@@ -27,12 +27,12 @@ CASES = {"dynext_controller": (("x", "xi", "ref", "pd"), (2, 2)),
 # below ~1e4 in the sampled region; the integral term adds ki z/eps1^3 <= 10/1.25e-4 = 8e4,
 # one product, no cancellation). Measured max (relative, floor max(1, |ref|)) on these
 # rows: dynext_controller 1.4e-14, dynext_init 1.3e-15, integral_controller 2.5e-14,
-# integral_antiwindup 8.9e-16 (z_dot is the flat-output error, no gain acts on it);
+# integral_antiwindup 3.4e-16 (z_dot is the flat-output error, no gain acts on it);
 # generated C double equals generated NumPy bit for bit.
 TOL = 1e-12
 # Float: unit roundoff 6e-8 times the same conditions. Measured max: dynext_controller
-# 7.0e-6, dynext_init 6.8e-7, integral_controller 9.9e-6, integral_antiwindup 1.2e-7 (the
-# flat-output error; no row's stop condition is within roundoff of 0); tolerances ~10x.
+# 7.0e-6, dynext_init 6.8e-7, integral_controller 9.9e-6, integral_antiwindup 1.1e-7 (the
+# flat-output error; no row's stop condition is within roundoff of 0); tolerances ~10-20x.
 TOL_F32 = {"dynext_controller": 7e-5, "dynext_init": 7e-6, "integral_controller": 1e-4,
            "integral_antiwindup": 2e-6}
 

@@ -72,11 +72,12 @@ def integral_antiwindup_spec(law: FunctionSpec, aw: AntiWindup) -> FunctionSpec:
 
 
 def _check(law: FunctionSpec, new: Steps, du: tuple, want) -> None:
-    """The chain rule through the unguarded steps equals the derivation's ``du/dz_i``."""
+    """The chain rule through the unguarded steps equals the derivation's ``du/dz_i`` (both
+    with the steps' intermediate symbols, such as a plant's ``a_c``, written out)."""
     off = {c: sp.false for _, c in law.flags}
     env: dict = {}
     for sym, expr in law.steps + new:
         env[sym] = expr.xreplace(off).xreplace(env)
     for got, w in zip(du, want):
-        if sp.simplify(sp.sympify(got).xreplace(env) - w) != 0:
+        if sp.simplify(sp.sympify(got).xreplace(env) - sp.sympify(w).xreplace(env)) != 0:
             raise ValueError(f"du/dz of the emitted integral law {got} is not the derivation's {w}")
