@@ -6,7 +6,10 @@ A static law is ``u = function(x, command, p)``; a stateful one (the comparison
 controllers) is ``u, s_dot = function(x, s, ref, p)`` with a controller state
 ``s`` of ``n_state`` entries that the run integrates with the plant: ``xi =
 (ubar_s, ubar_s')`` of the dynamic extension, started by ``dynext_init``, and the
-error integrals ``z`` of the integral law, started at 0. Each law comes with its
+error integrals ``z`` of the integral law, started at 0. ``integral-aw`` is the
+integral law with its anti-windup rule (``integral_antiwindup``, conditional
+integration): under thrust limits the run passes it the applied input at every
+evaluation and integrates the rule's ``z_dot``. Each law comes with its
 status function (the C status bits per row) and the kind of command it takes:
 the flat-output ``ref`` (10 entries) or the original-output ``cmd`` (6, the
 baseline of Eq. 5).
@@ -22,18 +25,23 @@ import numpy as np
 from heli3dof import generated
 from heli3dof.generated import E_NONFINITE, E_OVERFLOW, E_PARAM, UBAR_MIN
 
-_LAWS = {  # name -> (generated function, command kind, controller states, start function)
+_LAWS = {  # name -> (generated function, command kind, controller states, start function[,
+    #           anti-windup rule])
     "two-timescale": ("controller", "ref", 0, None),
     "printed": ("printed_controller", "ref", 0, None),  # Eq. 58 as printed: the wrong-sign law
     "baseline": ("baseline", "cmd", 0, None),
     "dynext": ("dynext_controller", "ref", 2, "dynext_init"),  # Remark 1, xi = (ubar_s, ubar_s')
     "integral": ("integral_controller", "ref", 2, None),  # z = error integrals, z(0) = 0
+    "integral-aw": ("integral_controller", "ref", 2, None, "integral_antiwindup"),
 }
+#: The laws whose parameters are the integral law's (eps1, k1..k6, ki_psi, ki_th).
+INTEGRAL_LAWS = ("integral", "integral-aw")
 LAWS = tuple(_LAWS)
 #: The tuning entries of each law's ``p`` after the plant's parameters (the module's
 #: ``P_NAMES`` holds the main law's: the plant's, then ``eps1, k1..k6``).
 TUNING = {"dynext": ("a0", "a1", "a2", "a3", "b0", "b1", "b2", "b3"),
           "integral": ("eps1", "k1", "k2", "k3", "k4", "k5", "k6", "ki_psi", "ki_th")}
+TUNING["integral-aw"] = TUNING["integral"]
 _MAIN_TUNING = ("eps1", "k1", "k2", "k3", "k4", "k5", "k6")
 
 
@@ -42,7 +50,8 @@ class Law:
     """A control law of the generated package.
 
     Attributes:
-        name: Command-line name ("two-timescale", "printed", "baseline", "dynext", "integral").
+        name: Command-line name ("two-timescale", "printed", "baseline", "dynext", "integral",
+            "integral-aw").
         function: The generated function, batched over rows.
         status: The matching ``<function>_status`` (C status bits per row).
         kind: "ref" (flat-output command, 10) or "cmd" (original outputs, 6).
@@ -59,6 +68,9 @@ class Law:
         ubar_min: The module's ``UBAR_MIN`` (the dynamic extension's singular rule).
         folder: The folder of a law emitted with ``python -m derive --out`` (``--law-dir``),
             None for the laws of the generated package.
+        antiwindup: ``s_dot = antiwindup(x, s, ref, p, u_applied)``, the rule that replaces
+            the law's ``s_dot`` where the applied input differs from the law's, and its
+            status function (``antiwindup_status``); None: none.
     """
 
     name: str
@@ -75,6 +87,8 @@ class Law:
     plant_p_names: tuple = tuple(generated.P_NAMES)
     ubar_min: float = UBAR_MIN
     folder: str | None = None
+    antiwindup: Callable[..., np.ndarray] | None = None
+    antiwindup_status: Callable[..., np.ndarray] | None = None
 
     @property
     def label(self) -> str:
@@ -96,6 +110,14 @@ class Law:
         out = guarded(lambda *a: np.concatenate(self.function(*a), axis=-1), self.status,
                       x, s, c, p)
         return out[:, :2], out[:, 2:]
+
+    def antiwindup_rates(self, x: np.ndarray, s: np.ndarray, c: np.ndarray, p: np.ndarray,
+                         u_applied: np.ndarray) -> np.ndarray:
+        """The anti-windup rule's ``s_dot`` for rows given the input ``u_applied`` (R, 2)
+        the rotors deliver (blown-up rows come back NaN, see :func:`guarded`)."""
+        rule, status = self.antiwindup, self.antiwindup_status
+        return guarded(lambda *a: rule(*a[:3], a[4], a[3]), lambda *a: status(*a[:3], a[4], a[3]),
+                       x, s, c, u_applied, p)  # p last, as guarded wants it
 
     def singular(self, s: np.ndarray) -> np.ndarray:
         """Rows whose controller state makes the law singular: the dynamic extension's
@@ -128,17 +150,19 @@ def module_function(name: str) -> str:
 
 def law_of(module: ModuleType, name: str, folder: str | None = None) -> Law:
     """Law ``name`` of an emitted NumPy module (which must define its functions)."""
-    fn, kind, n_state, init = _LAWS[name]
+    fn, kind, n_state, init, *aw = _LAWS[name]
     main = tuple(module.P_NAMES)
     plant_names = tuple(n for n in main if n not in _MAIN_TUNING)
-    p_names = {"dynext": plant_names + TUNING["dynext"],        # (plant, a0..a3, b0..b3)
-               "integral": main + ("ki_psi", "ki_th")}.get(name, main)
+    p_names = plant_names + TUNING["dynext"] if name == "dynext" else (
+        main + ("ki_psi", "ki_th") if name in INTEGRAL_LAWS else main)
     return Law(name, getattr(module, fn), getattr(module, fn + "_status"), kind, n_state,
                getattr(module, init) if init else None,
                getattr(module, init + "_status") if init else None,
                plant=module.plant, plant_status=module.plant_status,
                flat_outputs=module.flat_outputs, p_names=p_names, plant_p_names=main,
-               ubar_min=float(getattr(module, "UBAR_MIN", UBAR_MIN)), folder=folder)
+               ubar_min=float(getattr(module, "UBAR_MIN", UBAR_MIN)), folder=folder,
+               antiwindup=getattr(module, aw[0]) if aw else None,
+               antiwindup_status=getattr(module, aw[0] + "_status") if aw else None)
 
 
 def folder_law(folder: str, name: str = "two-timescale") -> Law:
