@@ -162,8 +162,8 @@ def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Ru
         rate=args.rate or 1000.0, hold=args.hold, delay=args.delay, noise=args.noise,
         seed=args.seed, thrust_limits=args.thrust_limits, t_final=args.t_final,
         remark3=args.remark3, rig=rig, model=args.model, law_dir=args.law_dir)
-    try:  # the model and plant entries against the law's names, before anything runs
-        opts.controller_params, opts.plant_values
+    try:  # the law, the model and plant entries against its names, before anything runs
+        opts.law_obj, opts.controller_params, opts.plant_values
     except ValueError as exc:
         parser.error(str(exc))
     return opts

@@ -17,6 +17,9 @@ yaw-roll quadruple of Eq. 31. The comparison laws place theirs from them:
   the four slow poles and ``s_slow``. Default: ``(s+5)^3`` and ``(s+1)^5``, eps1 = 0.2.
   With ``--ki`` the integral gains are taken as given and k1..k6 stay those of
   the two-timescale law (``--gains`` or ``--poles``).
+- LQR with integral action (``--law lqr-integral``, :mod:`sim.model.lqr`), ``p =
+  (epsilon, Omega2, K)``: not from the poles but from Bryson's rule, ``Q = diag(1/dx^2)``
+  and ``R = diag(1/du^2)`` for the acceptable deviations below.
 """
 from __future__ import annotations
 
@@ -26,6 +29,13 @@ import numpy as np
 
 from heli3dof.models import Gains
 from heli3dof.parameters import DEFAULT_FAST_POLES, DEFAULT_SLOW_POLES, default_eps1, hurwitz_poly
+
+
+#: LQR: acceptable deviations of psi, psi', theta, theta', phi, phi' from their command
+#: (rad, rad/s) and of the integrals z_psi, z_theta (rad s).
+LQR_DEVIATIONS = (1.0, 1.0, 0.5, 1.0, 0.5, 2.0, 1.0, 0.5)
+#: LQR: acceptable deviations of u_s from Omega2 and of u_d from 0 (rad/s^2).
+LQR_INPUT_DEVIATIONS = (0.5, 2.0)
 
 
 def _slowest(poles) -> complex:
@@ -78,6 +88,14 @@ def law_params(name: str, opts, p_ctrl: np.ndarray, over: dict) -> np.ndarray:
     """
     if opts.ki is not None and name != "integral":
         raise ValueError("--ki (integral gains) applies to --law integral only")
+    if name == "lqr-integral":
+        if opts.gains is not None or opts.poles is not None or opts.eps1 is not None \
+                or "eps1" in over:
+            raise ValueError("--law lqr-integral has no eps1, k1..k6 or poles to set: its gain is "
+                             "the LQR design of sim.model.lqr (Bryson's rule)")
+        from sim.model.lqr import law_rows
+
+        return law_rows(p_ctrl)
     if name == "dynext":
         if opts.gains is not None or opts.eps1 is not None or "eps1" in over:
             raise ValueError("the dynamic extension has no eps1 or k1..k6: tune it with --poles "

@@ -1,10 +1,12 @@
-"""The control laws a closed-loop run can use, all taken from the generated package.
+"""The control laws a closed-loop run can use.
 
 A static law is ``u = function(x, command, p)``; a stateful one (the comparison
 controllers) is ``u, s_dot = function(x, s, ref, p)`` with a controller state
 ``s`` of ``n_state`` entries that the run integrates with the plant: ``xi =
 (ubar_s, ubar_s')`` of the dynamic extension, started by ``dynext_init``, and the
-error integrals ``z`` of the integral law, started at 0. Each law comes with its
+error integrals ``z`` of the integral law and the angle-error integrals of the LQR
+law (``lqr-integral``, the rig vendor's lab controller, :mod:`sim.model.lqr_law`,
+the one law not from the generated package), both started at 0. Each law comes with its
 status function (the C status bits per row) and the kind of command it takes:
 the flat-output ``ref`` (10 entries) or the original-output ``cmd`` (6, the
 baseline of Eq. 5).
@@ -26,6 +28,7 @@ _LAWS = {  # name -> (generated function, command kind, controller states, start
     "baseline": ("baseline", "cmd", 0, None),
     "dynext": ("dynext_controller", "ref", 2, "dynext_init"),  # Remark 1, xi = (ubar_s, ubar_s')
     "integral": ("integral_controller", "ref", 2, None),  # z = error integrals, z(0) = 0
+    "lqr-integral": ("lqr_controller", "ref", 2, None),  # sim.model.lqr_law, z(0) = 0
 }
 LAWS = tuple(_LAWS)
 
@@ -35,7 +38,7 @@ class Law:
     """A control law of the generated package.
 
     Attributes:
-        name: Command-line name ("two-timescale", "printed", "baseline", "dynext", "integral").
+        name: Command-line name (one of ``LAWS``).
         function: The generated function, batched over rows.
         status: The matching ``<function>_status`` (C status bits per row).
         kind: "ref" (flat-output command, 10) or "cmd" (original outputs, 6).
@@ -99,11 +102,18 @@ def get_law(name: str) -> Law:
     """Returns the named law.
 
     Raises:
-        ValueError: Unknown name (the message lists the available ones).
+        ValueError: Unknown name (the message lists the available ones), or
+            ``lqr-integral`` without python-control (the message names the extra).
     """
     if name not in LAWS:
         raise ValueError(f"unknown law {name!r}; choose one of {list(LAWS)}")
     fn, kind, n_state, init = _LAWS[name]
+    if name == "lqr-integral":
+        from sim.model import lqr, lqr_law
+
+        lqr.require_control()
+        return Law(name, lqr_law.lqr_controller, lqr_law.lqr_controller_status, kind, n_state,
+                   p_names=lqr_law.P_NAMES)
     return Law(name, getattr(generated, fn), getattr(generated, fn + "_status"), kind, n_state,
                getattr(generated, init) if init else None)
 

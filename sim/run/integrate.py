@@ -37,7 +37,8 @@ def simulate(scenario: Scenario, plant_params: PlantParams = LAB_HELICOPTER_DEFA
             of the plant unless ``plant_params=...`` is among ``options``.
         gains: Controller gains; the baseline uses eps1, k1, k2 on both channels.
         law: One of ``LAWS``: "two-timescale" (Eqs. 55-65), "printed" (Eq. 58 as
-            printed), "baseline" (Eq. 5), "dynext" (Remark 1), "integral".
+            printed), "baseline" (Eq. 5), "dynext" (Remark 1), "integral",
+            "lqr-integral" (LQR with integral action at hover, :mod:`sim.model.lqr`).
         integrator: "adaptive" (solve_ivp DOP853) or "rk4" (fixed step).
         rate: RK4 step (and control sample) rate in Hz.
         hold: RK4 only: sampled control, u held over each sample period.
