@@ -82,15 +82,16 @@ def test_step_from_rest_keeps_control_and_settles(capsys):
     # Oracle: the linearized closed loop of the design (slowest pair -0.37 +- 0.54j rad/s on
     # the lab set) from the step's initial error stays within 9.4e-3 rad (yaw) and 6.5e-5 rad
     # (pitch) over the last quarter; the nonlinear run (64 deg of roll) ends at 1.1e-3 and
-    # 6.6e-6 rad (adaptive integrator). A flipped K loses control at once.
+    # 6.6e-6 rad (adaptive integrator; RK4 at 1 kHz the same to 1e-9 rad). A flipped K loses
+    # control at once (checked on RK4 first: it stops there, the adaptive solve does not).
+    bound = _linear_last_quarter(LAB_P)
+    for opts in (STEP.replace(integrator="rk4"), STEP):
+        r = run(opts)
+        err = r.x[-1, [0, 2]] - r.ref[-1, [0, 5]]
+        assert np.all(np.abs(err) <= bound), (opts.integrator, err, bound)
+        assert np.degrees(np.abs(r.x[:, 4]).max()) < 70.0 and np.all(r.status == 0)
     assert main(["simulate", "--law", "lqr-integral", "--scenario", "step"]) == 0
     assert "step / lqr-integral /" in capsys.readouterr().out
-    r = run(STEP)
-    bound = _linear_last_quarter(LAB_P)
-    err = r.x[-1, [0, 2]] - r.ref[-1, [0, 5]]
-    assert np.all(np.abs(err) <= bound), (err, bound)
-    assert np.degrees(np.abs(r.x[:, 4]).max()) < 70.0
-    assert np.all(r.status == 0)
 
 
 def _final_pitch(opts: RunOptions) -> float:
