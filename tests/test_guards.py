@@ -14,7 +14,7 @@ import pytest
 from tests.conftest import derived
 from heli3dof import generated
 from sim.model.folder_laws import folder_laws
-from sim.model.laws import LAWS, folder_law, get_law
+from sim.model.laws import EMITTED_LAWS, folder_law, get_law
 from sim.run.integrate import run
 from sim.run.metrics import GUARDS, Metrics
 from sim.run.options import RunOptions
@@ -60,7 +60,7 @@ def test_the_folder_carries_the_floor_in_every_language(unclamped):
         text = (unclamped / "c" / header).read_text()
         for name in ("COS_PHI_MIN", "A_MIN", "UBAR_MIN"):
             assert f"#define {prefix}{name} 1e-12" in text.replace("1e-12f", "1e-12"), (header, name)
-    assert folder_laws(str(unclamped)) == LAWS
+    assert folder_laws(str(unclamped)) == EMITTED_LAWS
 
 
 def test_no_guard_fires_same_outputs_where_one_fires_they_differ(unclamped):
@@ -147,7 +147,7 @@ def test_a_step_from_89_7_deg_roll_with_and_without_the_clamps(unclamped):
     assert free.summary["guard_ubar"] == 0 and free.lost_at is None
 
 
-@pytest.mark.parametrize("law", LAWS)
+@pytest.mark.parametrize("law", EMITTED_LAWS)
 def test_every_law_of_the_folder_runs_like_the_generated_one_off_the_guards(unclamped, law):
     ours, free = _step(law, 10.0, t_final=1.0), _step(law, 10.0, unclamped, t_final=1.0)
     np.testing.assert_array_equal(ours.x, free.x)

@@ -1,7 +1,7 @@
 """The laws of a folder emitted by ``python -m derive [--plant P] [--guard-floor V] --out DIR``
 (``--law-dir DIR``): every law its NumPy module emits, each with the folder's plant.
 
-A folder of the paper's plant emits all of :data:`sim.model.laws.LAWS` (``printed``
+A folder of the paper's plant emits all of :data:`sim.model.laws.EMITTED_LAWS` (``printed``
 only exists for it); another plant's folder emits those its derivation could build
 (the two-timescale law and the baseline always). A folder emitted with
 ``--guard-floor 1e-12`` gives the laws practically without their singular-state

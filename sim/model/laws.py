@@ -6,7 +6,9 @@ A static law is ``u = function(x, command, p)``; a stateful one (the comparison
 controllers) is ``u, s_dot = function(x, s, ref, p)`` with a controller state
 ``s`` of ``n_state`` entries that the run integrates with the plant: ``xi =
 (ubar_s, ubar_s')`` of the dynamic extension, started by ``dynext_init``, and the
-error integrals ``z`` of the integral law, started at 0. ``integral-aw`` is the
+error integrals ``z`` of the integral law and the angle-error integrals of the LQR
+law (``lqr-integral``, the rig vendor's lab controller, :mod:`sim.model.lqr_law`,
+the one law not from an emitted module), all started at 0. ``integral-aw`` is the
 integral law with its anti-windup rule (``integral_antiwindup``, conditional
 integration): under thrust limits the run passes it the applied input at every
 evaluation and integrates the rule's ``z_dot``. Each law comes with its
@@ -33,10 +35,13 @@ _LAWS = {  # name -> (generated function, command kind, controller states, start
     "dynext": ("dynext_controller", "ref", 2, "dynext_init"),  # Remark 1, xi = (ubar_s, ubar_s')
     "integral": ("integral_controller", "ref", 2, None),  # z = error integrals, z(0) = 0
     "integral-aw": ("integral_controller", "ref", 2, None, "integral_antiwindup"),
+    "lqr-integral": ("lqr_controller", "ref", 2, None),  # sim.model.lqr_law, z(0) = 0
 }
 #: The laws whose parameters are the integral law's (eps1, k1..k6, ki_psi, ki_th).
 INTEGRAL_LAWS = ("integral", "integral-aw")
 LAWS = tuple(_LAWS)
+#: The laws an emitted module holds (all but the LQR law, which sim.model.lqr designs).
+EMITTED_LAWS = tuple(n for n in LAWS if n != "lqr-integral")
 #: The tuning entries of each law's ``p`` after the plant's parameters (the module's
 #: ``P_NAMES`` holds the main law's: the plant's, then ``eps1, k1..k6``).
 TUNING = {"dynext": ("a0", "a1", "a2", "a3", "b0", "b1", "b2", "b3"),
@@ -50,8 +55,7 @@ class Law:
     """A control law of the generated package.
 
     Attributes:
-        name: Command-line name ("two-timescale", "printed", "baseline", "dynext", "integral",
-            "integral-aw").
+        name: Command-line name (one of ``LAWS``).
         function: The generated function, batched over rows.
         status: The matching ``<function>_status`` (C status bits per row).
         kind: "ref" (flat-output command, 10) or "cmd" (original outputs, 6).
@@ -136,10 +140,17 @@ def get_law(name: str) -> Law:
     """Returns the named law of the generated package.
 
     Raises:
-        ValueError: Unknown name (the message lists the available ones).
+        ValueError: Unknown name (the message lists the available ones), or
+            ``lqr-integral`` without python-control (the message names the extra).
     """
     if name not in LAWS:
         raise ValueError(f"unknown law {name!r}; choose one of {list(LAWS)}")
+    if name == "lqr-integral":
+        from sim.model import lqr, lqr_law
+
+        lqr.require_control()
+        return Law(name, lqr_law.lqr_controller, lqr_law.lqr_controller_status, "ref", 2,
+                   p_names=lqr_law.P_NAMES)
     return law_of(generated, name)
 
 

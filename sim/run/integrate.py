@@ -38,7 +38,9 @@ def simulate(scenario: Scenario, plant_params: PlantParams = LAB_HELICOPTER_DEFA
         gains: Controller gains; the baseline uses eps1, k1, k2 on both channels.
         law: One of ``LAWS``: "two-timescale" (Eqs. 55-65), "printed" (Eq. 58 as
             printed), "baseline" (Eq. 5), "dynext" (Remark 1), "integral",
-            "integral-aw" (the integral law with its anti-windup rule under thrust limits).
+            "integral-aw" (the integral law with its anti-windup rule under thrust limits) or
+
+            "lqr-integral" (LQR with integral action at hover, :mod:`sim.model.lqr`).
         integrator: "adaptive" (solve_ivp DOP853) or "rk4" (fixed step).
         rate: RK4 step (and control sample) rate in Hz.
         hold: RK4 only: sampled control, u held over each sample period.
