@@ -46,12 +46,8 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         print("feasibility: with --law-dir the command is not checked before the run (the "
               "check uses the flat-output model of Eqs. 11-16); the thrusts as applied are")
     elif limits is not None:
-        need = check(opts)
-        infeasible = need.violation(*limits)
-        if infeasible:
-            print(f"warning: infeasible command: {infeasible}", file=sys.stderr)
-        else:
-            print(f"feasible: {need.needs()}, inside the limits {list(limits)} N")
+        line, infeasible = command_check(opts, limits)
+        print(line, file=sys.stderr if infeasible else sys.stdout)
         if allow_infeasible:
             infeasible = None
     progress = _progress(opts, stream)
@@ -69,11 +65,9 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         print(f"wrote {written('--plot', plot, lambda: plot_run(r, plot))}")
     if out:
         print(f"wrote {written('--out', out, lambda: write_run(r, out))}")
-    applied = (None if opts.thrust_limits or limits is None or r.lost_at is not None
-               else applied_violation(r, limits))  # a lost run's thrusts say nothing more
+    applied = run_warning(r, opts, limits)
     if applied:
-        print(f"warning: infeasible run: {applied} ({opts.rig_obj.name}); clip them with "
-              f"--thrust-limits FMIN,FMAX or pass --allow-infeasible", file=sys.stderr)
+        print(applied, file=sys.stderr)
         if not allow_infeasible:
             infeasible = applied
     status = exit_status(r, track_tol, bool(infeasible))
@@ -84,6 +78,26 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         if line:
             print(line, file=sys.stderr)
     return status
+
+
+def command_check(opts: RunOptions, limits) -> tuple[str, str | None]:
+    """The line the check of the command before the run prints (stdout when feasible, a
+    warning on stderr when not) and the violation (None: feasible)."""
+    need = check(opts)
+    bad = need.violation(*limits)
+    if bad:
+        return f"warning: infeasible command: {bad}", bad
+    return f"feasible: {need.needs()}, inside the limits {list(limits)} N", None
+
+
+def run_warning(r, opts: RunOptions, limits) -> str | None:
+    """The warning line on the thrusts as applied when nothing clipped them and they left
+    ``limits``, or None (also for a lost run: its thrusts say nothing more)."""
+    if opts.thrust_limits or limits is None or r.lost_at is not None:
+        return None
+    applied = applied_violation(r, limits)
+    return applied and (f"warning: infeasible run: {applied} ({opts.rig_obj.name}); clip them "
+                        f"with --thrust-limits FMIN,FMAX or pass --allow-infeasible")
 
 
 def applied_violation(r, limits) -> str | None:
