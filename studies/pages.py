@@ -130,9 +130,9 @@ def write_study(out: Path | str, name: str, collect, render, figures=None, force
     return out
 
 
-def study_parser(prog: str, doc: str, page: str):
+def study_parser(prog: str, doc: str, page: str, unclamped: bool = True):
     """The shared command line of a results-file study: ``--out``, ``--size``, ``--render``,
-    ``--unclamped``."""
+    and (``unclamped``) ``--unclamped``."""
     from heli3dof.cli import Parser
 
     ap = Parser(prog=prog, description=doc)
@@ -141,6 +141,8 @@ def study_parser(prog: str, doc: str, page: str):
                     help="smoke: every sweep for about a second of simulated time (the tests')")
     ap.add_argument("--render", action="store_true",
                     help="render the page again from its results file, without running")
+    if not unclamped:
+        return ap
     ap.add_argument("--unclamped", default=None, metavar="DIR",
                     help="laws emitted with python -m derive --guard-floor V --out DIR "
                          "(the rows without the clamps)")
