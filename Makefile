@@ -6,7 +6,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: help venv derive check test docs bench figures robustness comparison rig-docs clean-venv
+.PHONY: help venv derive check test docs bench figures robustness comparison rig-docs sim-docs clean-venv
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -57,8 +57,13 @@ rig-docs: $(STAMP)
 	else echo "rig-docs: derive has no plant quanser_full here; its column is skipped"; fi
 	$(PY) -m studies.rig_docs --rig-law build/quanser_rig --full-law build/quanser_full --out docs/quanser_rig.md
 
-## make docs: regenerate every measured page: figures, robustness, comparison, rig-docs, bench
-docs: figures robustness comparison rig-docs bench
+## make sim-docs: the closed-loop figures quoted by the hand-written docs/simulation.md (its marked
+## blocks, from docs/simulation.results.json)
+sim-docs: $(STAMP)
+	$(PY) -m studies.sim_docs --out docs/simulation.md
+
+## make docs: regenerate every measured page: figures, robustness, comparison, rig-docs, sim-docs, bench
+docs: figures robustness comparison rig-docs sim-docs bench
 
 ## make firmware-pil: the float controller and plant on an emulated Cortex-M4F against the host
 ## (firmware/firmware.mk; needs gcc-arm-none-eabi and qemu-system-arm)
