@@ -50,6 +50,10 @@ class Page:
         """Writes files beside the page (named in ``extra``)."""
         self._dirs[0].write_files(files)
 
+    def keep_extra(self) -> None:
+        """Keeps the files named in ``extra`` as this run's (a run that only reads them)."""
+        self._dirs[0].record(self.extra)
+
     def finish(self, text: str) -> list[str]:
         """Write the page, record the figures it references (written by the study into
         :attr:`figures`), write both manifests; returns the stale files deleted."""
@@ -118,6 +122,7 @@ def write_study(out: Path | str, name: str, collect, render, figures=None, force
     page.prepare()
     if render_only:
         data = load(results_path(out))
+        page.keep_extra()
     else:
         start = time.perf_counter()
         data = collect()
