@@ -6,7 +6,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: help venv derive check test docs bench figures robustness comparison rig-docs sim-docs clean-venv
+.PHONY: help venv derive check test docs bench figures robustness comparison rig-docs sim-docs unclamped clean-venv
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -38,14 +38,24 @@ bench: $(STAMP)
 figures: $(STAMP)
 	$(PY) -m studies.figures --out docs/figures
 
-## make robustness: mismatch, sampling, noise, region-of-attraction sweeps into docs/robustness.md
-robustness: $(STAMP)
-	$(PY) -m studies.robustness --out docs/robustness.md
+## make unclamped: every law emitted without its clamps (singular-state floors 1e-12) into
+## build/unclamped, for the studies' rows "no clamp" (re-emitted when derive/ changes)
+UNCLAMPED := build/unclamped
+$(UNCLAMPED)/__init__.py: $(STAMP) $(wildcard derive/*.py derive/emit/*.py templates/*.j2)
+	$(PY) -m derive --guard-floor 1e-12 --out $(UNCLAMPED)
+unclamped: $(UNCLAMPED)/__init__.py
 
-## make comparison: two-timescale law vs printed law, integral action, dynamic extension (docs/comparison.md)
-comparison: $(STAMP)
+## make robustness: mismatch, sampling, noise (Monte Carlo), region of attraction with and without
+## the clamps, thrust limits: docs/robustness.md from docs/robustness.results.json
+robustness: unclamped
+	$(PY) -m studies.robustness --out docs/robustness.md --unclamped $(UNCLAMPED)
+
+## make comparison: the two-timescale law against integral action (with and without anti-windup), the
+## dynamic extension and LQR on an equal footing: docs/comparison.md from docs/comparison.results.json
+comparison: unclamped
 	$(PY) -m studies.bench.comparison --json build/comparison_cost.json
-	$(PY) -m studies.comparison --out docs/comparison.md --cost build/comparison_cost.json
+	$(PY) -m studies.comparison --out docs/comparison.md --cost build/comparison_cost.json \
+	  --unclamped $(UNCLAMPED)
 
 ## make rig-docs: emit the lab-rig laws into build/quanser_rig and build/quanser_full (when derive
 ## has that plant), measure them and the paper's law on the quanser_full rig model (docs/quanser_rig.md)

@@ -16,7 +16,7 @@ import numpy as np
 from sim.run.metrics import tracked
 from sim.run.options import RunOptions
 from sim.sweeps.runner import design
-from studies.jobs import Design, Job, run_jobs
+from studies.jobs import HELD_SUBSTEP, Design, Job, run_jobs
 
 #: Figures of merit kept per run (those of the summary that a run has).
 METRICS = ("final_err_psib", "final_err_thb", "rms_err_psib", "rms_err_thb", "max_err_psib",
@@ -73,33 +73,65 @@ def measure(sweeps, bar=None, workers: int | None = None) -> dict[str, dict]:
             if s not in g["sweeps"]:
                 g["sweeps"].append(s)
             g["designs"][d.label] = d
-    jobs, spans = [], {}
-    for i, (key, g) in enumerate(groups.items()):
-        tables = [s.table() for s in g["sweeps"]]
-        names = sorted({n for t in tables for n in t})
-        stacked, start = {n: [] for n in names}, 0
-        for s, t in zip(g["sweeps"], tables):
-            r = len(next(iter(t.values())))
-            for n in names:
-                stacked[n].append(t[n] if n in t else np.full(r, _default(n, s.opts)))
-            spans[(i, s.name)] = (start, start + r)
-            start += r
-        table = {n: np.concatenate(v) for n, v in stacked.items()}
-        jobs.append(Job(str(i), g["sweeps"][0].opts, tuple(g["designs"].values()), table))
-    jobs.sort(key=lambda j: -j.opts.scenario_obj.t_final * j.opts.rate)  # longest first
-    done = run_jobs(jobs, bar, workers)
+    jobs, spans, sizes = [], {}, {}
+    for i, g in enumerate(groups.values()):
+        table, spans[i] = _stack(g["sweeps"])
+        sizes[i] = len(next(iter(table.values())))
+        jobs += _split(i, g["sweeps"][0].opts, tuple(g["designs"].values()), table)
+    jobs.sort(key=lambda j: -j[1])  # longest first
+    parts = run_jobs([job for job, _, _ in jobs], bar, workers)
+    done: dict = {}  # group -> design -> metric -> column over the group's table
+    for job, _, (i, rows) in jobs:
+        for label, res in parts[job.key].items():
+            whole = done.setdefault(i, {}).setdefault(label, {})
+            for m, v in res.items():
+                if m not in whole:
+                    whole[m] = np.zeros(sizes[i], bool) if v.dtype == bool else np.full(sizes[i], np.nan)
+                whole[m][rows] = v
     out: dict = {s.name: {"grid": {k: v.tolist() for k, v in s.table().items()}, "designs": {}}
                  for s in sweeps}
     for i, (key, g) in enumerate(groups.items()):
         for s in g["sweeps"]:
-            a, b = spans[(i, s.name)]
+            a, b = spans[i][s.name]
             for d in s.designs:
-                if d.label not in g["designs"] or group_key(s, d) != key:
+                if group_key(s, d) != key:
                     continue
-                res = done[str(i)][d.label]
-                res = dict(res, tracked=tracked(res))
+                res = dict(done[i][d.label])
+                res["tracked"] = tracked(res)
                 out[s.name]["designs"][d.label] = {
                     m: _clean(np.asarray(res[m][a:b], dtype=float)) for m in METRICS if m in res}
+    for s in sweeps:  # the designs in the sweep's order
+        have = out[s.name]["designs"]
+        out[s.name]["designs"] = {d.label: have[d.label] for d in s.designs}
+    return out
+
+
+def _stack(sweeps) -> tuple[dict, dict]:
+    """The sweeps' tables stacked (a name a sweep does not vary takes its options' value)
+    and each sweep's span of rows."""
+    tables = [s.table() for s in sweeps]
+    names = sorted({n for t in tables for n in t})
+    stacked, spans, start = {n: [] for n in names}, {}, 0
+    for s, t in zip(sweeps, tables):
+        r = len(next(iter(t.values())))
+        for n in names:
+            stacked[n].append(t[n] if n in t else np.full(r, _default(n, s.opts)))
+        spans[s.name] = (start, start + r)
+        start += r
+    return {n: np.concatenate(v) for n, v in stacked.items()}, spans
+
+
+def _split(group: int, opts: RunOptions, designs: tuple, table: dict) -> list:
+    """One group's jobs, one per rate (each rate is a batch of its own anyway, and jobs
+    run in parallel): (job, its cost in plant steps, (group, the table's rows it runs))."""
+    r = len(next(iter(table.values())))
+    rates = table.get("rate", np.full(r, opts.rate))
+    out = []
+    for rate in np.unique(rates):
+        rows = np.flatnonzero(rates == rate)
+        job = Job(f"{group}/{rate:g}", opts, designs, {n: v[rows] for n, v in table.items()})
+        held = max(1, round(1.0 / (rate * HELD_SUBSTEP))) if opts.hold else 1
+        out.append((job, opts.scenario_obj.t_final * rate * held, (group, rows)))
     return out
 
 

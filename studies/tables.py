@@ -10,6 +10,11 @@ import math
 from sim.run.metrics import LOST_REASONS
 
 
+def window(t: float) -> str:
+    """The window of a run of t seconds, its last quarter, in words."""
+    return f"{0.75 * t:g}-{t:g} s"
+
+
 def num(v, fmt: str = ".1e") -> str:
     """A number, or "n/a" for a missing one."""
     return "n/a" if v is None or (isinstance(v, float) and math.isnan(v)) else format(v, fmt)
@@ -62,8 +67,3 @@ def limit(sweep: dict, name: str, label: str, walk: str, ok: str = "tracked") ->
             break
         last = vals[i]
     return last
-
-
-def lost_values(sweep: dict, name: str, label: str) -> list[float]:
-    r = sweep["designs"][label]
-    return [v for i, v in enumerate(sweep["grid"][name]) if r["lost_control"][i]]

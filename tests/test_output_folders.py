@@ -84,7 +84,7 @@ def test_a_study_page_beside_hand_written_pages(tmp_path):
     assert read_manifest(tmp_path / "figures", ".heli3dof-manifest-study") == ("study", ["study_b.png"])
 
 
-@pytest.mark.parametrize("module", ["studies.robustness", "studies.comparison.__main__"])
+@pytest.mark.parametrize("module", ["studies.robustness.__main__", "studies.comparison.__main__"])
 def test_a_study_refuses_a_foreign_folder_in_one_line_before_any_work(module, tmp_path, capsys):
     import importlib
 

@@ -129,23 +129,6 @@ def test_ubar_s_singularity_is_loss_of_control(capsys):
     assert np.isnan(ok.summary["t_singular"]) and not np.any(ok.status & gen.E_UBAR_S)
 
 
-def test_comparison_generator_pieces():
-    # One short sweep row per law through the generator's functions: a cell shows the two
-    # errors, or why the run lost control (the dynamic extension's singularity by name).
-    from studies.comparison import doc as comparison_doc, measure as comparison
-
-    opts = RunOptions(scenario="step", integrator="rk4", rate=100.0, t_final=0.5)
-    res = {law: run_sweep(opts.replace(law=law), design(["phi0_deg=0,89.5"], [], None, 0))
-           for law in comparison.LAWS}
-    rows = comparison_doc.sweep_table({"roll": res}, "roll")
-    assert rows[0].startswith("| phi0_deg | two-timescale (paper)") and len(rows) == 4
-    assert rows[3].endswith("| singular (ubar_s) at 0 s |")  # dynext at 89.5 deg
-    assert "singular" not in rows[2] and "lost" not in rows[2]  # every law at 0 deg
-    assert comparison.sweep_command(opts, ["delay=1"]) == (
-        "python -m sim sweep --scenario step --integrator rk4 --rate 100 --t-final 0.5 "
-        "--grid delay=1")
-
-
 def test_dynext_omega2_offset_has_the_plain_laws_sign():
     # Plant Omega2 = controller's + dOmega2: the dynamic extension's pitch chain takes
     # thb'' from its model, thb''_model = thb'' + dOmega2, so the error obeys

@@ -1,21 +1,23 @@
-"""``python -m studies.comparison [--out FILE] [--cost FILE]`` (``make comparison``)."""
+"""``python -m studies.comparison`` (``make comparison``): docs/comparison.md and its results file.
+
+``--size smoke`` runs every sweep for a second of simulated time (the test's);
+``--render`` writes the page again from its results file without running anything.
+"""
 from __future__ import annotations
 
-
-from heli3dof.cli import Parser
-from studies.comparison.measure import sweeps
-from studies.comparison.report import write
-from studies.pages import page_main
+from studies.comparison.measure import collect
+from studies.comparison.report import render
+from studies.pages import page_main, study_parser, write_study
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Writes docs/comparison.md and its figures; returns the exit status."""
-    ap = Parser(prog="python -m studies.comparison", description=__doc__)
-    ap.add_argument("--out", default="docs/comparison.md", help="report (figures go next to it)")
-    ap.add_argument("--cost", default="build/comparison_cost.json", metavar="FILE",
+    """Writes docs/comparison.md and its results file; returns the exit status."""
+    ap = study_parser("python -m studies.comparison", __doc__, "docs/comparison.md")
+    ap.add_argument("--cost", default=None, metavar="FILE",
                     help="instruction counts from python -m studies.bench.comparison --json FILE")
-    return page_main(ap, argv, "comparison", 4 + len(sweeps()),
-                     lambda args, job: write(args.out, args.cost, job=job, force=args.force))
+    return page_main(ap, argv, "comparison", 2, lambda a, job: write_study(
+        a.out, "comparison", lambda: collect(a.cost, a.size, a.unclamped, job), render,
+        force=a.force, render_only=a.render))
 
 
 if __name__ == "__main__":

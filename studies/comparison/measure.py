@@ -1,77 +1,93 @@
-"""``make comparison``: the measurements of docs/comparison.md.
+"""``make comparison``: the sweeps and costs behind docs/comparison.md.
 
-The paper's law (``two-timescale``), the printed law (reference row), the
-integral-action law and the dynamic extension, on the same runs: the paper's
-step and sine from rest, then the sweeps of :mod:`sim.sweeps.runner` (mismatch,
-sampling, delay, noise, thrust limits, initial roll). Every law uses its default
-gains (:mod:`sim.model.law_gains`: the same pole options). Lab set, RK4.
+Lab set, RK4 at 100 Hz (held inputs: plant steps of at most 5 ms), every design of
+:mod:`studies.comparison.designs`. Every error is a flat-output error (rad) over a
+stated window, the last quarter of each run (the contract's ``max_err_*``), never
+one sample; noise is a Monte Carlo over ``SEEDS`` seeds.
 """
 from __future__ import annotations
 
 import json
 import subprocess
-import time
 from pathlib import Path
 
 import numpy as np
 
-from sim.run.integrate import run
-from sim.model.laws import get_law
-from sim.run.engine import run_batch
-from sim.run.options import RunOptions, build
-from sim.sweeps.runner import design, run_sweep
+from sim.model.laws import LAWS, get_law
 from sim.model.thrust import apply_matrix, thrust_matrix
+from sim.run.options import RunOptions
+from studies.comparison import designs as D
+from studies.plan import Sweep, group_key, measure, sweep_command
 
-LAWS = ("two-timescale", "printed", "integral", "dynext")
-RATE = 200.0  # Hz, RK4 step (continuous control) and default sample rate
-T_SWEEP = 20.0  # s of the sine per sweep run
-SCENARIOS = {"step": 20.0, "sine": 40.0}  # the paper's scenarios and their durations (s)
+RATE = 100.0  # Hz, RK4 step of the continuous-control runs (200 Hz agrees to 1e-11 rad)
+NOISE_RATE = 200.0  # Hz, sample rate of the noise runs
+SEEDS = 20  # noise seeds per Monte Carlo point
+NOISE_SEED = 1000  # the noise runs of a design use seeds NOISE_SEED + i (a job of their own)
+THRUST_FACTORS = (0.95, 1.0, 1.05, 1.2, 1.5, 2.0, 4.0, 8.0)  # x hover
 REPO = Path(__file__).resolve().parents[2]
+#: Durations (s) of the full study and of its reduced size (the test's)
+SIZES = {"full": {"step": 20.0, "sine": 40.0, "sweep": 20.0, "roll": 5.0},
+         "smoke": {"step": 1.0, "sine": 1.0, "sweep": 1.0, "roll": 1.0}}
+#: Hz: RK4 of the initial-roll runs; near |phi| = 90 deg a coarser step decides the loss
+#: (the unclamped integral law from 88 deg: lost at 100 and 200 Hz, kept at 1 kHz)
+ROLL_RATE = 1000.0
 
 
-def _hover() -> float:
+def hover() -> float:
+    """Per-rotor hover thrust of the lab set (N)."""
     om2 = RunOptions().controller_params.Omega2
     return float(apply_matrix(thrust_matrix("lab"), np.array([[om2, 0.0]]))[0, 0])
 
 
-def sweeps() -> dict[str, tuple[dict, tuple[str, ...]]]:
-    """Sweep name -> (options, grid) on the sine (initial roll: the step, from rest)."""
-    sine = RunOptions(scenario="sine", integrator="rk4", rate=RATE, t_final=T_SWEEP)
-    held = sine.replace(hold=True)
-    hover = _hover()
-    return {
-        "mismatch": (sine, ("Omega2_scale=0.8,1,1.2", "epsilon_scale=0.5,1,2")),
-        "sampling": (held, ("rate=10,20,50,100",)),
-        "delay": (held.replace(rate=50.0), ("delay=1,2,4",)),
-        "noise": (held, ("noise_angle=0.001,0.003", "noise_rate=0.01")),
-        "thrust": (sine, ("thrust_max=" + ",".join(f"{f * hover:.6g}" for f in (1.2, 1.5, 2, 4)),)),
-        "roll": (sine.replace(scenario="step"), ("phi0_deg=60,80,85,88,89,89.5,89.9",)),
-    }
+def available(design: D.Design) -> bool:
+    """A design whose law this checkout has (the LQR and anti-windup laws may be missing)."""
+    return design.law in LAWS
 
 
-def sweep_command(opts: RunOptions, grid) -> str:
-    """The ``python -m sim sweep`` command line of one sweep (``--law`` added per law)."""
-    parts = [f"python -m sim sweep --scenario {opts.scenario} --integrator rk4",
-             f"--rate {opts.rate:g} --t-final {opts.t_final:g}"] + (["--hold"] if opts.hold else [])
-    return " ".join(parts + [f"--grid {g}" for g in grid])
+def _unclamped(designs, folder: str | None):
+    return tuple(D.Design(d.label + ", no clamp", d.law, dict(d.changes, law_dir=folder), d.p_law)
+                 for d in designs)
 
 
-def tracking(law: str, scenario: str) -> tuple[dict, object]:
-    """Summary and result of one law on one of the paper's scenarios (from rest)."""
-    r = run(RunOptions(scenario=scenario, law=law, integrator="rk4", rate=RATE,
-                       t_final=SCENARIOS[scenario], dt_out=0.05))
-    return r.summary, r
+def sweeps(size: str = "full", unclamped: str | None = None) -> list[Sweep]:
+    """Every sweep of the page (``unclamped``: a folder emitted with ``--guard-floor``)."""
+    t = SIZES[size]
+    sine = RunOptions(scenario="sine", integrator="rk4", rate=RATE, t_final=t["sine"])
+    step = RunOptions(scenario="step", integrator="rk4", rate=RATE, t_final=t["step"])
+    short = sine.replace(t_final=t["sweep"])
+    held = short.replace(hold=True)
+    tt, (in_ab, tt_ab) = D.two_timescale(), D.ablations()
+    own, slow = (D.integral("own"), D.dynext("own")), (D.integral("slowest"), D.dynext("slowest"))
+    aw = D.Design("integral (own), anti-windup", "integral-aw", own[0].changes)
+    main = (tt, *own, *slow, D.LQR)
+    everything = (tt, D.PRINTED, *own, *slow, in_ab, tt_ab, aw, D.LQR)
+    h = hover()
+    rates = "rate=1,2,5,10,20" if size == "full" else "rate=5,20"  # 50 Hz: the delay sweep
+    roll = (tt, D.PRINTED, own[0], slow[1], D.LQR)
+    out = [
+        Sweep("tracking_step", step, ("phi0_deg=0",), everything),
+        Sweep("tracking_sine", sine, ("phi0_deg=0",), everything),
+        Sweep("mismatch", sine, ("Omega2_scale=0.5,0.8,0.9,1.1,1.2,1.5",), main),
+        Sweep("epsilon", sine, ("epsilon_scale=0.5,2",), main),
+        Sweep("sampling", held, (rates,), main),
+        Sweep("delay", held.replace(rate=50.0), ("delay=0,1,2,3,4,6,8,12,16",),
+              main + (in_ab, tt_ab)),
+        Sweep("noise", held.replace(seed=NOISE_SEED, rate=NOISE_RATE),
+              ("noise_angle=0.001,0.01", "noise_rate=0.01,0.1"), main, SEEDS),
+        Sweep("thrust", short,
+              ("thrust_max=" + ",".join(f"{f * h:.6g}" for f in THRUST_FACTORS),),
+              (tt, own[0], in_ab, aw, *slow[1:], own[1], D.LQR)),
+        Sweep("roll", step.replace(rate=ROLL_RATE, t_final=t["roll"]),
+              ("phi0_deg=60,80,85,88,88.5,89,89.5,89.9",),
+              roll + (_unclamped((tt, own[0], slow[1]), unclamped) if unclamped else ())),
+    ]
+    return [Sweep(s.name, s.opts, s.grid, tuple(d for d in s.designs if available(d)),
+                  s.seeds) for s in out]
 
 
-def sweep(law: str, name: str) -> dict[str, np.ndarray]:
-    opts, grid = sweeps()[name]
-    return run_sweep(opts.replace(law=law), design(list(grid), [], None, 0))
-
-
-def code_size(laws=LAWS) -> dict[str, int]:
+def code_size(laws=("two-timescale", "printed", "integral", "dynext")) -> dict[str, int]:
     """Flash bytes (.text + .data, arm-none-eabi-size) of each law's float object at -O2,
-    built by the firmware's rule (``make build/firmware/arm/<name>.o``); the dynamic
-    extension with its start function."""
+    built by the firmware's rule; the dynamic extension with its start function."""
     names = {law: [f"heli3dof_f32_{get_law(law).function.__name__}"] for law in laws}
     names["dynext"].append("heli3dof_f32_dynext_init")
     objs = {n: f"build/firmware/arm/{n}.o" for ns in names.values() for n in ns}
@@ -85,47 +101,36 @@ def code_size(laws=LAWS) -> dict[str, int]:
     return out
 
 
-def fast_dynext() -> dict:
-    """Summary of the dynamic extension with all four pitch poles fast, ``(s+5)^4``, on the
-    paper's step (the gains are set on the batch: no option places them)."""
-    opts = RunOptions(scenario="step", law="dynext", integrator="rk4", rate=RATE,
-                      t_final=SCENARIOS["step"])
-    law, commands, batch, metrics = build(opts, {}, 1)
-    batch.p_law[:, 6:] = np.poly([-5.0] * 4)[:0:-1]
-    run_batch(law, commands, batch, metrics, SCENARIOS["step"], RATE, False)
-    return {k: v[0] for k, v in metrics.summary().items()}
-
-
-def collect(cost: str | Path, job=None) -> dict:
-    """Every measurement of the document (a few minutes on two cores).
+def collect(cost: str | Path | None, size: str = "full", unclamped: str | None = None,
+            job=None) -> dict:
+    """Every measurement of the page, as a results file holds them.
 
     Args:
-        cost: JSON of the instruction counts, written by ``python -m studies.bench.comparison --json``.
-        job: A :class:`sim.cli.progress.Sections` told of each section (stderr), or None.
+        cost: JSON of ``python -m studies.bench.comparison --json``, or None (no cost table).
+        size: "full" (the page) or "smoke" (seconds: the test's).
+        unclamped: Folder of the laws emitted with ``python -m derive --guard-floor``.
+        job: A :class:`sim.cli.progress.Sections` told of each section.
     """
     from sim.cli.progress import Sections
 
     job = Sections("comparison", enabled=False) if job is None else job
-    counts = json.loads(Path(cost).read_text())
-    data: dict = {"wall": {}, "instructions": counts["x86"], "m4": counts["m4"]}
-    start = time.perf_counter()
-    with job.section("code size"):
-        data["flash"] = code_size()
-    runs = [(law, sc) for law in LAWS for sc in SCENARIOS]
-    with job.section("tracking", total=len(runs)) as bar:
-        data["tracking"] = {}
-        for law, sc in runs:
-            data["tracking"][(law, sc)] = tracking(law, sc)
-            bar.advance(1)
-    with job.section("fast dynext"):
-        data["fast_dynext"] = fast_dynext()
-    data["wall"]["tracking"] = time.perf_counter() - start
-    for name in sweeps():
-        t0 = time.perf_counter()
-        with job.section(f"{name} sweeps", total=len(LAWS)) as bar:
-            data[name] = {}
-            for law in LAWS:
-                data[name][law] = sweep(law, name)
-                bar.advance(1)
-        data["wall"][name] = time.perf_counter() - t0
+    tt = RunOptions()
+    data: dict = {"size": size, "hover": hover(), "seeds": SEEDS, "rate": RATE,
+                  "noise_rate": NOISE_RATE, "roll_rate": ROLL_RATE,
+                  "noise_seed": NOISE_SEED, "durations": SIZES[size],
+                  "Omega2": tt.controller_params.Omega2, "eps1": tt.gains_obj.eps1,
+                  "k1": tt.gains_obj.k1}
+    if cost is not None:
+        counts = json.loads(Path(cost).read_text())
+        with job.section("code size"):
+            data["cost"] = {"x86": counts["x86"], "m4": counts["m4"], "flash": code_size()}
+    plan = sweeps(size, unclamped)
+    data["designs"] = {d.label: {"law": d.law, "changes": {k: v for k, v in d.changes.items()
+                                                           if k != "law_dir"},
+                                 "p_law": [v for _, v in d.p_law]}
+                       for s in plan for d in s.designs}
+    n_jobs = len({group_key(s, d) for s in plan for d in s.designs})
+    with job.section("closed-loop runs", total=n_jobs) as bar:
+        data["sweeps"] = measure(plan, bar)
+    data["commands"] = {s.name: sweep_command(s) for s in plan}
     return data

@@ -1,0 +1,222 @@
+"""The words of docs/comparison.md; every figure in them is taken from the results."""
+from __future__ import annotations
+
+import math
+
+from studies.results import interval, separated
+from studies.tables import limit, lost_text, num, table, window
+
+COST_LAWS = {"two-timescale": ("two-timescale (paper)", "controller", 0),
+             "printed": ("printed Eq. 58 (reference)", "printed_controller", 0),
+             "integral": ("integral action", "integral_controller", 2),
+             "dynext": ("dynamic extension", "dynext_controller", 2)}
+TT, IO, IS, DO, DS = ("two-timescale", "integral (own)", "integral (slowest)", "dynext (own)",
+                      "dynext (slowest)")
+IAB, TAB, AW, LQR = ("integral, two-timescale k1 k2", "two-timescale, integral k1 k2",
+                     "integral (own), anti-windup", "LQR + integral")
+SWEEPS = (("mismatch", "Omega2_scale", "Model mismatch: plant Omega2 / the controller's (sine, {sine}; max |e_psib| / max |e_thb| over {w_sine}, rad)"),
+          ("epsilon", "epsilon_scale", "Model mismatch: plant epsilon / the controller's (sine, {sine}; window {w_sine})"),
+          ("sampling", "rate", "Sampled control: zero-order hold, no delay (sine, {sweep}; window {w_sweep}; 50 Hz: the delay table's row 0)"),
+          ("delay", "delay", "Control delay at 50 Hz, zero-order hold (samples; sine, {sweep}; window {w_sweep})"),
+          ("thrust", "thrust_max", "Rotor thrust limits: rotors in [0, thrust_max] N (sine, {sweep}; window {w_sweep})"),
+          ("roll", "phi0_deg", "Initial roll near 90 deg (step from rest, {roll}, RK4 at {roll_rate}; window {w_roll})"))
+
+
+def durations(d: dict) -> dict[str, str]:
+    """Template values: each duration and its window."""
+    out = {k: f"{v:g} s" for k, v in d["durations"].items()}
+    out["roll_rate"] = f"{d['roll_rate']:g} Hz"
+    out.update({f"w_{k}": window(v) for k, v in d["durations"].items()})
+    return out
+
+
+INTRO = """# Comparison: two-timescale law, integral action, dynamic extension, LQR
+
+Written by `make comparison` (`python -m studies.comparison`) from
+[comparison.results.json](comparison.results.json): the page is rendered from that
+file alone, and `make test` renders it again and compares. Lab set (the 3DOF
+helicopter), RK4 at {rate:g} Hz (held inputs: plant steps of at most 5 ms). Every
+error is a flat-output error (rad) over a stated window, the last quarter of the
+run: its largest absolute value (`max`) and, under noise, its RMS. A run is
+*lost* when `|phi|` or `|theta|` reaches 90 deg, the state blows up or a
+controller is singular, and *tracked* when it is not lost and both largest
+errors over the window stay within 1e-2 rad (`simulate`'s exit status 0).
+
+**The equal-footing rule.** What the designs share gets the same closed-loop
+poles: the pitch error pair at `-5, -5` rad/s and the yaw error quadruple at `-1`
+(the two-timescale law's defaults, eps1 = 0.2). Each extra state adds one pole,
+placed by a stated rule: **own**, on its own loop's pole (integral law: pitch
+`(s+5)^3`, yaw `(s+1)^5`; dynamic extension: pitch `(s+5)^4`, yaw `(s+1)^4`), or
+**slowest**, on the slowest closed-loop pole `-1` (integral law: pitch
+`(s+5)^2 (s+1)`; dynamic extension: pitch `(s+5)^2 (s+1)^2`, its default in
+`simulate`). The ablation rows give each law the other's pitch gains `k1, k2`.
+The LQR baseline (the rig vendor's kind of lab controller: LQR with integrators
+on elevation and travel, designed at hover with python-control on the emitted
+Jacobians) places no poles; its weights give them.
+"""
+COST_NOTE = """Instructions per call: callgrind, gcc -O2, libm included, over 64 random valid rows
+(`python -m studies.bench.comparison`). Flash: `arm-none-eabi-size` (.text + .data) of
+the float objects (Cortex-M4F, -O2; the dynamic extension with `dynext_init`).
+Cortex-M4F cycles: estimated from the instructions executed under QEMU
+(docs/benchmarks.md). The LQR baseline is not emitted as C.
+"""
+TRACK_NOTE = """From rest, exact model. `RMS` is over the whole run (the transient);
+`max` over the window; `settle` the last time an error exceeds 1e-3 rad;
+`cos-phi clamp` the share of the run during which `|cos phi| < 1e-2` was clamped.
+"""
+
+
+def designs(d: dict) -> str:
+    rows = []
+    for lb, v in d["designs"].items():
+        gains = ", ".join(f"{k} {_fmt(x)}" for k, x in v["changes"].items())
+        if v["p_law"]:
+            gains = "a0..a3, b0..b3 " + _fmt(v["p_law"])
+        rows.append([lb, f"`--law {v['law']}`", gains or "defaults"])
+    return table(["design", "law", "gains"], rows)
+
+
+def _fmt(x) -> str:
+    if isinstance(x, (list, tuple)):
+        return "(" + ", ".join(f"{float(v):g}" for v in x) + ")"
+    return f"{float(x):g}"
+
+
+def _has(d: dict, name: str, *labels) -> bool:
+    return all(lb in d["sweeps"][name]["designs"] for lb in labels)
+
+
+def _at(d: dict, name: str, axis: str, value: float, label: str, metric: str) -> float:
+    s = d["sweeps"][name]
+    i = s["grid"][axis].index(value)
+    v = s["designs"][label][metric][i]
+    return math.nan if v is None else v
+
+
+def _one(d: dict, name: str, label: str, metric: str) -> float:
+    v = d["sweeps"][name]["designs"][label][metric][0]
+    return math.nan if v is None else v
+
+
+def rules(d: dict) -> str:
+    metrics = (("settle thb, step (s)", lambda lb: _one(d, "tracking_step", lb, "settle_thb")),
+               ("max abs u_s, step", lambda lb: _one(d, "tracking_step", lb, "max_abs_u_s")),
+               ("max e_thb at Omega2 x1.2", lambda lb: _at(d, "mismatch", "Omega2_scale", 1.2, lb, "max_err_thb")),
+               ("max e_psib at Omega2 x1.2", lambda lb: _at(d, "mismatch", "Omega2_scale", 1.2, lb, "max_err_psib")))
+    rows = []
+    for title, f in metrics:
+        for rule, (i_lb, d_lb) in (("own", (IO, DO)), ("slowest", (IS, DS))):
+            vals = {"two-timescale": f(TT), "integral": f(i_lb), "dynext": f(d_lb)}
+            order = " < ".join(k for k, _ in sorted(vals.items(), key=lambda kv: kv[1]))
+            rows.append([title, rule, *(num(v, ".3g") for v in vals.values()), order])
+    return ("Each metric under both rules (the two-timescale law has no extra state: its column "
+            "does not move). Smaller is better in every column.\n\n"
+            + table(["metric", "rule", "two-timescale", "integral", "dynext", "ranking"], rows))
+
+
+def ablations(d: dict) -> str:
+    rows = []
+    for lb in (TT, TAB, IO, IAB):
+        if not _has(d, "tracking_step", lb):
+            continue
+        delay = limit(d["sweeps"]["delay"], "delay", lb, "up", "kept") if _has(d, "delay", lb) else None
+        thrust = (limit(d["sweeps"]["thrust"], "thrust_max", lb, "down", "kept") / d["hover"]
+                  if _has(d, "thrust", lb) else None)
+        rows.append([lb, num(_one(d, "tracking_step", lb, "max_abs_u_s"), ".3g"),
+                     num(_one(d, "tracking_sine", lb, "max_abs_u_s"), ".3g"), _reach(delay, "g"),
+                     _reach(thrust, ".3g")])
+    return ("Each law with its own pitch gains `k1, k2` and with the other's (the other gains "
+            "kept).\n\n"
+            + table(["design", "max abs u_s, step", "max abs u_s, sine",
+                     "largest delay kept (samples at 50 Hz)", "lowest thrust_max kept (x hover)"], rows))
+
+
+def _reach(v, fmt: str) -> str:
+    """A limit of :func:`studies.tables.limit`: "none" when even the easiest run fails,
+    "not run" for a design the sweep does not measure."""
+    if v is None:
+        return "not run"
+    return "none" if math.isnan(v) else format(v, fmt)
+
+
+def offsets(d: dict) -> str:
+    """Predicted pitch offsets under an Omega2 error, against the window's largest error."""
+    om2, eps1, k1 = d["Omega2"], d["eps1"], d["k1"]
+    rows = []
+    for scale in d["sweeps"]["mismatch"]["grid"]["Omega2_scale"]:
+        dom = om2 * (scale - 1.0)  # plant minus controller
+        pred_tt = -dom * eps1 ** 2 / k1
+        b = d["designs"][DO]["p_law"][4:] if DO in d["designs"] else None
+        rows.append([f"{scale:g}", num(abs(pred_tt)), _measured(d, scale, TT)]
+                    + ([num(abs(dom * b[2] / b[0])), _measured(d, scale, DO)] if b else []))
+    head = ["Omega2_scale", "two-timescale: eps1^2 dOmega2 / k1", "measured"]
+    if DO in d["designs"]:
+        head += ["dynext (own): b2 dOmega2 / b0", "measured"]
+    return ("The constant pitch offsets the error equations predict (both of the same sign, "
+            "`-eps1^2 dOmega2 / k1` and `-b2 dOmega2 / b0` with dOmega2 = plant - controller), "
+            "beside the largest pitch error over the window:\n\n" + table(head, rows))
+
+
+def _measured(d: dict, scale: float, label: str) -> str:
+    """The largest pitch error over the window at an Omega2 scale, or the loss."""
+    s = d["sweeps"]["mismatch"]
+    i = s["grid"]["Omega2_scale"].index(scale)
+    r = s["designs"][label]
+    return lost_text(r, i) or num(r["max_err_thb"][i])
+
+
+def noise_head(d: dict) -> str:
+    return (f"White noise on the angles (rad) and on the rates (rad/s), sampled at "
+            f"{d['noise_rate']:g} Hz and "
+            f"held, {d['seeds']} seeds per level and design (seeds {d['noise_seed']} + i, i the "
+            f"run's row); RMS of each error over {window(d['durations']['sweep'])} of the sine, "
+            "mean and 95 % interval of the mean over the seeds, at the smallest level:\n\n"
+            f"```sh\n{d['commands']['noise']}\n```")
+
+
+def noise_verdict(d: dict) -> str:
+    s = base_level(d)
+    out = []
+    for m, what in (("tail_rms_err_psib", "yaw"), ("tail_rms_err_thb", "pitch")):
+        iv = {lb: interval(r[m]) for lb, r in s.items()}
+        ranked = sorted(iv, key=lambda lb: iv[lb][0])
+        pairs = [f"{a} < {b}" for a, b in zip(ranked, ranked[1:]) if separated(iv[a], iv[b])]
+        out.append(f"- {what}: " + ("; ".join(pairs) + " (intervals apart); the other neighbours "
+                                    "overlap" if pairs else "every pair of intervals overlaps: "
+                                    "no ranking") + ".")
+    return "Where the intervals of neighbours in the order of the means separate:\n\n" + "\n".join(out)
+
+
+def noise_rows(d: dict) -> list[int]:
+    """Rows of the noise sweep at its smallest level."""
+    g = d["sweeps"]["noise"]["grid"]
+    a, r = min(g["noise_angle"]), min(g["noise_rate"])
+    return [i for i in range(len(g["noise_angle"])) if g["noise_angle"][i] == a and g["noise_rate"][i] == r]
+
+
+def base_level(d: dict) -> dict:
+    """Design -> its noise results at the smallest level."""
+    rows = noise_rows(d)
+    return {lb: {k: [v[i] for i in rows] for k, v in r.items()}
+            for lb, r in d["sweeps"]["noise"]["designs"].items()}
+
+
+def noise_levels(d: dict) -> str:
+    """Runs tracked (of the seeds) at every level, per design."""
+    s = d["sweeps"]["noise"]
+    g = s["grid"]
+    levels = list(dict.fromkeys(zip(g["noise_angle"], g["noise_rate"])))
+    rows = []
+    for a, b in levels:
+        idx = [i for i in range(len(g["noise_angle"])) if (g["noise_angle"][i], g["noise_rate"][i]) == (a, b)]
+        rows.append([f"{a:g}", f"{b:g}"] + [
+            f"{sum(1 for i in idx if r['tracked'][i])} / {sum(1 for i in idx if r['lost_control'][i])}"
+            for r in s["designs"].values()])
+    return ("Every level: runs tracked / lost, of " + str(d["seeds"]) + " seeds:\n\n"
+            + table(["angle noise", "rate noise", *s["designs"]], rows))
+
+
+def findings(d: dict) -> str:
+    from studies.comparison.findings import lines
+
+    return "\n".join(lines(d))
