@@ -48,7 +48,8 @@ comparison: $(STAMP)
 	$(PY) -m studies.comparison --out docs/comparison.md --cost build/comparison_cost.json
 
 ## make rig-docs: emit the lab-rig laws into build/quanser_rig and build/quanser_full (when derive
-## has that plant), measure them and the paper's law on the quanser_full rig model (docs/quanser_rig.md)
+## has that plant), measure them and the paper's law on the quanser_full rig model (docs/quanser_rig.md,
+## its marked blocks, from docs/quanser_rig.results.json)
 rig-docs: $(STAMP)
 	$(PY) -m derive --plant quanser_rig --prefix rig --out build/quanser_rig
 	rm -rf build/quanser_full
