@@ -1,22 +1,32 @@
 """`python -m studies.bench` (`make bench`): generated vs hand-written C and NumPy controller costs.
 
+Saves every measurement (plain JSON) in docs/bench-results.results.json and renders
+docs/bench-results.md from that file alone (:mod:`studies.bench.page`); ``--render``
+renders the page again from the file without measuring.
+
 Exit status: 0 when the generated double controller costs at most --max-ratio
 times the hand-written one in callgrind instructions per call; 1 when it costs
 more, or when the two C implementations disagree (a FAIL line is printed and
-docs/bench-results.md is still written); 2 when valgrind or gcc is missing or fails.
+the page is still written); 2 when valgrind or gcc is missing or fails, or for a
+refused output folder or (``--render``) a missing or foreign results file.
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import math
 import subprocess
+import time
 import sys
 import tempfile
 from pathlib import Path
 
 from heli3dof.cli import Parser
 from heli3dof.outdir import OutputDir, OutputError
+from studies.bench import callgrind, cbuild, ctime, m4count, page, pytime, report
+from studies.footer import run_record
 from studies.pages import add_force_option
-from studies.bench import callgrind, cbuild, ctime, m4count, pytime, report
+from studies.results import dumps, load, results_path
 
 RESULTS = Path(__file__).resolve().parents[2] / "docs" / "bench-results.md"
 DOUBLE_TOL = 1e-9  # max relative difference of generated vs hand-written double outputs
@@ -35,31 +45,36 @@ def _args(argv: list[str] | None) -> argparse.Namespace:
     ap.add_argument("--no-python", action="store_true", help="skip the NumPy wall-time part")
     ap.add_argument("--sweep-runs", type=int, default=1000,
                     help="runs of the batched sweep benchmark (0 skips it; default 1000)")
-    ap.add_argument("--out", type=Path, default=RESULTS, help="results file (docs/bench-results.md)")
+    ap.add_argument("--out", type=Path, default=RESULTS,
+                    help="the page (docs/bench-results.md); its results file goes beside it")
+    ap.add_argument("--render", action="store_true",
+                    help="render the page again from its results file, without measuring")
     add_force_option(ap)
     ns = ap.parse_args(argv)
+    ns.argv = list(sys.argv[1:] if argv is None else argv)
     if ns.calls <= 0 or ns.calls % cbuild.TABLE_ROWS:
         ap.error(f"--calls must be a positive multiple of {cbuild.TABLE_ROWS}")
     ns.folder = OutputDir(ns.out.parent, ns.force, "bench", shared=True)
     try:
         ns.folder.prepare()
-        ns.folder.claim([ns.out.name])
+        ns.folder.claim([ns.out.name, results_path(ns.out).name])
     except OutputError as exc:
         ap.error(str(exc))
     return ns
 
 
-def _c_part(calls: int) -> tuple[dict[str, callgrind.Count], dict[str, float], bool,
-                                 list[ctime.CTiming]]:
+def _c_part(calls: int) -> dict:
     """Builds the driver, checks agreement, counts every function of report.PAIRS and the
-    lean ones, times the controllers against the lean ones."""
+    lean ones, times the controllers against the lean ones (the results' C entries)."""
     with tempfile.TemporaryDirectory(prefix="heli3dof-bench-") as tmp:
         exe = cbuild.build_driver(Path(tmp))
         chk = subprocess.run([str(exe), "check"], capture_output=True, text=True, check=False)
         pairs = {(a, b): float(v) for a, b, v in (ln.split() for ln in chk.stdout.splitlines())}
-        diffs = {a: v for (a, b), v in pairs.items() if not b.startswith("lean")}
+        diffs = {a: v if math.isfinite(v) else None for (a, b), v in pairs.items()
+                 if not b.startswith("lean")}
         agree = chk.returncode == 0 and all(
-            diffs[gen] <= DOUBLE_TOL for label, gen, _ in report.PAIRS if "double" in label)
+            diffs[gen] is not None and diffs[gen] <= DOUBLE_TOL
+            for label, gen, _ in report.PAIRS if "double" in label)
         names = ([n for _, gen, ref in report.PAIRS for n in (gen, ref)] + list(report.LEAN.values())
                  + list(report.CHECKED.values()))
         counts = {n: callgrind.count(exe, n, calls, Path(tmp)) for n in names}
@@ -68,7 +83,56 @@ def _c_part(calls: int) -> tuple[dict[str, callgrind.Count], dict[str, float], b
                    for n in report.LEAN}
         times = [ctime.run(exe, a, report.LEAN[gen], mode) for gen in report.LEAN
                  for a in (gen, report.CHECKED[gen]) for mode in ("throughput", "latency")]
-    return counts, diffs, agree, times
+    return {"agree": agree, "diffs": diffs,
+            "counts": {n: dataclasses.asdict(c) for n, c in counts.items()},
+            "c_times": [dataclasses.asdict(t) for t in times]}
+
+
+def _measure(ns: argparse.Namespace, job) -> dict:
+    """Every measurement, printing each part's table as it comes.
+
+    Raises:
+        callgrind.ValgrindMissing, cbuild.BuildError, RuntimeError: the C part failed.
+    """
+    data = {"settings": {"table_rows": cbuild.TABLE_ROWS, "seed": cbuild.SEED,
+                         "calls": ns.calls, "cflags": list(cbuild.CFLAGS)},
+            "max_ratio": ns.max_ratio}
+    callgrind.require_valgrind()
+    with job.section("C: build, callgrind counts, timings"):
+        data |= _c_part(ns.calls)
+    with job.section("Cortex-M4 counts"):
+        try:
+            with tempfile.TemporaryDirectory(prefix="heli3dof-m4-") as tmp:
+                data["m4"] = [dataclasses.asdict(c)
+                              for c in m4count.build_and_count(Path(tmp))]
+        except (m4count.M4Missing, RuntimeError) as exc:
+            data["m4"] = {"skipped": str(exc)}
+    data["python"] = {"skipped": "--no-python"}
+    if not ns.no_python:
+        with job.section("NumPy wall time"):
+            data["python"] = [dataclasses.asdict(t) for t in
+                              pytime.run(batch_rows=ns.batch_rows, batch_repeats=ns.batch_repeats)]
+    data["sweep"] = None
+    if ns.sweep_runs > 0:
+        from studies.bench import sweep
+
+        with job.section(f"batched sweep of {ns.sweep_runs} runs"):
+            data["sweep"] = sweep.run(ns.sweep_runs)
+    return data
+
+
+def _saved(ns: argparse.Namespace) -> dict | None:
+    """The results file's measurements, or None (one line on stderr) when it cannot be
+    read or is not this study's."""
+    res = results_path(ns.out)
+    try:
+        data = load(res)
+        page.document(data)
+    except (OSError, ValueError, KeyError, TypeError, IndexError) as exc:
+        print(f"python -m studies.bench: error: --render: {res} is not this study's results "
+              f"({type(exc).__name__}: {exc}): run without --render", file=sys.stderr)
+        return None
+    return data
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -76,61 +140,29 @@ def main(argv: list[str] | None = None) -> int:
     from sim.cli.progress import Sections
 
     ns = _args(argv)
-    job = Sections("bench", total=2 + (not ns.no_python) + (ns.sweep_runs > 0))
-    try:
-        callgrind.require_valgrind()
-        with job.section("C: build, callgrind counts, timings"):
-            counts, diffs, agree, times = _c_part(ns.calls)
-    except (callgrind.ValgrindMissing, cbuild.BuildError, RuntimeError) as exc:
-        print(f"bench: {exc}", file=sys.stderr)
-        return 2
-    c_lines = report.c_table(counts, diffs)
-    print("\n".join(c_lines), flush=True)
-    gen, ref = counts["heli3dof_controller"], counts["ref_controller"]
-    ratio = gen.per_call / ref.per_call
-    ok = ratio <= ns.max_ratio and agree
-    verdict = (f"{'PASS' if ok else 'FAIL'}: double controller generated/hand-written = "
-               f"{ratio:.3f} (limit --max-ratio {ns.max_ratio:g})")
-    if not agree:
-        verdict += "; FAIL: generated and hand-written C outputs or status codes disagree"
-    lean = [f"{gen} / {lean_fn} = {counts[gen].per_call / counts[lean_fn].per_call:.3f}"
-            for gen, lean_fn in report.LEAN.items()]
-    verdict += "; limit row (lean, no checks), instructions: " + ", ".join(lean)
-    checked = [f"{c} / {report.LEAN[g]} = {counts[c].per_call / counts[report.LEAN[g]].per_call:.3f}"
-               for g, c in report.CHECKED.items()]
-    verdict += "; the checks alone (lean with every check / lean): " + ", ".join(checked)
-    print(verdict, flush=True)
-    t_lines = report.ctime_table(times)
-    print("\n".join(t_lines), flush=True)
-    with job.section("Cortex-M4 counts"):
+    if ns.render:
+        data = _saved(ns)
+        if data is None:
+            return 2
+        ns.folder.record([results_path(ns.out).name])
+    else:
+        job = Sections("bench", total=2 + (not ns.no_python) + (ns.sweep_runs > 0))
+        start = time.perf_counter()
         try:
-            with tempfile.TemporaryDirectory(prefix="heli3dof-m4-") as tmp:
-                m4_lines = report.m4_table(m4count.build_and_count(Path(tmp)))
-        except (m4count.M4Missing, RuntimeError) as exc:
-            m4_lines = [f"(skipped: {exc})"]
-    print("\n".join(m4_lines), flush=True)
-    py_lines = ["(skipped: --no-python)"]
-    if not ns.no_python:
-        with job.section("NumPy wall time"):
-            py_lines = report.py_table(pytime.run(batch_rows=ns.batch_rows,
-                                                    batch_repeats=ns.batch_repeats))
-        print("\n".join(py_lines))
-    if ns.sweep_runs > 0:
-        from studies.bench import sweep
-
-        with job.section(f"batched sweep of {ns.sweep_runs} runs"):
-            sweep_lines = sweep.run(ns.sweep_runs)
-        print("\n".join(sweep_lines))
-        py_lines = py_lines + [""] + sweep_lines
-    settings = (f"settings: {cbuild.TABLE_ROWS}-row input table (seed {cbuild.SEED}), "
-                f"{ns.calls} and {2 * ns.calls} calls per function, per call = difference / "
-                f"{ns.calls}; flags {' '.join(cbuild.CFLAGS)}")
-    ns.folder.write_files({ns.out.name: report.document(c_lines, t_lines, m4_lines, py_lines,
-                                                         verdict, settings)})
+            data = _measure(ns, job)
+        except (callgrind.ValgrindMissing, cbuild.BuildError, RuntimeError) as exc:
+            print(f"bench: {exc}", file=sys.stderr)
+            return 2
+        command = " ".join(["python -m studies.bench", *ns.argv]) if ns.argv else "make bench"
+        data["run"] = run_record(command, time.perf_counter() - start, report.environment())
+        ns.folder.write_files({results_path(ns.out).name: dumps(data)})
+        job.close()
+    for lines in list(page.sections(data).values())[1:-1]:
+        print("\n".join(lines), flush=True)
+    ns.folder.write_files({ns.out.name: page.document(data)})
     ns.folder.finish()
-    print(f"wrote {ns.out}")
-    job.close()
-    return 0 if ok else 1
+    print(f"wrote {ns.out} and {results_path(ns.out).name}")
+    return 0 if page.verdict(data)[0] else 1
 
 
 if __name__ == "__main__":

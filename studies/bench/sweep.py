@@ -1,7 +1,7 @@
 """Wall time of a batched sweep (``python -m sim sweep``) and where it goes.
 
 Target: 1000 runs of the 40 s sine scenario at 1 kHz RK4 in at most 60 s on the
-2-core reference machine. Reported against a reference measured in the same
+2-core reference machine (the verdict is rendered by :mod:`studies.bench.page`). Reported against a reference measured in the same
 run: one run alone (batch of one) over a shorter horizon, scaled, gives the
 speed-up of batching. A cProfile of a short sweep splits the time between the
 generated functions and the rest of the engine.
@@ -52,28 +52,12 @@ def _profile(runs: int, t_final: float) -> dict[str, float]:
     return share
 
 
-def run(runs: int = 1000) -> list[str]:
-    """Markdown lines: sweep wall time vs target, batching speed-up, profile."""
+def run(runs: int = 1000) -> dict:
+    """Sweep wall and CPU time, one run alone (scaled to the sweep's horizon) and the
+    profile's shares; the page's lines are :func:`studies.bench.page.sweep_lines`."""
     single_horizon = 2.0
     single = _timed(OPTS.replace(t_final=single_horizon), 1)[0] * OPTS.t_final / single_horizon
     wall, cpu = _timed(OPTS, runs)
-    share = _profile(runs, 1.0)
-    verdict = ("PASS" if wall <= TARGET_S else "FAIL") if runs == 1000 else "(no verdict)"
-    return [
-        "| sweep (40 s sine, 1 kHz RK4, continuous control) | wall time |",
-        "|---|---:|",
-        f"| {runs} runs together (one batch) | {wall:.1f} s |",
-        f"| the same, CPU time of this process (what the load of other jobs does not inflate) "
-        f"| {cpu:.1f} s |",
-        f"| one run alone, scaled from {single_horizon:g} s of simulated time | {single:.2f} s |",
-        f"| speed-up of batching ({runs} x alone / together) | {runs * single / wall:.0f}x |",
-        "",
-        f"{verdict}: {runs} runs in {wall:.1f} s (target: 1000 runs in {TARGET_S:g} s on 2 cores)",
-        "",
-        f"Where the time goes ({runs} runs over 1 s under cProfile): generated kernels "
-        f"controller {share['controller']:.0%}, plant {share['plant']:.0%}, flat_outputs "
-        f"{share['flat_outputs']:.0%}; the generated wrappers' search for non-finite inputs "
-        f"(only where a result or status bit asks) {share['validation']:.0%}; the rest (RK4 "
-        f"arithmetic, "
-        f"metrics, argument handling) {share['rest']:.0%}.",
-    ]
+    return {"runs": runs, "target_s": TARGET_S, "wall": wall, "cpu": cpu,
+            "single_horizon": single_horizon, "single": single,
+            "share": _profile(runs, 1.0)}
