@@ -1,4 +1,4 @@
-"""``python -m studies.rig_docs --rig-law DIR [--full-law DIR] [--out docs/quanser_rig.md]``: the rig table.
+"""``python -m studies.rig_docs --rig-law DIR [--full-law DIR] [--out PAGE] [--render]``: rig table.
 
 Runs the paper's law, the law derived for ``quanser_rig`` and the law derived for
 ``quanser_full`` on the ``quanser_full`` rig model (:mod:`sim.model.rig`), lab

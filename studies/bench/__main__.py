@@ -111,7 +111,8 @@ def _measure(ns: argparse.Namespace, job) -> dict:
     if not ns.no_python:
         with job.section("NumPy wall time"):
             data["python"] = [dataclasses.asdict(t) for t in
-                              pytime.run(batch_rows=ns.batch_rows, batch_repeats=ns.batch_repeats)]
+                              pytime.run(batch_rows=ns.batch_rows,
+                                         batch_repeats=ns.batch_repeats)]
     data["sweep"] = None
     if ns.sweep_runs > 0:
         from studies.bench import sweep

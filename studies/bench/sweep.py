@@ -1,10 +1,11 @@
 """Wall time of a batched sweep (``python -m sim sweep``) and where it goes.
 
 Target: 1000 runs of the 40 s sine scenario at 1 kHz RK4 in at most 60 s on the
-2-core reference machine (the verdict is rendered by :mod:`studies.bench.page`). Reported against a reference measured in the same
-run: one run alone (batch of one) over a shorter horizon, scaled, gives the
-speed-up of batching. A cProfile of a short sweep splits the time between the
-generated functions and the rest of the engine.
+2-core reference machine (the verdict is rendered by :mod:`studies.bench.page`).
+Reported against a reference measured in the same run: one run alone (batch of
+one) over a shorter horizon, scaled, gives the speed-up of batching. A cProfile
+of a short sweep splits the time between the generated functions and the rest of
+the engine.
 """
 from __future__ import annotations
 

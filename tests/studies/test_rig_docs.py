@@ -47,6 +47,17 @@ def test_study_writes_both_blocks_and_skips_a_missing_law(tmp_path, monkeypatch,
     assert len(rows) == 2 and all("n/a" in r and "0.9 | 0.2, 0.1" in r for r in rows)
     assert [law["measured"] for law in data["laws"]] == [True, True, False]
     assert all(row["yaw"][2] is None and row["yaw"][1] > 0 for row in data["rows"])
+    from derive.mechanics import full_rig_parameters
+    from sim.model.rig import load_law, run
+    from sim.model.scenarios import get_scenario
+
+    lab = full_rig_parameters()
+    direct = run("rig", get_scenario("step", t_final=2.0), lab["epsilon"], lab["Omega2"],
+                 lab["J_ratio"], load_law(law), nu=0.9, c_theta=0.2, c_psi=0.1)
+    step = data["rows"][1]
+    assert (step["command"], step["nu"], step["c_theta"], step["c_psi"]) == ("step", 0.9, 0.2, 0.1)
+    assert [step[k][1] for k in ("yaw", "pitch", "roll")] == \
+        [direct.err_psib, direct.err_thb, direct.max_phi]
     assert "Not measured: the quanser_full law" in text
     assert f"Written by `python -m studies.rig_docs --out {page}`" in text
     err = capsys.readouterr().err
