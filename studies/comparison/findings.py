@@ -5,8 +5,9 @@ import math
 
 from heli3dof.generated import COS_PHI_MIN, UBAR_MIN
 
-from studies.comparison.text import AW, DO, DS, IAB, IO, IS, LQR, TAB, TT, _at, _has, _one
-from studies.tables import limit, num
+from studies.comparison.text import (AW, DO, DS, IAB, IO, IS, LQR, TAB, TT, _at, _has,
+                                     _kept_value, _one)
+from studies.tables import limit, lost_text, num
 
 
 def _each(d: dict, name: str, labels, f) -> str:
@@ -35,15 +36,17 @@ def lines(d: dict) -> list[str]:
     out.append(f"- **Exact model** (tables *Tracking from rest*): on the sine these track: "
                f"{', '.join(tr)}.")
     if _has(d, "tracking_step", DO, DS):
+        own, slow = (_kept_value(d, "tracking_step", None, lb, "settle_thb") for lb in (DO, DS))
+        settle = (f"its pitch settles in {num(slow, '.3g')} s on the step with its extra poles at -1"
+                  + (f" and is {lost_text(d['sweeps']['tracking_step']['designs'][DO], 0)} with them "
+                     "on its own loop" if math.isnan(own) else f" and in {num(own, '.3g')} s with them on its own loop"))
         out.append(
             f"- **The pole rule decides the dynamic extension's transient** (*The equal-footing "
-            f"rule moved*): its pitch settles in {num(_one(d, 'tracking_step', DO, 'settle_thb'), '.3g')} s "
-            f"with its extra poles on its own loop and in "
-            f"{num(_one(d, 'tracking_step', DS, 'settle_thb'), '.3g')} s with them at -1; at Omega2 "
-            f"x1.2 its largest pitch error is {num(_at(d, 'mismatch', 'Omega2_scale', 1.2, DO, 'max_err_thb'))} "
-            f"rad (own) and {num(_at(d, 'mismatch', 'Omega2_scale', 1.2, DS, 'max_err_thb'))} rad "
-            f"(slowest), against {num(_at(d, 'mismatch', 'Omega2_scale', 1.2, TT, 'max_err_thb'))} "
-            f"rad for the two-timescale law (*Model mismatch*: the offsets are the predicted "
+            f"rule moved*): {settle}; at Omega2 x1.2 its largest pitch error is "
+            f"{num(_at(d, 'mismatch', 'Omega2_scale', 1.2, DO, 'max_err_thb'))} rad (own) and "
+            f"{num(_at(d, 'mismatch', 'Omega2_scale', 1.2, DS, 'max_err_thb'))} rad (slowest), "
+            f"against {num(_at(d, 'mismatch', 'Omega2_scale', 1.2, TT, 'max_err_thb'))} rad for the "
+            f"two-timescale law (*Model mismatch*: the offsets are the predicted "
             f"`-b2 dOmega2 / b0` and `-eps1^2 dOmega2 / k1`).")
     if _has(d, "tracking_sine", IO, IAB, TAB):
         peak = {lb: _one(d, "tracking_sine", lb, "max_abs_u_s") for lb in (TT, TAB, IO, IAB)}

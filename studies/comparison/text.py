@@ -99,19 +99,32 @@ def _one(d: dict, name: str, label: str, metric: str) -> float:
 
 
 def rules(d: dict) -> str:
-    metrics = (("settle thb, step (s)", lambda lb: _one(d, "tracking_step", lb, "settle_thb")),
-               ("max abs u_s, step", lambda lb: _one(d, "tracking_step", lb, "max_abs_u_s")),
-               ("max e_thb at Omega2 x1.2", lambda lb: _at(d, "mismatch", "Omega2_scale", 1.2, lb, "max_err_thb")),
-               ("max e_psib at Omega2 x1.2", lambda lb: _at(d, "mismatch", "Omega2_scale", 1.2, lb, "max_err_psib")))
+    step = ("tracking_step", None)
+    mm = ("mismatch", 1.2)
+    metrics = (("settle thb, step (s)", step, "settle_thb"), ("max abs u_s, step", step, "max_abs_u_s"),
+               ("max e_thb at Omega2 x1.2", mm, "max_err_thb"),
+               ("max e_psib at Omega2 x1.2", mm, "max_err_psib"))
     rows = []
-    for title, f in metrics:
+    for title, (sweep, scale), metric in metrics:
         for rule, (i_lb, d_lb) in (("own", (IO, DO)), ("slowest", (IS, DS))):
-            vals = {"two-timescale": f(TT), "integral": f(i_lb), "dynext": f(d_lb)}
-            order = " < ".join(k for k, _ in sorted(vals.items(), key=lambda kv: kv[1]))
-            rows.append([title, rule, *(num(v, ".3g") for v in vals.values()), order])
+            vals = {k: _kept_value(d, sweep, scale, lb, metric)
+                    for k, lb in (("two-timescale", TT), ("integral", i_lb), ("dynext", d_lb))}
+            order = sorted(vals, key=lambda k: (math.isnan(vals[k]), vals[k]))
+            rows.append([title, rule, *("lost" if math.isnan(v) else num(v, ".3g") for v in vals.values()),
+                         " < ".join(k if not math.isnan(vals[k]) else f"{k} (lost)" for k in order)])
     return ("Each metric under both rules (the two-timescale law has no extra state: its column "
-            "does not move). Smaller is better in every column.\n\n"
+            "does not move). Smaller is better in every column; a run that lost control ranks "
+            "last.\n\n"
             + table(["metric", "rule", "two-timescale", "integral", "dynext", "ranking"], rows))
+
+
+def _kept_value(d: dict, sweep: str, scale, label: str, metric: str) -> float:
+    """A design's metric in a sweep's row (the Omega2 scale, or the only row), NaN if lost."""
+    s = d["sweeps"][sweep]
+    i = 0 if scale is None else s["grid"]["Omega2_scale"].index(scale)
+    r = s["designs"][label]
+    v = r[metric][i]
+    return math.nan if r["lost_control"][i] or v is None else v
 
 
 def ablations(d: dict) -> str:
