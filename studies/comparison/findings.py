@@ -5,13 +5,13 @@ import math
 
 from heli3dof.generated import COS_PHI_MIN, UBAR_MIN
 
-from studies.comparison.text import (AW, DO, DS, IAB, IO, IS, LQR, TAB, TT, _at, _has,
-                                     _kept_value, _one)
+from studies.comparison.text import (AW, DO, DS, IAB, IO, IS, LQR, TAB, TT, at, has,
+                                     kept_value, one)
 from studies.tables import limit, lost_text, num
 
 
 def _each(d: dict, name: str, labels, f) -> str:
-    return "; ".join(f"{lb} {f(lb)}" for lb in labels if _has(d, name, lb))
+    return "; ".join(f"{lb} {f(lb)}" for lb in labels if has(d, name, lb))
 
 
 def _x(v: float) -> str:
@@ -19,10 +19,10 @@ def _x(v: float) -> str:
 
 
 def _integral_verdict(d: dict) -> str:
-    if not _has(d, "mismatch", IO):
+    if not has(d, "mismatch", IO):
         return ""
-    pitch = _at(d, "mismatch", "Omega2_scale", 1.2, IO, "max_err_thb")
-    yaw = _at(d, "mismatch", "Omega2_scale", 1.2, IO, "max_err_psib")
+    pitch = at(d, "mismatch", "Omega2_scale", 1.2, IO, "max_err_thb")
+    yaw = at(d, "mismatch", "Omega2_scale", 1.2, IO, "max_err_psib")
     if pitch < 1e-6 < yaw:
         return (" The integral law removes the constant pitch offset, not the yaw error "
                 "that the moving command leaves.")
@@ -35,21 +35,21 @@ def lines(d: dict) -> list[str]:
           if d["sweeps"]["tracking_sine"]["designs"][lb]["tracked"][0]]
     out.append(f"- **Exact model** (tables *Tracking from rest*): on the sine these track: "
                f"{', '.join(tr)}.")
-    if _has(d, "tracking_step", DO, DS):
-        own, slow = (_kept_value(d, "tracking_step", None, lb, "settle_thb") for lb in (DO, DS))
+    if has(d, "tracking_step", DO, DS):
+        own, slow = (kept_value(d, "tracking_step", None, lb, "settle_thb") for lb in (DO, DS))
         settle = (f"its pitch settles in {num(slow, '.3g')} s on the step with its extra poles at -1"
                   + (f" and is {lost_text(d['sweeps']['tracking_step']['designs'][DO], 0)} with them "
                      "on its own loop" if math.isnan(own) else f" and in {num(own, '.3g')} s with them on its own loop"))
         out.append(
             f"- **The pole rule decides the dynamic extension's transient** (*The equal-footing "
             f"rule moved*): {settle}; at Omega2 x1.2 its largest pitch error is "
-            f"{num(_at(d, 'mismatch', 'Omega2_scale', 1.2, DO, 'max_err_thb'))} rad (own) and "
-            f"{num(_at(d, 'mismatch', 'Omega2_scale', 1.2, DS, 'max_err_thb'))} rad (slowest), "
-            f"against {num(_at(d, 'mismatch', 'Omega2_scale', 1.2, TT, 'max_err_thb'))} rad for the "
+            f"{num(at(d, 'mismatch', 'Omega2_scale', 1.2, DO, 'max_err_thb'))} rad (own) and "
+            f"{num(at(d, 'mismatch', 'Omega2_scale', 1.2, DS, 'max_err_thb'))} rad (slowest), "
+            f"against {num(at(d, 'mismatch', 'Omega2_scale', 1.2, TT, 'max_err_thb'))} rad for the "
             f"two-timescale law (*Model mismatch*: the offsets are the predicted "
             f"`-b2 dOmega2 / b0` and `-eps1^2 dOmega2 / k1`).")
-    if _has(d, "tracking_sine", IO, IAB, TAB):
-        peak = {lb: _one(d, "tracking_sine", lb, "max_abs_u_s") for lb in (TT, TAB, IO, IAB)}
+    if has(d, "tracking_sine", IO, IAB, TAB):
+        peak = {lb: one(d, "tracking_sine", lb, "max_abs_u_s") for lb in (TT, TAB, IO, IAB)}
         gains = abs(peak[IAB] - peak[TT]) < abs(peak[IAB] - peak[IO]) and \
             abs(peak[TAB] - peak[IO]) < abs(peak[TAB] - peak[TT])
         out.append(
@@ -60,13 +60,13 @@ def lines(d: dict) -> list[str]:
             + ("follows the pitch gains, not the integrator." if gains else
                "does not simply follow the pitch gains.")
             + f" On the step the integral law with the two-timescale gains peaks at "
-            f"{num(_one(d, 'tracking_step', IAB, 'max_abs_u_s'), '.3g')} (its pitch poles are "
+            f"{num(one(d, 'tracking_step', IAB, 'max_abs_u_s'), '.3g')} (its pitch poles are "
             "those of `s^3 + k2 s^2 + k1 s + ki_th` in fast time, a lightly damped pair with "
             "these gains).")
     mm = d["sweeps"]["mismatch"]
     out.append("- **Omega2 x1.2** (*Model mismatch*), largest yaw / pitch error over the window: "
-               + "; ".join(f"{lb} {num(_at(d, 'mismatch', 'Omega2_scale', 1.2, lb, 'max_err_psib'))} / "
-                           f"{num(_at(d, 'mismatch', 'Omega2_scale', 1.2, lb, 'max_err_thb'))} rad"
+               + "; ".join(f"{lb} {num(at(d, 'mismatch', 'Omega2_scale', 1.2, lb, 'max_err_psib'))} / "
+                           f"{num(at(d, 'mismatch', 'Omega2_scale', 1.2, lb, 'max_err_thb'))} rad"
                            for lb in mm["designs"]) + "." + _integral_verdict(d))
     out.append("- **Delay at 50 Hz**, largest delay (samples) with control kept: "
                + _each(d, "delay", (TT, TAB, IO, IAB, DO, DS, LQR),

@@ -6,7 +6,7 @@ carry markers, so that a test renders the page again and compares.
 """
 from __future__ import annotations
 
-from studies.comparison import text
+from studies.comparison import noise, text
 from studies.results import block
 from studies.tables import err_cell, grid_table, num, table
 
@@ -44,20 +44,6 @@ def cost(d: dict) -> str:
                   "M4F instr./call", "M4F cycles (est.)", "M4F flash (B)"], rows)
 
 
-def noise(d: dict) -> str:
-    from studies.results import interval
-
-    rows = []
-    for lb, r in text.base_level(d).items():
-        cells = []
-        for m in ("tail_rms_err_psib", "tail_rms_err_thb"):
-            mean, lo, hi = interval(r[m])
-            cells.append(f"{num(mean, '.2e')} [{num(lo, '.2e')}, {num(hi, '.2e')}]")
-        rows.append([lb, *cells, str(sum(1 for v in r["lost_control"] if v))])
-    return table(["design", "RMS e_psib, mean [95 % interval]", "RMS e_thb, mean [95 % interval]",
-                  f"lost (of {d['seeds']})"], rows)
-
-
 def sweep_block(d: dict, name: str, axis: str) -> str:
     s = d["sweeps"][name]
     return (f"```sh\n{d['commands'][name]}\n```\n\n"
@@ -80,8 +66,6 @@ def render(d: dict, footer: list[str]) -> str:
                   block(name, sweep_block(d, name, axis), SOURCE), ""]
         if name == "mismatch":
             parts += [block("mismatch-offsets", text.offsets(d), SOURCE), ""]
-    parts += ["## Measurement noise (Monte Carlo)", "", block("noise", text.noise_head(d) + "\n\n"
-              + noise(d) + "\n\n" + text.noise_verdict(d) + "\n\n" + text.noise_levels(d),
-              SOURCE), "",
+    parts += ["## Measurement noise (Monte Carlo)", "", block("noise", noise.section(d), SOURCE), "",
               "## What the tables show", "", block("findings", text.findings(d), SOURCE), ""]
     return "\n".join(parts + footer)

@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import math
 
-from studies.results import interval, separated
 from studies.tables import limit, lost_text, num, table, window
 
 COST_LAWS = {"two-timescale": ("two-timescale (paper)", "controller", 0),
@@ -82,18 +81,18 @@ def _fmt(x) -> str:
     return f"{float(x):g}"
 
 
-def _has(d: dict, name: str, *labels) -> bool:
+def has(d: dict, name: str, *labels) -> bool:
     return all(lb in d["sweeps"][name]["designs"] for lb in labels)
 
 
-def _at(d: dict, name: str, axis: str, value: float, label: str, metric: str) -> float:
+def at(d: dict, name: str, axis: str, value: float, label: str, metric: str) -> float:
     s = d["sweeps"][name]
     i = s["grid"][axis].index(value)
     v = s["designs"][label][metric][i]
     return math.nan if v is None else v
 
 
-def _one(d: dict, name: str, label: str, metric: str) -> float:
+def one(d: dict, name: str, label: str, metric: str) -> float:
     v = d["sweeps"][name]["designs"][label][metric][0]
     return math.nan if v is None else v
 
@@ -107,7 +106,7 @@ def rules(d: dict) -> str:
     rows = []
     for title, (sweep, scale), metric in metrics:
         for rule, (i_lb, d_lb) in (("own", (IO, DO)), ("slowest", (IS, DS))):
-            vals = {k: _kept_value(d, sweep, scale, lb, metric)
+            vals = {k: kept_value(d, sweep, scale, lb, metric)
                     for k, lb in (("two-timescale", TT), ("integral", i_lb), ("dynext", d_lb))}
             order = sorted(vals, key=lambda k: (math.isnan(vals[k]), vals[k]))
             rows.append([title, rule, *("lost" if math.isnan(v) else num(v, ".3g") for v in vals.values()),
@@ -118,7 +117,7 @@ def rules(d: dict) -> str:
             + table(["metric", "rule", "two-timescale", "integral", "dynext", "ranking"], rows))
 
 
-def _kept_value(d: dict, sweep: str, scale, label: str, metric: str) -> float:
+def kept_value(d: dict, sweep: str, scale, label: str, metric: str) -> float:
     """A design's metric in a sweep's row (the Omega2 scale, or the only row), NaN if lost."""
     s = d["sweeps"][sweep]
     i = 0 if scale is None else s["grid"]["Omega2_scale"].index(scale)
@@ -130,13 +129,13 @@ def _kept_value(d: dict, sweep: str, scale, label: str, metric: str) -> float:
 def ablations(d: dict) -> str:
     rows = []
     for lb in (TT, TAB, IO, IAB):
-        if not _has(d, "tracking_step", lb):
+        if not has(d, "tracking_step", lb):
             continue
-        delay = limit(d["sweeps"]["delay"], "delay", lb, "up", "kept") if _has(d, "delay", lb) else None
+        delay = limit(d["sweeps"]["delay"], "delay", lb, "up", "kept") if has(d, "delay", lb) else None
         thrust = (limit(d["sweeps"]["thrust"], "thrust_max", lb, "down", "kept") / d["hover"]
-                  if _has(d, "thrust", lb) else None)
-        rows.append([lb, num(_one(d, "tracking_step", lb, "max_abs_u_s"), ".3g"),
-                     num(_one(d, "tracking_sine", lb, "max_abs_u_s"), ".3g"), _reach(delay, "g"),
+                  if has(d, "thrust", lb) else None)
+        rows.append([lb, num(one(d, "tracking_step", lb, "max_abs_u_s"), ".3g"),
+                     num(one(d, "tracking_sine", lb, "max_abs_u_s"), ".3g"), _reach(delay, "g"),
                      _reach(thrust, ".3g")])
     return ("Each law with its own pitch gains `k1, k2` and with the other's (the other gains "
             "kept).\n\n"
@@ -176,57 +175,6 @@ def _measured(d: dict, scale: float, label: str) -> str:
     i = s["grid"]["Omega2_scale"].index(scale)
     r = s["designs"][label]
     return lost_text(r, i) or num(r["max_err_thb"][i])
-
-
-def noise_head(d: dict) -> str:
-    return (f"White noise on the angles (rad) and on the rates (rad/s), sampled at "
-            f"{d['noise_rate']:g} Hz and "
-            f"held, {d['seeds']} seeds per level and design (seeds {d['noise_seed']} + i, i the "
-            f"run's row); RMS of each error over {window(d['durations']['sweep'])} of the sine, "
-            "mean and 95 % interval of the mean over the seeds, at the smallest level:\n\n"
-            f"```sh\n{d['commands']['noise']}\n```")
-
-
-def noise_verdict(d: dict) -> str:
-    s = base_level(d)
-    out = []
-    for m, what in (("tail_rms_err_psib", "yaw"), ("tail_rms_err_thb", "pitch")):
-        iv = {lb: interval(r[m]) for lb, r in s.items()}
-        ranked = sorted(iv, key=lambda lb: iv[lb][0])
-        pairs = [f"{a} < {b}" for a, b in zip(ranked, ranked[1:]) if separated(iv[a], iv[b])]
-        out.append(f"- {what}: " + ("; ".join(pairs) + " (intervals apart); the other neighbours "
-                                    "overlap" if pairs else "every pair of intervals overlaps: "
-                                    "no ranking") + ".")
-    return "Where the intervals of neighbours in the order of the means separate:\n\n" + "\n".join(out)
-
-
-def noise_rows(d: dict) -> list[int]:
-    """Rows of the noise sweep at its smallest level."""
-    g = d["sweeps"]["noise"]["grid"]
-    a, r = min(g["noise_angle"]), min(g["noise_rate"])
-    return [i for i in range(len(g["noise_angle"])) if g["noise_angle"][i] == a and g["noise_rate"][i] == r]
-
-
-def base_level(d: dict) -> dict:
-    """Design -> its noise results at the smallest level."""
-    rows = noise_rows(d)
-    return {lb: {k: [v[i] for i in rows] for k, v in r.items()}
-            for lb, r in d["sweeps"]["noise"]["designs"].items()}
-
-
-def noise_levels(d: dict) -> str:
-    """Runs tracked (of the seeds) at every level, per design."""
-    s = d["sweeps"]["noise"]
-    g = s["grid"]
-    levels = list(dict.fromkeys(zip(g["noise_angle"], g["noise_rate"])))
-    rows = []
-    for a, b in levels:
-        idx = [i for i in range(len(g["noise_angle"])) if (g["noise_angle"][i], g["noise_rate"][i]) == (a, b)]
-        rows.append([f"{a:g}", f"{b:g}"] + [
-            f"{sum(1 for i in idx if r['tracked'][i])} / {sum(1 for i in idx if r['lost_control'][i])}"
-            for r in s["designs"].values()])
-    return ("Every level: runs tracked / lost, of " + str(d["seeds"]) + " seeds:\n\n"
-            + table(["angle noise", "rate noise", *s["designs"]], rows))
 
 
 def findings(d: dict) -> str:
