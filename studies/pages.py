@@ -152,3 +152,66 @@ def study_parser(prog: str, doc: str, page: str, unclamped: bool = True):
                     help="laws emitted with python -m derive --guard-floor V --out DIR "
                          "(the rows without the clamps)")
     return ap
+
+
+def marked_page(page: Path, names) -> str:
+    """A hand-written page that holds every measured block ``names`` (its text).
+
+    Raises:
+        OutputError: The page cannot be read, or lacks one of the blocks.
+    """
+    from studies.results import blocks
+
+    try:
+        text = page.read_text()
+    except OSError as exc:
+        raise OutputError(f"cannot read the page {page}: {exc.strerror}") from None
+    missing = [name for name in names if name not in blocks(text)]
+    if len(missing) == len(names):
+        raise OutputError(f"{page} has no measured blocks (<!-- results NAME: ... --> ... "
+                          f"<!-- /results NAME -->) to fill: nothing written")
+    if missing:
+        raise OutputError(f"{page} lacks the measured block(s) {missing}: nothing written")
+    return text
+
+
+def fill_study(page: Path | str, name: str, names, measure, render_blocks, force: bool = False,
+               render_only: bool = False) -> Path:
+    """Fills the measured blocks of a hand-written page from its results file.
+
+    Args:
+        page: The page; its results file goes beside it, the study's manifest (which
+            lists only that file) into its folder.
+        name: The study (its manifest).
+        names: The blocks the study fills; the page must hold them all.
+        measure: ``measure() -> dict``, the results (with their ``run`` record).
+        render_blocks: ``render_blocks(results) -> {block: body}``.
+        force, render_only: As for :func:`write_study`.
+
+    Raises:
+        OutputError: Before any run: a page without the blocks, a results file the
+            manifest does not list (without ``force``); with ``render_only``, a results
+            file that cannot be read or is not this study's.
+    """
+    from studies.results import dumps, fill, load, results_path
+
+    page = Path(page)
+    text = marked_page(page, names)
+    res = results_path(page)
+    folder = OutputDir(page.parent, force, name, shared=True)
+    folder.prepare()
+    folder.claim([res.name])
+    if render_only:
+        try:
+            bodies = render_blocks(load(res))
+        except (OSError, ValueError, KeyError, TypeError, IndexError) as exc:
+            raise OutputError(f"--render: {res} is not this study's results "
+                              f"({type(exc).__name__}: {exc}): run without --render") from None
+        folder.record([res.name])
+    else:
+        data = measure()
+        bodies = render_blocks(data)
+        folder.write_files({res.name: dumps(data)})
+    page.write_text(fill(text, bodies))
+    folder.finish()
+    return page

@@ -22,11 +22,10 @@ from pathlib import Path
 from types import ModuleType
 
 from heli3dof.cli import Parser
-from heli3dof.outdir import OutputDir, OutputError
+from heli3dof.outdir import OutputError
 from sim.model.rig import load_law, run
 from sim.model.scenarios import get_scenario
-from studies.pages import add_force_option
-from studies.results import blocks, dumps, fill, load, results_path
+from studies.pages import add_force_option, fill_study
 from studies.rig_render import RENDERED, render_blocks
 
 NAME = "rig-docs"
@@ -82,67 +81,23 @@ def measure(rig_dir: Path | None, full_dir: Path | None = None, log=None) -> dic
             "rows": rows, "notes": [n for n in (rig_note, full_note) if n]}
 
 
-def _page_text(page: Path) -> str:
-    """The page, with both blocks the study fills.
-
-    Raises:
-        OutputError: The page cannot be read or lacks a block.
-    """
-    try:
-        text = page.read_text()
-    except OSError as exc:
-        raise OutputError(f"--out {page}: {exc.strerror} (the page with the blocks)") from None
-    missing = [n for n in RENDERED if n not in blocks(text)]
-    if missing:
-        raise OutputError(f"{page} lacks the measured block(s) {missing} (<!-- results NAME: "
-                          f"... --> ... <!-- /results NAME -->): nothing written")
-    return text
-
-
-def _results(args) -> dict:
-    """The results: measured now, or (``--render``) read from the results file."""
+def write(args) -> Path:
+    """Measures (unless ``--render``), saves the results file, fills the page's blocks
+    (:func:`studies.pages.fill_study`, whose OutputError comes before any run)."""
     from derive.mechanics import mechanics_report
     from studies.footer import run_record
 
-    res = results_path(args.out)
-    if args.render:
-        try:
-            data = load(res)
-            render_blocks(data)
-        except (OSError, ValueError, KeyError, TypeError) as exc:
-            raise OutputError(f"--render: {res} is not this study's results "
-                              f"({type(exc).__name__}: {exc}): run without --render") from None
+    def measured() -> dict:
+        start = time.perf_counter()
+        data = measure(args.rig_law, args.full_law,
+                       log=lambda s: print(s, file=sys.stderr, flush=True))
+        data["mechanics"] = mechanics_report()
+        command = (f"make {NAME}" if args.out.resolve() == PAGE else
+                   f"python -m studies.rig_docs --out {args.out}")
+        data["run"] = run_record(command, time.perf_counter() - start)
         return data
-    start = time.perf_counter()
-    data = measure(args.rig_law, args.full_law,
-                   log=lambda s: print(s, file=sys.stderr, flush=True))
-    data["mechanics"] = mechanics_report()
-    command = (f"make {NAME}" if args.out.resolve() == PAGE else
-               f"python -m studies.rig_docs --out {args.out}")
-    data["run"] = run_record(command, time.perf_counter() - start)
-    return data
 
-
-def write(args) -> Path:
-    """Measures (unless ``--render``), saves the results file, fills the page's blocks.
-
-    Raises:
-        OutputError: Before any run: a page without the blocks, a results file the study's
-            manifest does not list (without ``--force``), or (``--render``) no results file.
-    """
-    text = _page_text(args.out)
-    res = results_path(args.out)
-    folder = OutputDir(args.out.parent, args.force, NAME, shared=True)
-    folder.prepare()
-    folder.claim([res.name])
-    data = _results(args)
-    if args.render:
-        folder.record([res.name])
-    else:
-        folder.write_files({res.name: dumps(data)})
-    args.out.write_text(fill(text, render_blocks(data)))
-    folder.finish()
-    return args.out
+    return fill_study(args.out, NAME, RENDERED, measured, render_blocks, args.force, args.render)
 
 
 def main(argv: list[str] | None = None) -> int:

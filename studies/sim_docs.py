@@ -21,33 +21,12 @@ import time
 from pathlib import Path
 from typing import Sequence
 
-from heli3dof.outdir import OutputDir, OutputError
-from studies.pages import page_main, study_parser
-from studies.results import blocks, dumps, fill, load, results_path
+from studies.pages import fill_study, page_main, study_parser
 from studies.sim_render import RENDER, render_blocks
 
 NAME = "sim-docs"
 PAGE = "docs/simulation.md"
 __all__ = ["main", "render_blocks", "write"]
-
-
-def _page_text(page: Path) -> str:
-    """The page, with every block the study fills.
-
-    Raises:
-        OutputError: The page cannot be read, or lacks one of the blocks.
-    """
-    try:
-        text = page.read_text()
-    except OSError as exc:
-        raise OutputError(f"cannot read the page {page}: {exc.strerror}") from None
-    missing = [name for name in RENDER if name not in blocks(text)]
-    if len(missing) == len(RENDER):
-        raise OutputError(f"{page} has no measured blocks (<!-- results NAME: ... --> ... "
-                          f"<!-- /results NAME -->) to fill: nothing written")
-    if missing:
-        raise OutputError(f"{page} lacks the measured block(s) {missing}: nothing written")
-    return text
 
 
 def _command(args) -> str:
@@ -56,56 +35,22 @@ def _command(args) -> str:
     return f"python -m studies.sim_docs --out {args.out} --size {args.size}"
 
 
-def _rendered(data: dict, source: Path) -> dict[str, str]:
-    """:func:`render_blocks` of ``data``; a file without this study's results is refused.
-
-    Raises:
-        OutputError: ``data`` lacks an entry the blocks need.
-    """
-    try:
-        return render_blocks(data)
-    except (KeyError, TypeError, IndexError) as exc:
-        raise OutputError(f"{source} does not hold this study's results ({type(exc).__name__}: "
-                          f"{exc}): run without --render") from None
-
-
 def write(args, job) -> Path:
-    """Measures (unless ``--render``), saves the results file, fills the page's blocks.
-
-    Raises:
-        OutputError: Before any run: a page without the blocks, a results file the study's
-            manifest does not list (without ``--force``), or (``--render``) no results file.
-    """
+    """Measures (unless ``--render``), saves the results file, fills the page's blocks
+    (:func:`studies.pages.fill_study`, whose OutputError comes before any run)."""
     from studies.footer import run_record
     from studies.sim_jobs import collect
 
-    page = Path(args.out)
-    text = _page_text(page)
-    res = results_path(page)
-    folder = OutputDir(page.parent, args.force, NAME, shared=True)
-    folder.prepare()
-    folder.claim([res.name])
-    if args.render:
-        try:
-            data = load(res)
-        except (OSError, ValueError) as exc:
-            raise OutputError(f"--render: cannot read {res} ({exc}): run without --render") \
-                from None
-    else:
+    def measure() -> dict:
         load_avg = os.getloadavg()
         start = time.perf_counter()
         data = collect(args.size, workers=2, on_done=job.done)
         data["run"] = run_record(_command(args), time.perf_counter() - start,
                                  [f"2 worker processes; load average at the start "
                                   f"{load_avg[0]:.2f}"])
-    bodies = _rendered(data, res)
-    if args.render:
-        folder.record([res.name])
-    else:
-        folder.write_files({res.name: dumps(data)})
-    page.write_text(fill(text, bodies))
-    folder.finish()
-    return page
+        return data
+
+    return fill_study(args.out, NAME, RENDER, measure, render_blocks, args.force, args.render)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
