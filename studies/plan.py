@@ -55,6 +55,14 @@ class Sweep:
         return {k: np.repeat(v, self.seeds) for k, v in t.items()}
 
 
+def hover(params: str = "lab") -> float:
+    """Per-rotor hover thrust (N) of a named set with a physical set."""
+    from sim.model.thrust import apply_matrix, thrust_matrix
+
+    om2 = RunOptions(params=params).controller_params.Omega2
+    return float(apply_matrix(thrust_matrix(params), np.array([[om2, 0.0]]))[0, 0])
+
+
 def group_key(s: Sweep, d: Design):
     """The job a design of a sweep runs in: one per law, law folder, options and limits."""
     return (d.law, d.changes.get("law_dir"), repr(s.opts), "thrust_max" in s.table())

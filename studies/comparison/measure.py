@@ -11,13 +11,10 @@ import json
 import subprocess
 from pathlib import Path
 
-import numpy as np
-
 from sim.model.laws import LAWS, get_law
-from sim.model.thrust import apply_matrix, thrust_matrix
 from sim.run.options import RunOptions
 from studies.comparison import designs as D
-from studies.plan import Sweep, group_key, measure, sweep_command
+from studies.plan import Sweep, group_key, hover, measure, sweep_command
 
 RATE = 100.0  # Hz, RK4 step of the continuous-control runs (200 Hz agrees to 1e-11 rad)
 NOISE_RATE = 200.0  # Hz, sample rate of the noise runs
@@ -31,12 +28,6 @@ SIZES = {"full": {"step": 20.0, "sine": 40.0, "sweep": 20.0, "roll": 5.0},
 #: Hz: RK4 of the initial-roll runs; near |phi| = 90 deg a coarser step decides the loss
 #: (the unclamped integral law from 88 deg: lost at 100 and 200 Hz, kept at 1 kHz)
 ROLL_RATE = 1000.0
-
-
-def hover() -> float:
-    """Per-rotor hover thrust of the lab set (N)."""
-    om2 = RunOptions().controller_params.Omega2
-    return float(apply_matrix(thrust_matrix("lab"), np.array([[om2, 0.0]]))[0, 0])
 
 
 def available(design: D.Design) -> bool:

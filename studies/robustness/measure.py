@@ -9,13 +9,10 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
-from sim.model.thrust import apply_matrix, thrust_matrix
 from sim.run.feasibility import infeasible_rows
 from sim.run.options import RunOptions
 from studies.jobs import Design
-from studies.plan import Sweep, group_key, measure, sweep_command
+from studies.plan import Sweep, group_key, hover, measure, sweep_command
 
 RATE = 100.0  # Hz, RK4 step of the continuous-control runs (200 Hz agrees to 1e-11 rad)
 NOISE_RATE = 200.0  # Hz, sample rate of the noise runs
@@ -27,11 +24,6 @@ ROLL_RATE = 1000.0  # Hz: RK4 near |phi| = 90 deg, where a coarser step decides 
 EDGE = "phi0_deg=-89.95,-89.9,-89.5,-89,-88,88,89,89.5,89.9,89.95"
 TT = Design("two-timescale", "two-timescale")
 THRUST_FACTORS = (0.95, 1.05, 1.2, 1.5, 2.0, 4.0)
-
-
-def hover(params: str = "lab") -> float:
-    om2 = RunOptions(params=params).controller_params.Omega2
-    return float(apply_matrix(thrust_matrix(params), np.array([[om2, 0.0]]))[0, 0])
 
 
 def sweeps(size: str = "full", unclamped: str | None = None) -> list[Sweep]:
