@@ -33,6 +33,12 @@ at phi = pi/2 in double, cos phi = 6.1e-17 > 0 and the law uses +COS_PHI_MIN;
 at the next double up, cos phi < 0 and it uses -COS_PHI_MIN, so the terms in
 1/cos phi (u_s = ubar_s + epsilon phi'^2 with ubar_s = (v1 + Omega2)/cos phi,
 and most of u_d) change sign. ``<name>_status`` returns the C status bits per row.
+
+``params_check(p)`` (and one per other parameter family: params_check, dynext_params_check, integral_params_check)
+returns 0 or E_PARAM per row under the full range rule, as the C functions of the
+same name; C firmware calls those when p changes, and the C laws check per call only
+eps1 > 0 of that rule (``<name>_status`` gives those statuses). The functions here
+apply the whole rule on every call and raise.
 """
 from __future__ import annotations
 
@@ -40,7 +46,7 @@ import math as _m
 
 import numpy as np
 
-__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "printed_controller", "printed_controller_status", "plant_jacobian_x", "plant_jacobian_x_status", "plant_jacobian_u", "plant_jacobian_u_status", "controller_jacobian_x", "controller_jacobian_x_status", "thrusts", "thrusts_status", "inputs_from_thrusts", "inputs_from_thrusts_status", "dynext_controller", "dynext_controller_status", "dynext_init", "dynext_init_status", "integral_controller", "integral_controller_status", "integral_antiwindup", "integral_antiwindup_status", "COS_PHI_MIN", "A_MIN",
+__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "printed_controller", "printed_controller_status", "plant_jacobian_x", "plant_jacobian_x_status", "plant_jacobian_u", "plant_jacobian_u_status", "controller_jacobian_x", "controller_jacobian_x_status", "thrusts", "thrusts_status", "inputs_from_thrusts", "inputs_from_thrusts_status", "dynext_controller", "dynext_controller_status", "dynext_init", "dynext_init_status", "integral_controller", "integral_controller_status", "integral_antiwindup", "integral_antiwindup_status", "params_check", "dynext_params_check", "integral_params_check", "COS_PHI_MIN", "A_MIN",
 "EPS1_MIN", "EPS1_MAX", "GAIN_MAX",            "UBAR_MIN", "LAB_HELICOPTER", "LAB_PHYSICAL", "P_NAMES", "P_UNITS"]
 
 OK = 0
@@ -68,6 +74,58 @@ LAB_PHYSICAL = (0.66, 0.177, 0.93, 0.036, 0.0, 2.8512)
 P_NAMES = ("epsilon", "Omega2", "eps1", "k1", "k2", "k3", "k4", "k5", "k6", )
 #: Unit of each entry of p ("1": dimensionless).
 P_UNITS = { "epsilon": "1", "Omega2": "rad/s^2", "eps1": "s", "k1": "1", "k2": "1", "k3": "s^-4", "k4": "s^-3", "k5": "s^-2", "k6": "s^-1" }
+
+
+#: Set by the kernels where the full range rule fails (no C function returns it).
+_RANGE = 256
+
+
+def _params_check(fname, p, size, ranges):
+    """0 or E_PARAM per row of ``p``: every entry finite, each ranged entry inside its range."""
+    (a,), _, batched = _prepare(fname, (("p", p, size),))
+    ok = np.all(np.isfinite(a), axis=1)
+    with np.errstate(invalid="ignore"):
+        for entries, lo, lo_open, hi in ranges:
+            v = a[:, entries]
+            ok &= np.all(((v > lo) if lo_open else (v >= lo)) & (v <= hi), axis=1)
+    status = np.where(ok, OK, E_PARAM)
+    return status if batched else int(status[0])
+
+
+def params_check(p):
+    """The range rule of p (9,) or (N, 9) for controller, baseline, printed_controller, controller_jacobian_x.
+
+    Returns:
+        OK or E_PARAM (int, or an int array per row), as the C function of this name.
+
+    Raises:
+        ValueError: ``p`` has the wrong shape.
+    """
+    return _params_check("params_check", p, 9, [([2], 0.0001, False, 10000.0), ([3, 4, 5, 6, 7, 8], 0.0, True, 1000000000000.0)])
+
+
+def dynext_params_check(p):
+    """The range rule of p (10,) or (N, 10) for dynext_controller.
+
+    Returns:
+        OK or E_PARAM (int, or an int array per row), as the C function of this name.
+
+    Raises:
+        ValueError: ``p`` has the wrong shape.
+    """
+    return _params_check("dynext_params_check", p, 10, [([2, 3, 4, 5, 6, 7, 8, 9], 0.0, True, 1000000000000.0)])
+
+
+def integral_params_check(p):
+    """The range rule of p (11,) or (N, 11) for integral_controller, integral_antiwindup.
+
+    Returns:
+        OK or E_PARAM (int, or an int array per row), as the C function of this name.
+
+    Raises:
+        ValueError: ``p`` has the wrong shape.
+    """
+    return _params_check("integral_params_check", p, 11, [([2], 0.0001, False, 10000.0), ([3, 4, 5, 6, 7, 8, 9, 10], 0.0, True, 1000000000000.0)])
 
 
 def _prepare(fname, args):
@@ -155,7 +213,7 @@ def _evaluate(kernel, fname, args, param_rule):
         if not absorbed_ok or not all(np.isfinite(a[suspect] if a.shape[0] > 1 else a).all()
                                       for a in arrays):
             _nonfinite_error(fname, names, arrays)
-        if param_rule and np.any(flags & E_PARAM):
+        if param_rule and np.any(flags & (E_PARAM | _RANGE)):
             raise ValueError(f"{fname}: invalid parameter: {param_rule}")
         if not finite:
             raise ValueError(f"{fname}: result overflowed (inputs too large) at rows "
@@ -171,7 +229,7 @@ def _status(kernel, fname, args):
         finite &= np.all(np.isfinite(a), axis=1)
     with np.errstate(all="ignore"):
         out, flags, _ = _run(kernel, [np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
-    status = flags.astype(int)
+    status = flags.astype(int) & ~_RANGE       # the C laws leave the rule to params_check
     status = np.where(status & E_PARAM, E_PARAM, status)
     overflow = ~np.all(np.isfinite(out), axis=1) & (status != E_PARAM)
     status = np.where(overflow, status | E_OVERFLOW, status)
@@ -182,147 +240,149 @@ def _status(kernel, fname, args):
 def _controller_chunk(x, ref, p, out, flags, W, B, R):
     w0 = p[1]
     w1 = ref[7]
-    w2 = x[2]
-    w3 = ref[5]
-    w2 = np.subtract(w2, w3, out=W[2])
-    w3 = p[0]
-    w4 = x[4]
-    w5 = np.cos(w4, out=W[5])
-    w6 = np.multiply(w3, w5, out=W[6])
-    w2 = np.add(w2, w6, out=W[2])
-    w6 = p[2]
-    r0 = np.divide(1.0, w6, out=R[0])
-    w7 = np.multiply(r0, r0, out=W[7])
-    w2 = np.multiply(w2, w7, out=W[2])
-    w7 = p[3]
-    w2 = np.multiply(w2, w7, out=W[2])
-    w2 = np.subtract(w1, w2, out=W[2])
-    w8 = x[3]
-    w9 = ref[6]
-    w8 = np.subtract(w8, w9, out=W[8])
-    w9 = x[5]
-    w10 = np.multiply(w3, w9, out=W[10])
-    w4 = np.sin(w4, out=W[4])
-    w11 = np.multiply(w10, w4, out=W[11])
-    w8 = np.subtract(w8, w11, out=W[8])
-    w8 = np.multiply(w8, r0, out=W[8])
-    w11 = p[4]
-    w8 = np.multiply(w8, w11, out=W[8])
-    w2 = np.subtract(w2, w8, out=W[2])
-    w2 = np.add(w0, w2, out=W[2])
-    w8 = np.absolute(w5, out=W[8])
-    w12 = 0.01
-    b8 = np.less(w8, w12, out=B[8])
-    w13 = np.copysign(w12, w5, out=W[13])
-    w13 = np.where(b8, w13, w5)
+    w2 = p[3]
+    w3 = p[2]
+    r0 = np.divide(1.0, w3, out=R[0])
+    w4 = np.multiply(r0, r0, out=W[4])
+    w4 = np.multiply(w2, w4, out=W[4])
+    w5 = x[2]
+    w6 = ref[5]
+    w5 = np.subtract(w5, w6, out=W[5])
+    w6 = p[0]
+    w7 = x[4]
+    w8 = np.cos(w7, out=W[8])
+    w9 = np.multiply(w6, w8, out=W[9])
+    w5 = np.add(w5, w9, out=W[5])
+    w4 = np.multiply(w4, w5, out=W[4])
+    w4 = np.subtract(w1, w4, out=W[4])
+    w5 = p[4]
+    w9 = np.multiply(w5, r0, out=W[9])
+    w10 = x[3]
+    w11 = ref[6]
+    w10 = np.subtract(w10, w11, out=W[10])
+    w11 = x[5]
+    w12 = np.multiply(w6, w11, out=W[12])
+    w7 = np.sin(w7, out=W[7])
+    w13 = np.multiply(w12, w7, out=W[13])
+    w10 = np.subtract(w10, w13, out=W[10])
+    w9 = np.multiply(w9, w10, out=W[9])
+    w4 = np.subtract(w4, w9, out=W[4])
+    w4 = np.add(w0, w4, out=W[4])
+    w9 = np.absolute(w8, out=W[9])
+    w10 = 0.01
+    b9 = np.less(w9, w10, out=B[9])
+    w13 = np.copysign(w10, w8, out=W[13])
+    w13 = np.where(b9, w13, w8)
     r1 = np.divide(1.0, w13, out=R[1])
-    w2 = np.multiply(w2, r1, out=W[2])
-    w14 = np.multiply(w9, w9, out=W[14])
-    w15 = np.multiply(w3, w14, out=W[15])
-    w2 = np.add(w2, w15, out=W[2])
-    out[:, 0] = w2
-    w2 = -2.0
+    w4 = np.multiply(w4, r1, out=W[4])
+    w14 = np.multiply(w11, w11, out=W[14])
+    w15 = np.multiply(w6, w14, out=W[15])
+    w4 = np.add(w4, w15, out=W[4])
+    out[:, 0] = w4
+    w4 = -2.0
     w15 = ref[8]
-    w16 = np.multiply(w2, w15, out=W[16])
-    w16 = np.multiply(w16, w9, out=W[16])
+    w16 = np.multiply(w4, w15, out=W[16])
+    w16 = np.multiply(w16, w11, out=W[16])
     w17 = ref[4]
     w18 = x[0]
-    w3 = np.multiply(w3, w4, out=W[3])
-    w18 = np.subtract(w18, w3, out=W[18])
-    w3 = ref[0]
-    w18 = np.subtract(w18, w3, out=W[18])
-    w3 = p[5]
-    w18 = np.multiply(w18, w3, out=W[18])
+    w6 = np.multiply(w6, w7, out=W[6])
+    w18 = np.subtract(w18, w6, out=W[18])
+    w6 = ref[0]
+    w18 = np.subtract(w18, w6, out=W[18])
+    w6 = p[5]
+    w18 = np.multiply(w18, w6, out=W[18])
     w17 = np.subtract(w17, w18, out=W[17])
     w18 = x[1]
-    w10 = np.multiply(w10, w5, out=W[10])
-    w18 = np.subtract(w18, w10, out=W[18])
-    w10 = ref[1]
-    w18 = np.subtract(w18, w10, out=W[18])
-    w10 = p[6]
-    w18 = np.multiply(w18, w10, out=W[18])
+    w12 = np.multiply(w12, w8, out=W[12])
+    w18 = np.subtract(w18, w12, out=W[18])
+    w12 = ref[1]
+    w18 = np.subtract(w18, w12, out=W[18])
+    w12 = p[6]
+    w18 = np.multiply(w18, w12, out=W[18])
     w17 = np.subtract(w17, w18, out=W[17])
     w18 = ref[2]
     w0 = np.add(w0, w1, out=W[0])
-    b1 = np.less(w0, w12, out=B[1])
-    w12 = np.where(b1, w12, w0)
-    w5 = np.multiply(w4, r1, out=W[5])
-    w0 = np.multiply(w12, w5, out=W[0])
+    b1 = np.less(w0, w10, out=B[1])
+    w10 = np.where(b1, w10, w0)
+    w8 = np.multiply(w7, r1, out=W[8])
+    w0 = np.multiply(w10, w8, out=W[0])
     w18 = np.add(w18, w0, out=W[18])
     w0 = p[7]
     w18 = np.multiply(w18, w0, out=W[18])
     w17 = np.add(w17, w18, out=W[17])
     w18 = ref[3]
-    w15 = np.multiply(w15, w5, out=W[15])
+    w15 = np.multiply(w15, w8, out=W[15])
     w18 = np.add(w18, w15, out=W[18])
-    w9 = np.multiply(w12, w9, out=W[9])
+    w11 = np.multiply(w10, w11, out=W[11])
     w15 = np.multiply(r1, r1, out=W[15])
-    w9 = np.multiply(w9, w15, out=W[9])
-    w18 = np.add(w18, w9, out=W[18])
-    w9 = p[8]
-    w18 = np.multiply(w18, w9, out=W[18])
+    w11 = np.multiply(w11, w15, out=W[11])
+    w18 = np.add(w18, w11, out=W[18])
+    w11 = p[8]
+    w18 = np.multiply(w18, w11, out=W[18])
     w17 = np.add(w17, w18, out=W[17])
     w18 = np.multiply(w13, w13, out=W[18])
     w17 = np.multiply(w17, w18, out=W[17])
     w16 = np.subtract(w16, w17, out=W[16])
     w17 = ref[9]
     w17 = np.multiply(w17, w13, out=W[17])
-    w17 = np.multiply(w17, w4, out=W[17])
+    w17 = np.multiply(w17, w7, out=W[17])
     w16 = np.subtract(w16, w17, out=W[16])
-    r2 = np.divide(1.0, w12, out=R[2])
+    r2 = np.divide(1.0, w10, out=R[2])
     w16 = np.multiply(w16, r2, out=W[16])
-    w2 = np.multiply(w2, w14, out=W[2])
-    w2 = np.multiply(w2, w5, out=W[2])
-    w16 = np.add(w16, w2, out=W[16])
+    w4 = np.multiply(w4, w14, out=W[4])
+    w4 = np.multiply(w4, w8, out=W[4])
+    w16 = np.add(w16, w4, out=W[16])
     out[:, 1] = w16
-    np.bitwise_or(flags, 2, out=flags, where=b8)
+    np.bitwise_or(flags, 2, out=flags, where=b9)
     np.bitwise_or(flags, 4, out=flags, where=b1)
-    w1 = 10000.0
-    b1 = np.less(w1, w6, out=B[1])
-    w8 = 1000000000000.0
-    w16 = np.fmax(w7, w11, out=W[16])
-    w16 = np.fmax(w16, w3, out=W[16])
-    w16 = np.fmax(w16, w10, out=W[16])
-    w16 = np.fmax(w16, w0, out=W[16])
-    w16 = np.fmax(w16, w9, out=W[16])
-    b8 = np.less(w8, w16, out=B[8])
-    b1 = np.logical_or(b1, b8, out=B[1])
-    w8 = 0.0001
-    b6 = np.less(w6, w8, out=B[6])
-    b1 = np.logical_or(b1, b6, out=B[1])
-    w7 = np.fmin(w7, w11, out=W[7])
-    w7 = np.fmin(w7, w3, out=W[7])
-    w7 = np.fmin(w7, w10, out=W[7])
-    w7 = np.fmin(w7, w0, out=W[7])
-    w7 = np.fmin(w7, w9, out=W[7])
-    w9 = 0.0
-    b7 = np.less_equal(w7, w9, out=B[7])
-    b1 = np.logical_or(b1, b7, out=B[1])
-    np.bitwise_or(flags, 8, out=flags, where=b1)
+    w1 = 0.0
+    b9 = np.less_equal(w3, w1, out=B[9])
+    np.bitwise_or(flags, 8, out=flags, where=b9)
+    w9 = 10000.0
+    b9 = np.less(w9, w3, out=B[9])
+    w16 = 1000000000000.0
+    w4 = np.fmax(w2, w5, out=W[4])
+    w4 = np.fmax(w4, w6, out=W[4])
+    w4 = np.fmax(w4, w12, out=W[4])
+    w4 = np.fmax(w4, w0, out=W[4])
+    w4 = np.fmax(w4, w11, out=W[4])
+    b16 = np.less(w16, w4, out=B[16])
+    b9 = np.logical_or(b9, b16, out=B[9])
+    w16 = 0.0001
+    b3 = np.less(w3, w16, out=B[3])
+    b9 = np.logical_or(b9, b3, out=B[9])
+    w2 = np.fmin(w2, w5, out=W[2])
+    w2 = np.fmin(w2, w6, out=W[2])
+    w2 = np.fmin(w2, w12, out=W[2])
+    w2 = np.fmin(w2, w0, out=W[2])
+    w2 = np.fmin(w2, w11, out=W[2])
+    b2 = np.less_equal(w2, w1, out=B[2])
+    b9 = np.logical_or(b9, b2, out=B[9])
+    np.bitwise_or(flags, 256, out=flags, where=b9)
 
 
 def _controller_scalar(x, ref, p):
     if not (_m.isfinite(p[2])):
         return None
     flags = 0
-    w6 = x[4]
-    w7 = _m.cos(w6)
-    w22 = _m.sin(w6)
-    w5 = p[0]
-    w10 = p[2]
-    r0 = (1.0/w10)
-    w14 = p[3]
+    w11 = x[4]
+    w12 = _m.cos(w11)
+    w24 = _m.sin(w11)
+    w3 = p[2]
+    r0 = (1.0/w3)
+    w2 = p[3]
+    w10 = p[0]
     w1 = ref[7]
-    w20 = x[5]
-    w21 = (w5*w20)
-    w26 = p[4]
+    w17 = p[4]
+    w22 = x[5]
+    w23 = (w10*w22)
     w0 = p[1]
     w31 = 0.01
-    b32 = (abs(w7)<w31)
-    w37 = (_m.copysign(w31, w7) if b32 else w7)
+    b32 = (abs(w12)<w31)
+    w37 = (_m.copysign(w31, w12) if b32 else w12)
     r1 = (1.0/w37)
-    w39 = (w20*w20)
-    o0 = (((w0+((w1-((((x[2]-ref[5])+(w5*w7))*(r0*r0))*w14))-((((x[3]-ref[6])-(w21*w22))*r0)*w26)))*r1)+(w5*w39))
+    w39 = (w22*w22)
+    o0 = (((w0+((w1-((w2*(r0*r0))*((x[2]-ref[5])+(w10*w12))))-((w17*r0)*((x[3]-ref[6])-(w23*w24)))))*r1)+(w10*w39))
     w43 = -2.0
     w44 = ref[8]
     w53 = p[5]
@@ -330,28 +390,30 @@ def _controller_scalar(x, ref, p):
     w65 = (w0+w1)
     b66 = (w65<w31)
     w70 = (w31 if b66 else w65)
-    w71 = (w22*r1)
+    w71 = (w24*r1)
     w74 = p[7]
     w85 = p[8]
-    o1 = ((((((w43*w44)*w20)-(((((ref[4]-(((x[0]-(w5*w22))-ref[0])*w53))-(((x[1]-(w21*w7))-ref[1])*w61))+((ref[2]+(w70*w71))*w74))+(((ref[3]+(w44*w71))+((w70*w20)*(r1*r1)))*w85))*(w37*w37)))-((ref[9]*w37)*w22))*(1.0/w70))+((w43*w39)*w71))
+    o1 = ((((((w43*w44)*w22)-(((((ref[4]-(((x[0]-(w10*w24))-ref[0])*w53))-(((x[1]-(w23*w12))-ref[1])*w61))+((ref[2]+(w70*w71))*w74))+(((ref[3]+(w44*w71))+((w70*w22)*(r1*r1)))*w85))*(w37*w37)))-((ref[9]*w37)*w24))*(1.0/w70))+((w43*w39)*w71))
     if b32: flags |= 2
     if b66: flags |= 4
-    w105 = (w14 if w14 > w26 else w26)
-    w106 = (w105 if w105 > w53 else w53)
-    w107 = (w106 if w106 > w61 else w61)
-    w108 = (w107 if w107 > w74 else w74)
-    w115 = (w14 if w14 < w26 else w26)
-    w116 = (w115 if w115 < w53 else w53)
-    w117 = (w116 if w116 < w61 else w61)
-    w118 = (w117 if w117 < w74 else w74)
-    if ((((10000.0<w10) or (1000000000000.0<(w108 if w108 > w85 else w85))) or (w10<0.0001)) or ((w118 if w118 < w85 else w85)<=0.0)): flags |= 8
+    w102 = 0.0
+    if (w3<=w102): flags |= 8
+    w108 = (w2 if w2 > w17 else w17)
+    w109 = (w108 if w108 > w53 else w53)
+    w110 = (w109 if w109 > w61 else w61)
+    w111 = (w110 if w110 > w74 else w74)
+    w118 = (w2 if w2 < w17 else w17)
+    w119 = (w118 if w118 < w53 else w53)
+    w120 = (w119 if w119 < w61 else w61)
+    w121 = (w120 if w120 < w74 else w74)
+    if ((((10000.0<w3) or (1000000000000.0<(w111 if w111 > w85 else w85))) or (w3<0.0001)) or ((w121 if w121 < w85 else w85)<=w102)): flags |= 256
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1)):
         return None
     return [o0, o1]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_CONTROLLER = (_controller_chunk, 2, (19, 9, 3), [(), (), (2,)])
+_CONTROLLER = (_controller_chunk, 2, (19, 17, 3), [(), (), (2,)])
 
 
 def controller(x, ref, p):
@@ -627,70 +689,70 @@ def _baseline_chunk(x, cmd, p, out, flags, W, B, R):
     w5 = np.multiply(w4, w2, out=W[5])
     w3 = np.add(w3, w5, out=W[3])
     w5 = p[3]
-    w6 = x[2]
-    w7 = cmd[3]
-    w6 = np.subtract(w6, w7, out=W[6])
-    w6 = np.multiply(w5, w6, out=W[6])
-    w7 = p[2]
-    r0 = np.divide(1.0, w7, out=R[0])
-    w8 = np.multiply(r0, r0, out=W[8])
-    w6 = np.multiply(w6, w8, out=W[6])
+    w6 = p[2]
+    r0 = np.divide(1.0, w6, out=R[0])
+    w7 = np.multiply(r0, r0, out=W[7])
+    w7 = np.multiply(w5, w7, out=W[7])
+    w8 = x[2]
+    w9 = cmd[3]
+    w8 = np.subtract(w8, w9, out=W[8])
+    w8 = np.multiply(w7, w8, out=W[8])
     w9 = p[4]
-    w10 = x[3]
-    w11 = cmd[4]
-    w10 = np.subtract(w10, w11, out=W[10])
-    w10 = np.multiply(w9, w10, out=W[10])
-    w10 = np.multiply(w10, r0, out=W[10])
-    w6 = np.add(w6, w10, out=W[6])
-    w10 = np.multiply(w6, w2, out=W[10])
-    w3 = np.subtract(w3, w10, out=W[3])
-    w10 = cmd[2]
-    w1 = np.sin(w1, out=W[1])
-    w11 = np.multiply(w10, w1, out=W[11])
-    w3 = np.subtract(w3, w11, out=W[3])
-    w11 = x[0]
-    w12 = cmd[0]
+    w10 = np.multiply(w9, r0, out=W[10])
+    w11 = x[3]
+    w12 = cmd[4]
     w11 = np.subtract(w11, w12, out=W[11])
-    w11 = np.multiply(w5, w11, out=W[11])
-    w11 = np.multiply(w11, w8, out=W[11])
-    w8 = x[1]
-    w12 = cmd[1]
-    w8 = np.subtract(w8, w12, out=W[8])
-    w8 = np.multiply(w9, w8, out=W[8])
-    w8 = np.multiply(w8, r0, out=W[8])
-    w11 = np.add(w11, w8, out=W[11])
-    w8 = np.multiply(w11, w1, out=W[8])
-    w3 = np.add(w3, w8, out=W[3])
+    w11 = np.multiply(w10, w11, out=W[11])
+    w8 = np.add(w8, w11, out=W[8])
+    w11 = np.multiply(w8, w2, out=W[11])
+    w3 = np.subtract(w3, w11, out=W[3])
+    w11 = cmd[2]
+    w1 = np.sin(w1, out=W[1])
+    w12 = np.multiply(w11, w1, out=W[12])
+    w3 = np.subtract(w3, w12, out=W[3])
+    w12 = x[0]
+    w13 = cmd[0]
+    w12 = np.subtract(w12, w13, out=W[12])
+    w7 = np.multiply(w7, w12, out=W[7])
+    w12 = x[1]
+    w13 = cmd[1]
+    w12 = np.subtract(w12, w13, out=W[12])
+    w10 = np.multiply(w10, w12, out=W[10])
+    w7 = np.add(w7, w10, out=W[7])
+    w10 = np.multiply(w7, w1, out=W[10])
+    w3 = np.add(w3, w10, out=W[3])
     out[:, 0] = w3
     w0 = np.multiply(w0, w1, out=W[0])
-    w10 = np.multiply(w10, w2, out=W[10])
-    w0 = np.add(w0, w10, out=W[0])
+    w11 = np.multiply(w11, w2, out=W[11])
+    w0 = np.add(w0, w11, out=W[0])
     w4 = np.multiply(w4, w1, out=W[4])
     w0 = np.add(w0, w4, out=W[0])
-    w11 = np.multiply(w11, w2, out=W[11])
-    w0 = np.subtract(w0, w11, out=W[0])
-    w6 = np.multiply(w6, w1, out=W[6])
-    w0 = np.subtract(w0, w6, out=W[0])
-    w6 = p[0]
-    r1 = np.divide(1.0, w6, out=R[1])
+    w7 = np.multiply(w7, w2, out=W[7])
+    w0 = np.subtract(w0, w7, out=W[0])
+    w8 = np.multiply(w8, w1, out=W[8])
+    w0 = np.subtract(w0, w8, out=W[0])
+    w8 = p[0]
+    r1 = np.divide(1.0, w8, out=R[1])
     w0 = np.multiply(w0, r1, out=W[0])
     out[:, 1] = w0
-    w0 = 10000.0
-    b0 = np.less(w0, w7, out=B[0])
-    w1 = 1000000000000.0
-    w11 = np.fmax(w5, w9, out=W[11])
-    b1 = np.less(w1, w11, out=B[1])
-    b0 = np.logical_or(b0, b1, out=B[0])
-    w1 = 0.0001
-    b7 = np.less(w7, w1, out=B[7])
-    b0 = np.logical_or(b0, b7, out=B[0])
+    w0 = 0.0
+    b1 = np.less_equal(w6, w0, out=B[1])
+    b8 = np.equal(w8, w0, out=B[8])
+    b1 = np.logical_or(b1, b8, out=B[1])
+    np.bitwise_or(flags, 8, out=flags, where=b1)
+    w1 = 10000.0
+    b1 = np.less(w1, w6, out=B[1])
+    w8 = 1000000000000.0
+    w7 = np.fmax(w5, w9, out=W[7])
+    b8 = np.less(w8, w7, out=B[8])
+    b1 = np.logical_or(b1, b8, out=B[1])
+    w8 = 0.0001
+    b6 = np.less(w6, w8, out=B[6])
+    b1 = np.logical_or(b1, b6, out=B[1])
     w5 = np.fmin(w5, w9, out=W[5])
-    w9 = 0.0
-    b5 = np.less_equal(w5, w9, out=B[5])
-    b0 = np.logical_or(b0, b5, out=B[0])
-    b6 = np.equal(w6, w9, out=B[6])
-    b0 = np.logical_or(b0, b6, out=B[0])
-    np.bitwise_or(flags, 8, out=flags, where=b0)
+    b5 = np.less_equal(w5, w0, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    np.bitwise_or(flags, 256, out=flags, where=b1)
 
 
 def _baseline_scalar(x, cmd, p):
@@ -702,26 +764,28 @@ def _baseline_scalar(x, cmd, p):
     w26 = _m.sin(w1)
     w0 = p[1]
     w4 = cmd[5]
+    w8 = p[2]
+    r0 = (1.0/w8)
     w7 = p[3]
-    w12 = p[2]
-    r0 = (1.0/w12)
-    w14 = (r0*r0)
+    w11 = (w7*(r0*r0))
     w16 = p[4]
-    w22 = (((w7*(x[2]-cmd[3]))*w14)+((w16*(x[3]-cmd[4]))*r0))
+    w17 = (w16*r0)
+    w22 = ((w11*(x[2]-cmd[3]))+(w17*(x[3]-cmd[4])))
     w25 = cmd[2]
-    w39 = (((w7*(x[0]-cmd[0]))*w14)+((w16*(x[1]-cmd[1]))*r0))
-    o0 = (((((w0*w2)+(w4*w2))-(w22*w2))-(w25*w26))+(w39*w26))
-    w52 = p[0]
-    o1 = ((((((w0*w26)+(w25*w2))+(w4*w26))-(w39*w2))-(w22*w26))*(1.0/w52))
-    w65 = 0.0
-    if (((((10000.0<w12) or (1000000000000.0<(w7 if w7 > w16 else w16))) or (w12<0.0001)) or ((w7 if w7 < w16 else w16)<=w65)) or (w52==w65)): flags |= 8
+    w37 = ((w11*(x[0]-cmd[0]))+(w17*(x[1]-cmd[1])))
+    o0 = (((((w0*w2)+(w4*w2))-(w22*w2))-(w25*w26))+(w37*w26))
+    w50 = p[0]
+    o1 = ((((((w0*w26)+(w25*w2))+(w4*w26))-(w37*w2))-(w22*w26))*(1.0/w50))
+    w53 = 0.0
+    if ((w8<=w53) or (w50==w53)): flags |= 8
+    if ((((10000.0<w8) or (1000000000000.0<(w7 if w7 > w16 else w16))) or (w8<0.0001)) or ((w7 if w7 < w16 else w16)<=w53)): flags |= 256
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1)):
         return None
     return [o0, o1]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_BASELINE = (_baseline_chunk, 2, (13, 8, 2), [(5,), (), (0, 2, 5, 6, 7, 8)])
+_BASELINE = (_baseline_chunk, 2, (14, 9, 2), [(5,), (), (0, 2, 5, 6, 7, 8)])
 
 
 def baseline(x, cmd, p):
@@ -752,175 +816,179 @@ def baseline_status(x, cmd, p):
 def _printed_controller_chunk(x, ref, p, out, flags, W, B, R):
     w0 = p[1]
     w1 = ref[7]
-    w2 = x[2]
-    w3 = ref[5]
-    w2 = np.subtract(w2, w3, out=W[2])
-    w3 = p[0]
-    w4 = x[4]
-    w5 = np.cos(w4, out=W[5])
-    w6 = np.multiply(w3, w5, out=W[6])
-    w2 = np.add(w2, w6, out=W[2])
-    w6 = p[2]
-    r0 = np.divide(1.0, w6, out=R[0])
-    w7 = np.multiply(r0, r0, out=W[7])
-    w2 = np.multiply(w2, w7, out=W[2])
-    w7 = p[3]
-    w2 = np.multiply(w2, w7, out=W[2])
-    w2 = np.subtract(w1, w2, out=W[2])
-    w8 = x[3]
-    w9 = ref[6]
-    w8 = np.subtract(w8, w9, out=W[8])
-    w9 = x[5]
-    w10 = np.multiply(w3, w9, out=W[10])
-    w4 = np.sin(w4, out=W[4])
-    w11 = np.multiply(w10, w4, out=W[11])
-    w8 = np.subtract(w8, w11, out=W[8])
-    w8 = np.multiply(w8, r0, out=W[8])
-    w11 = p[4]
-    w8 = np.multiply(w8, w11, out=W[8])
-    w2 = np.subtract(w2, w8, out=W[2])
-    w2 = np.add(w0, w2, out=W[2])
-    w8 = np.absolute(w5, out=W[8])
-    w12 = 0.01
-    b8 = np.less(w8, w12, out=B[8])
-    w13 = np.copysign(w12, w5, out=W[13])
-    w13 = np.where(b8, w13, w5)
+    w2 = p[3]
+    w3 = p[2]
+    r0 = np.divide(1.0, w3, out=R[0])
+    w4 = np.multiply(r0, r0, out=W[4])
+    w4 = np.multiply(w2, w4, out=W[4])
+    w5 = x[2]
+    w6 = ref[5]
+    w5 = np.subtract(w5, w6, out=W[5])
+    w6 = p[0]
+    w7 = x[4]
+    w8 = np.cos(w7, out=W[8])
+    w9 = np.multiply(w6, w8, out=W[9])
+    w5 = np.add(w5, w9, out=W[5])
+    w4 = np.multiply(w4, w5, out=W[4])
+    w4 = np.subtract(w1, w4, out=W[4])
+    w5 = p[4]
+    w9 = np.multiply(w5, r0, out=W[9])
+    w10 = x[3]
+    w11 = ref[6]
+    w10 = np.subtract(w10, w11, out=W[10])
+    w11 = x[5]
+    w12 = np.multiply(w6, w11, out=W[12])
+    w7 = np.sin(w7, out=W[7])
+    w13 = np.multiply(w12, w7, out=W[13])
+    w10 = np.subtract(w10, w13, out=W[10])
+    w9 = np.multiply(w9, w10, out=W[9])
+    w4 = np.subtract(w4, w9, out=W[4])
+    w4 = np.add(w0, w4, out=W[4])
+    w9 = np.absolute(w8, out=W[9])
+    w10 = 0.01
+    b9 = np.less(w9, w10, out=B[9])
+    w13 = np.copysign(w10, w8, out=W[13])
+    w13 = np.where(b9, w13, w8)
     r1 = np.divide(1.0, w13, out=R[1])
-    w2 = np.multiply(w2, r1, out=W[2])
-    w14 = np.multiply(w9, w9, out=W[14])
-    w15 = np.multiply(w3, w14, out=W[15])
-    w2 = np.add(w2, w15, out=W[2])
-    out[:, 0] = w2
-    w2 = -2.0
+    w4 = np.multiply(w4, r1, out=W[4])
+    w14 = np.multiply(w11, w11, out=W[14])
+    w15 = np.multiply(w6, w14, out=W[15])
+    w4 = np.add(w4, w15, out=W[4])
+    out[:, 0] = w4
+    w4 = -2.0
     w15 = ref[8]
-    w2 = np.multiply(w2, w15, out=W[2])
-    w2 = np.multiply(w2, w9, out=W[2])
+    w4 = np.multiply(w4, w15, out=W[4])
+    w4 = np.multiply(w4, w11, out=W[4])
     w16 = ref[4]
     w17 = x[0]
-    w3 = np.multiply(w3, w4, out=W[3])
-    w17 = np.subtract(w17, w3, out=W[17])
-    w3 = ref[0]
-    w17 = np.subtract(w17, w3, out=W[17])
-    w3 = p[5]
-    w17 = np.multiply(w17, w3, out=W[17])
+    w6 = np.multiply(w6, w7, out=W[6])
+    w17 = np.subtract(w17, w6, out=W[17])
+    w6 = ref[0]
+    w17 = np.subtract(w17, w6, out=W[17])
+    w6 = p[5]
+    w17 = np.multiply(w17, w6, out=W[17])
     w16 = np.subtract(w16, w17, out=W[16])
     w17 = x[1]
-    w10 = np.multiply(w10, w5, out=W[10])
-    w17 = np.subtract(w17, w10, out=W[17])
-    w10 = ref[1]
-    w17 = np.subtract(w17, w10, out=W[17])
-    w10 = p[6]
-    w17 = np.multiply(w17, w10, out=W[17])
+    w12 = np.multiply(w12, w8, out=W[12])
+    w17 = np.subtract(w17, w12, out=W[17])
+    w12 = ref[1]
+    w17 = np.subtract(w17, w12, out=W[17])
+    w12 = p[6]
+    w17 = np.multiply(w17, w12, out=W[17])
     w16 = np.subtract(w16, w17, out=W[16])
     w17 = ref[2]
     w0 = np.add(w0, w1, out=W[0])
-    b1 = np.less(w0, w12, out=B[1])
-    w12 = np.where(b1, w12, w0)
-    w5 = np.multiply(w4, r1, out=W[5])
-    w0 = np.multiply(w12, w5, out=W[0])
+    b1 = np.less(w0, w10, out=B[1])
+    w10 = np.where(b1, w10, w0)
+    w8 = np.multiply(w7, r1, out=W[8])
+    w0 = np.multiply(w10, w8, out=W[0])
     w17 = np.add(w17, w0, out=W[17])
     w0 = p[7]
     w17 = np.multiply(w17, w0, out=W[17])
     w16 = np.add(w16, w17, out=W[16])
     w17 = ref[3]
-    w15 = np.multiply(w15, w5, out=W[15])
+    w15 = np.multiply(w15, w8, out=W[15])
     w17 = np.add(w17, w15, out=W[17])
-    w9 = np.multiply(w12, w9, out=W[9])
+    w11 = np.multiply(w10, w11, out=W[11])
     w15 = np.multiply(r1, r1, out=W[15])
-    w9 = np.multiply(w9, w15, out=W[9])
-    w17 = np.add(w17, w9, out=W[17])
-    w9 = p[8]
-    w17 = np.multiply(w17, w9, out=W[17])
+    w11 = np.multiply(w11, w15, out=W[11])
+    w17 = np.add(w17, w11, out=W[17])
+    w11 = p[8]
+    w17 = np.multiply(w17, w11, out=W[17])
     w16 = np.add(w16, w17, out=W[16])
     w17 = np.multiply(w13, w13, out=W[17])
     w16 = np.multiply(w16, w17, out=W[16])
-    w2 = np.subtract(w2, w16, out=W[2])
+    w4 = np.subtract(w4, w16, out=W[4])
     w16 = ref[9]
     w16 = np.multiply(w16, w13, out=W[16])
-    w16 = np.multiply(w16, w4, out=W[16])
-    w2 = np.subtract(w2, w16, out=W[2])
-    r2 = np.divide(1.0, w12, out=R[2])
-    w2 = np.multiply(w2, r2, out=W[2])
+    w16 = np.multiply(w16, w7, out=W[16])
+    w4 = np.subtract(w4, w16, out=W[4])
+    r2 = np.divide(1.0, w10, out=R[2])
+    w4 = np.multiply(w4, r2, out=W[4])
     w14 = np.add(w14, w14, out=W[14])
-    w14 = np.multiply(w14, w5, out=W[14])
-    w2 = np.add(w2, w14, out=W[2])
-    out[:, 1] = w2
-    np.bitwise_or(flags, 2, out=flags, where=b8)
+    w14 = np.multiply(w14, w8, out=W[14])
+    w4 = np.add(w4, w14, out=W[4])
+    out[:, 1] = w4
+    np.bitwise_or(flags, 2, out=flags, where=b9)
     np.bitwise_or(flags, 4, out=flags, where=b1)
-    w1 = 10000.0
-    b1 = np.less(w1, w6, out=B[1])
-    w8 = 1000000000000.0
-    w2 = np.fmax(w7, w11, out=W[2])
-    w2 = np.fmax(w2, w3, out=W[2])
-    w2 = np.fmax(w2, w10, out=W[2])
-    w2 = np.fmax(w2, w0, out=W[2])
-    w2 = np.fmax(w2, w9, out=W[2])
-    b8 = np.less(w8, w2, out=B[8])
-    b1 = np.logical_or(b1, b8, out=B[1])
-    w8 = 0.0001
-    b6 = np.less(w6, w8, out=B[6])
-    b1 = np.logical_or(b1, b6, out=B[1])
-    w7 = np.fmin(w7, w11, out=W[7])
-    w7 = np.fmin(w7, w3, out=W[7])
-    w7 = np.fmin(w7, w10, out=W[7])
-    w7 = np.fmin(w7, w0, out=W[7])
-    w7 = np.fmin(w7, w9, out=W[7])
-    w9 = 0.0
-    b7 = np.less_equal(w7, w9, out=B[7])
-    b1 = np.logical_or(b1, b7, out=B[1])
-    np.bitwise_or(flags, 8, out=flags, where=b1)
+    w1 = 0.0
+    b9 = np.less_equal(w3, w1, out=B[9])
+    np.bitwise_or(flags, 8, out=flags, where=b9)
+    w9 = 10000.0
+    b9 = np.less(w9, w3, out=B[9])
+    w4 = 1000000000000.0
+    w14 = np.fmax(w2, w5, out=W[14])
+    w14 = np.fmax(w14, w6, out=W[14])
+    w14 = np.fmax(w14, w12, out=W[14])
+    w14 = np.fmax(w14, w0, out=W[14])
+    w14 = np.fmax(w14, w11, out=W[14])
+    b4 = np.less(w4, w14, out=B[4])
+    b9 = np.logical_or(b9, b4, out=B[9])
+    w4 = 0.0001
+    b3 = np.less(w3, w4, out=B[3])
+    b9 = np.logical_or(b9, b3, out=B[9])
+    w2 = np.fmin(w2, w5, out=W[2])
+    w2 = np.fmin(w2, w6, out=W[2])
+    w2 = np.fmin(w2, w12, out=W[2])
+    w2 = np.fmin(w2, w0, out=W[2])
+    w2 = np.fmin(w2, w11, out=W[2])
+    b2 = np.less_equal(w2, w1, out=B[2])
+    b9 = np.logical_or(b9, b2, out=B[9])
+    np.bitwise_or(flags, 256, out=flags, where=b9)
 
 
 def _printed_controller_scalar(x, ref, p):
     if not (_m.isfinite(p[2])):
         return None
     flags = 0
-    w6 = x[4]
-    w7 = _m.cos(w6)
-    w22 = _m.sin(w6)
-    w5 = p[0]
-    w10 = p[2]
-    r0 = (1.0/w10)
-    w14 = p[3]
+    w11 = x[4]
+    w12 = _m.cos(w11)
+    w24 = _m.sin(w11)
+    w3 = p[2]
+    r0 = (1.0/w3)
+    w2 = p[3]
+    w10 = p[0]
     w1 = ref[7]
-    w20 = x[5]
-    w21 = (w5*w20)
-    w26 = p[4]
+    w17 = p[4]
+    w22 = x[5]
+    w23 = (w10*w22)
     w0 = p[1]
     w31 = 0.01
-    b32 = (abs(w7)<w31)
-    w37 = (_m.copysign(w31, w7) if b32 else w7)
+    b32 = (abs(w12)<w31)
+    w37 = (_m.copysign(w31, w12) if b32 else w12)
     r1 = (1.0/w37)
-    w39 = (w20*w20)
-    o0 = (((w0+((w1-((((x[2]-ref[5])+(w5*w7))*(r0*r0))*w14))-((((x[3]-ref[6])-(w21*w22))*r0)*w26)))*r1)+(w5*w39))
+    w39 = (w22*w22)
+    o0 = (((w0+((w1-((w2*(r0*r0))*((x[2]-ref[5])+(w10*w12))))-((w17*r0)*((x[3]-ref[6])-(w23*w24)))))*r1)+(w10*w39))
     w44 = ref[8]
     w53 = p[5]
     w61 = p[6]
     w65 = (w0+w1)
     b66 = (w65<w31)
     w70 = (w31 if b66 else w65)
-    w71 = (w22*r1)
+    w71 = (w24*r1)
     w74 = p[7]
     w85 = p[8]
-    o1 = ((((((-2.0*w44)*w20)-(((((ref[4]-(((x[0]-(w5*w22))-ref[0])*w53))-(((x[1]-(w21*w7))-ref[1])*w61))+((ref[2]+(w70*w71))*w74))+(((ref[3]+(w44*w71))+((w70*w20)*(r1*r1)))*w85))*(w37*w37)))-((ref[9]*w37)*w22))*(1.0/w70))+((w39+w39)*w71))
+    o1 = ((((((-2.0*w44)*w22)-(((((ref[4]-(((x[0]-(w10*w24))-ref[0])*w53))-(((x[1]-(w23*w12))-ref[1])*w61))+((ref[2]+(w70*w71))*w74))+(((ref[3]+(w44*w71))+((w70*w22)*(r1*r1)))*w85))*(w37*w37)))-((ref[9]*w37)*w24))*(1.0/w70))+((w39+w39)*w71))
     if b32: flags |= 2
     if b66: flags |= 4
-    w105 = (w14 if w14 > w26 else w26)
-    w106 = (w105 if w105 > w53 else w53)
-    w107 = (w106 if w106 > w61 else w61)
-    w108 = (w107 if w107 > w74 else w74)
-    w115 = (w14 if w14 < w26 else w26)
-    w116 = (w115 if w115 < w53 else w53)
-    w117 = (w116 if w116 < w61 else w61)
-    w118 = (w117 if w117 < w74 else w74)
-    if ((((10000.0<w10) or (1000000000000.0<(w108 if w108 > w85 else w85))) or (w10<0.0001)) or ((w118 if w118 < w85 else w85)<=0.0)): flags |= 8
+    w102 = 0.0
+    if (w3<=w102): flags |= 8
+    w108 = (w2 if w2 > w17 else w17)
+    w109 = (w108 if w108 > w53 else w53)
+    w110 = (w109 if w109 > w61 else w61)
+    w111 = (w110 if w110 > w74 else w74)
+    w118 = (w2 if w2 < w17 else w17)
+    w119 = (w118 if w118 < w53 else w53)
+    w120 = (w119 if w119 < w61 else w61)
+    w121 = (w120 if w120 < w74 else w74)
+    if ((((10000.0<w3) or (1000000000000.0<(w111 if w111 > w85 else w85))) or (w3<0.0001)) or ((w121 if w121 < w85 else w85)<=w102)): flags |= 256
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1)):
         return None
     return [o0, o1]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_PRINTED_CONTROLLER = (_printed_controller_chunk, 2, (18, 9, 3), [(), (), (2,)])
+_PRINTED_CONTROLLER = (_printed_controller_chunk, 2, (18, 10, 3), [(), (), (2,)])
 
 
 def printed_controller(x, ref, p):
@@ -1167,206 +1235,202 @@ def _controller_jacobian_x_chunk(x, ref, p, out, flags, W, B, R):
     w0 = 0.0
     out[:, 0] = w0
     out[:, 1] = w0
-    w1 = p[2]
-    r0 = np.divide(1.0, w1, out=R[0])
-    w2 = np.multiply(r0, r0, out=W[2])
-    w3 = p[3]
-    w4 = np.multiply(w2, w3, out=W[4])
-    w5 = x[4]
-    w6 = np.cos(w5, out=W[6])
-    w7 = np.absolute(w6, out=W[7])
-    w8 = 0.01
-    b7 = np.less(w7, w8, out=B[7])
-    w9 = np.copysign(w8, w6, out=W[9])
-    b10 = np.logical_not(b7, out=B[10])
-    w9 = np.where(b7, w9, w6)
-    r1 = np.divide(1.0, w9, out=R[1])
-    w4 = np.multiply(w4, r1, out=W[4])
-    w4 = np.negative(w4, out=W[4])
-    out[:, 2] = w4
-    w4 = p[4]
-    w11 = np.multiply(w4, r0, out=W[11])
-    w11 = np.multiply(w11, r1, out=W[11])
-    w11 = np.negative(w11, out=W[11])
-    out[:, 3] = w11
-    w11 = p[0]
-    w5 = np.sin(w5, out=W[5])
-    w12 = np.multiply(w5, w2, out=W[12])
-    w12 = np.multiply(w11, w12, out=W[12])
-    w12 = np.multiply(w12, w3, out=W[12])
-    w13 = x[5]
-    w14 = np.multiply(w11, w13, out=W[14])
-    w15 = np.multiply(w6, r0, out=W[15])
-    w15 = np.multiply(w14, w15, out=W[15])
-    w15 = np.multiply(w15, w4, out=W[15])
-    w12 = np.add(w12, w15, out=W[12])
-    w12 = np.multiply(w12, r1, out=W[12])
-    w15 = p[1]
-    w16 = ref[7]
-    w17 = x[2]
-    w18 = ref[5]
-    w17 = np.subtract(w17, w18, out=W[17])
-    w18 = np.multiply(w11, w6, out=W[18])
-    w17 = np.add(w17, w18, out=W[17])
-    w17 = np.multiply(w17, w2, out=W[17])
-    w17 = np.multiply(w17, w3, out=W[17])
-    w17 = np.subtract(w16, w17, out=W[17])
-    w2 = x[3]
-    w19 = ref[6]
-    w2 = np.subtract(w2, w19, out=W[2])
-    w19 = np.multiply(w14, w5, out=W[19])
-    w2 = np.subtract(w2, w19, out=W[2])
-    w2 = np.multiply(w2, r0, out=W[2])
-    w2 = np.multiply(w2, w4, out=W[2])
-    w17 = np.subtract(w17, w2, out=W[17])
-    w17 = np.add(w15, w17, out=W[17])
-    w17 = np.multiply(w5, w17, out=W[17])
-    w2 = np.multiply(r1, r1, out=W[2])
-    w17 = np.multiply(w17, w2, out=W[17])
-    w17 = np.where(b10, w17, 0.0)
-    w12 = np.add(w12, w17, out=W[12])
-    out[:, 4] = w12
-    w12 = np.multiply(w5, r0, out=W[12])
-    w12 = np.multiply(w11, w12, out=W[12])
-    w12 = np.multiply(w12, w4, out=W[12])
-    w12 = np.multiply(w12, r1, out=W[12])
-    w17 = np.add(w11, w11, out=W[17])
-    w17 = np.multiply(w17, w13, out=W[17])
-    w12 = np.add(w12, w17, out=W[12])
-    out[:, 5] = w12
-    w12 = p[5]
-    w17 = np.multiply(w9, w9, out=W[17])
-    w20 = np.multiply(w12, w17, out=W[20])
-    w15 = np.add(w15, w16, out=W[15])
-    b16 = np.less(w15, w8, out=B[16])
-    w8 = np.where(b16, w8, w15)
-    r2 = np.divide(1.0, w8, out=R[2])
-    w20 = np.multiply(w20, r2, out=W[20])
-    out[:, 6] = w20
-    w20 = p[6]
-    w21 = np.multiply(w20, w17, out=W[21])
-    w21 = np.multiply(w21, r2, out=W[21])
-    out[:, 7] = w21
+    w1 = p[3]
+    w2 = p[2]
+    r0 = np.divide(1.0, w2, out=R[0])
+    w3 = np.multiply(r0, r0, out=W[3])
+    w3 = np.multiply(w1, w3, out=W[3])
+    w4 = x[4]
+    w5 = np.cos(w4, out=W[5])
+    w6 = np.absolute(w5, out=W[6])
+    w7 = 0.01
+    b6 = np.less(w6, w7, out=B[6])
+    w8 = np.copysign(w7, w5, out=W[8])
+    b9 = np.logical_not(b6, out=B[9])
+    w8 = np.where(b6, w8, w5)
+    r1 = np.divide(1.0, w8, out=R[1])
+    w10 = np.multiply(w3, r1, out=W[10])
+    w10 = np.negative(w10, out=W[10])
+    out[:, 2] = w10
+    w10 = p[4]
+    w11 = np.multiply(w10, r0, out=W[11])
+    w12 = np.multiply(w11, r1, out=W[12])
+    w12 = np.negative(w12, out=W[12])
+    out[:, 3] = w12
+    w12 = p[0]
+    w13 = np.multiply(w3, w12, out=W[13])
+    w4 = np.sin(w4, out=W[4])
+    w13 = np.multiply(w13, w4, out=W[13])
+    w14 = np.multiply(w11, w12, out=W[14])
+    w15 = x[5]
+    w16 = np.multiply(w14, w15, out=W[16])
+    w16 = np.multiply(w16, w5, out=W[16])
+    w13 = np.add(w13, w16, out=W[13])
+    w13 = np.multiply(w13, r1, out=W[13])
+    w16 = p[1]
+    w17 = ref[7]
+    w18 = x[2]
+    w19 = ref[5]
+    w18 = np.subtract(w18, w19, out=W[18])
+    w19 = np.multiply(w12, w5, out=W[19])
+    w18 = np.add(w18, w19, out=W[18])
+    w3 = np.multiply(w3, w18, out=W[3])
+    w3 = np.subtract(w17, w3, out=W[3])
+    w18 = x[3]
+    w20 = ref[6]
+    w18 = np.subtract(w18, w20, out=W[18])
+    w20 = np.multiply(w12, w15, out=W[20])
+    w21 = np.multiply(w20, w4, out=W[21])
+    w18 = np.subtract(w18, w21, out=W[18])
+    w11 = np.multiply(w11, w18, out=W[11])
+    w3 = np.subtract(w3, w11, out=W[3])
+    w3 = np.add(w16, w3, out=W[3])
+    w3 = np.multiply(w4, w3, out=W[3])
+    w11 = np.multiply(r1, r1, out=W[11])
+    w3 = np.multiply(w3, w11, out=W[3])
+    w3 = np.where(b9, w3, 0.0)
+    w13 = np.add(w13, w3, out=W[13])
+    out[:, 4] = w13
+    w13 = np.multiply(w4, r1, out=W[13])
+    w14 = np.multiply(w14, w13, out=W[14])
+    w3 = np.add(w12, w12, out=W[3])
+    w3 = np.multiply(w3, w15, out=W[3])
+    w14 = np.add(w14, w3, out=W[14])
+    out[:, 5] = w14
+    w14 = p[5]
+    w3 = np.multiply(w8, w8, out=W[3])
+    w18 = np.multiply(w14, w3, out=W[18])
+    w16 = np.add(w16, w17, out=W[16])
+    b17 = np.less(w16, w7, out=B[17])
+    w7 = np.where(b17, w7, w16)
+    r2 = np.divide(1.0, w7, out=R[2])
+    w18 = np.multiply(w18, r2, out=W[18])
+    out[:, 6] = w18
+    w18 = p[6]
+    w22 = np.multiply(w18, w3, out=W[22])
+    w22 = np.multiply(w22, r2, out=W[22])
+    out[:, 7] = w22
     out[:, 8] = w0
     out[:, 9] = w0
-    w21 = -2.0
-    w15 = np.multiply(w21, w9, out=W[15])
-    w22 = ref[4]
-    w23 = x[0]
-    w11 = np.multiply(w11, w5, out=W[11])
-    w23 = np.subtract(w23, w11, out=W[23])
-    w11 = ref[0]
-    w23 = np.subtract(w23, w11, out=W[23])
-    w23 = np.multiply(w23, w12, out=W[23])
-    w22 = np.subtract(w22, w23, out=W[22])
-    w23 = x[1]
-    w14 = np.multiply(w14, w6, out=W[14])
-    w23 = np.subtract(w23, w14, out=W[23])
-    w14 = ref[1]
-    w23 = np.subtract(w23, w14, out=W[23])
-    w23 = np.multiply(w23, w20, out=W[23])
-    w22 = np.subtract(w22, w23, out=W[22])
-    w23 = ref[2]
-    w14 = np.multiply(w5, r1, out=W[14])
-    w11 = np.multiply(w8, w14, out=W[11])
-    w23 = np.add(w23, w11, out=W[23])
-    w11 = p[7]
-    w23 = np.multiply(w23, w11, out=W[23])
-    w22 = np.add(w22, w23, out=W[22])
-    w23 = ref[3]
-    w24 = ref[8]
-    w25 = np.multiply(w24, w14, out=W[25])
-    w23 = np.add(w23, w25, out=W[23])
-    w25 = np.multiply(w8, w13, out=W[25])
-    w25 = np.multiply(w25, w2, out=W[25])
-    w23 = np.add(w23, w25, out=W[23])
+    w22 = -2.0
+    w16 = np.multiply(w22, w8, out=W[16])
+    w23 = ref[4]
+    w24 = x[0]
+    w12 = np.multiply(w12, w4, out=W[12])
+    w24 = np.subtract(w24, w12, out=W[24])
+    w12 = ref[0]
+    w24 = np.subtract(w24, w12, out=W[24])
+    w24 = np.multiply(w24, w14, out=W[24])
+    w23 = np.subtract(w23, w24, out=W[23])
+    w24 = x[1]
+    w20 = np.multiply(w20, w5, out=W[20])
+    w24 = np.subtract(w24, w20, out=W[24])
+    w20 = ref[1]
+    w24 = np.subtract(w24, w20, out=W[24])
+    w24 = np.multiply(w24, w18, out=W[24])
+    w23 = np.subtract(w23, w24, out=W[23])
+    w24 = ref[2]
+    w20 = np.multiply(w7, w13, out=W[20])
+    w24 = np.add(w24, w20, out=W[24])
+    w20 = p[7]
+    w24 = np.multiply(w24, w20, out=W[24])
+    w23 = np.add(w23, w24, out=W[23])
+    w24 = ref[3]
+    w12 = ref[8]
+    w25 = np.multiply(w12, w13, out=W[25])
+    w24 = np.add(w24, w25, out=W[24])
+    w25 = np.multiply(w7, w15, out=W[25])
+    w25 = np.multiply(w25, w11, out=W[25])
+    w24 = np.add(w24, w25, out=W[24])
     w25 = p[8]
-    w23 = np.multiply(w23, w25, out=W[23])
-    w22 = np.add(w22, w23, out=W[22])
-    w15 = np.multiply(w15, w22, out=W[15])
-    w22 = ref[9]
-    w23 = np.multiply(w22, w5, out=W[23])
-    w15 = np.subtract(w15, w23, out=W[15])
-    w15 = np.multiply(w15, r2, out=W[15])
-    w23 = np.multiply(w13, w13, out=W[23])
-    w26 = np.add(w23, w23, out=W[26])
-    w27 = np.multiply(w5, w2, out=W[27])
+    w24 = np.multiply(w24, w25, out=W[24])
+    w23 = np.add(w23, w24, out=W[23])
+    w16 = np.multiply(w16, w23, out=W[16])
+    w23 = ref[9]
+    w24 = np.multiply(w23, w4, out=W[24])
+    w16 = np.subtract(w16, w24, out=W[16])
+    w16 = np.multiply(w16, r2, out=W[16])
+    w24 = np.multiply(w15, w15, out=W[24])
+    w26 = np.add(w24, w24, out=W[26])
+    w27 = np.multiply(w4, w11, out=W[27])
     w26 = np.multiply(w26, w27, out=W[26])
-    w15 = np.add(w15, w26, out=W[15])
-    w15 = np.multiply(w5, w15, out=W[15])
-    w15 = np.negative(w15, out=W[15])
-    w15 = np.where(b10, w15, 0.0)
-    w26 = np.multiply(w18, w12, out=W[26])
-    w19 = np.multiply(w19, w20, out=W[19])
-    w26 = np.subtract(w26, w19, out=W[26])
-    w19 = np.multiply(w8, w5, out=W[19])
-    w19 = np.multiply(w19, w27, out=W[19])
-    w19 = np.negative(w19, out=W[19])
-    w19 = np.where(b10, w19, 0.0)
-    w28 = np.multiply(w6, r1, out=W[28])
-    w29 = np.multiply(w8, w28, out=W[29])
-    w19 = np.subtract(w19, w29, out=W[19])
-    w19 = np.multiply(w19, w11, out=W[19])
-    w26 = np.subtract(w26, w19, out=W[26])
-    w27 = np.multiply(w24, w27, out=W[27])
-    w19 = np.add(w8, w8, out=W[19])
-    w19 = np.multiply(w19, w13, out=W[19])
-    w29 = np.multiply(w2, r1, out=W[29])
-    w19 = np.multiply(w19, w29, out=W[19])
-    w27 = np.add(w27, w19, out=W[27])
-    w5 = np.multiply(w5, w27, out=W[5])
-    w5 = np.negative(w5, out=W[5])
-    w10 = np.where(b10, w5, 0.0)
-    w5 = np.multiply(w24, w28, out=W[5])
-    w10 = np.subtract(w10, w5, out=W[10])
-    w10 = np.multiply(w10, w25, out=W[10])
-    w26 = np.subtract(w26, w10, out=W[26])
-    w26 = np.multiply(w26, w17, out=W[26])
-    w22 = np.multiply(w22, w9, out=W[22])
-    w22 = np.multiply(w22, w6, out=W[22])
-    w26 = np.add(w26, w22, out=W[26])
+    w16 = np.add(w16, w26, out=W[16])
+    w16 = np.multiply(w4, w16, out=W[16])
+    w16 = np.negative(w16, out=W[16])
+    w16 = np.where(b9, w16, 0.0)
+    w26 = np.multiply(w19, w14, out=W[26])
+    w21 = np.multiply(w21, w18, out=W[21])
+    w26 = np.subtract(w26, w21, out=W[26])
+    w21 = np.multiply(w7, w4, out=W[21])
+    w21 = np.multiply(w21, w27, out=W[21])
+    w21 = np.negative(w21, out=W[21])
+    w21 = np.where(b9, w21, 0.0)
+    w28 = np.multiply(w5, r1, out=W[28])
+    w29 = np.multiply(w7, w28, out=W[29])
+    w21 = np.subtract(w21, w29, out=W[21])
+    w21 = np.multiply(w21, w20, out=W[21])
+    w26 = np.subtract(w26, w21, out=W[26])
+    w27 = np.multiply(w12, w27, out=W[27])
+    w21 = np.add(w7, w7, out=W[21])
+    w21 = np.multiply(w21, w15, out=W[21])
+    w29 = np.multiply(w11, r1, out=W[29])
+    w21 = np.multiply(w21, w29, out=W[21])
+    w27 = np.add(w27, w21, out=W[27])
+    w4 = np.multiply(w4, w27, out=W[4])
+    w4 = np.negative(w4, out=W[4])
+    w9 = np.where(b9, w4, 0.0)
+    w4 = np.multiply(w12, w28, out=W[4])
+    w9 = np.subtract(w9, w4, out=W[9])
+    w9 = np.multiply(w9, w25, out=W[9])
+    w26 = np.subtract(w26, w9, out=W[26])
+    w26 = np.multiply(w26, w3, out=W[26])
+    w23 = np.multiply(w23, w8, out=W[23])
+    w23 = np.multiply(w23, w5, out=W[23])
+    w26 = np.add(w26, w23, out=W[26])
     w26 = np.multiply(w26, r2, out=W[26])
-    w15 = np.subtract(w15, w26, out=W[15])
-    w23 = np.multiply(w21, w23, out=W[23])
-    w23 = np.multiply(w23, w28, out=W[23])
-    w15 = np.add(w15, w23, out=W[15])
-    out[:, 10] = w15
-    w21 = np.multiply(w21, w24, out=W[21])
-    w18 = np.multiply(w18, w20, out=W[18])
-    w2 = np.multiply(w8, w2, out=W[2])
-    w2 = np.multiply(w2, w25, out=W[2])
-    w18 = np.add(w18, w2, out=W[18])
-    w18 = np.multiply(w18, w17, out=W[18])
-    w21 = np.subtract(w21, w18, out=W[21])
-    w21 = np.multiply(w21, r2, out=W[21])
-    w8 = -4.0
-    w8 = np.multiply(w8, w13, out=W[8])
-    w8 = np.multiply(w8, w14, out=W[8])
-    w21 = np.add(w21, w8, out=W[21])
-    out[:, 11] = w21
-    np.bitwise_or(flags, 2, out=flags, where=b7)
-    np.bitwise_or(flags, 4, out=flags, where=b16)
-    w16 = 10000.0
-    b16 = np.less(w16, w1, out=B[16])
-    w7 = 1000000000000.0
-    w21 = np.fmax(w3, w4, out=W[21])
-    w21 = np.fmax(w21, w12, out=W[21])
-    w21 = np.fmax(w21, w20, out=W[21])
-    w21 = np.fmax(w21, w11, out=W[21])
-    w21 = np.fmax(w21, w25, out=W[21])
-    b7 = np.less(w7, w21, out=B[7])
-    b16 = np.logical_or(b16, b7, out=B[16])
-    w7 = 0.0001
-    b1 = np.less(w1, w7, out=B[1])
-    b16 = np.logical_or(b16, b1, out=B[16])
-    w3 = np.fmin(w3, w4, out=W[3])
-    w3 = np.fmin(w3, w12, out=W[3])
-    w3 = np.fmin(w3, w20, out=W[3])
-    w3 = np.fmin(w3, w11, out=W[3])
-    w3 = np.fmin(w3, w25, out=W[3])
-    b3 = np.less_equal(w3, w0, out=B[3])
-    b16 = np.logical_or(b16, b3, out=B[16])
-    np.bitwise_or(flags, 8, out=flags, where=b16)
+    w16 = np.subtract(w16, w26, out=W[16])
+    w24 = np.multiply(w22, w24, out=W[24])
+    w24 = np.multiply(w24, w28, out=W[24])
+    w16 = np.add(w16, w24, out=W[16])
+    out[:, 10] = w16
+    w22 = np.multiply(w22, w12, out=W[22])
+    w19 = np.multiply(w19, w18, out=W[19])
+    w11 = np.multiply(w7, w11, out=W[11])
+    w11 = np.multiply(w11, w25, out=W[11])
+    w19 = np.add(w19, w11, out=W[19])
+    w19 = np.multiply(w19, w3, out=W[19])
+    w22 = np.subtract(w22, w19, out=W[22])
+    w22 = np.multiply(w22, r2, out=W[22])
+    w7 = -4.0
+    w7 = np.multiply(w7, w15, out=W[7])
+    w7 = np.multiply(w7, w13, out=W[7])
+    w22 = np.add(w22, w7, out=W[22])
+    out[:, 11] = w22
+    np.bitwise_or(flags, 2, out=flags, where=b6)
+    np.bitwise_or(flags, 4, out=flags, where=b17)
+    b17 = np.less_equal(w2, w0, out=B[17])
+    np.bitwise_or(flags, 8, out=flags, where=b17)
+    w17 = 10000.0
+    b17 = np.less(w17, w2, out=B[17])
+    w6 = 1000000000000.0
+    w22 = np.fmax(w1, w10, out=W[22])
+    w22 = np.fmax(w22, w14, out=W[22])
+    w22 = np.fmax(w22, w18, out=W[22])
+    w22 = np.fmax(w22, w20, out=W[22])
+    w22 = np.fmax(w22, w25, out=W[22])
+    b6 = np.less(w6, w22, out=B[6])
+    b17 = np.logical_or(b17, b6, out=B[17])
+    w6 = 0.0001
+    b2 = np.less(w2, w6, out=B[2])
+    b17 = np.logical_or(b17, b2, out=B[17])
+    w1 = np.fmin(w1, w10, out=W[1])
+    w1 = np.fmin(w1, w14, out=W[1])
+    w1 = np.fmin(w1, w18, out=W[1])
+    w1 = np.fmin(w1, w20, out=W[1])
+    w1 = np.fmin(w1, w25, out=W[1])
+    b1 = np.less_equal(w1, w0, out=B[1])
+    b17 = np.logical_or(b17, b1, out=B[17])
+    np.bitwise_or(flags, 256, out=flags, where=b17)
 
 
 def _controller_jacobian_x_scalar(x, ref, p):
@@ -1375,72 +1439,75 @@ def _controller_jacobian_x_scalar(x, ref, p):
     flags = 0
     w8 = x[4]
     w9 = _m.cos(w8)
-    w27 = _m.sin(w8)
+    w28 = _m.sin(w8)
     w0 = 0.0
     o0 = w0
     o1 = w0
-    w3 = p[2]
-    r0 = (1.0/w3)
-    w5 = (r0*r0)
-    w6 = p[3]
+    w4 = p[2]
+    r0 = (1.0/w4)
+    w3 = p[3]
+    w7 = (w3*(r0*r0))
     w11 = 0.01
     b12 = (abs(w9)<w11)
     b15 = (not b12)
     w17 = (_m.copysign(w11, w9) if b12 else w9)
     r1 = (1.0/w17)
-    o2 = (-((w5*w6)*r1))
+    o2 = (-(w7*r1))
     w21 = p[4]
-    o3 = (-((w21*r0)*r1))
+    w22 = (w21*r0)
+    o3 = (-(w22*r1))
     w26 = p[0]
+    w30 = (w22*w26)
     w31 = x[5]
-    w32 = (w26*w31)
-    w43 = (w26*w9)
-    w39 = ref[7]
-    w51 = (w32*w27)
-    w38 = p[1]
-    w59 = (r1*r1)
-    o4 = (((((w26*(w27*w5))*w6)+((w32*(w9*r0))*w21))*r1)+(((w27*(w38+((w39-((((x[2]-ref[5])+w43)*w5)*w6))-((((x[3]-ref[6])-w51)*r0)*w21))))*w59) if b15 else 0.0))
-    o5 = ((((w26*(w27*r0))*w21)*r1)+((w26+w26)*w31))
-    w73 = (w17*w17)
-    w72 = p[5]
-    w75 = (w38+w39)
-    b76 = (w75<w11)
-    w80 = (w11 if b76 else w75)
-    r2 = (1.0/w80)
-    o6 = ((w72*w73)*r2)
-    w83 = p[6]
-    o7 = ((w83*w73)*r2)
+    w41 = (w26*w9)
+    w37 = ref[7]
+    w48 = (w26*w31)
+    w49 = (w48*w28)
+    w36 = p[1]
+    w56 = (r1*r1)
+    o4 = (((((w7*w26)*w28)+((w30*w31)*w9))*r1)+(((w28*(w36+((w37-(w7*((x[2]-ref[5])+w41)))-(w22*((x[3]-ref[6])-w49)))))*w56) if b15 else 0.0))
+    w61 = (w28*r1)
+    o5 = ((w30*w61)+((w26+w26)*w31))
+    w68 = (w17*w17)
+    w67 = p[5]
+    w70 = (w36+w37)
+    b71 = (w70<w11)
+    w75 = (w11 if b71 else w70)
+    r2 = (1.0/w75)
+    o6 = ((w67*w68)*r2)
+    w78 = p[6]
+    o7 = ((w78*w68)*r2)
     o8 = w0
     o9 = w0
-    w89 = -2.0
-    w107 = (w27*r1)
-    w110 = p[7]
-    w114 = ref[8]
-    w120 = p[8]
-    w124 = ref[9]
-    w128 = (w31*w31)
-    w130 = (w27*w59)
-    w143 = (w9*r1)
-    o10 = ((((-(w27*(((((w89*w17)*((((ref[4]-(((x[0]-(w26*w27))-ref[0])*w72))-(((x[1]-(w32*w9))-ref[1])*w83))+((ref[2]+(w80*w107))*w110))+(((ref[3]+(w114*w107))+((w80*w31)*w59))*w120)))-(w124*w27))*r2)+((w128+w128)*w130)))) if b15 else 0.0)-(((((((w43*w72)-(w51*w83))-((((-((w80*w27)*w130)) if b15 else 0.0)-(w80*w143))*w110))-((((-(w27*((w114*w130)+(((w80+w80)*w31)*(w59*r1))))) if b15 else 0.0)-(w114*w143))*w120))*w73)+((w124*w17)*w9))*r2))+((w89*w128)*w143))
-    o11 = ((((w89*w114)-(((w43*w83)+((w80*w59)*w120))*w73))*r2)+((-4.0*w31)*w107))
+    w84 = -2.0
+    w104 = p[7]
+    w108 = ref[8]
+    w114 = p[8]
+    w118 = ref[9]
+    w122 = (w31*w31)
+    w124 = (w28*w56)
+    w137 = (w9*r1)
+    o10 = ((((-(w28*(((((w84*w17)*((((ref[4]-(((x[0]-(w26*w28))-ref[0])*w67))-(((x[1]-(w48*w9))-ref[1])*w78))+((ref[2]+(w75*w61))*w104))+(((ref[3]+(w108*w61))+((w75*w31)*w56))*w114)))-(w118*w28))*r2)+((w122+w122)*w124)))) if b15 else 0.0)-(((((((w41*w67)-(w49*w78))-((((-((w75*w28)*w124)) if b15 else 0.0)-(w75*w137))*w104))-((((-(w28*((w108*w124)+(((w75+w75)*w31)*(w56*r1))))) if b15 else 0.0)-(w108*w137))*w114))*w68)+((w118*w17)*w9))*r2))+((w84*w122)*w137))
+    o11 = ((((w84*w108)-(((w41*w78)+((w75*w56)*w114))*w68))*r2)+((-4.0*w31)*w61))
     if b12: flags |= 2
-    if b76: flags |= 4
-    w189 = (w6 if w6 > w21 else w21)
-    w190 = (w189 if w189 > w72 else w72)
-    w191 = (w190 if w190 > w83 else w83)
-    w192 = (w191 if w191 > w110 else w110)
-    w199 = (w6 if w6 < w21 else w21)
-    w200 = (w199 if w199 < w72 else w72)
-    w201 = (w200 if w200 < w83 else w83)
-    w202 = (w201 if w201 < w110 else w110)
-    if ((((10000.0<w3) or (1000000000000.0<(w192 if w192 > w120 else w120))) or (w3<0.0001)) or ((w202 if w202 < w120 else w120)<=w0)): flags |= 8
+    if b71: flags |= 4
+    if (w4<=w0): flags |= 8
+    w185 = (w3 if w3 > w21 else w21)
+    w186 = (w185 if w185 > w67 else w67)
+    w187 = (w186 if w186 > w78 else w78)
+    w188 = (w187 if w187 > w104 else w104)
+    w195 = (w3 if w3 < w21 else w21)
+    w196 = (w195 if w195 < w67 else w67)
+    w197 = (w196 if w196 < w78 else w78)
+    w198 = (w197 if w197 < w104 else w104)
+    if ((((10000.0<w4) or (1000000000000.0<(w188 if w188 > w114 else w114))) or (w4<0.0001)) or ((w198 if w198 < w114 else w114)<=w0)): flags |= 256
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9) and _m.isfinite(o10) and _m.isfinite(o11)):
         return None
     return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_CONTROLLER_JACOBIAN_X = (_controller_jacobian_x_chunk, 12, (30, 17, 3), [(), (), (2,)])
+_CONTROLLER_JACOBIAN_X = (_controller_jacobian_x_chunk, 12, (30, 18, 3), [(), (), (2,)])
 
 
 def controller_jacobian_x(x, ref, p):
@@ -1760,15 +1827,16 @@ def _dynext_controller_chunk(x, xi, ref, p, out, flags, W, B, R):
     w6 = np.multiply(w6, w10, out=W[6])
     w15 = np.subtract(w15, w6, out=W[15])
     out[:, 3] = w15
-    w15 = 1000000000000.0
-    w6 = np.fmax(w7, w8, out=W[6])
-    w6 = np.fmax(w6, w11, out=W[6])
-    w6 = np.fmax(w6, w13, out=W[6])
-    w6 = np.fmax(w6, w16, out=W[6])
-    w6 = np.fmax(w6, w17, out=W[6])
-    w6 = np.fmax(w6, w1, out=W[6])
-    w6 = np.fmax(w6, w12, out=W[6])
-    b15 = np.less(w15, w6, out=B[15])
+    np.bitwise_or(flags, 64, out=flags, where=b14)
+    w14 = 1000000000000.0
+    w15 = np.fmax(w7, w8, out=W[15])
+    w15 = np.fmax(w15, w11, out=W[15])
+    w15 = np.fmax(w15, w13, out=W[15])
+    w15 = np.fmax(w15, w16, out=W[15])
+    w15 = np.fmax(w15, w17, out=W[15])
+    w15 = np.fmax(w15, w1, out=W[15])
+    w15 = np.fmax(w15, w12, out=W[15])
+    b14 = np.less(w14, w15, out=B[14])
     w7 = np.fmin(w7, w8, out=W[7])
     w7 = np.fmin(w7, w11, out=W[7])
     w7 = np.fmin(w7, w13, out=W[7])
@@ -1778,9 +1846,8 @@ def _dynext_controller_chunk(x, xi, ref, p, out, flags, W, B, R):
     w7 = np.fmin(w7, w12, out=W[7])
     w12 = 0.0
     b7 = np.less_equal(w7, w12, out=B[7])
-    b15 = np.logical_or(b15, b7, out=B[15])
-    np.bitwise_or(flags, 8, out=flags, where=b15)
-    np.bitwise_or(flags, 64, out=flags, where=b14)
+    b14 = np.logical_or(b14, b7, out=B[14])
+    np.bitwise_or(flags, 256, out=flags, where=b14)
 
 
 def _dynext_controller_scalar(x, xi, ref, p):
@@ -1811,27 +1878,27 @@ def _dynext_controller_scalar(x, xi, ref, p):
     o1 = ((((-2.0*w2)*w9)-((w46*w27)+(w80*w17)))*(1.0/(_m.copysign(w85, w0) if b86 else w0)))
     o2 = w9
     o3 = (((w80*w27)+(w0*w3))-(w46*w17))
-    w102 = (w12 if w12 > w22 else w22)
-    w103 = (w102 if w102 > w32 else w32)
-    w104 = (w103 if w103 > w38 else w38)
-    w105 = (w104 if w104 > w49 else w49)
-    w106 = (w105 if w105 > w57 else w57)
-    w107 = (w106 if w106 > w65 else w65)
-    w110 = (w12 if w12 < w22 else w22)
-    w111 = (w110 if w110 < w32 else w32)
-    w112 = (w111 if w111 < w38 else w38)
-    w113 = (w112 if w112 < w49 else w49)
-    w114 = (w113 if w113 < w57 else w57)
-    w115 = (w114 if w114 < w65 else w65)
-    if ((1000000000000.0<(w107 if w107 > w73 else w73)) or ((w115 if w115 < w73 else w73)<=0.0)): flags |= 8
     if b86: flags |= 64
+    w103 = (w12 if w12 > w22 else w22)
+    w104 = (w103 if w103 > w32 else w32)
+    w105 = (w104 if w104 > w38 else w38)
+    w106 = (w105 if w105 > w49 else w49)
+    w107 = (w106 if w106 > w57 else w57)
+    w108 = (w107 if w107 > w65 else w65)
+    w111 = (w12 if w12 < w22 else w22)
+    w112 = (w111 if w111 < w32 else w32)
+    w113 = (w112 if w112 < w38 else w38)
+    w114 = (w113 if w113 < w49 else w49)
+    w115 = (w114 if w114 < w57 else w57)
+    w116 = (w115 if w115 < w65 else w65)
+    if ((1000000000000.0<(w108 if w108 > w73 else w73)) or ((w116 if w116 < w73 else w73)<=0.0)): flags |= 256
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3)):
         return None
     return [o0, o1, o2, o3]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_DYNEXT_CONTROLLER = (_dynext_controller_chunk, 4, (20, 16, 1), [(), (), (), ()])
+_DYNEXT_CONTROLLER = (_dynext_controller_chunk, 4, (20, 15, 1), [(), (), (), ()])
 
 
 def dynext_controller(x, xi, ref, p):
@@ -1938,15 +2005,11 @@ def dynext_init_status(x, ref, p):
 def _integral_controller_chunk(x, z, ref, p, out, flags, W, B, R):
     w0 = p[1]
     w1 = ref[7]
-    w2 = z[1]
+    w2 = p[3]
     w3 = p[2]
     r0 = np.divide(1.0, w3, out=R[0])
     w4 = np.multiply(r0, r0, out=W[4])
-    w5 = np.multiply(w4, r0, out=W[5])
-    w2 = np.multiply(w2, w5, out=W[2])
-    w5 = p[10]
-    w2 = np.multiply(w2, w5, out=W[2])
-    w2 = np.subtract(w1, w2, out=W[2])
+    w5 = np.multiply(w2, w4, out=W[5])
     w6 = x[2]
     w7 = ref[5]
     w6 = np.subtract(w6, w7, out=W[6])
@@ -1955,38 +2018,42 @@ def _integral_controller_chunk(x, z, ref, p, out, flags, W, B, R):
     w9 = np.cos(w8, out=W[9])
     w10 = np.multiply(w7, w9, out=W[10])
     w6 = np.add(w6, w10, out=W[6])
-    w4 = np.multiply(w6, w4, out=W[4])
-    w10 = p[3]
-    w4 = np.multiply(w4, w10, out=W[4])
-    w2 = np.subtract(w2, w4, out=W[2])
-    w4 = x[3]
-    w11 = ref[6]
-    w4 = np.subtract(w4, w11, out=W[4])
-    w11 = x[5]
-    w12 = np.multiply(w7, w11, out=W[12])
+    w5 = np.multiply(w5, w6, out=W[5])
+    w5 = np.subtract(w1, w5, out=W[5])
+    w10 = p[4]
+    w11 = np.multiply(w10, r0, out=W[11])
+    w12 = x[3]
+    w13 = ref[6]
+    w12 = np.subtract(w12, w13, out=W[12])
+    w13 = x[5]
+    w14 = np.multiply(w7, w13, out=W[14])
     w8 = np.sin(w8, out=W[8])
-    w13 = np.multiply(w12, w8, out=W[13])
-    w4 = np.subtract(w4, w13, out=W[4])
+    w15 = np.multiply(w14, w8, out=W[15])
+    w12 = np.subtract(w12, w15, out=W[12])
+    w11 = np.multiply(w11, w12, out=W[11])
+    w5 = np.subtract(w5, w11, out=W[5])
+    w11 = p[10]
     w4 = np.multiply(w4, r0, out=W[4])
-    w13 = p[4]
-    w4 = np.multiply(w4, w13, out=W[4])
-    w2 = np.subtract(w2, w4, out=W[2])
-    w2 = np.add(w0, w2, out=W[2])
+    w4 = np.multiply(w11, w4, out=W[4])
+    w12 = z[1]
+    w4 = np.multiply(w4, w12, out=W[4])
+    w5 = np.subtract(w5, w4, out=W[5])
+    w5 = np.add(w0, w5, out=W[5])
     w4 = np.absolute(w9, out=W[4])
-    w14 = 0.01
-    b4 = np.less(w4, w14, out=B[4])
-    w15 = np.copysign(w14, w9, out=W[15])
+    w12 = 0.01
+    b4 = np.less(w4, w12, out=B[4])
+    w15 = np.copysign(w12, w9, out=W[15])
     w15 = np.where(b4, w15, w9)
     r1 = np.divide(1.0, w15, out=R[1])
-    w2 = np.multiply(w2, r1, out=W[2])
-    w16 = np.multiply(w11, w11, out=W[16])
+    w5 = np.multiply(w5, r1, out=W[5])
+    w16 = np.multiply(w13, w13, out=W[16])
     w17 = np.multiply(w7, w16, out=W[17])
-    w2 = np.add(w2, w17, out=W[2])
-    out[:, 0] = w2
-    w2 = -2.0
+    w5 = np.add(w5, w17, out=W[5])
+    out[:, 0] = w5
+    w5 = -2.0
     w17 = ref[8]
-    w18 = np.multiply(w2, w17, out=W[18])
-    w18 = np.multiply(w18, w11, out=W[18])
+    w18 = np.multiply(w5, w17, out=W[18])
+    w18 = np.multiply(w18, w13, out=W[18])
     w19 = ref[4]
     w20 = x[0]
     w7 = np.multiply(w7, w8, out=W[7])
@@ -1997,19 +2064,19 @@ def _integral_controller_chunk(x, z, ref, p, out, flags, W, B, R):
     w21 = np.multiply(w21, w23, out=W[21])
     w19 = np.subtract(w19, w21, out=W[19])
     w21 = x[1]
-    w12 = np.multiply(w12, w9, out=W[12])
-    w21 = np.subtract(w21, w12, out=W[21])
-    w12 = ref[1]
-    w21 = np.subtract(w21, w12, out=W[21])
-    w12 = p[6]
-    w21 = np.multiply(w21, w12, out=W[21])
+    w14 = np.multiply(w14, w9, out=W[14])
+    w21 = np.subtract(w21, w14, out=W[21])
+    w14 = ref[1]
+    w21 = np.subtract(w21, w14, out=W[21])
+    w14 = p[6]
+    w21 = np.multiply(w21, w14, out=W[21])
     w19 = np.subtract(w19, w21, out=W[19])
     w21 = ref[2]
     w0 = np.add(w0, w1, out=W[0])
-    b1 = np.less(w0, w14, out=B[1])
-    w14 = np.where(b1, w14, w0)
+    b1 = np.less(w0, w12, out=B[1])
+    w12 = np.where(b1, w12, w0)
     w9 = np.multiply(w8, r1, out=W[9])
-    w0 = np.multiply(w14, w9, out=W[0])
+    w0 = np.multiply(w12, w9, out=W[0])
     w21 = np.add(w21, w0, out=W[21])
     w0 = p[7]
     w21 = np.multiply(w21, w0, out=W[21])
@@ -2017,12 +2084,12 @@ def _integral_controller_chunk(x, z, ref, p, out, flags, W, B, R):
     w21 = ref[3]
     w17 = np.multiply(w17, w9, out=W[17])
     w21 = np.add(w21, w17, out=W[21])
-    w11 = np.multiply(w14, w11, out=W[11])
+    w13 = np.multiply(w12, w13, out=W[13])
     w17 = np.multiply(r1, r1, out=W[17])
-    w11 = np.multiply(w11, w17, out=W[11])
-    w21 = np.add(w21, w11, out=W[21])
-    w11 = p[8]
-    w21 = np.multiply(w21, w11, out=W[21])
+    w13 = np.multiply(w13, w17, out=W[13])
+    w21 = np.add(w21, w13, out=W[21])
+    w13 = p[8]
+    w21 = np.multiply(w21, w13, out=W[21])
     w19 = np.add(w19, w21, out=W[19])
     w21 = p[9]
     w17 = z[0]
@@ -2035,11 +2102,11 @@ def _integral_controller_chunk(x, z, ref, p, out, flags, W, B, R):
     w19 = np.multiply(w19, w15, out=W[19])
     w19 = np.multiply(w19, w8, out=W[19])
     w18 = np.subtract(w18, w19, out=W[18])
-    r2 = np.divide(1.0, w14, out=R[2])
+    r2 = np.divide(1.0, w12, out=R[2])
     w18 = np.multiply(w18, r2, out=W[18])
-    w2 = np.multiply(w2, w16, out=W[2])
-    w2 = np.multiply(w2, w9, out=W[2])
-    w18 = np.add(w18, w2, out=W[18])
+    w5 = np.multiply(w5, w16, out=W[5])
+    w5 = np.multiply(w5, w9, out=W[5])
+    w18 = np.add(w18, w5, out=W[18])
     out[:, 1] = w18
     w20 = np.subtract(w20, w22, out=W[20])
     w20 = np.subtract(w20, w7, out=W[20])
@@ -2047,62 +2114,64 @@ def _integral_controller_chunk(x, z, ref, p, out, flags, W, B, R):
     out[:, 3] = w6
     np.bitwise_or(flags, 2, out=flags, where=b4)
     np.bitwise_or(flags, 4, out=flags, where=b1)
-    w1 = 10000.0
-    b1 = np.less(w1, w3, out=B[1])
-    w4 = 1000000000000.0
-    w6 = np.fmax(w10, w13, out=W[6])
-    w6 = np.fmax(w6, w23, out=W[6])
-    w6 = np.fmax(w6, w12, out=W[6])
-    w6 = np.fmax(w6, w0, out=W[6])
-    w6 = np.fmax(w6, w11, out=W[6])
-    w6 = np.fmax(w6, w21, out=W[6])
-    w6 = np.fmax(w6, w5, out=W[6])
-    b4 = np.less(w4, w6, out=B[4])
-    b1 = np.logical_or(b1, b4, out=B[1])
-    w4 = 0.0001
-    b3 = np.less(w3, w4, out=B[3])
-    b1 = np.logical_or(b1, b3, out=B[1])
-    w10 = np.fmin(w10, w13, out=W[10])
-    w10 = np.fmin(w10, w23, out=W[10])
-    w10 = np.fmin(w10, w12, out=W[10])
-    w10 = np.fmin(w10, w0, out=W[10])
-    w10 = np.fmin(w10, w11, out=W[10])
-    w10 = np.fmin(w10, w21, out=W[10])
-    w10 = np.fmin(w10, w5, out=W[10])
-    w5 = 0.0
-    b10 = np.less_equal(w10, w5, out=B[10])
-    b1 = np.logical_or(b1, b10, out=B[1])
-    np.bitwise_or(flags, 8, out=flags, where=b1)
+    w1 = 0.0
+    b4 = np.less_equal(w3, w1, out=B[4])
+    np.bitwise_or(flags, 8, out=flags, where=b4)
+    w4 = 10000.0
+    b4 = np.less(w4, w3, out=B[4])
+    w6 = 1000000000000.0
+    w20 = np.fmax(w2, w10, out=W[20])
+    w20 = np.fmax(w20, w23, out=W[20])
+    w20 = np.fmax(w20, w14, out=W[20])
+    w20 = np.fmax(w20, w0, out=W[20])
+    w20 = np.fmax(w20, w13, out=W[20])
+    w20 = np.fmax(w20, w21, out=W[20])
+    w20 = np.fmax(w20, w11, out=W[20])
+    b6 = np.less(w6, w20, out=B[6])
+    b4 = np.logical_or(b4, b6, out=B[4])
+    w6 = 0.0001
+    b3 = np.less(w3, w6, out=B[3])
+    b4 = np.logical_or(b4, b3, out=B[4])
+    w2 = np.fmin(w2, w10, out=W[2])
+    w2 = np.fmin(w2, w23, out=W[2])
+    w2 = np.fmin(w2, w14, out=W[2])
+    w2 = np.fmin(w2, w0, out=W[2])
+    w2 = np.fmin(w2, w13, out=W[2])
+    w2 = np.fmin(w2, w21, out=W[2])
+    w2 = np.fmin(w2, w11, out=W[2])
+    b2 = np.less_equal(w2, w1, out=B[2])
+    b4 = np.logical_or(b4, b2, out=B[4])
+    np.bitwise_or(flags, 256, out=flags, where=b4)
 
 
 def _integral_controller_scalar(x, z, ref, p):
     if not (_m.isfinite(p[2])):
         return None
     flags = 0
-    w15 = x[4]
-    w16 = _m.cos(w15)
-    w28 = _m.sin(w15)
+    w11 = x[4]
+    w12 = _m.cos(w11)
+    w24 = _m.sin(w11)
     w3 = p[2]
     r0 = (1.0/w3)
     w5 = (r0*r0)
-    w8 = p[10]
+    w2 = p[3]
+    w10 = p[0]
+    w14 = ((x[2]-ref[5])+(w10*w12))
     w1 = ref[7]
-    w14 = p[0]
-    w18 = ((x[2]-ref[5])+(w14*w16))
-    w20 = p[3]
-    w26 = x[5]
-    w27 = (w14*w26)
-    w32 = p[4]
+    w17 = p[4]
+    w22 = x[5]
+    w23 = (w10*w22)
+    w29 = p[10]
     w0 = p[1]
     w37 = 0.01
-    b38 = (abs(w16)<w37)
-    w43 = (_m.copysign(w37, w16) if b38 else w16)
+    b38 = (abs(w12)<w37)
+    w43 = (_m.copysign(w37, w12) if b38 else w12)
     r1 = (1.0/w43)
-    w45 = (w26*w26)
-    o0 = (((w0+(((w1-((z[1]*(w5*r0))*w8))-((w18*w5)*w20))-((((x[3]-ref[6])-(w27*w28))*r0)*w32)))*r1)+(w14*w45))
+    w45 = (w22*w22)
+    o0 = (((w0+(((w1-((w2*w5)*w14))-((w17*r0)*((x[3]-ref[6])-(w23*w24))))-((w29*(w5*r0))*z[1])))*r1)+(w10*w45))
     w49 = -2.0
     w50 = ref[8]
-    w55 = (w14*w28)
+    w55 = (w10*w24)
     w54 = x[0]
     w57 = ref[0]
     w59 = p[5]
@@ -2110,35 +2179,37 @@ def _integral_controller_scalar(x, z, ref, p):
     w71 = (w0+w1)
     b72 = (w71<w37)
     w76 = (w37 if b72 else w71)
-    w77 = (w28*r1)
+    w77 = (w24*r1)
     w80 = p[7]
     w91 = p[8]
     w94 = p[9]
-    o1 = ((((((w49*w50)*w26)-((((((ref[4]-(((w54-w55)-w57)*w59))-(((x[1]-(w27*w16))-ref[1])*w67))+((ref[2]+(w76*w77))*w80))+(((ref[3]+(w50*w77))+((w76*w26)*(r1*r1)))*w91))-(w94*z[0]))*(w43*w43)))-((ref[9]*w43)*w28))*(1.0/w76))+((w49*w45)*w77))
+    o1 = ((((((w49*w50)*w22)-((((((ref[4]-(((w54-w55)-w57)*w59))-(((x[1]-(w23*w12))-ref[1])*w67))+((ref[2]+(w76*w77))*w80))+(((ref[3]+(w50*w77))+((w76*w22)*(r1*r1)))*w91))-(w94*z[0]))*(w43*w43)))-((ref[9]*w43)*w24))*(1.0/w76))+((w49*w45)*w77))
     o2 = ((w54-w57)-w55)
-    o3 = w18
+    o3 = w14
     if b38: flags |= 2
     if b72: flags |= 4
-    w119 = (w20 if w20 > w32 else w32)
-    w120 = (w119 if w119 > w59 else w59)
-    w121 = (w120 if w120 > w67 else w67)
-    w122 = (w121 if w121 > w80 else w80)
-    w123 = (w122 if w122 > w91 else w91)
-    w124 = (w123 if w123 > w94 else w94)
-    w131 = (w20 if w20 < w32 else w32)
-    w132 = (w131 if w131 < w59 else w59)
-    w133 = (w132 if w132 < w67 else w67)
-    w134 = (w133 if w133 < w80 else w80)
-    w135 = (w134 if w134 < w91 else w91)
-    w136 = (w135 if w135 < w94 else w94)
-    if ((((10000.0<w3) or (1000000000000.0<(w124 if w124 > w8 else w8))) or (w3<0.0001)) or ((w136 if w136 < w8 else w8)<=0.0)): flags |= 8
+    w116 = 0.0
+    if (w3<=w116): flags |= 8
+    w122 = (w2 if w2 > w17 else w17)
+    w123 = (w122 if w122 > w59 else w59)
+    w124 = (w123 if w123 > w67 else w67)
+    w125 = (w124 if w124 > w80 else w80)
+    w126 = (w125 if w125 > w91 else w91)
+    w127 = (w126 if w126 > w94 else w94)
+    w134 = (w2 if w2 < w17 else w17)
+    w135 = (w134 if w134 < w59 else w59)
+    w136 = (w135 if w135 < w67 else w67)
+    w137 = (w136 if w136 < w80 else w80)
+    w138 = (w137 if w137 < w91 else w91)
+    w139 = (w138 if w138 < w94 else w94)
+    if ((((10000.0<w3) or (1000000000000.0<(w127 if w127 > w29 else w29))) or (w3<0.0001)) or ((w139 if w139 < w29 else w29)<=w116)): flags |= 256
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3)):
         return None
     return [o0, o1, o2, o3]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_INTEGRAL_CONTROLLER = (_integral_controller_chunk, 4, (24, 11, 3), [(), (), (), (2,)])
+_INTEGRAL_CONTROLLER = (_integral_controller_chunk, 4, (24, 7, 3), [(), (), (), (2,)])
 
 
 def integral_controller(x, z, ref, p):
@@ -2258,35 +2329,34 @@ def _integral_antiwindup_chunk(x, z, ref, p, u_applied, out, flags, W, B, R):
     b8 = np.logical_not(b8, out=B[8])
     w8 = np.where(b8, w17, 0.0)
     out[:, 0] = w8
-    w8 = p[2]
-    r2 = np.divide(1.0, w8, out=R[2])
-    w17 = np.multiply(r2, r2, out=W[17])
-    w19 = np.multiply(w17, r2, out=W[19])
-    w21 = p[10]
-    w14 = np.multiply(w19, w21, out=W[14])
-    w14 = np.multiply(w14, r1, out=W[14])
-    w13 = z[1]
-    w13 = np.multiply(w13, w19, out=W[13])
-    w13 = np.multiply(w13, w21, out=W[13])
-    w10 = np.subtract(w10, w13, out=W[10])
-    w13 = x[2]
-    w19 = ref[5]
-    w13 = np.subtract(w13, w19, out=W[13])
+    w8 = p[10]
+    w17 = p[2]
+    r2 = np.divide(1.0, w17, out=R[2])
+    w19 = np.multiply(r2, r2, out=W[19])
+    w21 = np.multiply(w19, r2, out=W[21])
+    w21 = np.multiply(w8, w21, out=W[21])
+    w14 = np.multiply(w21, r1, out=W[14])
+    w13 = p[3]
+    w19 = np.multiply(w13, w19, out=W[19])
+    w25 = x[2]
+    w5 = ref[5]
+    w25 = np.subtract(w25, w5, out=W[25])
     w3 = np.multiply(w18, w3, out=W[3])
-    w13 = np.add(w13, w3, out=W[13])
-    w17 = np.multiply(w13, w17, out=W[17])
-    w3 = p[3]
-    w17 = np.multiply(w17, w3, out=W[17])
-    w10 = np.subtract(w10, w17, out=W[10])
-    w17 = x[3]
-    w19 = ref[6]
-    w17 = np.subtract(w17, w19, out=W[17])
+    w25 = np.add(w25, w3, out=W[25])
+    w19 = np.multiply(w19, w25, out=W[19])
+    w10 = np.subtract(w10, w19, out=W[10])
+    w19 = p[4]
+    w3 = np.multiply(w19, r2, out=W[3])
+    w5 = x[3]
+    w16 = ref[6]
+    w5 = np.subtract(w5, w16, out=W[5])
     w23 = np.multiply(w23, w2, out=W[23])
-    w17 = np.subtract(w17, w23, out=W[17])
-    w17 = np.multiply(w17, r2, out=W[17])
-    w23 = p[4]
-    w17 = np.multiply(w17, w23, out=W[17])
-    w10 = np.subtract(w10, w17, out=W[10])
+    w5 = np.subtract(w5, w23, out=W[5])
+    w3 = np.multiply(w3, w5, out=W[3])
+    w10 = np.subtract(w10, w3, out=W[10])
+    w3 = z[1]
+    w21 = np.multiply(w21, w3, out=W[21])
+    w10 = np.subtract(w10, w21, out=W[10])
     w9 = np.add(w9, w10, out=W[9])
     w9 = np.multiply(w9, r1, out=W[9])
     w18 = np.multiply(w18, w15, out=W[18])
@@ -2294,39 +2364,41 @@ def _integral_antiwindup_chunk(x, z, ref, p, u_applied, out, flags, W, B, R):
     w18 = u_applied[0]
     w9 = np.subtract(w9, w18, out=W[9])
     w14 = np.multiply(w14, w9, out=W[14])
-    w14 = np.multiply(w14, w13, out=W[14])
+    w14 = np.multiply(w14, w25, out=W[14])
     w14 = np.negative(w14, out=W[14])
     b14 = np.less(w0, w14, out=B[14])
     b14 = np.logical_not(b14, out=B[14])
-    w14 = np.where(b14, w13, 0.0)
+    w14 = np.where(b14, w25, 0.0)
     out[:, 1] = w14
     np.bitwise_or(flags, 2, out=flags, where=b4)
     np.bitwise_or(flags, 4, out=flags, where=b12)
+    b12 = np.less_equal(w17, w0, out=B[12])
+    np.bitwise_or(flags, 8, out=flags, where=b12)
     w12 = 10000.0
-    b12 = np.less(w12, w8, out=B[12])
+    b12 = np.less(w12, w17, out=B[12])
     w4 = 1000000000000.0
-    w14 = np.fmax(w3, w23, out=W[14])
+    w14 = np.fmax(w13, w19, out=W[14])
     w14 = np.fmax(w14, w22, out=W[14])
     w14 = np.fmax(w14, w24, out=W[14])
     w14 = np.fmax(w14, w26, out=W[14])
     w14 = np.fmax(w14, w11, out=W[14])
     w14 = np.fmax(w14, w1, out=W[14])
-    w14 = np.fmax(w14, w21, out=W[14])
+    w14 = np.fmax(w14, w8, out=W[14])
     b4 = np.less(w4, w14, out=B[4])
     b12 = np.logical_or(b12, b4, out=B[12])
     w4 = 0.0001
-    b8 = np.less(w8, w4, out=B[8])
-    b12 = np.logical_or(b12, b8, out=B[12])
-    w3 = np.fmin(w3, w23, out=W[3])
-    w3 = np.fmin(w3, w22, out=W[3])
-    w3 = np.fmin(w3, w24, out=W[3])
-    w3 = np.fmin(w3, w26, out=W[3])
-    w3 = np.fmin(w3, w11, out=W[3])
-    w3 = np.fmin(w3, w1, out=W[3])
-    w3 = np.fmin(w3, w21, out=W[3])
-    b3 = np.less_equal(w3, w0, out=B[3])
-    b12 = np.logical_or(b12, b3, out=B[12])
-    np.bitwise_or(flags, 8, out=flags, where=b12)
+    b17 = np.less(w17, w4, out=B[17])
+    b12 = np.logical_or(b12, b17, out=B[12])
+    w13 = np.fmin(w13, w19, out=W[13])
+    w13 = np.fmin(w13, w22, out=W[13])
+    w13 = np.fmin(w13, w24, out=W[13])
+    w13 = np.fmin(w13, w26, out=W[13])
+    w13 = np.fmin(w13, w11, out=W[13])
+    w13 = np.fmin(w13, w1, out=W[13])
+    w13 = np.fmin(w13, w8, out=W[13])
+    b13 = np.less_equal(w13, w0, out=B[13])
+    b12 = np.logical_or(b12, b13, out=B[12])
+    np.bitwise_or(flags, 256, out=flags, where=b12)
 
 
 def _integral_antiwindup_scalar(x, z, ref, p, u_applied):
@@ -2365,37 +2437,38 @@ def _integral_antiwindup_scalar(x, z, ref, p, u_applied):
     w84 = ((w29-w34)-w32)
     w0 = 0.0
     o0 = (w84 if (not (w0<((((w1*w12)*r0)*(((((((w23*w24)*w26)-((((((ref[4]-(((w29-w32)-w34)*w36))-(((x[1]-(w40*w3))-ref[1])*w45))+((ref[2]+(w21*w49))*w52))+(((ref[3]+(w24*w49))+((w21*w26)*(r1*r1)))*w63))-(w1*z[0]))*w12))-((ref[9]*w11)*w31))*r0)+((w23*w76)*w49))-u_applied[1]))*w84))) else 0.0)
-    w90 = p[2]
-    r2 = (1.0/w90)
-    w92 = (r2*r2)
-    w93 = (w92*r2)
-    w94 = p[10]
-    w105 = ((x[2]-ref[5])+(w30*w3))
-    w107 = p[3]
-    w116 = p[4]
-    o1 = (w105 if (not (w0<(-((((w93*w94)*r1)*((((w14+(((w15-((z[1]*w93)*w94))-((w105*w92)*w107))-((((x[3]-ref[6])-(w40*w31))*r2)*w116)))*r1)+(w30*w76))-u_applied[0]))*w105)))) else 0.0)
+    w91 = p[2]
+    r2 = (1.0/w91)
+    w93 = (r2*r2)
+    w90 = p[10]
+    w95 = (w90*(w93*r2))
+    w97 = p[3]
+    w103 = ((x[2]-ref[5])+(w30*w3))
+    w106 = p[4]
+    o1 = (w103 if (not (w0<(-(((w95*r1)*((((w14+(((w15-((w97*w93)*w103))-((w106*r2)*((x[3]-ref[6])-(w40*w31))))-(w95*z[1])))*r1)+(w30*w76))-u_applied[0]))*w103)))) else 0.0)
     if b6: flags |= 2
     if b17: flags |= 4
-    w137 = (w107 if w107 > w116 else w116)
-    w138 = (w137 if w137 > w36 else w36)
-    w139 = (w138 if w138 > w45 else w45)
-    w140 = (w139 if w139 > w52 else w52)
-    w141 = (w140 if w140 > w63 else w63)
-    w142 = (w141 if w141 > w1 else w1)
-    w149 = (w107 if w107 < w116 else w116)
-    w150 = (w149 if w149 < w36 else w36)
-    w151 = (w150 if w150 < w45 else w45)
-    w152 = (w151 if w151 < w52 else w52)
-    w153 = (w152 if w152 < w63 else w63)
-    w154 = (w153 if w153 < w1 else w1)
-    if ((((10000.0<w90) or (1000000000000.0<(w142 if w142 > w94 else w94))) or (w90<0.0001)) or ((w154 if w154 < w94 else w94)<=w0)): flags |= 8
+    if (w91<=w0): flags |= 8
+    w138 = (w97 if w97 > w106 else w106)
+    w139 = (w138 if w138 > w36 else w36)
+    w140 = (w139 if w139 > w45 else w45)
+    w141 = (w140 if w140 > w52 else w52)
+    w142 = (w141 if w141 > w63 else w63)
+    w143 = (w142 if w142 > w1 else w1)
+    w150 = (w97 if w97 < w106 else w106)
+    w151 = (w150 if w150 < w36 else w36)
+    w152 = (w151 if w151 < w45 else w45)
+    w153 = (w152 if w152 < w52 else w52)
+    w154 = (w153 if w153 < w63 else w63)
+    w155 = (w154 if w154 < w1 else w1)
+    if ((((10000.0<w91) or (1000000000000.0<(w143 if w143 > w90 else w90))) or (w91<0.0001)) or ((w155 if w155 < w90 else w90)<=w0)): flags |= 256
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1)):
         return None
     return [o0, o1]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_INTEGRAL_ANTIWINDUP = (_integral_antiwindup_chunk, 2, (28, 15, 3), [(0, 1, 2, 3, 4, 5), (0, 1), (0, 1, 2, 3, 4, 5, 6, 7, 8, 9), (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10), (0, 1)])
+_INTEGRAL_ANTIWINDUP = (_integral_antiwindup_chunk, 2, (28, 18, 3), [(0, 1, 2, 3, 4, 5), (0, 1), (0, 1, 2, 3, 4, 5, 6, 7, 8, 9), (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10), (0, 1)])
 
 
 def integral_antiwindup(x, z, ref, p, u_applied):

@@ -91,7 +91,9 @@ def test_statuses_and_bad_u_applied(libs):
     got, st = call_c(libs["double"]["integral_antiwindup"], 2, x, z, ref, p, ua)
     assert list(st) == [1, 1, 0] and np.all(got[:2] == 0.0)
     bad = p.copy()
-    bad[:, 9] = 0.0                                          # ki_psi = 0: E_PARAM, as the law
+    bad[:, 9] = 0.0                          # ki_psi = 0: params_check's E_PARAM, as the law's
+    assert np.all(gen.integral_params_check(bad) == 8)
+    bad[:, 2] = -1.0                         # eps1 <= 0: E_PARAM per call as well
     assert np.all(gen.integral_antiwindup_status(x, z, ref, bad, ua[2]) == 8)
 
 

@@ -213,17 +213,18 @@ def bad_batch(dtype=np.float64):
     add(6, x=[(4, -np.pi / 2)], ref=[(7, -p0[1] - 1.0)])
     add(8, p=[(2, 0.0)])                                    # eps1 = 0
     add(8, p=[(2, -0.5)], x=[(4, np.pi / 2)])               # eps1 < 0 wins over the guards
-    # eps1 outside [1e-4, 1e4]: 1e-160 used to give a false E_OVERFLOW (eps1^2 underflows),
-    # 1e200 with theta = 1e300, k1 = 2e100 status 0 and the wrong sign of u_s (eps1^2 = inf)
+    # outside the range rule (params_check's) but eps1 > 0: the status of the per-call
+    # checks and finite outputs. eps1 = 1e-160 makes k1/eps1^2 overflow (16); eps1 = 1e200
+    # with theta = 1e300, k1 = 2e100 gives k1/eps1^2 = 0 (finite, status 0)
     tiny, giant, far = (1e-160, 1e200, 1e300) if dtype == np.float64 else (1e-30, 1e30, 1e36)
-    add(8, p=[(2, tiny)])
-    add(8, p=[(2, giant), (3, 2e100 if dtype == np.float64 else 2e30)], x=[(2, far)])
-    add(8, p=[(2, 0.99e-4)])
-    add(8, p=[(2, 1.01e4)])
-    for k in range(3, 9):                                   # each gain must be in (0, 1e12]
-        add(8, p=[(k, 0.0)])
-        add(8, p=[(k, -1.0)])
-        add(8, p=[(k, 2e12)])
+    add(16, p=[(2, tiny)])
+    add(0, p=[(2, giant), (3, 2e100 if dtype == np.float64 else 2e30)], x=[(2, far)])
+    add(0, p=[(2, 0.99e-4)])
+    add(0, p=[(2, 1.01e4)])
+    for k in range(3, 9):                                   # a gain outside (0, 1e12]
+        add(0, p=[(k, 0.0)])
+        add(0, p=[(k, -1.0)])
+        add(0, p=[(k, 2e12)])
     add(0, p=[(2, 1e-4)])                                   # the range ends are valid
     add(0, p=[(2, 1e4), (3, 1e12), (8, 1e12)])
     add(16, x=[(0, huge)], p=[(5, 10.0)])                   # huge finite input overflows
@@ -254,7 +255,8 @@ def test_controller_status_codes_and_outputs(prec, build):
     if prec == "double":  # C status == generated Python status, row by row, same batch
         np.testing.assert_array_equal(status, gen.controller_status(x, ref, p))
         np.testing.assert_array_equal(status, rn.controller_status(x, ref, p))
-        assert_close(u[~zero], gen.controller(x[~zero], ref[~zero], p[~zero]), 1e-9)
+        valid = ~zero & (gen.params_check(p) == gen.OK)      # the Python law raises on the rest
+        assert_close(u[valid], gen.controller(x[valid], ref[valid], p[valid]), 1e-9)
 
 
 @pytest.mark.parametrize("prec", ["double", "float"])

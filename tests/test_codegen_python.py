@@ -176,8 +176,11 @@ def test_controller_rejects_parameters_outside_their_range(index, value, data):
     p[index] = value
     with pytest.raises(ValueError, match=r"eps1\) must be in \[0.0001, 10000\] and the gains"):
         gen.controller(x, ref, p)
-    assert gen.controller_status(x, ref, p) == gen.E_PARAM == rn.controller_status(x, ref, p)
-    np.testing.assert_array_equal(rn.controller(x, ref, p), [0.0, 0.0])
+    assert gen.params_check(p) == gen.E_PARAM == rn.params_check(p)
+    # per call (the C statuses): only eps1 <= 0 is E_PARAM; the rest is params_check's
+    per_call = gen.E_PARAM if index == 2 and value <= 0 else rn.controller_status(x, ref, p)
+    assert gen.controller_status(x, ref, p) == per_call == rn.controller_status(x, ref, p)
+    assert per_call in (gen.OK, gen.E_PARAM, gen.E_OVERFLOW)
 
 
 def test_rejecting_bad_input_emits_no_numpy_warning(data):

@@ -125,17 +125,23 @@ def test_c_null_and_nonfinite(data, libs):
 
 
 def test_invalid_gains_are_e_param(data, libs):
-    """A nonpositive gain cannot make a Hurwitz error polynomial: E_PARAM, outputs zero."""
+    """A nonpositive gain cannot make a Hurwitz error polynomial: E_PARAM from the family's
+    params_check and from the Python law; per call the C law leaves it to params_check
+    (finite outputs, the status of its per-call checks)."""
     x, xi, ref, z = (data[k][:3] for k in ("x", "xi", "ref", "z"))
     pd, pi = data["pd"][:3].copy(), data["pi"][:3].copy()
     pd[:, 5], pi[:, 10] = 0.0, -1.0                     # a3 = 0, ki_th < 0
     for name, args in (("dynext_controller", (x, xi, ref, pd)), ("integral_controller", (x, z, ref, pi))):
+        check = name.split("_")[0] + "_params_check"
+        assert np.all(getattr(gen, check)(args[-1]) == 8) and np.all(getattr(rc, check)(args[-1]) == 8)
         *_, want = getattr(rc, name)(*args)
-        assert np.all(want == 8) and np.all(getattr(gen, f"{name}_status")(*args) == 8)
+        assert np.all(getattr(gen, f"{name}_status")(*args) == want)
+        assert np.all((want & 8) == 0)
         with pytest.raises(ValueError, match="invalid parameter"):
             getattr(gen, name)(*args)
         (u, s_dot), status = call_c(libs["double", name], (2, 2), *args)
-        assert np.all(status == 8) and np.all(u == 0.0) and np.all(s_dot == 0.0)
+        np.testing.assert_array_equal(status, want)
+        assert np.all(np.isfinite(u)) and np.all(np.isfinite(s_dot))
 
 
 def test_python_errors_name_the_argument(data):

@@ -118,6 +118,25 @@ def test_c_statuses_and_outputs_match_an_eager_check(name, prec, build):
         assert err.max(initial=0.0) <= tol
 
 
+def _in_range(p, gains):
+    """Rows whose eps1 (p[2]) and ``gains`` entries are inside the contract's ranges."""
+    with np.errstate(invalid="ignore"):
+        g = p[:, list(gains)]
+        return ((p[:, 2] >= gen.EPS1_MIN) & (p[:, 2] <= gen.EPS1_MAX)
+                & np.all((g > 0) & (g <= gen.GAIN_MAX), axis=1))
+
+
+# the range rule each Python function applies on every call (C: its family's params_check)
+RANGE_RULE = {"controller": lambda p: _in_range(p, range(3, 9)),
+              "printed_controller": lambda p: _in_range(p, range(3, 9)),
+              "controller_jacobian_x": lambda p: _in_range(p, range(3, 9)),
+              "baseline": lambda p: _in_range(p, (3, 4)),
+              "integral_controller": lambda p: _in_range(p, range(3, 11)),
+              "integral_antiwindup": lambda p: _in_range(p, range(3, 11)),
+              "dynext_controller": lambda p: _in_range(np.c_[p[:, :2], np.ones(len(p)), p[:, 2:]],
+                                                       range(3, 11))}
+
+
 @pytest.mark.parametrize("name", list(SIGNATURES))
 def test_python_raises_exactly_where_c_reports_an_error(name, build):
     """One state at a time (the plain-float path) and the whole batch (the chunked path)."""
@@ -126,6 +145,11 @@ def test_python_raises_exactly_where_c_reports_an_error(name, build):
     c_out, status = call_c(_c_function(build["dbl"], "heli3dof_", name), n_out, *args)
     fn = getattr(gen, name)
     messages = {gen.E_NONFINITE: "non-finite entry", gen.E_PARAM: "invalid parameter"}
+    # C checks the range rule once (params_check), Python on every call: a p that fails
+    # it is an E_PARAM error to Python (after non-finite entries) whatever C returned
+    if name in RANGE_RULE:
+        p_bad = ~RANGE_RULE[name](args[-2] if name == "integral_antiwindup" else args[-1])
+        status = np.where(p_bad & (status != gen.E_NONFINITE), gen.E_PARAM, status)
     for k in range(len(status)):
         row = [a[k] for a in args]
         if status[k] & (gen.E_NONFINITE | gen.E_PARAM | gen.E_OVERFLOW):

@@ -11,7 +11,7 @@ from dataclasses import replace
 from derive.emit.algorithm import Algorithm, walk
 from derive.emit.config import DEFAULT_PREFIX, CConfig, EmitConstants, c_configs
 from derive.emit.spec import FunctionSpec
-from derive.emit.param_ranges import ParamRange, c_range_checks, split_ranges
+from derive.emit.param_check import c_kernel_spec, c_rule, families
 from derive.emit.printers import c_printer, flags, name, render
 from derive.emit.render import render_template
 
@@ -25,18 +25,17 @@ def _signature(spec: FunctionSpec, cfg: CConfig, status: dict[str, int]) -> dict
             "statuses": [cfg.macro + s for s in statuses]}
 
 
-def _kernels(spec: FunctionSpec, alg: Algorithm
-             ) -> tuple[Algorithm, Algorithm | None, tuple[ParamRange, ...]]:
-    """What both precisions print: the algorithm without the parameter ranges (they leave
-    the kernel: derive/emit/param_ranges.py), the fast path's algorithm (None where no guard
-    can fire) and the ranges."""
-    kernel_spec, ranges = split_ranges(spec)
+def _kernels(spec: FunctionSpec, alg: Algorithm) -> tuple[Algorithm, Algorithm | None]:
+    """What both precisions print: the algorithm with the per-call parameter tests instead
+    of the range rule (that is the family's params_check: derive/emit/param_check.py) and
+    the fast path's algorithm (None where no guard can fire)."""
+    kernel_spec, ranges = c_kernel_spec(spec)
     if ranges:
         alg = walk(kernel_spec.kernel(), kernel_spec.status_bits)
     fast_spec, falg = kernel_spec.flags_false(), None
     if fast_spec != kernel_spec:
         falg = _renamed(walk(fast_spec.kernel(), fast_spec.status_bits).single_assignment(), "f")
-    return alg.single_assignment(), falg, ranges
+    return alg.single_assignment(), falg
 
 
 def _body(spec: FunctionSpec, kernels: tuple, cfg: CConfig, status: dict[str, int]) -> dict:
@@ -45,9 +44,9 @@ def _body(spec: FunctionSpec, kernels: tuple, cfg: CConfig, status: dict[str, in
 
     ``fast``: where a guard can fire, the statements once more with every status
     condition false (no select on the way), tried first; ``lines`` (with the guards)
-    run only when a condition, the probe or a range filter fires.
+    run only when a condition or the probe fires.
     """
-    alg, falg, ranges = kernels
+    alg, falg = kernels
     macros = {v: cfg.macro + k for k, v in status.items()}
     pr = c_printer(spec.arg_names, cfg.literal, cfg.suffix)
     decl = {space: [name(r) for r in alg.names if r[0] == space] for space in "wrb"}
@@ -59,10 +58,7 @@ def _body(spec: FunctionSpec, kernels: tuple, cfg: CConfig, status: dict[str, in
     return {"lines": render(alg, pr), "decl": decl, "fast": fast,
             "results": [f"res_[{j}]" for j in range(len(spec.result))],
             "flags": [(macros[bit], cond) for bit, cond in flags(alg)],
-            # a NaN/Inf entry with a range fails its range filter, so the probe needs it not
-            "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed
-                         if not any(r.arg == i and j in r.entries for r in ranges)],
-            "ranges": ranges and c_range_checks(ranges, spec.arg_names, cfg.real, cfg.literal)}
+            "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed]}
 
 
 def _renamed(alg: Algorithm, prefix: str) -> Algorithm:
@@ -88,10 +84,18 @@ def emit_c(specs: list[FunctionSpec], algorithms: list[Algorithm], constants: Em
     files: dict[str, str] = {}
     kernels = [_kernels(s, a) for s, a in zip(specs, algorithms)]
     status = dict(constants.status)
+    fams = families(specs)
     for cfg in c_configs(prefix):
         sigs = [_signature(s, cfg, status) for s in specs]
         common = {"cfg": cfg, "kind": cfg.kind, **constants.printed(cfg.literal)}
-        files[f"c/{cfg.header}"] = render_template("c_header.h.j2", functions=sigs, **common)
+        checks = [{"name": cfg.prefix + f.name, "size": f.size, "members":
+                   [cfg.prefix + m for m in f.members], "rule": c_rule(f, cfg.literal)}
+                  for f in fams]
+        files[f"c/{cfg.header}"] = render_template("c_header.h.j2", functions=sigs,
+                                                   checks=checks, **common)
+        for check in checks:
+            files[f"c/{check['name']}.c"] = render_template("c_params_check.c.j2",
+                                                            check=check, **common)
         for spec, kern, sig in zip(specs, kernels, sigs):
             body = _body(spec, kern, cfg, status)
             files[f"c/{sig['name']}.c"] = render_template(

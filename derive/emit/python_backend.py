@@ -11,8 +11,9 @@ from pathlib import Path
 
 import casadi as ca
 
-from derive.emit.algorithm import Algorithm
+from derive.emit.algorithm import Algorithm, walk
 from derive.emit.config import EmitConstants
+from derive.emit.param_check import RANGE_BIT, families, python_kernel_spec
 from derive.emit.printers import numpy_printer, python_scalar_printer, render
 from derive.emit.render import render_template
 from derive.emit.spec import FunctionSpec
@@ -20,7 +21,11 @@ from derive.units import unit_or_unknown
 
 
 def _kernels(spec: FunctionSpec, alg: Algorithm) -> dict:
-    """Both renderings of one algorithm and the buffer counts of the chunked one."""
+    """Both renderings of one algorithm and the buffer counts of the chunked one; where
+    ``spec`` has a range rule, of its NumPy kernel (derive/emit/param_check.py)."""
+    kernel_spec = python_kernel_spec(spec)
+    if kernel_spec is not spec:
+        alg = walk(kernel_spec.kernel(), kernel_spec.status_bits)
     names = spec.arg_names
     count = {s: 1 + max((i for sp, i in alg.names if sp == s), default=-1) for s in "wbr"}
     return {"lines": render(alg, numpy_printer(names)),
@@ -44,7 +49,11 @@ def emit_python(specs: list[FunctionSpec], algorithms: list[Algorithm], constant
     """
     fns = [{**spec.describe(), **_kernels(spec, alg)} for spec, alg in zip(specs, algorithms)]
     p_arg = next(a for a in fns[0]["inputs"] if a["name"] == "p")
+    checks = [{"name": f.name, "size": f.size, "members": list(f.members),
+               "ranges": [(list(r.entries), r.lo, r.lo_open, r.hi) for r in f.ranges]}
+              for f in families(specs)]
     text = render_template("python_module.py.j2", functions=fns, header=header,
+                           checks=checks, range_bit=RANGE_BIT,
                            p_names=p_arg["entries"], p_labels=p_arg["labels"],
                            p_units={n: unit_or_unknown(n) for n in p_arg["entries"]},
                            divisor=constants.divisor, **constants.printed(repr),

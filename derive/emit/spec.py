@@ -21,6 +21,16 @@ from derive.units import labelled
 Symbols = tuple[sp.Symbol, ...]
 
 
+def _over_bounded(expr: sp.Expr, bounded: frozenset) -> bool:
+    """``expr`` is a quotient whose denominator has only ``bounded`` symbols (``e/eps1^2``):
+    it is substituted into its uses, where a gain multiplies it, so the translator forms
+    ``k/eps1^2`` first (a step of its own would fix the order ``(e/eps1^2) k``)."""
+    if not bounded or isinstance(expr, sp.Piecewise):
+        return False
+    den = sp.fraction(expr)[1]
+    return den != 1 and bool(den.free_symbols) and den.free_symbols <= bounded
+
+
 @dataclass(frozen=True)
 class FunctionSpec:
     """One emitted function.
@@ -39,6 +49,9 @@ class FunctionSpec:
         shape: Matrix shape of a flattened (row-major) output; NumPy returns it reshaped.
         layout: Entry ``(i, j)`` of a matrix output, for the docs (``d u_i / d x_j``).
         notes: Extra documentation lines (e.g. which error polynomial a gain belongs to).
+        bounded: Parameters bounded by a range rule (the gains, ``eps1``): the translator
+            multiplies their factors of a product together first (``k1/eps1^2`` before the
+            state error), so no intermediate overflows where the textbook product does not.
     """
 
     name: str
@@ -53,6 +66,7 @@ class FunctionSpec:
     layout: str = ""
     extra_outputs: tuple[tuple[str, tuple[str, ...]], ...] = ()
     notes: tuple[str, ...] = ()
+    bounded: tuple[sp.Symbol, ...] = ()
 
     @property
     def arg_names(self) -> list[str]:
@@ -87,15 +101,34 @@ class FunctionSpec:
         return replace(self, steps=tuple((s, e.xreplace(off)) for s, e in self.steps),
                        result=tuple(e.xreplace(off) for e in self.result))
 
+    def _ranged(self) -> frozenset:
+        """Symbols with an ``E_PARAM`` bound on both sides (a number on the other side)."""
+        sides: dict[sp.Symbol, set] = {}
+        for bit, c in self.flags:
+            if bit != 8 or not isinstance(c, (sp.StrictLessThan, sp.LessThan)):
+                continue
+            if c.lhs.is_Symbol and c.rhs.is_Number:
+                sides.setdefault(c.lhs, set()).add("lo")
+            elif c.rhs.is_Symbol and c.lhs.is_Number:
+                sides.setdefault(c.rhs, set()).add("hi")
+        return frozenset(s for s, both in sides.items() if len(both) == 2)
+
     def _symbolic(self) -> tuple[list[ca.SX], ca.SX, list[ca.SX]]:
         """Input symbols, result and one 0/1 condition per status bit (its conditions OR-ed)."""
         args = [ca.SX.sym(n, len(s)) for n, s in self.inputs]
         env = {sym: a[i] for (_, syms), a in zip(self.inputs, args) for i, sym in enumerate(syms)}
         memo: dict = {}
+        scale = frozenset(self.bounded) | self._ranged()
+        inline: dict[sp.Symbol, sp.Expr] = {}   # steps over a power of eps1 (ebar1, ebar2)
         for sym, expr in self.steps:
-            env[sym] = to_casadi(expr, env, memo)
-        res = ca.vertcat(*[to_casadi(e, env, memo) for e in self.result])
-        conds = [to_casadi(sp.Or(*[c for b, c in self.flags if b == bit]), env, memo)
+            expr = expr.xreplace(inline)
+            if _over_bounded(expr, scale):
+                inline[sym] = expr
+            else:
+                env[sym] = to_casadi(expr, env, memo, scale)
+        res = ca.vertcat(*[to_casadi(e.xreplace(inline), env, memo, scale) for e in self.result])
+        conds = [to_casadi(sp.Or(*[c for b, c in self.flags if b == bit]).xreplace(inline),
+                           env, memo, scale)
                  for bit in self.status_bits]
         return args, res, conds
 

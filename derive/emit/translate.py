@@ -42,8 +42,14 @@ def _power(base: ca.SX, n: int) -> ca.SX:
 
 
 def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
-              memo: dict[sp.Basic, ca.SX] | None = None) -> ca.SX:
+              memo: dict[sp.Basic, ca.SX] | None = None,
+              bounded: frozenset = frozenset()) -> ca.SX:
     """Translate ``expr`` with symbols bound by ``env``.
+
+    In a product, the factors in ``bounded`` symbols only (gains, ``eps1``: parameters
+    with a range) and the reciprocals of such factors of its denominator are multiplied
+    together first: ``k1/eps1^2 * e`` is ``(k1 * (1/eps1)^2) * e``, a bounded scale times
+    the state, so an intermediate overflows only where the textbook product does.
 
     Raises:
         KeyError: A free symbol has no binding (names it).
@@ -52,7 +58,7 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
     memo = {} if memo is None else memo
     if expr in memo:
         return memo[expr]
-    tr = lambda e: to_casadi(e, env, memo)  # noqa: E731
+    tr = lambda e: to_casadi(e, env, memo, bounded)  # noqa: E731
     if isinstance(expr, sp.Symbol):
         if expr not in env:
             raise KeyError(f"symbol {expr} has no binding in the emitted function")
@@ -80,11 +86,23 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
         # 64, 65 through CSE), then the rest in SymPy's order.
         num, den = sp.fraction(expr)
         factors = sp.Mul.make_args(num)
+        scale = []
+        if bounded:
+            is_gain = lambda a: a.free_symbols and a.free_symbols <= bounded  # noqa: E731
+            gains = [a for a in factors if is_gain(a)]
+            below = [a for a in sp.Mul.make_args(den) if is_gain(a)]
+            if gains and below:
+                scale = [_product([tr(a) for a in gains] + [_over(sp.Mul(*below), tr, memo)])]
+                factors = [a for a in factors if not is_gain(a)]
+                den = sp.Mul(*[a for a in sp.Mul.make_args(den) if not is_gain(a)])
         core = [tr(a) for a in factors if isinstance(a, sp.Function)]
         if den != 1:
             core.append(_over(den, tr, memo))
-        rest = [tr(a) for a in factors if not isinstance(a, sp.Function)]
-        out = _product(rest + ([_product(core)] if core else []))
+        negate = bool(scale) and sp.S.NegativeOne in factors   # -k1 e/eps1^2: a - (k e) stays one sub
+        rest = [tr(a) for a in factors if not isinstance(a, sp.Function)
+                and not (negate and a == sp.S.NegativeOne)]
+        out = _product(scale + rest + ([_product(core)] if core else []))
+        out = -out if negate else out
     elif isinstance(expr, sp.Pow):
         base, ex = expr.args
         if ex == sp.Rational(1, 2):

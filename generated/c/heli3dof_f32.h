@@ -58,7 +58,8 @@ extern "C" {
 #define HELI3DOF_F32_A_MIN 0.01f
 /** Singular-state threshold of the dynamic extension (see HELI3DOF_E_UBAR_S). */
 #define HELI3DOF_F32_UBAR_MIN 0.01f
-/** Valid parameters (else HELI3DOF_E_PARAM): EPS1_MIN <= eps1 <= EPS1_MAX, 0 < k1..k6 <= GAIN_MAX. */
+/** Valid parameters (else HELI3DOF_E_PARAM from the params_check functions below):
+ *  EPS1_MIN <= eps1 <= EPS1_MAX, 0 < k1..k6 <= GAIN_MAX. */
 #define HELI3DOF_F32_EPS1_MIN 0.0001f
 #define HELI3DOF_F32_EPS1_MAX 1e+04f
 #define HELI3DOF_F32_GAIN_MAX 1e+12f
@@ -66,6 +67,43 @@ extern "C" {
 /** physical[6] of the lab helicopter (DERIVATION.md), an initializer:
  *  const float physical[6] = HELI3DOF_F32_LAB_PHYSICAL; */
 #define HELI3DOF_F32_LAB_PHYSICAL { 0.66f, 0.177f, 0.93f, 0.036f, 0.0f, 2.8512f }
+
+/*
+ * Parameters are checked once: call the family's params_check when p changes (at
+ * start and after every update) and do not run the law on a p it refuses. Per call,
+ * the functions check only what protects that call: NULL, non-finite inputs, the
+ * guards, eps1 > 0 (HELI3DOF_E_PARAM, one comparison) and finite outputs. A p that
+ * passes those but not the range rule gives finite outputs, at the status those checks
+ * give (0, or HELI3DOF_E_OVERFLOW where k/eps1^2 overflows).
+ *
+ * Products: the gains are multiplied by their powers of 1/eps1 first (k1/eps1^2 is one
+ * factor, bounded by the range rule), so no intermediate overflows where the textbook
+ * evaluation of the law is finite.
+ */
+
+/**
+ * The range rule of p[9] for heli3dof_f32_controller, heli3dof_f32_baseline, heli3dof_f32_printed_controller, heli3dof_f32_controller_jacobian_x: every entry
+ * finite, and each entry with a range inside it (see the limits above).
+ * @param p [9] the parameter vector of those functions
+ * @return HELI3DOF_OK, HELI3DOF_E_PARAM (the rule fails) or HELI3DOF_E_NULL.
+ */
+int heli3dof_f32_params_check(const float p[9]);
+
+/**
+ * The range rule of p[10] for heli3dof_f32_dynext_controller: every entry
+ * finite, and each entry with a range inside it (see the limits above).
+ * @param p [10] the parameter vector of those functions
+ * @return HELI3DOF_OK, HELI3DOF_E_PARAM (the rule fails) or HELI3DOF_E_NULL.
+ */
+int heli3dof_f32_dynext_params_check(const float p[10]);
+
+/**
+ * The range rule of p[11] for heli3dof_f32_integral_controller, heli3dof_f32_integral_antiwindup: every entry
+ * finite, and each entry with a range inside it (see the limits above).
+ * @param p [11] the parameter vector of those functions
+ * @return HELI3DOF_OK, HELI3DOF_E_PARAM (the rule fails) or HELI3DOF_E_NULL.
+ */
+int heli3dof_f32_integral_params_check(const float p[11]);
 
 /**
  * Two-timescale tracking law u = (u_s, u_d) of Eqs. 55-65.

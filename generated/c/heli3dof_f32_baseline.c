@@ -18,25 +18,15 @@
 #error "heli3dof_f32_baseline: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
-#include <stdint.h>
 
 #include "heli3dof_f32.h"
-
-/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
-   v >= 0 it grows with v, so a range test is one integer comparison. */
-static uint32_t bits_(const float *v)
-{
-  union { float value; uint32_t bits; } b;
-  b.value = *v;
-  return b.bits;
-}
 
 int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9], float u[2])
 {
   float res_[2], probe;
-  float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w55;
+  float w0, w1, w2, w3, w4, w5, w6, w7, w8, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w53;
   float r0, r1;
-  int b56;
+  int b54, b55, b56;
   int i, status = HELI3DOF_OK;
   if (!x || !cmd || !p || !u) {
     if (u) {
@@ -52,21 +42,21 @@ int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9]
   w4 = cmd[5];
   w5 = (w4*w2);
   w6 = (w3+w5);
-  w8 = x[2];
-  w9 = cmd[3];
-  w10 = (w8-w9);
+  w8 = p[2];
+  r0 = (1.0f/w8);
+  w10 = (r0*r0);
   w7 = p[3];
   w11 = (w7*w10);
-  w12 = p[2];
-  r0 = (1.0f/w12);
-  w14 = (r0*r0);
+  w12 = x[2];
+  w13 = cmd[3];
+  w14 = (w12-w13);
   w15 = (w11*w14);
-  w17 = x[3];
-  w18 = cmd[4];
-  w19 = (w17-w18);
   w16 = p[4];
-  w20 = (w16*w19);
-  w21 = (w20*r0);
+  w17 = (w16*r0);
+  w18 = x[3];
+  w19 = cmd[4];
+  w20 = (w18-w19);
+  w21 = (w17*w20);
   w22 = (w15+w21);
   w23 = (w22*w2);
   w24 = (w6-w23);
@@ -76,52 +66,46 @@ int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9]
   w29 = x[0];
   w30 = cmd[0];
   w31 = (w29-w30);
-  w32 = (w7*w31);
-  w33 = (w32*w14);
-  w34 = x[1];
-  w35 = cmd[1];
-  w36 = (w34-w35);
-  w37 = (w16*w36);
-  w38 = (w37*r0);
-  w39 = (w33+w38);
-  w40 = (w39*w26);
-  w41 = (w28+w40);
-  res_[0] = w41;
-  w43 = (w0*w26);
-  w44 = (w25*w2);
+  w32 = (w11*w31);
+  w33 = x[1];
+  w34 = cmd[1];
+  w35 = (w33-w34);
+  w36 = (w17*w35);
+  w37 = (w32+w36);
+  w38 = (w37*w26);
+  w39 = (w28+w38);
+  res_[0] = w39;
+  w41 = (w0*w26);
+  w42 = (w25*w2);
+  w43 = (w41+w42);
+  w44 = (w4*w26);
   w45 = (w43+w44);
-  w46 = (w4*w26);
-  w47 = (w45+w46);
-  w48 = (w39*w2);
+  w46 = (w37*w2);
+  w47 = (w45-w46);
+  w48 = (w22*w26);
   w49 = (w47-w48);
-  w50 = (w22*w26);
-  w51 = (w49-w50);
-  w52 = p[0];
-  r1 = (1.0f/w52);
-  w53 = (w51*r1);
-  res_[1] = w53;
-  w55 = 0.0f;
-  b56 = (w52==w55);
+  w50 = p[0];
+  r1 = (1.0f/w50);
+  w51 = (w49*r1);
+  res_[1] = w51;
+  w53 = 0.0f;
+  b54 = (w8<=w53);
+  b55 = (w50==w53);
+  b56 = (!!b54 | !!b55);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
-     entries of a parameter range, which its filter catches. */
-  probe = (res_[0] + res_[1] + x[5] + p[0] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
+  probe = (res_[0] + res_[1] + x[5] + p[0] + p[2] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
   if (probe != probe) goto check;
   if (b56) goto check;
-  /* Parameter ranges (E_PARAM): true where one is violated and for a few valid values
-     (outside the power-of-two windows); check: applies the exact rule. */
-  if (bits_(&p[2]) - UINT32_C(0x39000000) >= UINT32_C(0xd000000) || (((bits_(&p[3]) - UINT32_C(0x13000000)) | (bits_(&p[4]) - UINT32_C(0x13000000))) & UINT32_C(0xc0000000)) != 0) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds, a result is not finite or a range filter fired: which
-     status applies. */
+  /* A status condition holds or a result is not finite: which status applies. */
   if (b56) status |= HELI3DOF_E_PARAM;
-  if ((p[2] < 0.0001f) || (1e+04f < p[2]) || (p[3] <= 0.0f) || (1e+12f < p[3]) || (p[4] <= 0.0f) || (1e+12f < p[4])) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0f;

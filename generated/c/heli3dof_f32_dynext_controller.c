@@ -18,18 +18,8 @@
 #error "heli3dof_f32_dynext_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
-#include <stdint.h>
 
 #include "heli3dof_f32.h"
-
-/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
-   v >= 0 it grows with v, so a range test is one integer comparison. */
-static uint32_t bits_(const float *v)
-{
-  union { float value; uint32_t bits; } b;
-  b.value = *v;
-  return b.bits;
-}
 
 /* The law with its guards and the status of every check: where the fast path in
    heli3dof_f32_dynext_controller below gives up. Out of line, so that no value of the fast path
@@ -143,10 +133,8 @@ static int heli3dof_f32_dynext_controller_general_(const float x[6], const float
   w98 = (w46*w17);
   w99 = (w97-w98);
   res_[3] = w99;
-  /* A status condition holds, a result is not finite or a range filter fired: which
-     status applies. */
+  /* A status condition holds or a result is not finite: which status applies. */
   if (b86) status |= HELI3DOF_E_UBAR_S;
-  if ((p[2] <= 0.0f) || (1e+12f < p[2]) || (p[3] <= 0.0f) || (1e+12f < p[3]) || (p[4] <= 0.0f) || (1e+12f < p[4]) || (p[5] <= 0.0f) || (1e+12f < p[5]) || (p[6] <= 0.0f) || (1e+12f < p[6]) || (p[7] <= 0.0f) || (1e+12f < p[7]) || (p[8] <= 0.0f) || (1e+12f < p[8]) || (p[9] <= 0.0f) || (1e+12f < p[9])) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 2; ++i) probe += xi[i] * 0.0f;
@@ -190,7 +178,7 @@ int heli3dof_f32_dynext_controller(const float x[6], const float xi[2], const fl
     return HELI3DOF_E_NULL;
   }
   /* Fast path: the law with every status condition false (no guard on the way). A
-     condition, a non-finite result or a range filter hands the call to heli3dof_f32_dynext_controller_general_. */
+     condition or a non-finite result hands the call to heli3dof_f32_dynext_controller_general_. */
   fw16 = x[4];
   fw17 = sinf(fw16);
   fw27 = cosf(fw16);
@@ -292,12 +280,9 @@ int heli3dof_f32_dynext_controller(const float x[6], const float xi[2], const fl
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
-     entries of a parameter range, which its filter catches. */
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3]) * 0.0f;
-  if (probe != probe || fb95
-      || (((bits_(&p[2]) - UINT32_C(0x13000000)) | (bits_(&p[3]) - UINT32_C(0x13000000)) | (bits_(&p[4]) - UINT32_C(0x13000000)) | (bits_(&p[5]) - UINT32_C(0x13000000)) | (bits_(&p[6]) - UINT32_C(0x13000000)) | (bits_(&p[7]) - UINT32_C(0x13000000)) | (bits_(&p[8]) - UINT32_C(0x13000000)) | (bits_(&p[9]) - UINT32_C(0x13000000))) & UINT32_C(0xc0000000)) != 0
-      ) return heli3dof_f32_dynext_controller_general_(x, xi, ref, p, u, xi_dot);
+  if (probe != probe || fb95) return heli3dof_f32_dynext_controller_general_(x, xi, ref, p, u, xi_dot);
   u[0] = res_[0];
   u[1] = res_[1];
   xi_dot[0] = res_[2];

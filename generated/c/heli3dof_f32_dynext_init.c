@@ -58,8 +58,7 @@ int heli3dof_f32_dynext_init(const float x[6], const float ref[10], const float 
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
-     entries of a parameter range, which its filter catches. */
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + x[0] + x[1] + x[2] + x[3] + x[5] + ref[0] + ref[1] + ref[4] + ref[5] + ref[6] + ref[9] + p[0] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8] + p[9]) * 0.0f;
   if (probe != probe) goto check;
   if (b20) goto check;
@@ -67,8 +66,7 @@ int heli3dof_f32_dynext_init(const float x[6], const float ref[10], const float 
   xi[1] = res_[1];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds, a result is not finite or a range filter fired: which
-     status applies. */
+  /* A status condition holds or a result is not finite: which status applies. */
   if (b20) status |= HELI3DOF_E_UBAR_S;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;

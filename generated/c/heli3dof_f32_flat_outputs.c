@@ -58,8 +58,7 @@ int heli3dof_f32_flat_outputs(const float x[6], const float p[9], float y[4])
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
-     entries of a parameter range, which its filter catches. */
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
   if (probe != probe) goto check;
   y[0] = res_[0];
@@ -68,8 +67,7 @@ int heli3dof_f32_flat_outputs(const float x[6], const float p[9], float y[4])
   y[3] = res_[3];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds, a result is not finite or a range filter fired: which
-     status applies. */
+  /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;

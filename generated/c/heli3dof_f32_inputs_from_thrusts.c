@@ -70,8 +70,7 @@ int heli3dof_f32_inputs_from_thrusts(const float F[2], const float physical[6], 
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
-     entries of a parameter range, which its filter catches. */
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + physical[2] + physical[3] + physical[4] + physical[5]) * 0.0f;
   if (probe != probe) goto check;
   if (b22 | b30) goto check;
@@ -79,8 +78,7 @@ int heli3dof_f32_inputs_from_thrusts(const float F[2], const float physical[6], 
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds, a result is not finite or a range filter fired: which
-     status applies. */
+  /* A status condition holds or a result is not finite: which status applies. */
   if (b22) status |= HELI3DOF_E_PARAM;
   if (b30) status |= HELI3DOF_E_THRUST_LIMIT;
   probe = 0.0f;

@@ -18,18 +18,8 @@
 #error "heli3dof_f32_integral_antiwindup: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
-#include <stdint.h>
 
 #include "heli3dof_f32.h"
-
-/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
-   v >= 0 it grows with v, so a range test is one integer comparison. */
-static uint32_t bits_(const float *v)
-{
-  union { float value; uint32_t bits; } b;
-  b.value = *v;
-  return b.bits;
-}
 
 /* The law with its guards and the status of every check: where the fast path in
    heli3dof_f32_integral_antiwindup below gives up. Out of line, so that no value of the fast path
@@ -40,9 +30,9 @@ __attribute__((noinline))
 static int heli3dof_f32_integral_antiwindup_general_(const float x[6], const float z[2], const float ref[10], const float p[11], const float u_applied[2], float z_dot[2])
 {
   float res_[2], probe;
-  float w0, w1, w2, w3, w4, w5, w7, w11, w12, w13, w14, w15, w16, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w88, w90, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w130;
+  float w0, w1, w2, w3, w4, w5, w7, w11, w12, w13, w14, w15, w16, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w88, w90, w91, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w129;
   float r0, r1, r2;
-  int b6, b17, b86, b87, b128, b129;
+  int b6, b17, b86, b87, b127, b128, b133;
   int i, status = HELI3DOF_OK;
   w2 = x[4];
   w3 = cosf(w2);
@@ -129,53 +119,52 @@ static int heli3dof_f32_integral_antiwindup_general_(const float x[6], const flo
   b87 = (!b86);
   w88 = (b87 ? w84 : 0.0f);
   res_[0] = w88;
-  w90 = p[2];
-  r2 = (1.0f/w90);
-  w92 = (r2*r2);
-  w93 = (w92*r2);
-  w94 = p[10];
-  w95 = (w93*w94);
+  w91 = p[2];
+  r2 = (1.0f/w91);
+  w93 = (r2*r2);
+  w94 = (w93*r2);
+  w90 = p[10];
+  w95 = (w90*w94);
   w96 = (w95*r1);
-  w97 = z[1];
+  w97 = p[3];
   w98 = (w97*w93);
-  w99 = (w98*w94);
-  w100 = (w15-w99);
-  w101 = x[2];
-  w102 = ref[5];
-  w103 = (w101-w102);
-  w104 = (w30*w3);
-  w105 = (w103+w104);
-  w106 = (w105*w92);
-  w107 = p[3];
-  w108 = (w106*w107);
-  w109 = (w100-w108);
-  w110 = x[3];
-  w111 = ref[6];
+  w99 = x[2];
+  w100 = ref[5];
+  w101 = (w99-w100);
+  w102 = (w30*w3);
+  w103 = (w101+w102);
+  w104 = (w98*w103);
+  w105 = (w15-w104);
+  w106 = p[4];
+  w107 = (w106*r2);
+  w108 = x[3];
+  w109 = ref[6];
+  w110 = (w108-w109);
+  w111 = (w40*w31);
   w112 = (w110-w111);
-  w113 = (w40*w31);
-  w114 = (w112-w113);
-  w115 = (w114*r2);
-  w116 = p[4];
-  w117 = (w115*w116);
-  w118 = (w109-w117);
-  w119 = (w14+w118);
-  w120 = (w119*r1);
-  w121 = (w30*w76);
-  w122 = (w120+w121);
-  w123 = u_applied[0];
-  w124 = (w122-w123);
-  w125 = (w96*w124);
-  w126 = (w125*w105);
-  w127 = (-w126);
-  b128 = (w0<w127);
-  b129 = (!b128);
-  w130 = (b129 ? w105 : 0.0f);
-  res_[1] = w130;
-  /* A status condition holds, a result is not finite or a range filter fired: which
-     status applies. */
+  w113 = (w107*w112);
+  w114 = (w105-w113);
+  w115 = z[1];
+  w116 = (w95*w115);
+  w117 = (w114-w116);
+  w118 = (w14+w117);
+  w119 = (w118*r1);
+  w120 = (w30*w76);
+  w121 = (w119+w120);
+  w122 = u_applied[0];
+  w123 = (w121-w122);
+  w124 = (w96*w123);
+  w125 = (w124*w103);
+  w126 = (-w125);
+  b127 = (w0<w126);
+  b128 = (!b127);
+  w129 = (b128 ? w103 : 0.0f);
+  res_[1] = w129;
+  b133 = (w91<=w0);
+  /* A status condition holds or a result is not finite: which status applies. */
   if (b6) status |= HELI3DOF_E_COS_PHI;
   if (b17) status |= HELI3DOF_E_THRUST;
-  if ((p[2] < 0.0001f) || (1e+04f < p[2]) || (p[3] <= 0.0f) || (1e+12f < p[3]) || (p[4] <= 0.0f) || (1e+12f < p[4]) || (p[5] <= 0.0f) || (1e+12f < p[5]) || (p[6] <= 0.0f) || (1e+12f < p[6]) || (p[7] <= 0.0f) || (1e+12f < p[7]) || (p[8] <= 0.0f) || (1e+12f < p[8]) || (p[9] <= 0.0f) || (1e+12f < p[9]) || (p[10] <= 0.0f) || (1e+12f < p[10])) status |= HELI3DOF_E_PARAM;
+  if (b133) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 2; ++i) probe += z[i] * 0.0f;
@@ -205,9 +194,9 @@ zero:
 int heli3dof_f32_integral_antiwindup(const float x[6], const float z[2], const float ref[10], const float p[11], const float u_applied[2], float z_dot[2])
 {
   float res_[2], probe;
-  float fw0, fw1, fw2, fw3, fw4, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw75, fw77, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw114, fw117, fw119, fw120;
+  float fw0, fw1, fw2, fw3, fw4, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw75, fw77, fw78, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw116, fw118, fw119;
   float fr0, fr1, fr2;
-  int fb73, fb74, fb115, fb116, fb121, fb123;
+  int fb73, fb74, fb114, fb115, fb120, fb122, fb124;
   if (!x || !z || !ref || !p || !u_applied || !z_dot) {
     if (z_dot) {
       z_dot[0] = 0.0f; z_dot[1] = 0.0f;
@@ -215,7 +204,7 @@ int heli3dof_f32_integral_antiwindup(const float x[6], const float z[2], const f
     return HELI3DOF_E_NULL;
   }
   /* Fast path: the law with every status condition false (no guard on the way). A
-     condition, a non-finite result or a range filter hands the call to heli3dof_f32_integral_antiwindup_general_. */
+     condition or a non-finite result hands the call to heli3dof_f32_integral_antiwindup_general_. */
   fw2 = x[4];
   fw3 = cosf(fw2);
   fw18 = sinf(fw2);
@@ -294,62 +283,59 @@ int heli3dof_f32_integral_antiwindup(const float x[6], const float z[2], const f
   fb74 = (!fb73);
   fw75 = (fb74 ? fw71 : 0.0f);
   res_[0] = fw75;
-  fw77 = p[2];
-  fr2 = (1.0f/fw77);
-  fw79 = (fr2*fr2);
-  fw80 = (fw79*fr2);
-  fw81 = p[10];
-  fw82 = (fw80*fw81);
+  fw78 = p[2];
+  fr2 = (1.0f/fw78);
+  fw80 = (fr2*fr2);
+  fw81 = (fw80*fr2);
+  fw77 = p[10];
+  fw82 = (fw77*fw81);
   fw83 = (fw82*fr1);
-  fw84 = z[1];
+  fw84 = p[3];
   fw85 = (fw84*fw80);
-  fw86 = (fw85*fw81);
-  fw87 = (fw7-fw86);
-  fw88 = x[2];
-  fw89 = ref[5];
-  fw90 = (fw88-fw89);
-  fw91 = (fw17*fw3);
-  fw92 = (fw90+fw91);
-  fw93 = (fw92*fw79);
-  fw94 = p[3];
-  fw95 = (fw93*fw94);
-  fw96 = (fw87-fw95);
-  fw97 = x[3];
-  fw98 = ref[6];
+  fw86 = x[2];
+  fw87 = ref[5];
+  fw88 = (fw86-fw87);
+  fw89 = (fw17*fw3);
+  fw90 = (fw88+fw89);
+  fw91 = (fw85*fw90);
+  fw92 = (fw7-fw91);
+  fw93 = p[4];
+  fw94 = (fw93*fr2);
+  fw95 = x[3];
+  fw96 = ref[6];
+  fw97 = (fw95-fw96);
+  fw98 = (fw27*fw18);
   fw99 = (fw97-fw98);
-  fw100 = (fw27*fw18);
-  fw101 = (fw99-fw100);
-  fw102 = (fw101*fr2);
-  fw103 = p[4];
-  fw104 = (fw102*fw103);
-  fw105 = (fw96-fw104);
-  fw106 = (fw6+fw105);
-  fw107 = (fw106*fr1);
-  fw108 = (fw17*fw63);
-  fw109 = (fw107+fw108);
-  fw110 = u_applied[0];
-  fw111 = (fw109-fw110);
-  fw112 = (fw83*fw111);
-  fw113 = (fw112*fw92);
-  fw114 = (-fw113);
-  fb115 = (fw0<fw114);
-  fb116 = (!fb115);
-  fw117 = (fb116 ? fw92 : 0.0f);
-  res_[1] = fw117;
-  fw119 = fabsf(fw3);
-  fw120 = 0.01f;
-  fb121 = (fw119<fw120);
-  fb123 = (fw8<fw120);
+  fw100 = (fw94*fw99);
+  fw101 = (fw92-fw100);
+  fw102 = z[1];
+  fw103 = (fw82*fw102);
+  fw104 = (fw101-fw103);
+  fw105 = (fw6+fw104);
+  fw106 = (fw105*fr1);
+  fw107 = (fw17*fw63);
+  fw108 = (fw106+fw107);
+  fw109 = u_applied[0];
+  fw110 = (fw108-fw109);
+  fw111 = (fw83*fw110);
+  fw112 = (fw111*fw90);
+  fw113 = (-fw112);
+  fb114 = (fw0<fw113);
+  fb115 = (!fb114);
+  fw116 = (fb115 ? fw90 : 0.0f);
+  res_[1] = fw116;
+  fw118 = fabsf(fw3);
+  fw119 = 0.01f;
+  fb120 = (fw118<fw119);
+  fb122 = (fw8<fw119);
+  fb124 = (fw78<=fw0);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
-     entries of a parameter range, which its filter catches. */
-  probe = (res_[0] + res_[1] + x[0] + x[1] + x[2] + x[3] + x[4] + x[5] + z[0] + z[1] + ref[0] + ref[1] + ref[2] + ref[3] + ref[4] + ref[5] + ref[6] + ref[7] + ref[8] + ref[9] + p[0] + p[1] + u_applied[0] + u_applied[1]) * 0.0f;
-  if (probe != probe || fb121 || fb123
-      || bits_(&p[2]) - UINT32_C(0x39000000) >= UINT32_C(0xd000000) || (((bits_(&p[3]) - UINT32_C(0x13000000)) | (bits_(&p[4]) - UINT32_C(0x13000000)) | (bits_(&p[5]) - UINT32_C(0x13000000)) | (bits_(&p[6]) - UINT32_C(0x13000000)) | (bits_(&p[7]) - UINT32_C(0x13000000)) | (bits_(&p[8]) - UINT32_C(0x13000000)) | (bits_(&p[9]) - UINT32_C(0x13000000)) | (bits_(&p[10]) - UINT32_C(0x13000000))) & UINT32_C(0xc0000000)) != 0
-      ) return heli3dof_f32_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot);
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
+  probe = (res_[0] + res_[1] + x[0] + x[1] + x[2] + x[3] + x[4] + x[5] + z[0] + z[1] + ref[0] + ref[1] + ref[2] + ref[3] + ref[4] + ref[5] + ref[6] + ref[7] + ref[8] + ref[9] + p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8] + p[9] + p[10] + u_applied[0] + u_applied[1]) * 0.0f;
+  if (probe != probe || fb120 || fb122 || fb124) return heli3dof_f32_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot);
   z_dot[0] = res_[0];
   z_dot[1] = res_[1];
   return HELI3DOF_OK;

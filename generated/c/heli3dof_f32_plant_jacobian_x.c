@@ -88,8 +88,7 @@ int heli3dof_f32_plant_jacobian_x(const float x[6], const float u[2], const floa
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
-     entries of a parameter range, which its filter catches. */
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + res_[12] + res_[13] + res_[14] + res_[15] + res_[16] + res_[17] + res_[18] + res_[19] + res_[20] + res_[21] + res_[22] + res_[23] + res_[24] + res_[25] + res_[26] + res_[27] + res_[28] + res_[29] + res_[30] + res_[31] + res_[32] + res_[33] + res_[34] + res_[35] + x[0] + x[1] + x[2] + x[3] + x[5] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
   if (probe != probe) goto check;
   A[0] = res_[0];
@@ -130,8 +129,7 @@ int heli3dof_f32_plant_jacobian_x(const float x[6], const float u[2], const floa
   A[35] = res_[35];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds, a result is not finite or a range filter fired: which
-     status applies. */
+  /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0f;

@@ -18,18 +18,8 @@
 #error "heli3dof_f32_printed_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
-#include <stdint.h>
 
 #include "heli3dof_f32.h"
-
-/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
-   v >= 0 it grows with v, so a range test is one integer comparison. */
-static uint32_t bits_(const float *v)
-{
-  union { float value; uint32_t bits; } b;
-  b.value = *v;
-  return b.bits;
-}
 
 /* The law with its guards and the status of every check: where the fast path in
    heli3dof_f32_printed_controller below gives up. Out of line, so that no value of the fast path
@@ -40,56 +30,56 @@ __attribute__((noinline))
 static int heli3dof_f32_printed_controller_general_(const float x[6], const float ref[10], const float p[9], float u[2])
 {
   float res_[2], probe;
-  float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w33, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98;
+  float w0, w1, w2, w3, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w33, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w102;
   float r0, r1, r2;
-  int b32, b66;
+  int b32, b66, b103;
   int i, status = HELI3DOF_OK;
-  w6 = x[4];
-  w7 = cosf(w6);
-  w22 = sinf(w6);
-  w2 = x[2];
-  w3 = ref[5];
-  w4 = (w2-w3);
-  w5 = p[0];
-  w8 = (w5*w7);
-  w9 = (w4+w8);
-  w10 = p[2];
-  r0 = (1.0f/w10);
-  w12 = (r0*r0);
-  w13 = (w9*w12);
-  w14 = p[3];
-  w15 = (w13*w14);
+  w11 = x[4];
+  w12 = cosf(w11);
+  w24 = sinf(w11);
+  w3 = p[2];
+  r0 = (1.0f/w3);
+  w5 = (r0*r0);
+  w2 = p[3];
+  w6 = (w2*w5);
+  w7 = x[2];
+  w8 = ref[5];
+  w9 = (w7-w8);
+  w10 = p[0];
+  w13 = (w10*w12);
+  w14 = (w9+w13);
+  w15 = (w6*w14);
   w1 = ref[7];
   w16 = (w1-w15);
-  w17 = x[3];
-  w18 = ref[6];
-  w19 = (w17-w18);
-  w20 = x[5];
-  w21 = (w5*w20);
-  w23 = (w21*w22);
-  w24 = (w19-w23);
-  w25 = (w24*r0);
-  w26 = p[4];
-  w27 = (w25*w26);
+  w17 = p[4];
+  w18 = (w17*r0);
+  w19 = x[3];
+  w20 = ref[6];
+  w21 = (w19-w20);
+  w22 = x[5];
+  w23 = (w10*w22);
+  w25 = (w23*w24);
+  w26 = (w21-w25);
+  w27 = (w18*w26);
   w28 = (w16-w27);
   w0 = p[1];
   w29 = (w0+w28);
-  w30 = fabsf(w7);
+  w30 = fabsf(w12);
   w31 = 0.01f;
   b32 = (w30<w31);
-  w33 = copysignf(w31, w7);
-  w37 = (b32 ? w33 : w7);
+  w33 = copysignf(w31, w12);
+  w37 = (b32 ? w33 : w12);
   r1 = (1.0f/w37);
   w38 = (w29*r1);
-  w39 = (w20*w20);
-  w40 = (w5*w39);
+  w39 = (w22*w22);
+  w40 = (w10*w39);
   w41 = (w38+w40);
   res_[0] = w41;
   w43 = -2.0f;
   w44 = ref[8];
   w45 = (w43*w44);
-  w46 = (w45*w20);
-  w49 = (w5*w22);
+  w46 = (w45*w22);
+  w49 = (w10*w24);
   w48 = x[0];
   w50 = (w48-w49);
   w51 = ref[0];
@@ -98,7 +88,7 @@ static int heli3dof_f32_printed_controller_general_(const float x[6], const floa
   w54 = (w52*w53);
   w47 = ref[4];
   w55 = (w47-w54);
-  w57 = (w21*w7);
+  w57 = (w23*w12);
   w56 = x[1];
   w58 = (w56-w57);
   w59 = ref[1];
@@ -109,7 +99,7 @@ static int heli3dof_f32_printed_controller_general_(const float x[6], const floa
   w65 = (w0+w1);
   b66 = (w65<w31);
   w70 = (b66 ? w31 : w65);
-  w71 = (w22*r1);
+  w71 = (w24*r1);
   w72 = (w70*w71);
   w64 = ref[2];
   w73 = (w64+w72);
@@ -119,7 +109,7 @@ static int heli3dof_f32_printed_controller_general_(const float x[6], const floa
   w78 = (w44*w71);
   w77 = ref[3];
   w79 = (w77+w78);
-  w80 = (w70*w20);
+  w80 = (w70*w22);
   w82 = (r1*r1);
   w83 = (w80*w82);
   w84 = (w79+w83);
@@ -131,7 +121,7 @@ static int heli3dof_f32_printed_controller_general_(const float x[6], const floa
   w90 = (w46-w89);
   w91 = ref[9];
   w92 = (w91*w37);
-  w93 = (w92*w22);
+  w93 = (w92*w24);
   w94 = (w90-w93);
   r2 = (1.0f/w70);
   w95 = (w94*r2);
@@ -139,11 +129,12 @@ static int heli3dof_f32_printed_controller_general_(const float x[6], const floa
   w97 = (w96*w71);
   w98 = (w95+w97);
   res_[1] = w98;
-  /* A status condition holds, a result is not finite or a range filter fired: which
-     status applies. */
+  w102 = 0.0f;
+  b103 = (w3<=w102);
+  /* A status condition holds or a result is not finite: which status applies. */
   if (b32) status |= HELI3DOF_E_COS_PHI;
   if (b66) status |= HELI3DOF_E_THRUST;
-  if ((p[2] < 0.0001f) || (1e+04f < p[2]) || (p[3] <= 0.0f) || (1e+12f < p[3]) || (p[4] <= 0.0f) || (1e+12f < p[4]) || (p[5] <= 0.0f) || (1e+12f < p[5]) || (p[6] <= 0.0f) || (1e+12f < p[6]) || (p[7] <= 0.0f) || (1e+12f < p[7]) || (p[8] <= 0.0f) || (1e+12f < p[8])) status |= HELI3DOF_E_PARAM;
+  if (b103) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
@@ -171,9 +162,9 @@ zero:
 int heli3dof_f32_printed_controller(const float x[6], const float ref[10], const float p[9], float u[2])
 {
   float res_[2], probe;
-  float fw0, fw1, fw2, fw3, fw4, fw5, fw6, fw7, fw8, fw9, fw10, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw87, fw88;
+  float fw0, fw1, fw2, fw3, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw87, fw88, fw93;
   float fr0, fr1, fr2;
-  int fb89, fb91;
+  int fb89, fb91, fb94;
   if (!x || !ref || !p || !u) {
     if (u) {
       u[0] = 0.0f; u[1] = 0.0f;
@@ -181,48 +172,48 @@ int heli3dof_f32_printed_controller(const float x[6], const float ref[10], const
     return HELI3DOF_E_NULL;
   }
   /* Fast path: the law with every status condition false (no guard on the way). A
-     condition, a non-finite result or a range filter hands the call to heli3dof_f32_printed_controller_general_. */
-  fw6 = x[4];
-  fw7 = cosf(fw6);
-  fw22 = sinf(fw6);
-  fw2 = x[2];
-  fw3 = ref[5];
-  fw4 = (fw2-fw3);
-  fw5 = p[0];
-  fw8 = (fw5*fw7);
-  fw9 = (fw4+fw8);
-  fw10 = p[2];
-  fr0 = (1.0f/fw10);
-  fw12 = (fr0*fr0);
-  fw13 = (fw9*fw12);
-  fw14 = p[3];
-  fw15 = (fw13*fw14);
+     condition or a non-finite result hands the call to heli3dof_f32_printed_controller_general_. */
+  fw11 = x[4];
+  fw12 = cosf(fw11);
+  fw24 = sinf(fw11);
+  fw3 = p[2];
+  fr0 = (1.0f/fw3);
+  fw5 = (fr0*fr0);
+  fw2 = p[3];
+  fw6 = (fw2*fw5);
+  fw7 = x[2];
+  fw8 = ref[5];
+  fw9 = (fw7-fw8);
+  fw10 = p[0];
+  fw13 = (fw10*fw12);
+  fw14 = (fw9+fw13);
+  fw15 = (fw6*fw14);
   fw1 = ref[7];
   fw16 = (fw1-fw15);
-  fw17 = x[3];
-  fw18 = ref[6];
-  fw19 = (fw17-fw18);
-  fw20 = x[5];
-  fw21 = (fw5*fw20);
-  fw23 = (fw21*fw22);
-  fw24 = (fw19-fw23);
-  fw25 = (fw24*fr0);
-  fw26 = p[4];
-  fw27 = (fw25*fw26);
+  fw17 = p[4];
+  fw18 = (fw17*fr0);
+  fw19 = x[3];
+  fw20 = ref[6];
+  fw21 = (fw19-fw20);
+  fw22 = x[5];
+  fw23 = (fw10*fw22);
+  fw25 = (fw23*fw24);
+  fw26 = (fw21-fw25);
+  fw27 = (fw18*fw26);
   fw28 = (fw16-fw27);
   fw0 = p[1];
   fw29 = (fw0+fw28);
-  fr1 = (1.0f/fw7);
+  fr1 = (1.0f/fw12);
   fw30 = (fw29*fr1);
-  fw31 = (fw20*fw20);
-  fw32 = (fw5*fw31);
+  fw31 = (fw22*fw22);
+  fw32 = (fw10*fw31);
   fw33 = (fw30+fw32);
   res_[0] = fw33;
   fw35 = -2.0f;
   fw36 = ref[8];
   fw37 = (fw35*fw36);
-  fw38 = (fw37*fw20);
-  fw41 = (fw5*fw22);
+  fw38 = (fw37*fw22);
+  fw41 = (fw10*fw24);
   fw40 = x[0];
   fw42 = (fw40-fw41);
   fw43 = ref[0];
@@ -231,7 +222,7 @@ int heli3dof_f32_printed_controller(const float x[6], const float ref[10], const
   fw46 = (fw44*fw45);
   fw39 = ref[4];
   fw47 = (fw39-fw46);
-  fw49 = (fw21*fw7);
+  fw49 = (fw23*fw12);
   fw48 = x[1];
   fw50 = (fw48-fw49);
   fw51 = ref[1];
@@ -240,7 +231,7 @@ int heli3dof_f32_printed_controller(const float x[6], const float ref[10], const
   fw54 = (fw52*fw53);
   fw55 = (fw47-fw54);
   fw57 = (fw0+fw1);
-  fw58 = (fw22*fr1);
+  fw58 = (fw24*fr1);
   fw59 = (fw57*fw58);
   fw56 = ref[2];
   fw60 = (fw56+fw59);
@@ -250,19 +241,19 @@ int heli3dof_f32_printed_controller(const float x[6], const float ref[10], const
   fw65 = (fw36*fw58);
   fw64 = ref[3];
   fw66 = (fw64+fw65);
-  fw67 = (fw57*fw20);
+  fw67 = (fw57*fw22);
   fw69 = (fr1*fr1);
   fw70 = (fw67*fw69);
   fw71 = (fw66+fw70);
   fw72 = p[8];
   fw73 = (fw71*fw72);
   fw74 = (fw63+fw73);
-  fw75 = (fw7*fw7);
+  fw75 = (fw12*fw12);
   fw76 = (fw74*fw75);
   fw77 = (fw38-fw76);
   fw78 = ref[9];
-  fw79 = (fw78*fw7);
-  fw80 = (fw79*fw22);
+  fw79 = (fw78*fw12);
+  fw80 = (fw79*fw24);
   fw81 = (fw77-fw80);
   fr2 = (1.0f/fw57);
   fw82 = (fw81*fr2);
@@ -270,20 +261,19 @@ int heli3dof_f32_printed_controller(const float x[6], const float ref[10], const
   fw84 = (fw83*fw58);
   fw85 = (fw82+fw84);
   res_[1] = fw85;
-  fw87 = fabsf(fw7);
+  fw87 = fabsf(fw12);
   fw88 = 0.01f;
   fb89 = (fw87<fw88);
   fb91 = (fw57<fw88);
+  fw93 = 0.0f;
+  fb94 = (fw3<=fw93);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
-     entries of a parameter range, which its filter catches. */
-  probe = (res_[0] + res_[1]) * 0.0f;
-  if (probe != probe || fb89 || fb91
-      || bits_(&p[2]) - UINT32_C(0x39000000) >= UINT32_C(0xd000000) || (((bits_(&p[3]) - UINT32_C(0x13000000)) | (bits_(&p[4]) - UINT32_C(0x13000000)) | (bits_(&p[5]) - UINT32_C(0x13000000)) | (bits_(&p[6]) - UINT32_C(0x13000000)) | (bits_(&p[7]) - UINT32_C(0x13000000)) | (bits_(&p[8]) - UINT32_C(0x13000000))) & UINT32_C(0xc0000000)) != 0
-      ) return heli3dof_f32_printed_controller_general_(x, ref, p, u);
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
+  probe = (res_[0] + res_[1] + p[2]) * 0.0f;
+  if (probe != probe || fb89 || fb91 || fb94) return heli3dof_f32_printed_controller_general_(x, ref, p, u);
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;

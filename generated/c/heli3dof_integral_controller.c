@@ -18,18 +18,8 @@
 #error "heli3dof_integral_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
-#include <stdint.h>
 
 #include "heli3dof.h"
-
-/* The bit pattern of v (a union read, defined in C99; no libc call even at -O0): for
-   v >= 0 it grows with v, so a range test is one integer comparison. */
-static uint64_t bits_(const double *v)
-{
-  union { double value; uint64_t bits; } b;
-  b.value = *v;
-  return b.bits;
-}
 
 /* The law with its guards and the status of every check: where the fast path in
    heli3dof_integral_controller below gives up. Out of line, so that no value of the fast path
@@ -40,62 +30,62 @@ __attribute__((noinline))
 static int heli3dof_integral_controller_general_(const double x[6], const double z[2], const double ref[10], const double p[11], double u[2], double z_dot[2])
 {
   double res_[4], probe;
-  double w0, w1, w2, w3, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w39, w43, w44, w45, w46, w47, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w110, w111;
+  double w0, w1, w2, w3, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w39, w43, w44, w45, w46, w47, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w110, w111, w116;
   double r0, r1, r2;
-  int b38, b72;
+  int b38, b72, b117;
   int i, status = HELI3DOF_OK;
-  w15 = x[4];
-  w16 = cos(w15);
-  w28 = sin(w15);
+  w11 = x[4];
+  w12 = cos(w11);
+  w24 = sin(w11);
   w3 = p[2];
   r0 = (1.0/w3);
   w5 = (r0*r0);
-  w6 = (w5*r0);
-  w2 = z[1];
-  w7 = (w2*w6);
-  w8 = p[10];
-  w9 = (w7*w8);
+  w2 = p[3];
+  w6 = (w2*w5);
+  w7 = x[2];
+  w8 = ref[5];
+  w9 = (w7-w8);
+  w10 = p[0];
+  w13 = (w10*w12);
+  w14 = (w9+w13);
+  w15 = (w6*w14);
   w1 = ref[7];
-  w10 = (w1-w9);
-  w11 = x[2];
-  w12 = ref[5];
-  w13 = (w11-w12);
-  w14 = p[0];
-  w17 = (w14*w16);
-  w18 = (w13+w17);
-  w19 = (w18*w5);
-  w20 = p[3];
-  w21 = (w19*w20);
-  w22 = (w10-w21);
-  w23 = x[3];
-  w24 = ref[6];
-  w25 = (w23-w24);
-  w26 = x[5];
-  w27 = (w14*w26);
-  w29 = (w27*w28);
-  w30 = (w25-w29);
-  w31 = (w30*r0);
-  w32 = p[4];
+  w16 = (w1-w15);
+  w17 = p[4];
+  w18 = (w17*r0);
+  w19 = x[3];
+  w20 = ref[6];
+  w21 = (w19-w20);
+  w22 = x[5];
+  w23 = (w10*w22);
+  w25 = (w23*w24);
+  w26 = (w21-w25);
+  w27 = (w18*w26);
+  w28 = (w16-w27);
+  w30 = (w5*r0);
+  w29 = p[10];
+  w31 = (w29*w30);
+  w32 = z[1];
   w33 = (w31*w32);
-  w34 = (w22-w33);
+  w34 = (w28-w33);
   w0 = p[1];
   w35 = (w0+w34);
-  w36 = fabs(w16);
+  w36 = fabs(w12);
   w37 = 0.01;
   b38 = (w36<w37);
-  w39 = copysign(w37, w16);
-  w43 = (b38 ? w39 : w16);
+  w39 = copysign(w37, w12);
+  w43 = (b38 ? w39 : w12);
   r1 = (1.0/w43);
   w44 = (w35*r1);
-  w45 = (w26*w26);
-  w46 = (w14*w45);
+  w45 = (w22*w22);
+  w46 = (w10*w45);
   w47 = (w44+w46);
   res_[0] = w47;
   w49 = -2.0;
   w50 = ref[8];
   w51 = (w49*w50);
-  w52 = (w51*w26);
-  w55 = (w14*w28);
+  w52 = (w51*w22);
+  w55 = (w10*w24);
   w54 = x[0];
   w56 = (w54-w55);
   w57 = ref[0];
@@ -104,7 +94,7 @@ static int heli3dof_integral_controller_general_(const double x[6], const double
   w60 = (w58*w59);
   w53 = ref[4];
   w61 = (w53-w60);
-  w63 = (w27*w16);
+  w63 = (w23*w12);
   w62 = x[1];
   w64 = (w62-w63);
   w65 = ref[1];
@@ -115,7 +105,7 @@ static int heli3dof_integral_controller_general_(const double x[6], const double
   w71 = (w0+w1);
   b72 = (w71<w37);
   w76 = (b72 ? w37 : w71);
-  w77 = (w28*r1);
+  w77 = (w24*r1);
   w78 = (w76*w77);
   w70 = ref[2];
   w79 = (w70+w78);
@@ -125,7 +115,7 @@ static int heli3dof_integral_controller_general_(const double x[6], const double
   w84 = (w50*w77);
   w83 = ref[3];
   w85 = (w83+w84);
-  w86 = (w76*w26);
+  w86 = (w76*w22);
   w88 = (r1*r1);
   w89 = (w86*w88);
   w90 = (w85+w89);
@@ -141,7 +131,7 @@ static int heli3dof_integral_controller_general_(const double x[6], const double
   w100 = (w52-w99);
   w101 = ref[9];
   w102 = (w101*w43);
-  w103 = (w102*w28);
+  w103 = (w102*w24);
   w104 = (w100-w103);
   r2 = (1.0/w76);
   w105 = (w104*r2);
@@ -152,12 +142,13 @@ static int heli3dof_integral_controller_general_(const double x[6], const double
   w110 = (w54-w57);
   w111 = (w110-w55);
   res_[2] = w111;
-  res_[3] = w18;
-  /* A status condition holds, a result is not finite or a range filter fired: which
-     status applies. */
+  res_[3] = w14;
+  w116 = 0.0;
+  b117 = (w3<=w116);
+  /* A status condition holds or a result is not finite: which status applies. */
   if (b38) status |= HELI3DOF_E_COS_PHI;
   if (b72) status |= HELI3DOF_E_THRUST;
-  if ((p[2] < 0.0001) || (10000.0 < p[2]) || (p[3] <= 0.0) || (1000000000000.0 < p[3]) || (p[4] <= 0.0) || (1000000000000.0 < p[4]) || (p[5] <= 0.0) || (1000000000000.0 < p[5]) || (p[6] <= 0.0) || (1000000000000.0 < p[6]) || (p[7] <= 0.0) || (1000000000000.0 < p[7]) || (p[8] <= 0.0) || (1000000000000.0 < p[8]) || (p[9] <= 0.0) || (1000000000000.0 < p[9]) || (p[10] <= 0.0) || (1000000000000.0 < p[10])) status |= HELI3DOF_E_PARAM;
+  if (b117) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 2; ++i) probe += z[i] * 0.0;
@@ -188,9 +179,9 @@ zero:
 int heli3dof_integral_controller(const double x[6], const double z[2], const double ref[10], const double p[11], double u[2], double z_dot[2])
 {
   double res_[4], probe;
-  double fw0, fw1, fw2, fw3, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw73, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw97, fw98, fw101, fw102;
+  double fw0, fw1, fw2, fw3, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw73, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw97, fw98, fw101, fw102, fw107;
   double fr0, fr1, fr2;
-  int fb103, fb105;
+  int fb103, fb105, fb108;
   if (!x || !z || !ref || !p || !u || !z_dot) {
     if (u) {
       u[0] = 0.0; u[1] = 0.0;
@@ -201,54 +192,54 @@ int heli3dof_integral_controller(const double x[6], const double z[2], const dou
     return HELI3DOF_E_NULL;
   }
   /* Fast path: the law with every status condition false (no guard on the way). A
-     condition, a non-finite result or a range filter hands the call to heli3dof_integral_controller_general_. */
-  fw15 = x[4];
-  fw16 = cos(fw15);
-  fw28 = sin(fw15);
+     condition or a non-finite result hands the call to heli3dof_integral_controller_general_. */
+  fw11 = x[4];
+  fw12 = cos(fw11);
+  fw24 = sin(fw11);
   fw3 = p[2];
   fr0 = (1.0/fw3);
   fw5 = (fr0*fr0);
-  fw6 = (fw5*fr0);
-  fw2 = z[1];
-  fw7 = (fw2*fw6);
-  fw8 = p[10];
-  fw9 = (fw7*fw8);
+  fw2 = p[3];
+  fw6 = (fw2*fw5);
+  fw7 = x[2];
+  fw8 = ref[5];
+  fw9 = (fw7-fw8);
+  fw10 = p[0];
+  fw13 = (fw10*fw12);
+  fw14 = (fw9+fw13);
+  fw15 = (fw6*fw14);
   fw1 = ref[7];
-  fw10 = (fw1-fw9);
-  fw11 = x[2];
-  fw12 = ref[5];
-  fw13 = (fw11-fw12);
-  fw14 = p[0];
-  fw17 = (fw14*fw16);
-  fw18 = (fw13+fw17);
-  fw19 = (fw18*fw5);
-  fw20 = p[3];
-  fw21 = (fw19*fw20);
-  fw22 = (fw10-fw21);
-  fw23 = x[3];
-  fw24 = ref[6];
-  fw25 = (fw23-fw24);
-  fw26 = x[5];
-  fw27 = (fw14*fw26);
-  fw29 = (fw27*fw28);
-  fw30 = (fw25-fw29);
-  fw31 = (fw30*fr0);
-  fw32 = p[4];
+  fw16 = (fw1-fw15);
+  fw17 = p[4];
+  fw18 = (fw17*fr0);
+  fw19 = x[3];
+  fw20 = ref[6];
+  fw21 = (fw19-fw20);
+  fw22 = x[5];
+  fw23 = (fw10*fw22);
+  fw25 = (fw23*fw24);
+  fw26 = (fw21-fw25);
+  fw27 = (fw18*fw26);
+  fw28 = (fw16-fw27);
+  fw30 = (fw5*fr0);
+  fw29 = p[10];
+  fw31 = (fw29*fw30);
+  fw32 = z[1];
   fw33 = (fw31*fw32);
-  fw34 = (fw22-fw33);
+  fw34 = (fw28-fw33);
   fw0 = p[1];
   fw35 = (fw0+fw34);
-  fr1 = (1.0/fw16);
+  fr1 = (1.0/fw12);
   fw36 = (fw35*fr1);
-  fw37 = (fw26*fw26);
-  fw38 = (fw14*fw37);
+  fw37 = (fw22*fw22);
+  fw38 = (fw10*fw37);
   fw39 = (fw36+fw38);
   res_[0] = fw39;
   fw41 = -2.0;
   fw42 = ref[8];
   fw43 = (fw41*fw42);
-  fw44 = (fw43*fw26);
-  fw47 = (fw14*fw28);
+  fw44 = (fw43*fw22);
+  fw47 = (fw10*fw24);
   fw46 = x[0];
   fw48 = (fw46-fw47);
   fw49 = ref[0];
@@ -257,7 +248,7 @@ int heli3dof_integral_controller(const double x[6], const double z[2], const dou
   fw52 = (fw50*fw51);
   fw45 = ref[4];
   fw53 = (fw45-fw52);
-  fw55 = (fw27*fw16);
+  fw55 = (fw23*fw12);
   fw54 = x[1];
   fw56 = (fw54-fw55);
   fw57 = ref[1];
@@ -266,7 +257,7 @@ int heli3dof_integral_controller(const double x[6], const double z[2], const dou
   fw60 = (fw58*fw59);
   fw61 = (fw53-fw60);
   fw63 = (fw0+fw1);
-  fw64 = (fw28*fr1);
+  fw64 = (fw24*fr1);
   fw65 = (fw63*fw64);
   fw62 = ref[2];
   fw66 = (fw62+fw65);
@@ -276,7 +267,7 @@ int heli3dof_integral_controller(const double x[6], const double z[2], const dou
   fw71 = (fw42*fw64);
   fw70 = ref[3];
   fw72 = (fw70+fw71);
-  fw73 = (fw63*fw26);
+  fw73 = (fw63*fw22);
   fw75 = (fr1*fr1);
   fw76 = (fw73*fw75);
   fw77 = (fw72+fw76);
@@ -287,12 +278,12 @@ int heli3dof_integral_controller(const double x[6], const double z[2], const dou
   fw82 = z[0];
   fw83 = (fw81*fw82);
   fw84 = (fw80-fw83);
-  fw85 = (fw16*fw16);
+  fw85 = (fw12*fw12);
   fw86 = (fw84*fw85);
   fw87 = (fw44-fw86);
   fw88 = ref[9];
-  fw89 = (fw88*fw16);
-  fw90 = (fw89*fw28);
+  fw89 = (fw88*fw12);
+  fw90 = (fw89*fw24);
   fw91 = (fw87-fw90);
   fr2 = (1.0/fw63);
   fw92 = (fw91*fr2);
@@ -303,21 +294,20 @@ int heli3dof_integral_controller(const double x[6], const double z[2], const dou
   fw97 = (fw46-fw49);
   fw98 = (fw97-fw47);
   res_[2] = fw98;
-  res_[3] = fw18;
-  fw101 = fabs(fw16);
+  res_[3] = fw14;
+  fw101 = fabs(fw12);
   fw102 = 0.01;
   fb103 = (fw101<fw102);
   fb105 = (fw63<fw102);
+  fw107 = 0.0;
+  fb108 = (fw3<=fw107);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
-     entries of a parameter range, which its filter catches. */
-  probe = (res_[0] + res_[1] + res_[2] + res_[3]) * 0.0;
-  if (probe != probe || fb103 || fb105
-      || bits_(&p[2]) - UINT64_C(0x3f20000000000000) >= UINT64_C(0x1a0000000000000) || (((bits_(&p[3]) - UINT64_C(0x260000000000000)) | (bits_(&p[4]) - UINT64_C(0x260000000000000)) | (bits_(&p[5]) - UINT64_C(0x260000000000000)) | (bits_(&p[6]) - UINT64_C(0x260000000000000)) | (bits_(&p[7]) - UINT64_C(0x260000000000000)) | (bits_(&p[8]) - UINT64_C(0x260000000000000)) | (bits_(&p[9]) - UINT64_C(0x260000000000000)) | (bits_(&p[10]) - UINT64_C(0x260000000000000))) & UINT64_C(0xc000000000000000)) != 0
-      ) return heli3dof_integral_controller_general_(x, z, ref, p, u, z_dot);
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
+  probe = (res_[0] + res_[1] + res_[2] + res_[3] + p[2]) * 0.0;
+  if (probe != probe || fb103 || fb105 || fb108) return heli3dof_integral_controller_general_(x, z, ref, p, u, z_dot);
   u[0] = res_[0];
   u[1] = res_[1];
   z_dot[0] = res_[2];

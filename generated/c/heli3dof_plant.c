@@ -60,8 +60,7 @@ int heli3dof_plant(const double x[6], const double u[2], const double p[9], doub
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry), and in the
-     entries of a parameter range, which its filter catches. */
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + x[0] + x[2] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0;
   if (probe != probe) goto check;
   xdot[0] = res_[0];
@@ -72,8 +71,7 @@ int heli3dof_plant(const double x[6], const double u[2], const double p[9], doub
   xdot[5] = res_[5];
   return HELI3DOF_OK;
 check:
-  /* A status condition holds, a result is not finite or a range filter fired: which
-     status applies. */
+  /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0;

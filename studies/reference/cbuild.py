@@ -52,6 +52,9 @@ def load_reference(out_dir: Path, extra_flags: Sequence[str] = ()) -> ctypes.CDL
     for name in ("ref_controller", "ref_plant", "ref_f32_controller", "ref_f32_plant"):
         fn = getattr(lib, name)
         fn.argtypes, fn.restype = [ctypes.c_void_p] * 4, ctypes.c_int
+    for name in ("ref_params_check", "ref_f32_params_check"):
+        fn = getattr(lib, name)
+        fn.argtypes, fn.restype = [ctypes.c_void_p], ctypes.c_int
     return lib
 
 

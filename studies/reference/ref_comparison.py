@@ -24,6 +24,22 @@ def _bad_gains(g: NDArray) -> NDArray:
     return ~np.all((g > 0) & (g <= GAIN_MAX), axis=1)
 
 
+def dynext_params_check(p: ArrayLike) -> NDArray:
+    """The dynamic extension's range rule: (N,) OK or E_PARAM (a0..b3 in (0, GAIN_MAX], all finite)."""
+    p = np.atleast_2d(np.asarray(p, dtype=float))
+    with np.errstate(invalid="ignore"):
+        return np.where(_bad_gains(p[:, 2:10]) | ~np.isfinite(p).all(1), E_PARAM, 0)
+
+
+def integral_params_check(p: ArrayLike) -> NDArray:
+    """The integral law's range rule: the controller's and ki_psi, ki_th in (0, GAIN_MAX]."""
+    from studies.reference.ref_numpy import params_check
+
+    p = np.atleast_2d(np.asarray(p, dtype=float))
+    with np.errstate(invalid="ignore"):
+        return np.where(_bad_gains(p[:, 9:11]), E_PARAM, params_check(p[:, :9]))
+
+
 def _pack(single: bool, *cols: NDArray) -> NDArray:
     out = np.stack(np.broadcast_arrays(*cols), axis=-1)
     return out[0] if single else out
@@ -32,8 +48,8 @@ def _pack(single: bool, *cols: NDArray) -> NDArray:
 def dynext_controller(x: ArrayLike, xi: ArrayLike, ref: ArrayLike, p: ArrayLike):
     """Dynamic extension: returns (u (.., 2), xi_dot (.., 2), status).
 
-    Status: E_NONFINITE alone for a NaN/Inf input, else E_PARAM alone for a gain
-    a0..b3 outside (0, GAIN_MAX] (outputs 0), else E_UBAR_S where |ubar_s| < UBAR_MIN.
+    Status: E_NONFINITE alone for a NaN/Inf input, else E_UBAR_S where
+    |ubar_s| < UBAR_MIN (the gains' range is :func:`dynext_params_check`'s).
     """
     single, (x, xi, r, p) = _rows(x, xi, ref, p)
     psi, psid, th, thd, phi, phid = x.T
@@ -51,7 +67,7 @@ def dynext_controller(x: ArrayLike, xi: ArrayLike, ref: ArrayLike, p: ArrayLike)
     w = u1 * phid**2 - s * v_psi + c * v_th
     ud = -(2.0 * u1d * phid + c * v_psi + s * v_th) / d
     us = u1 + eps * phid**2                     # Eq. 13
-    status = np.where(_bad_gains(p[:, 2:10]), E_PARAM, E_UBAR_S * (np.abs(u1) < UBAR_MIN))
+    status = E_UBAR_S * (np.abs(u1) < UBAR_MIN)   # the gains' range is dynext_params_check's
     status = np.where(_finite(x, xi, r, p), status, E_NONFINITE)
     bad = (status == E_NONFINITE) | (status == E_PARAM)
     z = lambda v: np.where(bad, 0.0, v)  # noqa: E731
@@ -86,7 +102,6 @@ def integral_controller(x: ArrayLike, zs: ArrayLike, ref: ArrayLike, p: ArrayLik
     us = us - p[:, 10] * zs[:, 1] / eps1**3 / c_safe
     ud = ud + c_safe**2 / a_safe * p[:, 9] * zs[:, 0]
     zdot = (x[:, 0] - eps * np.sin(phi) - r[:, 0], x[:, 2] + eps * c - r[:, 5])
-    status = np.where(_bad_gains(p[:, 9:11]) & (status != E_NONFINITE), E_PARAM, status)
     status = np.where(_finite(zs), status, E_NONFINITE)
     bad = (status & (E_NONFINITE | E_PARAM)) != 0
     z = lambda v: np.where(bad, 0.0, v)  # noqa: E731

@@ -20,23 +20,24 @@ static int all_finite_f32(const float *v, int n)
     return 1;
 }
 
-/* eps1 in [1e-4, 1e4] and every gain k1..k6 in (0, 1e12]. */
-static int params_ok(const double p[9])
+/* The range rule, checked once per p: every entry finite, eps1 in [1e-4, 1e4] and every
+   gain k1..k6 in (0, 1e12]. The controllers check per call only eps1 > 0. */
+int ref_params_check(const double p[9])
 {
     int i;
-    if (!(p[2] >= 1e-4 && p[2] <= 1e4)) return 0;
+    if (!all_finite(p, 9) || !(p[2] >= 1e-4 && p[2] <= 1e4)) return REF_E_PARAM;
     for (i = 3; i < 9; ++i)
-        if (!(p[i] > 0.0 && p[i] <= 1e12)) return 0;
-    return 1;
+        if (!(p[i] > 0.0 && p[i] <= 1e12)) return REF_E_PARAM;
+    return REF_OK;
 }
 
-static int params_ok_f32(const float p[9])
+int ref_f32_params_check(const float p[9])
 {
     int i;
-    if (!(p[2] >= 1e-4f && p[2] <= 1e4f)) return 0;
+    if (!all_finite_f32(p, 9) || !(p[2] >= 1e-4f && p[2] <= 1e4f)) return REF_E_PARAM;
     for (i = 3; i < 9; ++i)
-        if (!(p[i] > 0.0f && p[i] <= 1e12f)) return 0;
-    return 1;
+        if (!(p[i] > 0.0f && p[i] <= 1e12f)) return REF_E_PARAM;
+    return REF_OK;
 }
 
 int ref_controller(const double x[6], const double ref[10], const double p[9], double u[2])
@@ -44,7 +45,7 @@ int ref_controller(const double x[6], const double ref[10], const double p[9], d
     u[0] = 0.0;
     u[1] = 0.0;
     if (!all_finite(x, 6) || !all_finite(ref, 10) || !all_finite(p, 9)) return REF_E_NONFINITE;
-    if (!params_ok(p)) return REF_E_PARAM;
+    if (!(p[2] > 0.0)) return REF_E_PARAM;
     {
         const double eps = p[0], om2 = p[1], phid = x[5], tb2 = ref[7], tb3 = ref[8];
         const double s = sin(x[4]), c = cos(x[4]);
@@ -56,9 +57,10 @@ int ref_controller(const double x[6], const double ref[10], const double p[9], d
         {
             const double ic = 1.0 / cs, ia = 1.0 / a, ie1 = 1.0 / p[2];
             const double t = s * ic, phid_ic2 = phid * ic * ic;
-            const double e1 = (x[2] + ec - ref[5]) * (ie1 * ie1);      /* Eq. 60 */
-            const double e2 = (x[3] - es * phid - ref[6]) * ie1;       /* Eq. 61 */
-            const double v1 = tb2 - p[4] * e2 - p[3] * e1;             /* Eq. 57 */
+            /* Eqs. 57, 60, 61 as k1/eps1^2 and k2/eps1 times the unscaled errors
+               (the gains bound the scale: no spurious overflow in the product). */
+            const double e1 = x[2] + ec - ref[5], e2 = x[3] - es * phid - ref[6];
+            const double v1 = tb2 - (p[4] * ie1) * e2 - (p[3] * (ie1 * ie1)) * e1;
             const double us = (v1 + om2) * ic + eps * phid2;           /* Eqs. 55-56 */
             const double e3 = x[0] - es - ref[0];                      /* Eq. 62 */
             const double e4 = x[1] - ec * phid - ref[1];               /* Eq. 63 */
@@ -102,7 +104,7 @@ int ref_f32_controller(const float x[6], const float ref[10], const float p[9], 
     u[1] = 0.0f;
     if (!all_finite_f32(x, 6) || !all_finite_f32(ref, 10) || !all_finite_f32(p, 9))
         return REF_E_NONFINITE;
-    if (!params_ok_f32(p)) return REF_E_PARAM;
+    if (!(p[2] > 0.0f)) return REF_E_PARAM;
     {
         const float eps = p[0], om2 = p[1], phid = x[5], tb2 = ref[7], tb3 = ref[8];
         const float s = sinf(x[4]), c = cosf(x[4]);
@@ -114,9 +116,10 @@ int ref_f32_controller(const float x[6], const float ref[10], const float p[9], 
         {
             const float ic = 1.0f / cs, ia = 1.0f / a, ie1 = 1.0f / p[2];
             const float t = s * ic, phid_ic2 = phid * ic * ic;
-            const float e1 = (x[2] + ec - ref[5]) * (ie1 * ie1);      /* Eq. 60 */
-            const float e2 = (x[3] - es * phid - ref[6]) * ie1;       /* Eq. 61 */
-            const float v1 = tb2 - p[4] * e2 - p[3] * e1;             /* Eq. 57 */
+            /* Eqs. 57, 60, 61 as k1/eps1^2 and k2/eps1 times the unscaled errors
+               (the gains bound the scale: no spurious overflow in the product). */
+            const float e1 = x[2] + ec - ref[5], e2 = x[3] - es * phid - ref[6];
+            const float v1 = tb2 - (p[4] * ie1) * e2 - (p[3] * (ie1 * ie1)) * e1;
             const float us = (v1 + om2) * ic + eps * phid2;           /* Eqs. 55-56 */
             const float e3 = x[0] - es - ref[0];                      /* Eq. 62 */
             const float e4 = x[1] - ec * phid - ref[1];               /* Eq. 63 */

@@ -12,9 +12,14 @@
 #define REF_E_NONFINITE 1 /* an input is NaN/Inf: outputs 0 (checked first) */
 #define REF_E_COS_PHI 2   /* |cos phi| < 1e-2: law evaluated with c_safe */
 #define REF_E_THRUST 4    /* thb_c'' + Om2 < 1e-2: law evaluated with a_safe */
-#define REF_E_PARAM 8     /* eps1 outside [1e-4, 1e4] or a gain outside (0, 1e12]: outputs 0 */
+#define REF_E_PARAM 8     /* controllers: eps1 <= 0; ref_params_check: eps1 outside [1e-4, 1e4],
+                             a gain outside (0, 1e12] or an entry not finite. Outputs 0 */
 #define REF_E_OVERFLOW 16 /* result not finite: outputs 0 */
 
+/* The range rule of p (REF_OK or REF_E_PARAM), checked once when p changes; the
+   controllers check per call only eps1 > 0 of it. */
+int ref_params_check(const double p[9]);
+int ref_f32_params_check(const float p[9]);
 /* Two-timescale tracking law, paper Eqs. 55-65. */
 int ref_controller(const double x[6], const double ref[10], const double p[9], double u[2]);
 /* Plant xdot = f(x, u), paper Eqs. 1-3. */

@@ -113,9 +113,9 @@ def _law(x: ArrayLike, ref: ArrayLike, p: ArrayLike,
     a = tb2 + om2
     a_safe = np.maximum(a, A_MIN)
     t, ic = s / c_safe, 1.0 / c_safe
-    e1 = (th + eps * c - tb0) / eps1**2  # Eq. 60
-    e2 = (thd - eps * s * phid - tb1) / eps1  # Eq. 61
-    v1 = tb2 - k2 * e2 - k1 * e1  # Eq. 57
+    e1 = th + eps * c - tb0  # Eq. 60 times eps1^2
+    e2 = thd - eps * s * phid - tb1  # Eq. 61 times eps1
+    v1 = tb2 - (k2 / eps1) * e2 - (k1 / eps1**2) * e1  # Eq. 57: the gains bound the scale
     us = (v1 + om2) * ic + eps * phid**2  # Eqs. 55-56
     e3 = psi - eps * s - pb0  # Eq. 62
     e4 = psid - eps * c * phid - pb1  # Eq. 63
@@ -127,8 +127,7 @@ def _law(x: ArrayLike, ref: ArrayLike, p: ArrayLike,
     bits = E_COS_PHI * (np.abs(c) < COS_PHI_MIN) | E_THRUST * (a < A_MIN)
     bits |= E_OVERFLOW * ~(np.isfinite(us) & np.isfinite(ud))
     finite = np.isfinite(x).all(1) & np.isfinite(r).all(1) & np.isfinite(p).all(1)
-    gains = p[:, 3:]
-    bad_p = ~((eps1 >= EPS1_MIN) & (eps1 <= EPS1_MAX) & np.all((gains > 0) & (gains <= GAIN_MAX), 1))
+    bad_p = ~(eps1 > 0)         # per call; the range rule is params_check's
     status = np.where(~finite, E_NONFINITE, np.where(bad_p, E_PARAM, bits))
     return single, us, ud, status
 
@@ -161,10 +160,26 @@ def controller_status(x: ArrayLike, ref: ArrayLike, p: ArrayLike) -> NDArray | i
 
     Returns:
         OR of E_COS_PHI, E_THRUST, E_OVERFLOW per row; E_NONFINITE alone if an
-        input entry is NaN/Inf, else E_PARAM alone if eps1 is outside
-        [EPS1_MIN, EPS1_MAX] or a gain outside (0, GAIN_MAX]. An int for
-        single vectors, else an int64 array (N,).
+        input entry is NaN/Inf, else E_PARAM alone if eps1 <= 0 (the range rule is
+        :func:`params_check`'s). An int for single vectors, else an int64 array (N,).
     """
     with np.errstate(all="ignore"):
         single, _, _, status = _law(x, ref, p)
     return int(status[0]) if single else status.astype(np.int64)
+
+
+def params_check(p: ArrayLike) -> NDArray | int:
+    """The range rule, checked once when p changes: every entry finite, eps1 in
+    [EPS1_MIN, EPS1_MAX], each gain k1..k6 in (0, GAIN_MAX].
+
+    Returns:
+        OK or E_PARAM: an int for one vector, else an int64 array (N,).
+    """
+    p = np.asarray(p, dtype=float)
+    rows = np.atleast_2d(p)
+    gains = rows[:, 3:9]
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(rows).all(1) & (rows[:, 2] >= EPS1_MIN) & (rows[:, 2] <= EPS1_MAX)
+        ok &= np.all((gains > 0) & (gains <= GAIN_MAX), 1)
+    status = np.where(ok, OK, E_PARAM).astype(np.int64)
+    return int(status[0]) if p.ndim == 1 else status
