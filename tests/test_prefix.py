@@ -34,6 +34,8 @@ int main(void) {
   for (i = 0; i < 10; ++i) { rf[i] = (float) ref[i]; pf[i] = (float) p10[i]; }
   s = rs_f32_controller(xf, rf, pf, uf);
   printf("%d %.9g %.9g %d\n", s, uf[0], uf[1], RS_E_NONFINITE + HELI3DOF_E_NONFINITE);
+  pf[4] = -1.0f;
+  printf("%d %d %d\n", heli3dof_params_check(p9), rs_params_check(p10), rs_f32_params_check(pf));
   return 0;
 }
 """
@@ -76,7 +78,9 @@ def test_two_plants_link_into_one_program(rs_dir, tmp_path):
     main.write_text(MAIN_C)
     gen = REPO / "generated" / "c"
     srcs = [gen / "heli3dof_controller.c", gen / "heli3dof_f32_controller.c",
-            rs_dir / "c" / "rs_controller.c", rs_dir / "c" / "rs_f32_controller.c"]
+            rs_dir / "c" / "rs_controller.c", rs_dir / "c" / "rs_f32_controller.c",
+            gen / "heli3dof_params_check.c", rs_dir / "c" / "rs_params_check.c",
+            rs_dir / "c" / "rs_f32_params_check.c"]
     exe = tmp_path / "two_plants"
     subprocess.run(["gcc", "-std=c99", "-O2", "-Wall", "-Wextra", "-Werror", f"-I{gen}",
                     f"-I{rs_dir / 'c'}", str(main), *map(str, srcs), "-o", str(exe), "-lm"],
@@ -95,6 +99,7 @@ def test_two_plants_link_into_one_program(rs_dir, tmp_path):
     # float vs double of the same plant: relative 1e-5 covers float rounding through ~100 ops
     np.testing.assert_allclose([float(v) for v in lines[2][1:3]], u_rs, rtol=1e-5)
     assert lines[2][3] == "2"
+    assert lines[3] == ["0", "0", "8"]                    # each plant's params_check, k1 < 0
 
 
 def test_prefix_must_be_a_c_identifier(capsys):
