@@ -38,12 +38,19 @@ FW_DYNEXT_OBJ   := $(FW_BUILD)/arm/heli3dof_f32_dynext_controller.o \
                    $(FW_BUILD)/arm/heli3dof_f32_dynext_init.o $(FW_BUILD)/arm/heli3dof_f32_plant.o
 FW_INTEGRAL_OBJ := $(FW_BUILD)/arm/heli3dof_f32_integral_controller.o $(FW_BUILD)/arm/heli3dof_f32_plant.o
 FW_CMP     := heli3dof_f32_dynext_controller heli3dof_f32_dynext_init heli3dof_f32_integral_controller
-FW_APP_OBJ := $(FW_LAW_OBJ) $(FW_CMP:%=$(FW_BUILD)/arm/%.o) $(FW_BUILD)/arm/heli3dof_f32_flat_outputs.o \
+# The parameter checks, called once per parameter vector (when it is set).
+FW_CHECK   := heli3dof_f32_params_check heli3dof_f32_dynext_params_check \
+              heli3dof_f32_integral_params_check
+FW_APP_OBJ := $(FW_LAW_OBJ) $(FW_CMP:%=$(FW_BUILD)/arm/%.o) $(FW_CHECK:%=$(FW_BUILD)/arm/%.o) \
+              $(FW_BUILD)/arm/heli3dof_f32_flat_outputs.o \
               $(FW_BUILD)/arm/loop.o $(FW_BUILD)/arm/startup.o $(FW_BUILD)/arm/stack_probe.o
 FW_DBL_SRC := $(FW_GEN)/heli3dof_controller.c $(FW_GEN)/heli3dof_plant.c \
               $(FW_GEN)/heli3dof_flat_outputs.c $(FW_GEN)/heli3dof_dynext_controller.c \
-              $(FW_GEN)/heli3dof_dynext_init.c $(FW_GEN)/heli3dof_integral_controller.c
-FW_SAN_SRC := $(FW_LAW_SRC) $(FW_CMP:%=$(FW_GEN)/%.c) $(FW_GEN)/heli3dof_f32_flat_outputs.c
+              $(FW_GEN)/heli3dof_dynext_init.c $(FW_GEN)/heli3dof_integral_controller.c \
+              $(FW_GEN)/heli3dof_params_check.c $(FW_GEN)/heli3dof_dynext_params_check.c \
+              $(FW_GEN)/heli3dof_integral_params_check.c
+FW_SAN_SRC := $(FW_LAW_SRC) $(FW_CMP:%=$(FW_GEN)/%.c) $(FW_CHECK:%=$(FW_GEN)/%.c) \
+              $(FW_GEN)/heli3dof_f32_flat_outputs.c
 FW_LOOP    := $(FW_DIR)/loop.c $(FW_DIR)/loop.h
 
 .PHONY: firmware firmware-pil firmware-san firmware-size firmware-clean

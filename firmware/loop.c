@@ -95,12 +95,36 @@ static int control(enum pil_law law, const real x[6], const real s[2], const rea
     }
 }
 
-/* 40 s of the scenario under one law; prints its samples and FINAL line. */
-static int run_law(enum pil_law law)
+/* The params_check of the law's parameter vector (its family's rule). */
+static int params_check(enum pil_law law)
+{
+    switch (law) {
+    case LAW_DYNEXT:
+        return PIL_DYNEXT_PARAMS_CHECK(P_DYNEXT);
+    case LAW_INTEGRAL:
+        return PIL_INTEGRAL_PARAMS_CHECK(P_INTEGRAL);
+    default:
+        return PIL_PARAMS_CHECK(P);
+    }
+}
+
+int pil_params_check(void)
+{
+    return params_check(LAW_TWO_TIMESCALE) | params_check(LAW_DYNEXT) | params_check(LAW_INTEGRAL);
+}
+
+/* 40 s of the scenario under one law; prints its samples and FINAL line. Its parameters
+   are checked first, once (they do not change during the run): a refused p is not run. */
+static int run_law(enum pil_law law, const char *name)
 {
     real x[6] = {R(0.0), R(0.0), PI / R(9.0) - P[0], R(0.0), R(0.0), R(0.0)};
     real ref[10], u[2], s[2] = {R(0.0), R(0.0)}, s_dot[2];
-    int status = 0;
+    int status = params_check(law);
+
+    if (status != 0) {
+        printf("REFUSED %s %d\n", name, status);
+        return status;
+    }
 
     if (law == LAW_DYNEXT) {
         reference(R(0.0), ref);
@@ -132,11 +156,11 @@ int pil_run(void)
 {
     int status = 0;
     printf("PIL heli3dof %s dt=%g steps=%d\n", PIL_PRECISION, (double)DT, PIL_STEPS);
-    status |= run_law(LAW_TWO_TIMESCALE);
+    status |= run_law(LAW_TWO_TIMESCALE, "two_timescale");
     printf("LAW dynext\n");
-    status |= run_law(LAW_DYNEXT);
+    status |= run_law(LAW_DYNEXT, "dynext");
     printf("LAW integral\n");
-    status |= run_law(LAW_INTEGRAL);
+    status |= run_law(LAW_INTEGRAL, "integral");
     printf("DONE\n");
     fflush(stdout);
     return status;

@@ -1,18 +1,18 @@
-/* Body of the lean controller with every contract check (studies/bench/lean_checked.c includes
- * it once per precision with REAL, L(v) (a literal), SIN, COS, FABS, COPYSIGN, BITS,
- * NAME, LAW, SLOW and the range constants defined). Hand-written: the law of lean_controller.c,
- * the guards of Eqs. 56-58 with their status bits, the parameter ranges, NULL, NaN/Inf
- * and overflow handled as the contract says, each check in the cheapest form known:
+/* Body of the lean controller with every per-call contract check (studies/bench/lean_checked.c
+ * includes it once per precision with REAL, L(v) (a literal), SIN, COS, FABS, COPYSIGN,
+ * NAME, LAW and SLOW defined). Hand-written: the law of lean_controller.c, the guards of
+ * Eqs. 56-58 with their status bits, NULL, NaN/Inf, eps1 > 0 and overflow handled as the
+ * contract says (DESIGN.md, "Parameters are checked once": the range rule is
+ * heli3dof_params_check's, called when p changes, not here), each check in the cheapest
+ * form known:
  * - NULL: one test per pointer;
- * - ranges: bit patterns of non-negative values are monotonic, so eps1 is one unsigned
- *   comparison against a window inside [EPS1_MIN, EPS1_MAX] and the six gains one OR of
- *   differences tested against a power-of-two window inside (0, GAIN_MAX]; a value
- *   outside its window takes the exact rule;
+ * - eps1 > 0: one comparison;
  * - NaN/Inf: a NaN or Inf input reaches u_s or u_d through + - * or a numerator, except
- *   eps1 (1/Inf = 0), whose NaN/Inf the range test catches, so (u_s + u_d) * 0 is zero
- *   exactly when no other input needs the entry-by-entry test (a status bit, the range
- *   filter or a non-zero probe sends the call to SLOW);
- * - guards: the fast path evaluates the law unguarded, and SLOW again with the guards. */
+ *   eps1 (1/Inf = 0), so (u_s + u_d + eps1) * 0 is zero exactly when no input needs the
+ *   entry-by-entry test (a status bit or a non-zero probe sends the call to SLOW);
+ * - guards: the fast path evaluates the law unguarded, and SLOW again with the guards.
+ * The gains multiply their powers of 1/eps1 first (k1/eps1^2 one factor), as the
+ * generated law does, so no product overflows where the textbook law is finite. */
 /* Eqs. 55-65 for sin, cos of phi, cos phi and a = thb_c'' + Omega2 as guarded (cs, a). */
 static inline void LAW(const REAL x[6], const REAL ref[10], const REAL p[9], REAL s, REAL c,
                        REAL cs, REAL a, REAL u[2])
@@ -20,9 +20,9 @@ static inline void LAW(const REAL x[6], const REAL ref[10], const REAL p[9], REA
     const REAL phid = x[5], tb3 = ref[8], es = p[0] * s, ec = p[0] * c, phid2 = phid * phid;
     const REAL ic = 1 / cs, ia = 1 / a, ie1 = 1 / p[2];
     const REAL t = s * ic, phid_ic2 = phid * ic * ic;
-    const REAL e1 = (x[2] + ec - ref[5]) * (ie1 * ie1);                         /* Eq. 60 */
-    const REAL e2 = (x[3] - es * phid - ref[6]) * ie1;                          /* Eq. 61 */
-    const REAL v1 = ref[7] - p[4] * e2 - p[3] * e1;                             /* Eq. 57 */
+    const REAL e1 = x[2] + ec - ref[5];                          /* Eq. 60 times eps1^2 */
+    const REAL e2 = x[3] - es * phid - ref[6];                   /* Eq. 61 times eps1 */
+    const REAL v1 = ref[7] - (p[4] * ie1) * e2 - (p[3] * (ie1 * ie1)) * e1;     /* Eq. 57 */
     const REAL e5 = -a * t - ref[2];                                            /* Eq. 64 */
     const REAL e6 = -tb3 * t - a * phid_ic2 - ref[3];                           /* Eq. 65 */
     const REAL v2 = ref[4] - p[8] * e6 - p[7] * e5 - p[6] * (x[1] - ec * phid - ref[1])
@@ -47,10 +47,7 @@ static int SLOW(const REAL x[6], const REAL ref[10], const REAL p[9], REAL u[2])
     for (i = 0; i < 9; ++i) probe += p[i] * 0;
     u[0] = u[1] = 0;
     if (probe != 0) return HELI3DOF_E_NONFINITE;
-    if (!(p[2] >= L(1e-4) && p[2] <= L(1e4))) status = HELI3DOF_E_PARAM;
-    for (i = 3; i < 9; ++i)
-        if (!(p[i] > 0 && p[i] <= L(1e12))) status = HELI3DOF_E_PARAM;
-    if (status) return status;
+    if (!(p[2] > 0)) return HELI3DOF_E_PARAM;
     LAW(x, ref, p, s, c, guard & 1 ? COPYSIGN(L(1e-2), c) : c, guard & 2 ? L(1e-2) : a, v);
     status = (guard & 1 ? HELI3DOF_E_COS_PHI : 0) | (guard & 2 ? HELI3DOF_E_THRUST : 0);
     if (!isfinite(v[0]) || !isfinite(v[1])) return status | HELI3DOF_E_OVERFLOW;
@@ -70,10 +67,8 @@ int NAME(const REAL x[6], const REAL ref[10], const REAL p[9], REAL u[2])
     c = COS(x[4]);
     a = ref[7] + p[1];
     LAW(x, ref, p, s, c, c, a, v);                     /* fast path: no guard on the way */
-    probe = (v[0] + v[1]) * 0;
-    if (probe != probe || FABS(c) < L(1e-2) || a < L(1e-2) || BITS(p[2]) - EPS1_LO >= EPS1_WIDTH
-        || ((BITS(p[3]) - GAIN_LO) | (BITS(p[4]) - GAIN_LO) | (BITS(p[5]) - GAIN_LO)
-            | (BITS(p[6]) - GAIN_LO) | (BITS(p[7]) - GAIN_LO) | (BITS(p[8]) - GAIN_LO)) & GAIN_MASK)
+    probe = (v[0] + v[1] + p[2]) * 0;
+    if (probe != probe || FABS(c) < L(1e-2) || a < L(1e-2) || p[2] <= 0)
         return SLOW(x, ref, p, u);
     u[0] = v[0];
     u[1] = v[1];
