@@ -61,7 +61,8 @@ def test_the_readme_c_example_compiles_and_computes_what_python_does(tmp_path):
     c = REPO / "generated" / "c"
     exe = tmp_path / "example"
     built = subprocess.run(["gcc", "-std=c99", "-Wall", "-Wextra", "-Werror", f"-I{c}", str(program),
-                            str(c / "heli3dof_controller.c"), "-o", str(exe), "-lm"],
+                            str(c / "heli3dof_controller.c"), str(c / "heli3dof_params_check.c"),
+                            "-o", str(exe), "-lm"],
                            capture_output=True, text=True)
     assert built.returncode == 0, built.stderr
     status, *u = subprocess.run([str(exe)], capture_output=True, text=True,
