@@ -1,36 +1,19 @@
-"""E_PARAM range rules in C: a cheap integer filter on the fast path, the exact rule after.
+"""The E_PARAM range rules of a function: its two-sided parameter bounds, split out.
 
-A spec's ``E_PARAM`` flags of the form ``k <= lo``, ``k < lo`` or ``hi < k`` (one
-parameter entry, one constant, ``lo >= 0``) are taken out of the C kernel. For a
-non-negative IEEE value, the bit pattern read as an unsigned integer is monotonic, so
-
-- one entry passes when ``bits(k) - L < W`` for a window ``[L, L + W)`` inside its
-  range (unsigned: a negative k, NaN or Inf lands above), one subtraction and one
-  comparison;
-- several entries with the same range share one test: each ``bits(k) - L`` lies
-  below ``2^m`` for a window ``[L, L + 2^m)`` inside the range, so the OR of the
-  differences has no bit at or above ``m``.
-
-Windows span whole binades ([2^-13, 2^13) for eps1 in [1e-4, 1e4]; [2^-985, 2^39)
-in double and [2^-89, 2^39) in float for the gains in (0, 1e12]), so their
-constants have zero mantissa bits (short immediates on Thumb-2). A valid entry
-outside its window (eps1 = 1e-4 or 9e3, a gain of 6e11 or below about 1e-296 in
-double) fails the filter and is then judged by the exact rule.
-
-The exact comparisons run only where the filter fires: on the ``check:`` path, which
-is the out-of-line ``..._general_`` function where the C file has a fast path.
+A spec's ``E_PARAM`` flags of the form ``k < lo`` or ``k <= lo`` together with
+``hi < k`` (one parameter entry, constants ``lo >= 0`` and ``hi``) are one entry's
+range. They leave the per-call kernel: each family's ``params_check`` applies them,
+once per parameter vector (derive/emit/param_check.py), and the laws keep only the
+per-call tests the contract asks for. One-sided flags (a length > 0) stay in the kernel.
 """
 from __future__ import annotations
 
-import struct
 from dataclasses import dataclass, replace
 
 import sympy as sp
 
 from derive.emit.contract import STATUS
 from derive.emit.spec import FunctionSpec
-
-_FORMATS = {"double": ("<d", "<Q", 64, "UINT64_C"), "float": ("<f", "<I", 32, "UINT32_C")}
 
 
 @dataclass(frozen=True)
@@ -78,44 +61,3 @@ def _bound(cond: sp.Basic, where: dict) -> tuple[str, tuple[int, int], float] | 
     if big in where and small.is_number and strict and float(small) >= 0:
         return "hi", where[big], float(small)
     return None
-
-
-def c_range_checks(ranges: tuple[ParamRange, ...], names: list[str], real: str,
-                   literal) -> dict[str, str]:
-    """C text: ``bits_type``; ``filter`` (true wherever a range is violated, and for a few
-    valid values); ``exact`` (true exactly where one is violated, as the SX flags were)."""
-    fmt, ufmt, nbits, umacro = _FORMATS[real]
-
-    def bits(v: float) -> int:
-        return struct.unpack(ufmt, struct.pack(fmt, v))[0]
-
-    def const(v: int) -> str:
-        return f"{umacro}({v:#x})"
-
-    def binade_floor(b: int) -> int:     # the pattern of the largest power of two <= value
-        return b & ~((1 << mant) - 1)
-
-    mant = 52 if real == "double" else 23
-    tests, exact = [], []
-    for r in ranges:
-        lo_bits = bits(r.lo) + (1 if r.lo_open else 0)
-        hi_bits = bits(r.hi)
-        ref = [f"{names[r.arg]}[{j}]" for j in r.entries]
-        for v in ref:
-            exact += [f"({v} {'<=' if r.lo_open else '<'} {literal(r.lo)})",
-                      f"({literal(r.hi)} < {v})"]
-        # windows of whole binades [2^a, 2^b): constants with mantissa bits zero (short
-        # immediates on Thumb-2), where the range holds one
-        top = binade_floor(hi_bits)
-        if len(ref) == 1:
-            low = -(-lo_bits >> mant) << mant            # smallest power of two >= lo
-            if low >= top:
-                low, top = lo_bits, hi_bits + 1
-            tests.append(f"bits_(&{ref[0]}) - {const(low)} >= {const(top - low)}")
-            continue
-        m = (top - lo_bits).bit_length() - 1
-        low = top - (1 << m)
-        diffs = " | ".join(f"(bits_(&{v}) - {const(low)})" for v in ref)
-        tests.append(f"(({diffs}) & {const(((1 << nbits) - 1) ^ ((1 << m) - 1))}) != 0")
-    return {"bits_type": f"uint{nbits}_t", "filter": " || ".join(tests),
-            "exact": " || ".join(exact)}
