@@ -6,6 +6,7 @@ function has external linkage (no helper goes through a PLT in a shared library)
 """
 from __future__ import annotations
 
+import re
 from dataclasses import replace
 
 from derive.emit.algorithm import Algorithm, walk
@@ -52,13 +53,32 @@ def _body(spec: FunctionSpec, kernels: tuple, cfg: CConfig, status: dict[str, in
     decl = {space: [name(r) for r in alg.names if r[0] == space] for space in "wrb"}
     fast = None
     if falg is not None:
-        fast = {"lines": render(falg, pr), "flags": [cond for _, cond in flags(falg)]}
-        decl |= {"f" + space: [name(r) for r in falg.names if r[0] == "f" + space]
+        lines, conds = _conditions_inline(render(falg, pr), [c for _, c in flags(falg)])
+        fast = {"lines": lines, "flags": conds}
+        decl |= {"f" + space: [name(r) for r in falg.names if r[0] == "f" + space
+                               and name(r) not in fast["flags"] and any(
+                                   re.search(rf"\b{name(r)}\b", ln) for ln in lines)]
                  for space in "wrb"}
     return {"lines": render(alg, pr), "decl": decl, "fast": fast,
             "results": [f"res_[{j}]" for j in range(len(spec.result))],
             "flags": [(macros[bit], cond) for bit, cond in flags(alg)],
             "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed]}
+
+
+def _conditions_inline(lines: list[str], conds: list[str]) -> tuple[list[str], list[str]]:
+    """The fast path's status conditions written into its one test (``fb89 = (a<b);``
+    dropped, ``(a<b)`` in the test): a compiler then branches on each comparison instead
+    of storing it in a register first (setcc, test: two instructions a condition)."""
+    defs = {}
+    for line in lines:
+        m = re.fullmatch(r"(\w+) = (.*);", line)
+        if m and m.group(1) in conds:
+            defs[m.group(1)] = m.group(2)
+    used = [c for c in defs if any(re.search(rf"\b{c}\b", ln) for ln in lines
+                                   if not ln.startswith(c + " = "))]
+    defs = {c: e for c, e in defs.items() if c not in used}
+    return ([ln for ln in lines if ln.split(" = ")[0] not in defs],
+            [defs.get(c, c) for c in conds])
 
 
 def _renamed(alg: Algorithm, prefix: str) -> Algorithm:

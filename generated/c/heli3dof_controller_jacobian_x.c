@@ -237,12 +237,17 @@ zero:
   return status;
 }
 
+/* GCC's basic-block (SLP) vectorizer pairs the law's two last reciprocals and
+   multiply-adds and pays more in shuffles than it saves (x86-64 -O2: 11 instructions a
+   call); the same operations one by one give the same results bit for bit. */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-slp-vectorize")))
+#endif
 int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], const double p[9], double du_dx[12])
 {
   double res_[12], probe;
   double fw0, fw3, fw4, fw6, fw7, fw8, fw9, fw10, fw11, fw13, fw14, fw15, fw16, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw48, fw49, fw50, fw52, fw53, fw54, fw55, fw56, fw58, fw59, fw60, fw61, fw62, fw64, fw65, fw66, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw114, fw115, fw116, fw117, fw118, fw119, fw120, fw121, fw122, fw123, fw124, fw125, fw126, fw127, fw128, fw129, fw130, fw131, fw132, fw133, fw134, fw135, fw136, fw137, fw138, fw139, fw141, fw142, fw143, fw144, fw145, fw146, fw147, fw148, fw149, fw150, fw151, fw152, fw154, fw155;
   double fr0, fr1, fr2;
-  int fb156, fb158, fb160;
   if (!x || !ref || !p || !du_dx) {
     if (du_dx) {
       du_dx[0] = 0.0; du_dx[1] = 0.0; du_dx[2] = 0.0; du_dx[3] = 0.0; du_dx[4] = 0.0; du_dx[5] = 0.0; du_dx[6] = 0.0; du_dx[7] = 0.0; du_dx[8] = 0.0; du_dx[9] = 0.0; du_dx[10] = 0.0; du_dx[11] = 0.0;
@@ -408,16 +413,13 @@ int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], cons
   res_[11] = fw152;
   fw154 = fabs(fw9);
   fw155 = 0.01;
-  fb156 = (fw154<fw155);
-  fb158 = (fw61<fw155);
-  fb160 = (fw4<=fw0);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + p[2]) * 0.0;
-  if (probe != probe || fb156 || fb158 || fb160) return heli3dof_controller_jacobian_x_general_(x, ref, p, du_dx);
+  if (probe != probe || (fw154<fw155) || (fw61<fw155) || (fw4<=fw0)) return heli3dof_controller_jacobian_x_general_(x, ref, p, du_dx);
   du_dx[0] = res_[0];
   du_dx[1] = res_[1];
   du_dx[2] = res_[2];

@@ -162,12 +162,17 @@ zero:
   return status;
 }
 
+/* GCC's basic-block (SLP) vectorizer pairs the law's two last reciprocals and
+   multiply-adds and pays more in shuffles than it saves (x86-64 -O2: 11 instructions a
+   call); the same operations one by one give the same results bit for bit. */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-slp-vectorize")))
+#endif
 int heli3dof_f32_dynext_controller(const float x[6], const float xi[2], const float ref[10], const float p[10], float u[2], float xi_dot[2])
 {
   float res_[4], probe;
   float fw0, fw1, fw2, fw3, fw4, fw5, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw87, fw88, fw89, fw90, fw91, fw93, fw94;
   float fr0;
-  int fb95;
   if (!x || !xi || !ref || !p || !u || !xi_dot) {
     if (u) {
       u[0] = 0.0f; u[1] = 0.0f;
@@ -275,14 +280,13 @@ int heli3dof_f32_dynext_controller(const float x[6], const float xi[2], const fl
   res_[3] = fw91;
   fw93 = fabsf(fw0);
   fw94 = 0.01f;
-  fb95 = (fw93<fw94);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3]) * 0.0f;
-  if (probe != probe || fb95) return heli3dof_f32_dynext_controller_general_(x, xi, ref, p, u, xi_dot);
+  if (probe != probe || (fw93<fw94)) return heli3dof_f32_dynext_controller_general_(x, xi, ref, p, u, xi_dot);
   u[0] = res_[0];
   u[1] = res_[1];
   xi_dot[0] = res_[2];

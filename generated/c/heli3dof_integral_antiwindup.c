@@ -191,12 +191,18 @@ zero:
   return status;
 }
 
+/* GCC's basic-block (SLP) vectorizer pairs the law's two last reciprocals and
+   multiply-adds and pays more in shuffles than it saves (x86-64 -O2: 11 instructions a
+   call); the same operations one by one give the same results bit for bit. */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-slp-vectorize")))
+#endif
 int heli3dof_integral_antiwindup(const double x[6], const double z[2], const double ref[10], const double p[11], const double u_applied[2], double z_dot[2])
 {
   double res_[2], probe;
   double fw0, fw1, fw2, fw3, fw4, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw75, fw77, fw78, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw116, fw118, fw119;
   double fr0, fr1, fr2;
-  int fb73, fb74, fb114, fb115, fb120, fb122, fb124;
+  int fb73, fb74, fb114, fb115;
   if (!x || !z || !ref || !p || !u_applied || !z_dot) {
     if (z_dot) {
       z_dot[0] = 0.0; z_dot[1] = 0.0;
@@ -326,16 +332,13 @@ int heli3dof_integral_antiwindup(const double x[6], const double z[2], const dou
   res_[1] = fw116;
   fw118 = fabs(fw3);
   fw119 = 0.01;
-  fb120 = (fw118<fw119);
-  fb122 = (fw8<fw119);
-  fb124 = (fw78<=fw0);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + x[0] + x[1] + x[2] + x[3] + x[4] + x[5] + z[0] + z[1] + ref[0] + ref[1] + ref[2] + ref[3] + ref[4] + ref[5] + ref[6] + ref[7] + ref[8] + ref[9] + p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8] + p[9] + p[10] + u_applied[0] + u_applied[1]) * 0.0;
-  if (probe != probe || fb120 || fb122 || fb124) return heli3dof_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot);
+  if (probe != probe || (fw118<fw119) || (fw8<fw119) || (fw78<=fw0)) return heli3dof_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot);
   z_dot[0] = res_[0];
   z_dot[1] = res_[1];
   return HELI3DOF_OK;
