@@ -19,7 +19,7 @@ from derive.emit.render import render_template
 
 def _signature(spec: FunctionSpec, cfg: CConfig, status: dict[str, int]) -> dict:
     """Names, sizes and possible status codes the templates need for one function."""
-    bits = sorted({b for b, _ in spec.flags})
+    bits = sorted({b for b, _ in c_kernel_spec(spec)[0].flags})   # what a call can return
     names = {v: k for k, v in status.items()}
     statuses = ["E_NULL", "E_NONFINITE"] + [names[b] for b in bits] + ["E_OVERFLOW"]
     return {**spec.describe(), "name": cfg.prefix + spec.name,

@@ -222,7 +222,7 @@ int heli3dof_inputs_from_thrusts(const double F[2], const double physical[6], do
  * @param p [10] epsilon [1], Omega2 [rad/s^2], a0 [s^-4], a1 [s^-3], a2 [s^-2], a3 [s^-1], b0 [s^-4], b1 [s^-3], b2 [s^-2], b3 [s^-1]
  * @param u [out, 2] u_s [rad/s^2], u_d [rad/s^2]
  * @param xi_dot [out, 2] ubar_s_dot [rad/s^3], ubar_s_ddot [rad/s^4]
- * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_UBAR_S, HELI3DOF_E_OVERFLOW.
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_UBAR_S, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_dynext_controller(const double x[6], const double xi[2], const double ref[10], const double p[10], double u[2], double xi_dot[2]);
 
