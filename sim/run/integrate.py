@@ -13,7 +13,8 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from sim.run.engine import limited_control, run_batch, steps
+from sim.run import backends
+from sim.run.engine import limited_control, steps
 from heli3dof.models import DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, Gains, PlantParams
 from sim.model.laws import LAWS
 from sim.run.result import SimResult, SimulationError
@@ -82,24 +83,29 @@ def run(opts: RunOptions, rtol: float = 1e-10, atol: float = 1e-12, progress=Non
         raise ValueError("--delay and --noise act on sampled control: add --hold")
     if opts.law == "baseline" and opts.controller_params.epsilon == 0.0:
         raise ValueError("the baseline of Eq. 5 divides by epsilon; it needs epsilon != 0")
+    backends.check(opts.backend, opts.law, opts.law_dir, opts.integrator)
     law, commands, batch, metrics = build(opts, {}, 1)
     sc = opts.scenario_obj
     start = time.perf_counter()
     if opts.integrator == "rk4":
-        out = run_batch(law, commands, batch, metrics, sc.t_final, opts.rate, opts.hold,
-                        record=True, dt_out=opts.dt_out,
-                        progress=None if progress is None else progress.advance)
+        out = backends.run_batch(opts.backend, law, commands, batch, metrics, sc.t_final,
+                                 opts.rate, opts.hold, record=True, dt_out=opts.dt_out,
+                                 progress=None if progress is None else progress.advance)
         t, x, u, xc = out["t"], out["x"][0], out["u"][0], out["s"][0]
     else:
+        out = {}
         t, x, u, xc = _adaptive(opts, law, batch, metrics, rtol, atol, progress)
     wall = time.perf_counter() - start
     ctrl = opts.controller_params
     ref, cmd = sc.reference(t, ctrl), sc.command(t)
     finite = np.all(np.isfinite(x), axis=1)
     status = np.zeros(len(t), int)
-    status[finite] = law.status_of(x[finite], xc[finite],
-                                   ref[finite] if law.kind == "ref" else cmd[finite],
-                                   batch.p_law[0])
+    if "status" in out:  # the C backends: what the law returned at the samples
+        status = out["status"][0].astype(int)
+    else:
+        status[finite] = law.status_of(x[finite], xc[finite],
+                                       ref[finite] if law.kind == "ref" else cmd[finite],
+                                       batch.p_law[0])
     summary = {k: v[0] for k, v in metrics.summary().items()}
     p = batch.p_ctrl[0]
     return SimResult(t, x, u, ref, cmd, p, sc, ctrl, law.name, opts.integrator,

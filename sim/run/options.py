@@ -51,6 +51,7 @@ class RunOptions:
     rig: Rig | None = None  # --rig FILE: the controller's model and the physical set
     model: dict = field(default_factory=dict)  # --model: entries of the controller's model
     law_dir: str | None = None  # --law-dir: a law emitted with python -m derive --out DIR
+    backend: str = "numpy"  # --backend: the engine (sim.run.backends)
 
     @property
     def law_obj(self) -> Law:

@@ -13,7 +13,8 @@ from typing import Callable, Iterable
 
 import numpy as np
 
-from sim.run.engine import run_batch, steps
+from sim.run import backends
+from sim.run.engine import steps
 from sim.run.metrics import GUARDS
 from sim.run.options import SWEEP_NAMES, RunOptions, build
 
@@ -94,10 +95,11 @@ def chunks(opts: RunOptions, table: dict[str, np.ndarray], batch: int):
 def simulate_chunk(opts: RunOptions, over: dict[str, np.ndarray], rows: np.ndarray,
                    progress: Callable[[int], None] | None = None) -> dict[str, np.ndarray]:
     """The figures of merit of one batch (every key of ``Metrics.summary``)."""
+    backends.check(opts.backend, opts.law, opts.law_dir, "rk4")
     law, commands, batch, metrics = build(opts, over, len(rows), seeds=opts.seed + rows)
     t_final = opts.scenario_obj.t_final
-    run_batch(law, commands, batch, metrics, t_final, opts.rate, opts.hold,
-              dt_out=opts.dt_out, progress=progress)
+    backends.run_batch(opts.backend, law, commands, batch, metrics, t_final, opts.rate,
+                       opts.hold, dt_out=opts.dt_out, progress=progress)
     return metrics.summary()
 
 

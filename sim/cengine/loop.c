@@ -1,0 +1,209 @@
+/* The simulator's C backend: the fixed-step closed loop of sim/run/engine.py (read its
+   docstring for the rules), operation for operation in the same order, so that a run
+   gives the NumPy engine's numbers in double. Steps are the outer loop and runs the
+   inner one, as in the NumPy engine, so that a batch stops at the same step (every run
+   frozen, or with stop_when_lost every run lost). */
+#include <math.h>
+#include <stddef.h>
+
+#include "heli3dof.h"
+#include "sim_engine.h"
+
+#define HALF_PI (0.5 * 3.14159265358979323846)
+
+/* The plant x' = f(x, u); NaN where the generated plant rejects the row. */
+static void plant(const SimRun *m, long long r, const double *x, const double *u, double *xd)
+{
+  if (sim_bad(heli3dof_plant(x, u, m->p_plant + 9 * r, xd)))
+    for (int i = 0; i < 6; ++i) xd[i] = NAN;
+}
+
+/* sim.run.engine.limited_control: the input as the rotors deliver it, and s_dot. */
+static int control(const SimRun *m, long long r, const double *x, const double *s,
+                   const double *c, double *u, double *sd)
+{
+  const double *p = m->p_law + m->n_p * r;
+  int st = sim_law(m, x, s, c, p, u, sd);
+  if (m->rig != NULL) {
+    const double *rig = m->rig + 6 * r;
+    double f[2], ua[2];
+    int ts = heli3dof_thrusts(u, rig, f);
+    if (sim_bad(ts)) f[0] = f[1] = NAN;
+    if (sim_bad(heli3dof_inputs_from_thrusts(f, rig, ua))) ua[0] = ua[1] = NAN;
+    if (m->antiwindup)
+      sim_antiwindup(m, x, s, c, p, (ts & HELI3DOF_E_THRUST_LIMIT) ? ua : u, sd);
+    u[0] = ua[0];
+    u[1] = ua[1];
+  }
+  return st;
+}
+
+/* Metrics.check for one run at time t: loss flags, peaks, frozen state. */
+static void check(SimRun *m, long long r, double *x, double t, long long k_next)
+{
+  double *fr = m->frozen + 6 * r;
+  int finite = 1, newly, why = 0;
+  for (int i = 0; i < 6; ++i) finite &= isfinite(x[i]) != 0;
+  newly = m->dead_from[r] > m->n && !finite;
+  if (newly) m->dead_from[r] = k_next;
+  int dead = m->dead_from[r] <= m->n;
+  for (int i = 0; i < 6; ++i) {
+    if (dead) x[i] = fr[i];
+    fr[i] = x[i];
+  }
+  double phi = dead ? 0.0 : fabs(x[4]), theta = dead ? 0.0 : fabs(x[2]);
+  if (phi > m->peak_phi[r]) m->peak_phi[r] = phi;
+  if (theta > m->peak_theta[r]) m->peak_theta[r] = theta;
+  why = newly ? 3 : phi >= HALF_PI ? 1 : theta >= HALF_PI ? 2 : 0;
+  if (why && isnan(m->t_lost[r])) {
+    m->why[r] = why;
+    m->t_lost[r] = t;
+  }
+}
+
+/* Metrics.update's peaks at every step (frozen runs keep theirs). */
+static void peaks(SimRun *m, long long r, const double *u)
+{
+  if (m->dead_from[r] <= m->n) return;
+  double *pu = m->peak_u + 2 * r;
+  pu[0] = fmax(pu[0], fabs(u[0]));
+  pu[1] = fmax(pu[1], fabs(u[1]));
+  if (m->thrust_a != NULL) {
+    const double *a = m->thrust_a;
+    double *fr = m->f_range + 4 * r;
+    double f1 = a[0] * u[0] + a[1] * u[1], f2 = a[2] * u[0] + a[3] * u[1];
+    fr[0] = fmin(fr[0], f1);
+    fr[1] = fmax(fr[1], f1);
+    fr[2] = fmin(fr[2], f2);
+    fr[3] = fmax(fr[3], f2);
+  }
+}
+
+/* Metrics.singular: the dynamic extension at |ubar_s| < UBAR_MIN loses control. */
+static void singular(SimRun *m, long long r, double t)
+{
+  if (m->law != SIM_LAW_DYNEXT || m->dead_from[r] <= m->n) return;
+  if (!(fabs(m->s[m->n_state * r]) < m->ubar_min)) return;
+  if (isnan(m->t_singular[r])) m->t_singular[r] = t;
+  if (isnan(m->t_lost[r])) {
+    m->why[r] = 4;
+    m->t_lost[r] = t;
+  }
+}
+
+/* One RK4 step of the plant under the held input u (engine._rk4). */
+static void rk4_held(const SimRun *m, long long r, double *x, const double *u, double h)
+{
+  double k1[6], k2[6], k3[6], k4[6], y[6];
+  plant(m, r, x, u, k1);
+  for (int i = 0; i < 6; ++i) y[i] = x[i] + h / 2 * k1[i];
+  plant(m, r, y, u, k2);
+  for (int i = 0; i < 6; ++i) y[i] = x[i] + h / 2 * k2[i];
+  plant(m, r, y, u, k3);
+  for (int i = 0; i < 6; ++i) y[i] = x[i] + h * k3[i];
+  plant(m, r, y, u, k4);
+  for (int i = 0; i < 6; ++i) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+}
+
+/* One RK4 step of plant and controller state, the law evaluated at every stage. */
+static void rk4_continuous(SimRun *m, long long r, long long k)
+{
+  const long long ns = m->n_state, nc = m->n_cmd;
+  const double h = m->h, *c1 = m->commands + (2 * k + 1) * nc, *c2 = c1 + nc;
+  double *x = m->x + 6 * r, *s = m->s + ns * r;
+  double k1[6], k2[6], k3[6], k4[6], l1[2], l2[2], l3[2], l4[2], y[6], z[2], u[2];
+  plant(m, r, x, m->u0 + 2 * r, k1);
+  for (int i = 0; i < ns; ++i) l1[i] = m->sd[2 * r + i];
+  for (int i = 0; i < 6; ++i) y[i] = x[i] + h / 2 * k1[i];
+  for (int i = 0; i < ns; ++i) z[i] = s[i] + h / 2 * l1[i];
+  control(m, r, y, z, c1, u, l2);
+  plant(m, r, y, u, k2);
+  for (int i = 0; i < 6; ++i) y[i] = x[i] + h / 2 * k2[i];
+  for (int i = 0; i < ns; ++i) z[i] = s[i] + h / 2 * l2[i];
+  control(m, r, y, z, c1, u, l3);
+  plant(m, r, y, u, k3);
+  for (int i = 0; i < 6; ++i) y[i] = x[i] + h * k3[i];
+  for (int i = 0; i < ns; ++i) z[i] = s[i] + h * l3[i];
+  control(m, r, y, z, c2, u, l4);
+  plant(m, r, y, u, k4);
+  for (int i = 0; i < 6; ++i) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+  check(m, r, x, (double)(k + 1) * h, k + 1);
+  for (int i = 0; i < ns; ++i) s[i] = s[i] + h / 6 * (l1[i] + 2 * l2[i] + 2 * l3[i] + l4[i]);
+}
+
+/* The top of step k for run r: start, singular rule, control, peaks; its status. */
+static int top(SimRun *m, long long r, long long k, const double *noise)
+{
+  const long long ns = m->n_state;
+  const double *c0 = m->commands + 2 * k * m->n_cmd, *p = m->p_law + m->n_p * r;
+  double *x = m->x + 6 * r, *s = m->s + ns * r, xm[6];
+  int st;
+  for (int i = 0; i < 6; ++i) xm[i] = m->hold ? x[i] + (noise ? noise[6 * r + i] : 0.0) : x[i];
+  if (k == 0) sim_start(m, xm, c0, p, s);
+  singular(m, r, (double)k * m->h);
+  if (m->hold) {
+    double *slot = m->buf + 2 * (m->buf_len * r + k % m->buf_len);
+    long long back = k - m->delay[r];
+    st = control(m, r, xm, s, c0, slot, m->sd + 2 * r);
+    back = back > 0 ? back : 0;
+    m->u0[2 * r] = m->buf[2 * (m->buf_len * r + back % m->buf_len)];
+    m->u0[2 * r + 1] = m->buf[2 * (m->buf_len * r + back % m->buf_len) + 1];
+  } else {
+    st = control(m, r, x, s, c0, m->u0 + 2 * r, m->sd + 2 * r);
+  }
+  peaks(m, r, m->u0 + 2 * r);
+  return st;
+}
+
+/* The rest of step k for run r: the plant (and controller state) to step k + 1. */
+static void integrate(SimRun *m, long long r, long long k)
+{
+  const long long ns = m->n_state;
+  double *x = m->x + 6 * r, *s = m->s + ns * r;
+  if (m->hold) {
+    const double hs = m->h / (double)m->sub;
+    for (long long j = 0; j < m->sub; ++j) {
+      rk4_held(m, r, x, m->u0 + 2 * r, hs);
+      check(m, r, x, (double)(k + 1) * m->h, k + 1);
+    }
+    for (int i = 0; i < ns; ++i) s[i] = s[i] + m->h * m->sd[2 * r + i];
+  } else {
+    rk4_continuous(m, r, k);
+  }
+  if (m->dead_from[r] <= m->n)
+    for (int i = 0; i < ns; ++i) s[i] = 0.0;
+}
+
+static int batch_stops(const SimRun *m)
+{
+  int all_dead = 1, all_lost = 1;
+  for (long long r = 0; r < m->r; ++r) {
+    all_dead &= m->dead_from[r] <= m->n;
+    all_lost &= !isnan(m->t_lost[r]);
+  }
+  return all_dead || (m->stop_when_lost && all_lost);
+}
+
+long long sim_advance(SimRun *m, long long k0, long long k1, const double *noise,
+                      const long long *slot, double *rec_x, double *rec_u, double *rec_s,
+                      long long *rec_status)
+{
+  const long long R = m->r, ns = m->n_state;
+  if (k0 == 0)
+    for (long long r = 0; r < R; ++r) check(m, r, m->x + 6 * r, 0.0, 0);
+  for (long long k = k0; k < k1; ++k) {
+    const long long j = slot[k - k0];
+    const double *nz = noise ? noise + 6 * R * (k - k0) : NULL;
+    for (long long r = 0; r < R; ++r) {
+      int st = top(m, r, k, nz);
+      if (j < 0) continue;
+      for (int i = 0; i < 6; ++i) rec_x[6 * (R * j + r) + i] = m->x[6 * r + i];
+      for (int i = 0; i < 2; ++i) rec_u[2 * (R * j + r) + i] = m->u0[2 * r + i];
+      for (int i = 0; i < ns; ++i) rec_s[ns * (R * j + r) + i] = m->s[ns * r + i];
+      rec_status[R * j + r] = st;
+    }
+    if (k == m->n || batch_stops(m)) return k;
+    for (long long r = 0; r < R; ++r) integrate(m, r, k);
+  }
+  return -1;
+}

@@ -1,0 +1,49 @@
+/* The simulator's C backend (sim/cengine): the batched fixed-step closed loop of
+   sim/run/engine.py, run by run and step by step on the generated C. Every field of
+   SimRun is 8 bytes (long long, double or a pointer), so sim/cengine/library.py
+   mirrors it with ctypes without padding questions. */
+#ifndef SIM_ENGINE_H
+#define SIM_ENGINE_H
+
+#define SIM_LAW_TWO_TIMESCALE 0
+#define SIM_LAW_PRINTED 1
+#define SIM_LAW_BASELINE 2
+#define SIM_LAW_DYNEXT 3
+#define SIM_LAW_INTEGRAL 4
+#define SIM_MAX_P 16
+
+typedef struct {
+  /* the setup: the law and the runs */
+  long long law, f32, r, n, n_state, n_p, n_cmd, hold, sub, buf_len, stop_when_lost,
+      antiwindup;
+  double h, ubar_min;
+  const double *commands;  /* (2 n + 1, n_cmd): the command at the half steps */
+  const double *p_law;     /* (r, n_p) */
+  const double *p_plant;   /* (r, 9) */
+  const double *rig;       /* (r, 6) physical rows with each run's F_min, F_max; NULL: no limits */
+  const double *thrust_a;  /* (2, 2) F = A u for the thrust peaks; NULL: none */
+  const long long *delay;  /* (r,) samples */
+  /* the state of the runs */
+  double *x, *s, *frozen;  /* (r, 6), (r, 2), (r, 6) */
+  double *buf;             /* (r, buf_len, 2) the computed inputs of the last samples */
+  double *u0, *sd;         /* (r, 2): applied input and s_dot of the current step */
+  long long *dead_from;    /* (r,) the first step at which the run is frozen (n + 1: never) */
+  /* what sim.run.metrics.Metrics accumulates at every step */
+  double *peak_u, *f_range, *peak_phi, *peak_theta, *t_lost, *t_singular;  /* (r,2) (r,4) (r,) */
+  long long *why;          /* (r,) lost_why */
+} SimRun;
+
+typedef SimRun SimSetup;
+
+int sim_law(const SimSetup *m, const double *x, const double *s, const double *c,
+            const double *p, double *u, double *sd);
+void sim_antiwindup(const SimSetup *m, const double *x, const double *s, const double *c,
+                    const double *p, const double *ua, double *sd);
+void sim_start(const SimSetup *m, const double *x, const double *c, const double *p, double *s);
+int sim_bad(int status);
+
+long long sim_advance(SimRun *m, long long k0, long long k1, const double *noise,
+                      const long long *slot, double *rec_x, double *rec_u, double *rec_s,
+                      long long *rec_status);
+
+#endif
