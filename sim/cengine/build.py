@@ -20,12 +20,14 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 GEN_C = HERE.parents[1] / "generated" / "c"
-ENGINE = ("loop.c", "law.c")
+ENGINE = ("loop.c", "law.c", "trig.c")
 LAWS = ("controller", "printed_controller", "baseline", "dynext_controller", "dynext_init",
         "integral_controller", "integral_antiwindup")
-DOUBLE_ONLY = ("plant", "thrusts", "inputs_from_thrusts")
+DOUBLE_ONLY = ("plant", "thrusts", "inputs_from_thrusts", "flat_outputs")
 #: No contraction to fused multiply-add: the loop's arithmetic is the NumPy engine's.
-CFLAGS = ("-std=c99", "-O2", "-ffp-contract=off", "-fPIC", "-shared")
+#: trig.h (forced in) routes the double code's sin, cos through one sincos per state.
+CFLAGS = ("-std=c99", "-O2", "-ffp-contract=off", "-fPIC", "-shared", "-pthread",
+          "-include", "trig.h")
 LIBRARY = "libheli3dof_sim.so"
 
 
@@ -40,7 +42,7 @@ def sources() -> list[Path]:
 
 
 def headers() -> list[Path]:
-    return [HERE / "sim_engine.h", GEN_C / "heli3dof.h", GEN_C / "heli3dof_f32.h"]
+    return [HERE / "sim_engine.h", HERE / "trig.h", GEN_C / "heli3dof.h", GEN_C / "heli3dof_f32.h"]
 
 
 def cache_root() -> Path:

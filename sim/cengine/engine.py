@@ -1,29 +1,47 @@
 """:func:`run_batch` of :mod:`sim.run.engine` on the generated C (``--backend c``, ``c-float``).
 
 The library (``loop.c``) runs every run and step of the batch: the law, the plant, RK4,
-sampled control with hold and delay, thrust limits, and the per-step figures of
-:class:`sim.run.metrics.Metrics` (peaks of the inputs and thrusts, loss of control,
-frozen runs). It stops where the NumPy engine stops. It hands back, in chunks of steps,
-the state, applied input, controller state and law status at the error samples, which
-this module feeds to ``Metrics`` (errors, RMS, settling, guard activity) exactly as the
-NumPy engine does; the noise is drawn here, by the NumPy engine's generator, and
-passed down per chunk. ``c-float`` evaluates the law (its start and anti-windup rule
+sampled control with hold and delay, thrust limits, and what
+:class:`sim.run.metrics.Metrics` accumulates (peaks of the inputs and thrusts, loss of
+control, frozen runs at every step; errors, RMS, settling and guard activity at the
+error samples, the flat outputs by the generated C), operation for operation as the
+NumPy engine, and stops where it stops; this module puts the figures into ``Metrics``.
+It is called in chunks of steps: the noise is drawn here, by the NumPy engine's
+generator, and passed down per chunk, and with ``record`` the chunk's samples come back. ``c-float`` evaluates the law (its start and anti-windup rule
 too) in the target's float code; the plant, thrust allocation and integration stay double.
 """
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 
 from sim.cengine.library import Run
 from sim.model.laws import Law
 from sim.run.engine import MAX_SUBSTEP, Batch, _Noise, sample_steps, steps
-from sim.run.metrics import Metrics
+from sim.run.metrics import GUARDS, SETTLE_TOL, Metrics
 
 LAW_CODES = {"two-timescale": 0, "printed": 1, "baseline": 2, "dynext": 3, "integral": 4,
              "integral-aw": 4}
+#: What Metrics accumulates at the error samples (the library updates them in place).
+SAMPLED = ("sq", "last", "settle", "tail", "tail_sq", "guard_samples", "guard_on")
 CHUNK_VALUES = 1 << 18  # run-steps per call of the library (bounds the noise and records)
+
+
+def threads() -> int:
+    """Threads of the library: ``$HELI3DOF_THREADS``, else every core of the machine (the
+    runs are independent; each thread takes a share of them)."""
+    text = os.environ.get("HELI3DOF_THREADS", "")
+    if text.strip():
+        try:
+            n = int(text)
+        except ValueError:
+            n = 0
+        if n < 1:
+            raise ValueError(f"HELI3DOF_THREADS must be a positive integer, got {text!r}")
+        return n
+    return os.cpu_count() or 1
 
 
 def setup(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_final: float,
@@ -38,7 +56,7 @@ def setup(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_fina
                 n_p=pc.shape[1], n_cmd=commands.shape[1], hold=hold,
                 sub=max(1, math.ceil(h / max_substep - 1e-9)) if hold else 1,
                 buf_len=buf_len, stop_when_lost=stop_when_lost,
-                antiwindup=law.antiwindup is not None)
+                antiwindup=law.antiwindup is not None, threads=threads())
     lim = batch.limits
     arrays = dict(commands=commands, p_law=pc, p_plant=batch.p_plant,
                   rig=None if lim is None else lim.rig, thrust_a=metrics.A,
@@ -48,8 +66,12 @@ def setup(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_fina
                   dead_from=np.full(r, n + 1, np.int64), peak_u=np.zeros((r, 2)),
                   f_range=np.tile([np.inf, -np.inf], (r, 2)), peak_phi=np.zeros(r),
                   peak_theta=np.zeros(r), t_lost=np.full(r, np.nan),
-                  t_singular=np.full(r, np.nan), why=np.zeros(r, np.int64))
-    return Run(ints, dict(h=h, ubar_min=law.ubar_min), arrays)
+                  t_singular=np.full(r, np.nan), why=np.zeros(r, np.int64),
+                  ref_s=metrics.ref, cmd_s=metrics.cmd, p_flat=metrics.p,
+                  guard_bits=np.array(list(GUARDS.values()), np.int64),
+                  **{name: getattr(metrics, name).astype(float) for name in SAMPLED})
+    return Run(ints, dict(h=h, ubar_min=law.ubar_min, t_tail=metrics.t_tail,
+                          settle_tol=SETTLE_TOL), arrays)
 
 
 def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_final: float,
@@ -70,46 +92,37 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
     noise = _Noise(batch) if hold else None
     chunk = max(1, CHUNK_VALUES // r)
     keep = {"x": [], "u": [], "s": [], "status": []}
-    k0, end, j_done = 0, -1, 0
+    k0, end, j0 = 0, -1, 0
     while end < 0:
         k1 = min(k0 + chunk, n + 1)
         slot = slot_of[k0:k1].copy()
-        js = slot[slot >= 0]
-        slot[slot >= 0] -= j_done
-        m = len(js)
-        rec = {"x": np.empty((m, r, 6)), "u": np.empty((m, r, 2)), "s": np.empty((m, r, ns)),
-               "status": np.empty((m, r), np.int64)}
+        m = int(np.count_nonzero(slot >= 0))
+        rec = None
+        if record:
+            rec = {"x": np.empty((m, r, 6)), "u": np.empty((m, r, 2)),
+                   "s": np.empty((m, r, ns)), "status": np.empty((m, r), np.int64)}
         draws = None
         if noise is not None and noise.on:
             draws = np.ascontiguousarray([noise.sample(k) for k in range(k0, k1)], float)
-        end = run.advance(k0, k1, draws, slot, rec)
-        done = m if end < 0 else int(np.count_nonzero(ks[j_done:j_done + m] <= end))
-        _feed(metrics, run, ks[j_done:j_done + done], h, {k: v[:done] for k, v in rec.items()})
+        end = run.advance(k0, k1, draws, slot, rec, j0)
+        done = m if end < 0 else int(np.count_nonzero(ks[j0:j0 + m] <= end))
         if record:
-            for k, v in rec.items():
-                keep[k].append(v[:done])
+            for key, v in rec.items():
+                keep[key].append(v[:done])
         if progress is not None:
             progress(((end if end >= 0 else k1) - k0) * r)
-        j_done += done
+        j0 += done
         k0 = k1
-    _finish(metrics, run)
+    _finish(metrics, run, ks[:j0] * h)
     out = {"t": ks * h}
     if record:
-        out.update(_records(keep, run, len(ks) - j_done, ns))
+        out.update(_records(keep, run, len(ks) - j0, ns))
     return out
 
 
-def _feed(metrics: Metrics, run: Run, ks: np.ndarray, h: float, rec: dict) -> None:
-    """The sample parts of ``Metrics.update`` and ``Metrics.guards`` at steps ks."""
-    metrics.t_lost = run["t_lost"].copy()  # losses up to the chunk's end: guards want < t
-    for i, k in enumerate(ks):
-        metrics.dead = run["dead_from"] <= k
-        metrics.update(k * h, rec["x"][i], rec["u"][i], True)
-        metrics.guards(rec["status"][i], k * h)
-
-
-def _finish(metrics: Metrics, run: Run) -> None:
-    """The per-step figures the library accumulated, into ``metrics``."""
+def _finish(metrics: Metrics, run: Run, t_done: np.ndarray) -> None:
+    """What the library accumulated, into ``metrics``; ``t_done``: the error samples
+    the batch reached."""
     metrics.dead = run["dead_from"] <= run.c.n
     metrics.frozen = run["frozen"].copy()
     for name in ("peak_u", "peak_phi", "peak_theta", "t_lost", "t_singular"):
@@ -117,6 +130,10 @@ def _finish(metrics: Metrics, run: Run) -> None:
     metrics.why = run["why"].astype(int)
     if metrics.f_range is not None:
         metrics.f_range = run["f_range"].copy()
+    for name in SAMPLED:
+        setattr(metrics, name, run[name].copy())
+    metrics.count = len(t_done)
+    metrics.tail_count = int(np.count_nonzero(t_done >= metrics.t_tail - 1e-12))
 
 
 def _records(keep: dict, run: Run, missing: int, ns: int) -> dict[str, np.ndarray]:

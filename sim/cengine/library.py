@@ -14,15 +14,18 @@ from sim.cengine.build import library
 
 _D, _L = ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_longlong)
 INTS = ("law", "f32", "r", "n", "n_state", "n_p", "n_cmd", "hold", "sub", "buf_len",
-        "stop_when_lost", "antiwindup")
-DOUBLES = ("h", "ubar_min")
+        "stop_when_lost", "antiwindup", "threads")
+DOUBLES = ("h", "ubar_min", "t_tail", "settle_tol")
 #: (field, dtype) of the arrays, in the order of sim_engine.h.
 ARRAYS = (("commands", float), ("p_law", float), ("p_plant", float), ("rig", float),
           ("thrust_a", float), ("delay", np.int64), ("x", float), ("s", float),
           ("frozen", float), ("buf", float), ("u0", float), ("sd", float),
           ("dead_from", np.int64), ("peak_u", float), ("f_range", float),
           ("peak_phi", float), ("peak_theta", float), ("t_lost", float),
-          ("t_singular", float), ("why", np.int64))
+          ("t_singular", float), ("why", np.int64), ("ref_s", float), ("cmd_s", float),
+          ("p_flat", float), ("guard_bits", np.int64), ("sq", float), ("last", float),
+          ("settle", float), ("tail", float), ("tail_sq", float), ("guard_samples", float),
+          ("guard_on", float))
 
 
 class SimRun(ctypes.Structure):
@@ -44,7 +47,7 @@ def load() -> ctypes.CDLL:
     lib = ctypes.CDLL(str(library()))
     lib.sim_advance.restype = ctypes.c_longlong
     lib.sim_advance.argtypes = [ctypes.POINTER(SimRun), ctypes.c_longlong, ctypes.c_longlong,
-                                _D, _L, _D, _D, _D, _L]
+                                _D, _L, ctypes.c_longlong, _D, _D, _D, _L]
     return lib
 
 
@@ -64,8 +67,11 @@ class Run:
         return self.arrays[name]
 
     def advance(self, k0: int, k1: int, noise: np.ndarray | None, slot: np.ndarray,
-                rec: dict[str, np.ndarray]) -> int:
-        """Steps k0..k1-1 (see sim_advance); -1, or the step at which the batch ended."""
-        return self.lib.sim_advance(ctypes.byref(self.c), k0, k1, pointer(noise), pointer(slot),
+                rec: dict[str, np.ndarray] | None, j0: int = 0) -> int:
+        """Steps k0..k1-1 (see sim_advance); -1, or the step at which the batch ended.
+        ``slot`` holds each step's sample index (-1: none); ``rec`` is None or the
+        arrays x, u, s, status that the samples of the chunk fill (rows: slot - j0)."""
+        rec = rec or {"x": None, "u": None, "s": None, "status": None}
+        return self.lib.sim_advance(ctypes.byref(self.c), k0, k1, pointer(noise), pointer(slot), j0,
                                     pointer(rec["x"]), pointer(rec["u"]), pointer(rec["s"]),
                                     pointer(rec["status"]))

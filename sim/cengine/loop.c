@@ -4,12 +4,30 @@
    inner one, as in the NumPy engine, so that a batch stops at the same step (every run
    frozen, or with stop_when_lost every run lost). */
 #include <math.h>
+#include <pthread.h>
 #include <stddef.h>
 
 #include "heli3dof.h"
 #include "sim_engine.h"
 
 #define HALF_PI (0.5 * 3.14159265358979323846)
+#define SIM_MAX_THREADS 64
+
+/* Where the records of the error samples go: (samples, r, 6), (., r, 2), (., r, n_state). */
+typedef struct {
+  double *x, *u, *s;  /* NULL: no records */
+  long long *status;
+  long long j0;       /* the sample index of the first record */
+} Out;
+
+/* A share of the runs over a chunk of steps. */
+typedef struct {
+  SimRun *m;
+  long long r0, r1, k0, k1;
+  const double *noise;
+  const long long *slot;
+  const Out *out;
+} Part;
 
 /* The plant x' = f(x, u); NaN where the generated plant rejects the row. */
 static void plant(const SimRun *m, long long r, const double *x, const double *u, double *xd)
@@ -184,26 +202,112 @@ static int batch_stops(const SimRun *m)
   return all_dead || (m->stop_when_lost && all_lost);
 }
 
-long long sim_advance(SimRun *m, long long k0, long long k1, const double *noise,
-                      const long long *slot, double *rec_x, double *rec_u, double *rec_s,
-                      long long *rec_status)
+/* Metrics.update's errors and Metrics.guards at error sample j (step k) of run r. */
+static void sample(SimRun *m, long long r, long long j, long long k, int st)
+{
+  const double t = (double)k * m->h, *ref = m->ref_s + 10 * j, *cmd = m->cmd_s + 6 * j;
+  const double *x = m->x + 6 * r;
+  double e[4], y[4];
+  if (m->dead_from[r] <= k) {
+    e[0] = e[1] = e[2] = e[3] = NAN;
+  } else {
+    if (sim_bad(heli3dof_flat_outputs(x, m->p_flat + 9 * r, y))) y[0] = y[2] = NAN;
+    e[0] = y[0] - ref[0];
+    e[1] = y[2] - ref[5];
+    e[2] = x[0] - cmd[0];
+    e[3] = x[2] - cmd[3];
+  }
+  for (int i = 0; i < 4; ++i) {
+    m->sq[4 * r + i] += isnan(e[i]) ? 0.0 : e[i] * e[i];
+    m->last[4 * r + i] = e[i];
+    if (fabs(e[i]) > m->settle_tol) m->settle[4 * r + i] = t;
+  }
+  if (t >= m->t_tail - 1e-12)
+    for (int i = 0; i < 2; ++i) {
+      m->tail[2 * r + i] = fmax(m->tail[2 * r + i], fabs(e[i]));
+      m->tail_sq[2 * r + i] += isnan(e[i]) ? 0.0 : e[i] * e[i];
+    }
+  if (!(m->t_lost[r] < t - 1e-12)) {
+    m->guard_samples[r] += 1.0;
+    for (int i = 0; i < 3; ++i) m->guard_on[3 * r + i] += (st & m->guard_bits[i]) != 0;
+  }
+}
+
+/* The error sample (j >= 0) of step k for run r: metrics, and records if asked. */
+static void record(SimRun *m, long long r, long long j, long long k, int st, const Out *o)
 {
   const long long R = m->r, ns = m->n_state;
-  if (k0 == 0)
-    for (long long r = 0; r < R; ++r) check(m, r, m->x + 6 * r, 0.0, 0);
-  for (long long k = k0; k < k1; ++k) {
-    const long long j = slot[k - k0];
-    const double *nz = noise ? noise + 6 * R * (k - k0) : NULL;
-    for (long long r = 0; r < R; ++r) {
-      int st = top(m, r, k, nz);
-      if (j < 0) continue;
-      for (int i = 0; i < 6; ++i) rec_x[6 * (R * j + r) + i] = m->x[6 * r + i];
-      for (int i = 0; i < 2; ++i) rec_u[2 * (R * j + r) + i] = m->u0[2 * r + i];
-      for (int i = 0; i < ns; ++i) rec_s[ns * (R * j + r) + i] = m->s[ns * r + i];
-      rec_status[R * j + r] = st;
-    }
+  if (j < 0) return;
+  sample(m, r, j, k, st);
+  if (o->x == NULL) return;
+  j -= o->j0;
+  for (int i = 0; i < 6; ++i) o->x[6 * (R * j + r) + i] = m->x[6 * r + i];
+  for (int i = 0; i < 2; ++i) o->u[2 * (R * j + r) + i] = m->u0[2 * r + i];
+  for (int i = 0; i < ns; ++i) o->s[ns * (R * j + r) + i] = m->s[ns * r + i];
+  o->status[R * j + r] = st;
+}
+
+/* Steps k0..k1-1 of the runs r0..r1-1, each to the end of the chunk or step n. */
+static void *rows_advance(void *arg)
+{
+  Part *p = arg;
+  SimRun *m = p->m;
+  for (long long k = p->k0; k < p->k1; ++k) {
+    const double *nz = p->noise ? p->noise + 6 * m->r * (k - p->k0) : NULL;
+    for (long long r = p->r0; r < p->r1; ++r)
+      record(m, r, p->slot[k - p->k0], k, top(m, r, k, nz), p->out);
+    if (k == m->n) break;
+    for (long long r = p->r0; r < p->r1; ++r) integrate(m, r, k);
+  }
+  return NULL;
+}
+
+/* The batch with stop_when_lost, in one thread: it ends at the first step at which
+   every run is frozen or lost, before integrating any run past it. */
+static long long serial_advance(SimRun *m, const Part *p)
+{
+  for (long long k = p->k0; k < p->k1; ++k) {
+    const double *nz = p->noise ? p->noise + 6 * m->r * (k - p->k0) : NULL;
+    for (long long r = 0; r < m->r; ++r)
+      record(m, r, p->slot[k - p->k0], k, top(m, r, k, nz), p->out);
     if (k == m->n || batch_stops(m)) return k;
-    for (long long r = 0; r < R; ++r) integrate(m, r, k);
+    for (long long r = 0; r < m->r; ++r) integrate(m, r, k);
   }
   return -1;
+}
+
+long long sim_advance(SimRun *m, long long k0, long long k1, const double *noise,
+                      const long long *slot, long long j0, double *rec_x, double *rec_u, double *rec_s,
+                      long long *rec_status)
+{
+  const long long R = m->r;
+  const Out out = {rec_x, rec_u, rec_s, rec_status, j0};
+  Part parts[SIM_MAX_THREADS];
+  pthread_t ids[SIM_MAX_THREADS];
+  long long T = m->threads < 1 ? 1 : m->threads > SIM_MAX_THREADS ? SIM_MAX_THREADS : m->threads;
+  long long last = 0, started = 0;
+  if (T > R) T = R;
+  if (k0 == 0)
+    for (long long r = 0; r < R; ++r) check(m, r, m->x + 6 * r, 0.0, 0);
+  for (long long t = 0; t < T; ++t)
+    parts[t] = (Part){m, R * t / T, R * (t + 1) / T, k0, k1, noise, slot, &out};
+  if (m->stop_when_lost) return serial_advance(m, &parts[0]);
+  /* Without stop_when_lost only "every run frozen" ends the batch early; a frozen run
+     does not change, so the runs go on independently (a thread each) to the end of the
+     chunk and the batch ends at the step at which the last of them froze. */
+  for (long long t = 1; t < T; ++t)
+    if (pthread_create(&ids[t], NULL, rows_advance, &parts[t]) != 0) break;
+    else started = t;
+  for (long long t = started + 1; t < T; ++t) rows_advance(&parts[t]);
+  rows_advance(&parts[0]);
+  for (long long t = 1; t <= started; ++t) pthread_join(ids[t], NULL);
+  for (long long r = 0; r < R; ++r) {
+    if (m->dead_from[r] > m->n) {
+      last = -1;
+      break;
+    }
+    if (m->dead_from[r] > last) last = m->dead_from[r];
+  }
+  if (last >= 0 && last < k1) return last;
+  return k1 > m->n ? m->n : -1;
 }

@@ -15,8 +15,8 @@
 typedef struct {
   /* the setup: the law and the runs */
   long long law, f32, r, n, n_state, n_p, n_cmd, hold, sub, buf_len, stop_when_lost,
-      antiwindup;
-  double h, ubar_min;
+      antiwindup, threads;
+  double h, ubar_min, t_tail, settle_tol;
   const double *commands;  /* (2 n + 1, n_cmd): the command at the half steps */
   const double *p_law;     /* (r, n_p) */
   const double *p_plant;   /* (r, 9) */
@@ -31,6 +31,13 @@ typedef struct {
   /* what sim.run.metrics.Metrics accumulates at every step */
   double *peak_u, *f_range, *peak_phi, *peak_theta, *t_lost, *t_singular;  /* (r,2) (r,4) (r,) */
   long long *why;          /* (r,) lost_why */
+  /* what Metrics accumulates at the error samples (Metrics.update, Metrics.guards) */
+  const double *ref_s, *cmd_s;   /* (samples, 10), (samples, 6): the commands there */
+  const double *p_flat;          /* (r, 9): the p of the flat outputs */
+  const long long *guard_bits;   /* (3,) the status bits of Metrics.GUARDS */
+  double *sq, *last, *settle;    /* (r, 4) */
+  double *tail, *tail_sq;        /* (r, 2) */
+  double *guard_samples, *guard_on;  /* (r,), (r, 3) */
 } SimRun;
 
 typedef SimRun SimSetup;
@@ -43,7 +50,7 @@ void sim_start(const SimSetup *m, const double *x, const double *c, const double
 int sim_bad(int status);
 
 long long sim_advance(SimRun *m, long long k0, long long k1, const double *noise,
-                      const long long *slot, double *rec_x, double *rec_u, double *rec_s,
+                      const long long *slot, long long j0, double *rec_x, double *rec_u, double *rec_s,
                       long long *rec_status);
 
 #endif
