@@ -26,8 +26,9 @@ LAWS = ("controller", "printed_controller", "baseline", "dynext_controller", "dy
 DOUBLE_ONLY = ("plant", "thrusts", "inputs_from_thrusts", "flat_outputs")
 #: No contraction to fused multiply-add: the loop's arithmetic is the NumPy engine's.
 #: trig.h (forced in) routes the double code's sin, cos through one sincos per state.
-CFLAGS = ("-std=c99", "-O2", "-ffp-contract=off", "-fPIC", "-shared", "-pthread",
-          "-include", "trig.h")
+#: Hidden symbols (but sim_advance): the library's calls are direct, not through its PLT.
+CFLAGS = ("-std=c99", "-O3", "-ffp-contract=off", "-fPIC", "-shared", "-pthread",
+          "-fvisibility=hidden", "-fno-semantic-interposition", "-flto", "-include", "trig.h")
 LIBRARY = "libheli3dof_sim.so"
 
 

@@ -72,6 +72,9 @@ class Run:
         ``slot`` holds each step's sample index (-1: none); ``rec`` is None or the
         arrays x, u, s, status that the samples of the chunk fill (rows: slot - j0)."""
         rec = rec or {"x": None, "u": None, "s": None, "status": None}
-        return self.lib.sim_advance(ctypes.byref(self.c), k0, k1, pointer(noise), pointer(slot), j0,
-                                    pointer(rec["x"]), pointer(rec["u"]), pointer(rec["s"]),
-                                    pointer(rec["status"]))
+        end = self.lib.sim_advance(ctypes.byref(self.c), k0, k1, pointer(noise), pointer(slot),
+                                   j0, pointer(rec["x"]), pointer(rec["u"]), pointer(rec["s"]),
+                                   pointer(rec["status"]))
+        if end == -2:
+            raise MemoryError("--backend c: the library could not allocate its stage buffers")
+        return end

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <pthread.h>
 #include <stddef.h>
+#include <stdlib.h>
 
 #include "heli3dof.h"
 #include "sim_engine.h"
@@ -20,6 +21,8 @@ typedef struct {
   long long j0;       /* the sample index of the first record */
 } Out;
 
+typedef struct Stage Stage;
+
 /* A share of the runs over a chunk of steps. */
 typedef struct {
   SimRun *m;
@@ -27,6 +30,7 @@ typedef struct {
   const double *noise;
   const long long *slot;
   const Out *out;
+  Stage *stages;  /* (r1 - r0) */
 } Part;
 
 /* The plant x' = f(x, u); NaN where the generated plant rejects the row. */
@@ -123,34 +127,54 @@ static void rk4_held(const SimRun *m, long long r, double *x, const double *u, d
   for (int i = 0; i < 6; ++i) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
 }
 
-/* One RK4 step of plant and controller state, the law evaluated at every stage. */
-static void rk4_continuous(SimRun *m, long long r, long long k)
+/* The stages of one RK4 step of a run: k1..k4, l1..l4, and the stage's state y, z. */
+struct Stage {
+  double k[4][6], l[4][2], y[6], z[2];
+};
+
+/* The stage state y = x + a k, z = s + a l of a run. */
+static void stage_state(Stage *g, const double *x, const double *s, long long ns, int i,
+                        double a)
+{
+  for (int q = 0; q < 6; ++q) g->y[q] = x[q] + a * g->k[i][q];
+  for (int q = 0; q < ns; ++q) g->z[q] = s[q] + a * g->l[i][q];
+}
+
+/* One RK4 step of plant and controller state, the law evaluated at every stage, for the
+   runs r0..r1-1: stage by stage over the runs (the runs' calls are independent, so the
+   processor overlaps them); each run's arithmetic is that of engine.run_batch. */
+static void rk4_continuous(SimRun *m, long long r0, long long r1, long long k, Stage *g)
 {
   const long long ns = m->n_state, nc = m->n_cmd;
   const double h = m->h, *c1 = m->commands + (2 * k + 1) * nc, *c2 = c1 + nc;
-  double *x = m->x + 6 * r, *s = m->s + ns * r;
-  double k1[6], k2[6], k3[6], k4[6], l1[2], l2[2], l3[2], l4[2], y[6], z[2], u[2];
-  plant(m, r, x, m->u0 + 2 * r, k1);
-  for (int i = 0; i < ns; ++i) l1[i] = m->sd[2 * r + i];
-  for (int i = 0; i < 6; ++i) y[i] = x[i] + h / 2 * k1[i];
-  for (int i = 0; i < ns; ++i) z[i] = s[i] + h / 2 * l1[i];
-  control(m, r, y, z, c1, u, l2);
-  plant(m, r, y, u, k2);
-  for (int i = 0; i < 6; ++i) y[i] = x[i] + h / 2 * k2[i];
-  for (int i = 0; i < ns; ++i) z[i] = s[i] + h / 2 * l2[i];
-  control(m, r, y, z, c1, u, l3);
-  plant(m, r, y, u, k3);
-  for (int i = 0; i < 6; ++i) y[i] = x[i] + h * k3[i];
-  for (int i = 0; i < ns; ++i) z[i] = s[i] + h * l3[i];
-  control(m, r, y, z, c2, u, l4);
-  plant(m, r, y, u, k4);
-  for (int i = 0; i < 6; ++i) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-  check(m, r, x, (double)(k + 1) * h, k + 1);
-  for (int i = 0; i < ns; ++i) s[i] = s[i] + h / 6 * (l1[i] + 2 * l2[i] + 2 * l3[i] + l4[i]);
+  const double a[3] = {h / 2, h / 2, h};
+  double u[2];
+  for (long long r = r0; r < r1; ++r) {  /* k1 is top()'s */
+    Stage *q = g + (r - r0);
+    for (int i = 0; i < ns; ++i) q->l[0][i] = m->sd[2 * r + i];
+    stage_state(q, m->x + 6 * r, m->s + ns * r, ns, 0, a[0]);
+  }
+  for (int i = 1; i < 4; ++i)
+    for (long long r = r0; r < r1; ++r) {
+      Stage *q = g + (r - r0);
+      control(m, r, q->y, q->z, i < 3 ? c1 : c2, u, q->l[i]);
+      plant(m, r, q->y, u, q->k[i]);
+      if (i < 3) stage_state(q, m->x + 6 * r, m->s + ns * r, ns, i, a[i]);
+    }
+  for (long long r = r0; r < r1; ++r) {
+    Stage *q = g + (r - r0);
+    double *x = m->x + 6 * r, *s = m->s + ns * r;
+    for (int i = 0; i < 6; ++i)
+      x[i] = x[i] + h / 6 * (q->k[0][i] + 2 * q->k[1][i] + 2 * q->k[2][i] + q->k[3][i]);
+    check(m, r, x, (double)(k + 1) * h, k + 1);
+    for (int i = 0; i < ns; ++i)
+      s[i] = s[i] + h / 6 * (q->l[0][i] + 2 * q->l[1][i] + 2 * q->l[2][i] + q->l[3][i]);
+  }
 }
 
-/* The top of step k for run r: start, singular rule, control, peaks; its status. */
-static int top(SimRun *m, long long r, long long k, const double *noise)
+/* The top of step k for run r: start, singular rule, control, peaks, and (continuous
+   control) the first RK4 stage at the same state; the law's status. */
+static int top(SimRun *m, long long r, long long k, const double *noise, Stage *g)
 {
   const long long ns = m->n_state;
   const double *c0 = m->commands + 2 * k * m->n_cmd, *p = m->p_law + m->n_p * r;
@@ -168,28 +192,33 @@ static int top(SimRun *m, long long r, long long k, const double *noise)
     m->u0[2 * r + 1] = m->buf[2 * (m->buf_len * r + back % m->buf_len) + 1];
   } else {
     st = control(m, r, x, s, c0, m->u0 + 2 * r, m->sd + 2 * r);
+    plant(m, r, x, m->u0 + 2 * r, g->k[0]);
   }
   peaks(m, r, m->u0 + 2 * r);
   return st;
 }
 
-/* The rest of step k for run r: the plant (and controller state) to step k + 1. */
-static void integrate(SimRun *m, long long r, long long k)
+/* The rest of step k for the runs r0..r1-1: the plant (and controller state) to step
+   k + 1; a frozen run's controller state is 0. */
+static void integrate(SimRun *m, long long r0, long long r1, long long k, Stage *g)
 {
   const long long ns = m->n_state;
-  double *x = m->x + 6 * r, *s = m->s + ns * r;
   if (m->hold) {
     const double hs = m->h / (double)m->sub;
-    for (long long j = 0; j < m->sub; ++j) {
-      rk4_held(m, r, x, m->u0 + 2 * r, hs);
-      check(m, r, x, (double)(k + 1) * m->h, k + 1);
+    for (long long r = r0; r < r1; ++r) {
+      double *x = m->x + 6 * r, *s = m->s + ns * r;
+      for (long long j = 0; j < m->sub; ++j) {
+        rk4_held(m, r, x, m->u0 + 2 * r, hs);
+        check(m, r, x, (double)(k + 1) * m->h, k + 1);
+      }
+      for (int i = 0; i < ns; ++i) s[i] = s[i] + m->h * m->sd[2 * r + i];
     }
-    for (int i = 0; i < ns; ++i) s[i] = s[i] + m->h * m->sd[2 * r + i];
   } else {
-    rk4_continuous(m, r, k);
+    rk4_continuous(m, r0, r1, k, g);
   }
-  if (m->dead_from[r] <= m->n)
-    for (int i = 0; i < ns; ++i) s[i] = 0.0;
+  for (long long r = r0; r < r1; ++r)
+    if (m->dead_from[r] <= m->n)
+      for (int i = 0; i < ns; ++i) m->s[ns * r + i] = 0.0;
 }
 
 static int batch_stops(const SimRun *m)
@@ -255,9 +284,10 @@ static void *rows_advance(void *arg)
   for (long long k = p->k0; k < p->k1; ++k) {
     const double *nz = p->noise ? p->noise + 6 * m->r * (k - p->k0) : NULL;
     for (long long r = p->r0; r < p->r1; ++r)
-      record(m, r, p->slot[k - p->k0], k, top(m, r, k, nz), p->out);
+      record(m, r, p->slot[k - p->k0], k, top(m, r, k, nz, p->stages + (r - p->r0)),
+             p->out);
     if (k == m->n) break;
-    for (long long r = p->r0; r < p->r1; ++r) integrate(m, r, k);
+    integrate(m, p->r0, p->r1, k, p->stages);
   }
   return NULL;
 }
@@ -269,9 +299,10 @@ static long long serial_advance(SimRun *m, const Part *p)
   for (long long k = p->k0; k < p->k1; ++k) {
     const double *nz = p->noise ? p->noise + 6 * m->r * (k - p->k0) : NULL;
     for (long long r = 0; r < m->r; ++r)
-      record(m, r, p->slot[k - p->k0], k, top(m, r, k, nz), p->out);
+      record(m, r, p->slot[k - p->k0], k, top(m, r, k, nz, p->stages + (r - p->r0)),
+             p->out);
     if (k == m->n || batch_stops(m)) return k;
-    for (long long r = 0; r < m->r; ++r) integrate(m, r, k);
+    integrate(m, 0, m->r, k, p->stages);
   }
   return -1;
 }
@@ -289,9 +320,16 @@ long long sim_advance(SimRun *m, long long k0, long long k1, const double *noise
   if (T > R) T = R;
   if (k0 == 0)
     for (long long r = 0; r < R; ++r) check(m, r, m->x + 6 * r, 0.0, 0);
+  Stage *stages = malloc(sizeof(Stage) * (size_t)(R > 0 ? R : 1));
+  if (stages == NULL) return -2;
   for (long long t = 0; t < T; ++t)
-    parts[t] = (Part){m, R * t / T, R * (t + 1) / T, k0, k1, noise, slot, &out};
-  if (m->stop_when_lost) return serial_advance(m, &parts[0]);
+    parts[t] = (Part){m, R * t / T, R * (t + 1) / T, k0, k1, noise, slot, &out,
+                      stages + R * t / T};
+  if (m->stop_when_lost) {
+    last = serial_advance(m, &parts[0]);
+    free(stages);
+    return last;
+  }
   /* Without stop_when_lost only "every run frozen" ends the batch early; a frozen run
      does not change, so the runs go on independently (a thread each) to the end of the
      chunk and the batch ends at the step at which the last of them froze. */
@@ -301,6 +339,7 @@ long long sim_advance(SimRun *m, long long k0, long long k1, const double *noise
   for (long long t = started + 1; t < T; ++t) rows_advance(&parts[t]);
   rows_advance(&parts[0]);
   for (long long t = 1; t <= started; ++t) pthread_join(ids[t], NULL);
+  free(stages);
   for (long long r = 0; r < R; ++r) {
     if (m->dead_from[r] > m->n) {
       last = -1;

@@ -10,6 +10,7 @@ import math
 from heli3dof.cli import program_name as shared_program_name
 from sim.model.laws import LAWS
 from heli3dof.models import PARAM_SETS
+from sim.run.backends import BACKENDS, check as check_backend
 from sim.run.options import PLANT_NAMES, RunOptions
 from sim.model.scenarios import SCENARIOS
 
@@ -120,6 +121,10 @@ def add_run_options(p: argparse.ArgumentParser, integrator: str) -> None:
     p.add_argument("--track-tol", type=positive, default=1e-2, metavar="RAD",
                    help="tracked: flat-output errors within this over the last quarter "
                         "of the run (default 1e-2 rad; above: exit status 4)")
+    p.add_argument("--backend", default="numpy", choices=BACKENDS,
+                   help="the fixed-step engine: numpy (default), c (the generated C in double, "
+                        "built with gcc) or c-float (the law in the target's float code, the "
+                        "plant in double); c and c-float need --integrator rk4")
     p.add_argument("--remark3", action="store_true",
                    help="treat the commands as (psi_c, theta_c) and convert them (Remark 3)")
 
@@ -161,9 +166,11 @@ def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Ru
         integrator=args.integrator,
         rate=args.rate or 1000.0, hold=args.hold, delay=args.delay, noise=args.noise,
         seed=args.seed, thrust_limits=args.thrust_limits, t_final=args.t_final,
-        remark3=args.remark3, rig=rig, model=args.model, law_dir=args.law_dir)
+        remark3=args.remark3, rig=rig, model=args.model, law_dir=args.law_dir,
+        backend=args.backend)
     try:  # the law, the model and plant entries against its names, before anything runs
         opts.law_obj, opts.controller_params, opts.plant_values
+        check_backend(opts.backend, opts.law, opts.law_dir, opts.integrator)
     except ValueError as exc:
         parser.error(str(exc))
     return opts

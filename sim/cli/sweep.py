@@ -82,7 +82,8 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser,
     lost = results["lost_control"].astype(bool)
     law = opts.law_obj.label
     print(f"{r} runs of {opts.scenario} / {law} / {opts.controller_params.description}, rk4, "
-          f"{wall:.1f} s wall ({'dask ' + args.dask if args.dask else 'in process'})")
+          f"{wall:.1f} s wall ({'dask ' + args.dask if args.dask else 'in process'}"
+          f"{', ' + opts.backend + ' backend' if opts.backend != 'numpy' else ''})")
     print(f"lost control: {int(lost.sum())} of {r}; tracked to {tol:g} rad over the last "
           f"quarter: {int(results['tracked'].sum())} of {r}")
     for key in ("max_err_psib", "max_err_thb"):

@@ -33,7 +33,8 @@ def summary_lines(r: SimResult, opts: RunOptions) -> list[str]:
     how = opts.integrator if opts.integrator == "adaptive" else (
         f"rk4 {opts.rate:g} Hz" + (", held" if opts.hold else "")
         + (f", delay {opts.delay}" if opts.delay else "")
-        + (f", noise {opts.noise[0]:g} rad, {opts.noise[1]:g} rad/s" if any(opts.noise) else ""))
+        + (f", noise {opts.noise[0]:g} rad, {opts.noise[1]:g} rad/s" if any(opts.noise) else "")
+        + (f", {opts.backend} backend" if opts.backend != "numpy" else ""))
     lines = [f"{r.scenario.name} / {r.law_label} / {r.plant.description} / {how}, "
              f"t = 0..{tf:g} s, {r.wall_time:.2f} s wall"]
     if opts.rig is not None or opts.model or opts.law_dir is not None:
