@@ -113,16 +113,16 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
             progress(((end if end >= 0 else k1) - k0) * r)
         j0 += done
         k0 = k1
-    _finish(metrics, run, ks[:j0] * h)
+    _finish(metrics, run, ks[:j0], h)
     out = {"t": ks * h}
     if record:
         out.update(_records(keep, run, len(ks) - j0, ns))
     return out
 
 
-def _finish(metrics: Metrics, run: Run, t_done: np.ndarray) -> None:
-    """What the library accumulated, into ``metrics``; ``t_done``: the error samples
-    the batch reached."""
+def _finish(metrics: Metrics, run: Run, k_done: np.ndarray, h: float) -> None:
+    """What the library accumulated, into ``metrics``; ``k_done``: the steps of the error
+    samples the batch reached."""
     metrics.dead = run["dead_from"] <= run.c.n
     metrics.frozen = run["frozen"].copy()
     for name in ("peak_u", "peak_phi", "peak_theta", "t_lost", "t_singular"):
@@ -132,8 +132,11 @@ def _finish(metrics: Metrics, run: Run, t_done: np.ndarray) -> None:
         metrics.f_range = run["f_range"].copy()
     for name in SAMPLED:
         setattr(metrics, name, run[name].copy())
-    metrics.count = len(t_done)
-    metrics.tail_count = int(np.count_nonzero(t_done >= metrics.t_tail - 1e-12))
+    if len(k_done):  # the last error of a run frozen at the last sample is NaN; the
+        # library keeps the last live one (its threads may run frozen runs past the end)
+        metrics.last[run["dead_from"] <= k_done[-1]] = np.nan
+    metrics.count = len(k_done)
+    metrics.tail_count = int(np.count_nonzero(k_done * h >= metrics.t_tail - 1e-12))
 
 
 def _records(keep: dict, run: Run, missing: int, ns: int) -> dict[str, np.ndarray]:

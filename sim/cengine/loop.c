@@ -248,7 +248,7 @@ static void sample(SimRun *m, long long r, long long j, long long k, int st)
   }
   for (int i = 0; i < 4; ++i) {
     m->sq[4 * r + i] += isnan(e[i]) ? 0.0 : e[i] * e[i];
-    m->last[4 * r + i] = e[i];
+    if (m->dead_from[r] > k) m->last[4 * r + i] = e[i];  /* frozen: NaN (engine.py) */
     if (fabs(e[i]) > m->settle_tol) m->settle[4 * r + i] = t;
   }
   if (t >= m->t_tail - 1e-12)
