@@ -20,7 +20,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 GEN_C = HERE.parents[1] / "generated" / "c"
-ENGINE = ("loop.c", "law.c", "trig.c")
+ENGINE = ("loop.c", "metrics.c", "law.c", "trig.c")
 LAWS = ("controller", "printed_controller", "baseline", "dynext_controller", "dynext_init",
         "integral_controller", "integral_antiwindup")
 DOUBLE_ONLY = ("plant", "thrusts", "inputs_from_thrusts", "flat_outputs")

@@ -1,6 +1,7 @@
-""":func:`run_batch` of :mod:`sim.run.engine` on the generated C (``--backend c``, ``c-float``).
+""":func:`run_batch` of :mod:`sim.run.engine` on the generated C (``--backend c``,
+``c-float``).
 
-The library (``loop.c``) runs every run and step of the batch: the law, the plant, RK4,
+The library (``loop.c``, ``metrics.c``, ``law.c``) runs every run and step of the batch: the law, the plant, RK4,
 sampled control with hold and delay, thrust limits, and what
 :class:`sim.run.metrics.Metrics` accumulates (peaks of the inputs and thrusts, loss of
 control, frozen runs at every step; errors, RMS, settling and guard activity at the

@@ -1,8 +1,9 @@
 /* The simulator's C backend: the fixed-step closed loop of sim/run/engine.py (read its
    docstring for the rules), operation for operation in the same order, so that a run
    gives the NumPy engine's numbers in double. Steps are the outer loop and runs the
-   inner one, as in the NumPy engine, so that a batch stops at the same step (every run
-   frozen, or with stop_when_lost every run lost). */
+   inner one; each thread takes a share of the runs (they are independent), and the
+   batch ends at the step at which the NumPy engine's ends (every run frozen; with
+   stop_when_lost, every run lost: then in one thread, checked at every step). */
 #include <math.h>
 #include <pthread.h>
 #include <stddef.h>
@@ -11,7 +12,6 @@
 #include "heli3dof.h"
 #include "sim_engine.h"
 
-#define HALF_PI (0.5 * 3.14159265358979323846)
 #define SIM_MAX_THREADS 64
 
 /* Where the records of the error samples go: (samples, r, 6), (., r, 2), (., r, n_state). */
@@ -58,59 +58,6 @@ static int control(const SimRun *m, long long r, const double *x, const double *
     u[1] = ua[1];
   }
   return st;
-}
-
-/* Metrics.check for one run at time t: loss flags, peaks, frozen state. */
-static void check(SimRun *m, long long r, double *x, double t, long long k_next)
-{
-  double *fr = m->frozen + 6 * r;
-  int finite = 1, newly, why = 0;
-  for (int i = 0; i < 6; ++i) finite &= isfinite(x[i]) != 0;
-  newly = m->dead_from[r] > m->n && !finite;
-  if (newly) m->dead_from[r] = k_next;
-  int dead = m->dead_from[r] <= m->n;
-  for (int i = 0; i < 6; ++i) {
-    if (dead) x[i] = fr[i];
-    fr[i] = x[i];
-  }
-  double phi = dead ? 0.0 : fabs(x[4]), theta = dead ? 0.0 : fabs(x[2]);
-  if (phi > m->peak_phi[r]) m->peak_phi[r] = phi;
-  if (theta > m->peak_theta[r]) m->peak_theta[r] = theta;
-  why = newly ? 3 : phi >= HALF_PI ? 1 : theta >= HALF_PI ? 2 : 0;
-  if (why && isnan(m->t_lost[r])) {
-    m->why[r] = why;
-    m->t_lost[r] = t;
-  }
-}
-
-/* Metrics.update's peaks at every step (frozen runs keep theirs). */
-static void peaks(SimRun *m, long long r, const double *u)
-{
-  if (m->dead_from[r] <= m->n) return;
-  double *pu = m->peak_u + 2 * r;
-  pu[0] = fmax(pu[0], fabs(u[0]));
-  pu[1] = fmax(pu[1], fabs(u[1]));
-  if (m->thrust_a != NULL) {
-    const double *a = m->thrust_a;
-    double *fr = m->f_range + 4 * r;
-    double f1 = a[0] * u[0] + a[1] * u[1], f2 = a[2] * u[0] + a[3] * u[1];
-    fr[0] = fmin(fr[0], f1);
-    fr[1] = fmax(fr[1], f1);
-    fr[2] = fmin(fr[2], f2);
-    fr[3] = fmax(fr[3], f2);
-  }
-}
-
-/* Metrics.singular: the dynamic extension at |ubar_s| < UBAR_MIN loses control. */
-static void singular(SimRun *m, long long r, double t)
-{
-  if (m->law != SIM_LAW_DYNEXT || m->dead_from[r] <= m->n) return;
-  if (!(fabs(m->s[m->n_state * r]) < m->ubar_min)) return;
-  if (isnan(m->t_singular[r])) m->t_singular[r] = t;
-  if (isnan(m->t_lost[r])) {
-    m->why[r] = 4;
-    m->t_lost[r] = t;
-  }
 }
 
 /* One RK4 step of the plant under the held input u (engine._rk4). */
@@ -166,7 +113,7 @@ static void rk4_continuous(SimRun *m, long long r0, long long r1, long long k, S
     double *x = m->x + 6 * r, *s = m->s + ns * r;
     for (int i = 0; i < 6; ++i)
       x[i] = x[i] + h / 6 * (q->k[0][i] + 2 * q->k[1][i] + 2 * q->k[2][i] + q->k[3][i]);
-    check(m, r, x, (double)(k + 1) * h, k + 1);
+    sim_check(m, r, x, (double)(k + 1) * h, k + 1);
     for (int i = 0; i < ns; ++i)
       s[i] = s[i] + h / 6 * (q->l[0][i] + 2 * q->l[1][i] + 2 * q->l[2][i] + q->l[3][i]);
   }
@@ -182,7 +129,7 @@ static int top(SimRun *m, long long r, long long k, const double *noise, Stage *
   int st;
   for (int i = 0; i < 6; ++i) xm[i] = m->hold ? x[i] + (noise ? noise[6 * r + i] : 0.0) : x[i];
   if (k == 0) sim_start(m, xm, c0, p, s);
-  singular(m, r, (double)k * m->h);
+  sim_singular(m, r, (double)k * m->h);
   if (m->hold) {
     double *slot = m->buf + 2 * (m->buf_len * r + k % m->buf_len);
     long long back = k - m->delay[r];
@@ -194,7 +141,7 @@ static int top(SimRun *m, long long r, long long k, const double *noise, Stage *
     st = control(m, r, x, s, c0, m->u0 + 2 * r, m->sd + 2 * r);
     plant(m, r, x, m->u0 + 2 * r, g->k[0]);
   }
-  peaks(m, r, m->u0 + 2 * r);
+  sim_peaks(m, r, m->u0 + 2 * r);
   return st;
 }
 
@@ -209,7 +156,7 @@ static void integrate(SimRun *m, long long r0, long long r1, long long k, Stage 
       double *x = m->x + 6 * r, *s = m->s + ns * r;
       for (long long j = 0; j < m->sub; ++j) {
         rk4_held(m, r, x, m->u0 + 2 * r, hs);
-        check(m, r, x, (double)(k + 1) * m->h, k + 1);
+        sim_check(m, r, x, (double)(k + 1) * m->h, k + 1);
       }
       for (int i = 0; i < ns; ++i) s[i] = s[i] + m->h * m->sd[2 * r + i];
     }
@@ -231,43 +178,12 @@ static int batch_stops(const SimRun *m)
   return all_dead || (m->stop_when_lost && all_lost);
 }
 
-/* Metrics.update's errors and Metrics.guards at error sample j (step k) of run r. */
-static void sample(SimRun *m, long long r, long long j, long long k, int st)
-{
-  const double t = (double)k * m->h, *ref = m->ref_s + 10 * j, *cmd = m->cmd_s + 6 * j;
-  const double *x = m->x + 6 * r;
-  double e[4], y[4];
-  if (m->dead_from[r] <= k) {
-    e[0] = e[1] = e[2] = e[3] = NAN;
-  } else {
-    if (sim_bad(heli3dof_flat_outputs(x, m->p_flat + 9 * r, y))) y[0] = y[2] = NAN;
-    e[0] = y[0] - ref[0];
-    e[1] = y[2] - ref[5];
-    e[2] = x[0] - cmd[0];
-    e[3] = x[2] - cmd[3];
-  }
-  for (int i = 0; i < 4; ++i) {
-    m->sq[4 * r + i] += isnan(e[i]) ? 0.0 : e[i] * e[i];
-    if (m->dead_from[r] > k) m->last[4 * r + i] = e[i];  /* frozen: NaN (engine.py) */
-    if (fabs(e[i]) > m->settle_tol) m->settle[4 * r + i] = t;
-  }
-  if (t >= m->t_tail - 1e-12)
-    for (int i = 0; i < 2; ++i) {
-      m->tail[2 * r + i] = fmax(m->tail[2 * r + i], fabs(e[i]));
-      m->tail_sq[2 * r + i] += isnan(e[i]) ? 0.0 : e[i] * e[i];
-    }
-  if (!(m->t_lost[r] < t - 1e-12)) {
-    m->guard_samples[r] += 1.0;
-    for (int i = 0; i < 3; ++i) m->guard_on[3 * r + i] += (st & m->guard_bits[i]) != 0;
-  }
-}
-
 /* The error sample (j >= 0) of step k for run r: metrics, and records if asked. */
 static void record(SimRun *m, long long r, long long j, long long k, int st, const Out *o)
 {
   const long long R = m->r, ns = m->n_state;
   if (j < 0) return;
-  sample(m, r, j, k, st);
+  sim_sample(m, r, j, k, st);
   if (o->x == NULL) return;
   j -= o->j0;
   for (int i = 0; i < 6; ++i) o->x[6 * (R * j + r) + i] = m->x[6 * r + i];
@@ -319,7 +235,7 @@ long long sim_advance(SimRun *m, long long k0, long long k1, const double *noise
   long long last = 0, started = 0;
   if (T > R) T = R;
   if (k0 == 0)
-    for (long long r = 0; r < R; ++r) check(m, r, m->x + 6 * r, 0.0, 0);
+    for (long long r = 0; r < R; ++r) sim_check(m, r, m->x + 6 * r, 0.0, 0);
   Stage *stages = malloc(sizeof(Stage) * (size_t)(R > 0 ? R : 1));
   if (stages == NULL) return -2;
   for (long long t = 0; t < T; ++t)

@@ -49,13 +49,17 @@ void sim_antiwindup(const SimSetup *m, const double *x, const double *s, const d
 void sim_start(const SimSetup *m, const double *x, const double *c, const double *p, double *s);
 int sim_bad(int status);
 
+void sim_check(SimRun *m, long long r, double *x, double t, long long k_next);
+void sim_peaks(SimRun *m, long long r, const double *u);
+void sim_singular(SimRun *m, long long r, double t);
+void sim_sample(SimRun *m, long long r, long long j, long long k, int st);
+
 /* Steps k0..k1-1 of the batch (k0 = 0 checks the initial states first). slot[k - k0]:
    the error-sample index of step k, -1 if none; rec_* (NULL: none) receive the samples
    j0.. of the chunk. Returns -1 to go on, the step at which the batch ended (step n, or
    every run frozen; with stop_when_lost every run lost), or -2 when out of memory. */
-__attribute__((visibility("default")))
-long long sim_advance(SimRun *m, long long k0, long long k1, const double *noise,
-                      const long long *slot, long long j0, double *rec_x, double *rec_u, double *rec_s,
-                      long long *rec_status);
+__attribute__((visibility("default"))) long long sim_advance(
+    SimRun *m, long long k0, long long k1, const double *noise, const long long *slot,
+    long long j0, double *rec_x, double *rec_u, double *rec_s, long long *rec_status);
 
 #endif

@@ -10,7 +10,9 @@ The results file (written by ``python -m studies.bench``) holds plain JSON::
      "c_times": [{"a", "b", "mode", "ns_a", "ns_b", "ratio"}, ...],
      "m4": [{"name", "instructions", "cycles", "libm"}, ...] or {"skipped": why},
      "python": [{"case", "generated", "reference", "repeats"}, ...] or {"skipped": why},
-     "sweep": {"runs", "target_s", "wall", "cpu", "single_horizon", "single", "share"}
+     "sweep": {"runs", "target_s", "wall", "cpu", "single_horizon", "single", "share",
+               "c_backends": {"threads", "target_s", "c": {"wall", "cpu"},
+                              "c-float": {...}}, "load": [before, after]}
               or null,
      "run": {...}}    # studies.footer.run_record; its "extra" are the compiler lines
 
@@ -60,13 +62,38 @@ def sweep_lines(s: dict) -> list[str]:
         f"| one run alone, scaled from {s['single_horizon']:g} s of simulated time "
         f"| {s['single']:.2f} s |",
         f"| speed-up of batching ({runs} x alone / together) | {runs * s['single'] / wall:.0f}x |",
+        *c_rows(s, wall),
         "", f"{verdict}: {runs} runs in {wall:.1f} s (target: 1000 runs in {s['target_s']:g} s "
-        f"on 2 cores)", "",
+        f"on 2 cores)", *c_verdict(s), "",
         f"Where the time goes ({runs} runs over 1 s under cProfile): generated kernels "
         f"controller {share['controller']:.0%}, plant {share['plant']:.0%}, flat_outputs "
         f"{share['flat_outputs']:.0%}; the generated wrappers' search for non-finite inputs "
         f"(only where a result or status bit asks) {share['validation']:.0%}; the rest (RK4 "
         f"arithmetic, metrics, argument handling) {share['rest']:.0%}."]
+
+
+def c_rows(s: dict, wall: float) -> list[str]:
+    """The sweep's rows of the C backends (``--backend c``, ``c-float``), as ratios against
+    the NumPy backend's wall time of the same run (none in an older results file)."""
+    c = s.get("c_backends")
+    if c is None:
+        return []
+    return [f"| the same, --backend {b} ({c['threads']} threads): wall, CPU; NumPy wall / this "
+            f"| {c[b]['wall']:.1f} s, {c[b]['cpu']:.1f} s CPU; {wall / c[b]['wall']:.1f}x |"
+            for b in ("c", "c-float")]
+
+
+def c_verdict(s: dict) -> list[str]:
+    """The C backend's verdict line and the machine's load (none in an older file)."""
+    c = s.get("c_backends")
+    if c is None:
+        return []
+    ok = c["c"]["wall"] <= c["target_s"]
+    verdict = ("PASS" if ok else "FAIL") if s["runs"] == 1000 else "(no verdict)"
+    load = s.get("load", [float("nan")] * 2)
+    return ["", f"{verdict}: --backend c {s['runs']} runs in {c['c']['wall']:.1f} s (target: "
+                f"1000 runs in {c['target_s']:g} s); load average (1 min) {load[0]:.2f} before, "
+                f"{load[1]:.2f} after the sweeps"]
 
 
 def sections(data: dict) -> dict[str, list[str]]:
