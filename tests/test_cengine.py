@@ -16,7 +16,7 @@ from sim.sweeps.runner import run_sweep
 
 pytestmark = pytest.mark.skipif(shutil.which("gcc") is None, reason="needs gcc")
 TOL = 1e-12
-FLOAT_BOUND = 1e-5  # rad: the float law's state from the double law's (docs/simulation.md)
+FLOAT_BOUND = 1e-6  # the float law's state from the double law's (1.0e-8, docs/simulation.md)
 
 
 @pytest.fixture(autouse=True)
