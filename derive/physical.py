@@ -4,7 +4,8 @@
 and ``epsilon`` from lengths, masses, inertias and the thrust misalignment
 ``kappa``. :func:`thrusts` solves the input map for ``F1, F2`` (what a
 firmware engineer commands); :data:`PHYSICAL` is the vector the emitted
-thrust functions take.
+thrust and voltage functions take. The motors: ``F = K_f V`` per rotor, with the
+amplifier's voltage range ``[V_min, V_max]`` (``V_min < 0``: the rotor pushes both ways).
 """
 from __future__ import annotations
 
@@ -12,6 +13,9 @@ import sympy as sp
 
 from derive.symbols import (D, EPS, F1, F2, F_MAX, F_MIN, G, H, I_PP, I_TT, KAPPA, L0, L1, LC,
                             M, MC, MR, OMEGA2, OMEGA2_ROLL, U_D, U_S)
+
+#: Motor constant (N/V, ``F = K_f V`` per rotor) and the amplifier's voltage range (V).
+K_F, V_MIN, V_MAX = sp.symbols("K_f V_min V_max", real=True)
 
 #: The definitions printed under Eq. 3.
 INPUTS = {U_S: L1 / I_TT * (F1 + F2), U_D: D / I_PP * (F1 - F2)}
@@ -35,13 +39,17 @@ LAB_HELICOPTER = {L1: 0.66, D: 0.177, H: 0.004, MR: 0.575, I_TT: 0.93, I_PP: 0.0
                   # the force-thrust constant 0.1188 N/V that Quanser publishes for its Graupner
                   # 20/15 cm motor/propeller times the 24 V motor input limit (assumed for this rig;
                   # hover needs 0.37 N per rotor).
-                  F_MIN: 0.0, F_MAX: 0.1188 * 24.0}
+                  F_MIN: 0.0, F_MAX: 0.1188 * 24.0,
+                  # The motors: K_f = 0.1188 N/V (as above) and the +-24 V amplifier; the
+                  # voltage functions let a rotor push both ways down to V_min.
+                  K_F: 0.1188, V_MIN: -24.0, V_MAX: 24.0}
 
-#: ``physical`` of the emitted thrust functions, in this order: arm l1 (m), roll axis to
-#: rotor d (m), I_thetatheta, I_phiphi (kg m^2), thrust limits F_min, F_max (N).
-PHYSICAL = (L1, D, I_TT, I_PP, F_MIN, F_MAX)
+#: ``physical`` of the emitted thrust and voltage functions, in this order: arm l1 (m), roll
+#: axis to rotor d (m), I_thetatheta, I_phiphi (kg m^2), thrust limits F_min, F_max (N), the
+#: motor constant K_f (N/V) and the voltage range V_min, V_max (V).
+PHYSICAL = (L1, D, I_TT, I_PP, F_MIN, F_MAX, K_F, V_MIN, V_MAX)
 #: Their names in generated code.
-PHYSICAL_NAMES = ("l1", "d", "I_thetatheta", "I_phiphi", "F_min", "F_max")
+PHYSICAL_NAMES = ("l1", "d", "I_thetatheta", "I_phiphi", "F_min", "F_max", "K_f", "V_min", "V_max")
 
 
 def thrusts() -> dict[sp.Symbol, sp.Expr]:

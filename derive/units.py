@@ -27,7 +27,14 @@ PHYSICAL_UNITS = {"F1": "N", "F2": "N", "F_1": "N", "F_2": "N", "F_min": "N", "F
                   "l0": "m", "l1": "m", "lc": "m", "l_0": "m", "l_1": "m", "l_c": "m",
                   "d": "m", "h": "m", "M": "kg", "Mc": "kg", "M_c": "kg", "mr": "kg",
                   "m_r": "kg", "g": "m/s^2", "I_thetatheta": "kg m^2", "I_phiphi": "kg m^2",
-                  "kappa": "rad", r"I_{\theta\theta}": "kg m^2", r"I_{\phi\phi}": "kg m^2"}
+                  "kappa": "rad", "K_f": "N/V", "V_min": "V", "V_max": "V", "V1": "V", "V2": "V",
+                  r"I_{\theta\theta}": "kg m^2", r"I_{\phi\phi}": "kg m^2"}
+#: Estimator and command-generator settings and inputs (derive/emit/estimator_functions.py,
+#: reference_functions.py): sample time, bandwidths, limits, measured angles, set-points.
+SETTINGS_UNITS = {"dt": "s", "f_psi": "Hz", "f_theta": "Hz", "f_phi": "Hz", "zeta": "1",
+                  "f_psib": "Hz", "f_thb": "Hz", "rate_psib": "rad/s", "rate_thb": "rad/s",
+                  "thb_min": "rad", "thb_max": "rad", "psib_sp": "rad", "thb_sp": "rad",
+                  "psi_meas": "rad", "theta_meas": "rad", "phi_meas": "rad"}
 #: Entries whose base is an angle (rad); their derivatives add s^-1 each.
 _ANGLES = {"psi", "theta", "phi", "psib", "thb", "psib_c", "thb_c", "psi_c", "theta_c",
            "e1", "e3", "eta1"}
@@ -48,7 +55,7 @@ def unit(name: str) -> str:
     Raises:
         KeyError: For a name whose unit is not known (add it here).
     """
-    for table in (PARAMETER_UNITS, PHYSICAL_UNITS, _INTEGRALS):
+    for table in (PARAMETER_UNITS, PHYSICAL_UNITS, SETTINGS_UNITS, _INTEGRALS):
         if name in table:
             return table[name]
     m = re.fullmatch(r"(d_)?(.+?)((?:_d+ot)*)('*)", name)       # _dot, _ddot: 1st, 2nd derivative

@@ -10,7 +10,9 @@ same as in the C header c/heli3dof.h:
     p (9): epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1]
     u (2): u_s, u_d (rad/s^2)
     F (2): F1, F2, rotor thrusts (N)
-    physical (6): l1 (m), d (m), I_thetatheta, I_phiphi (kg m^2), F_min, F_max (N)
+    physical (9): l1 (m), d (m), I_thetatheta, I_phiphi (kg m^2), F_min, F_max (N),
+        K_f (N/V), V_min, V_max (V)
+    y (3): psi, theta, phi measured (rad); s (ESTIMATOR_NS): an estimator's state
 
 Jacobians (plant_jacobian_x, plant_jacobian_u, controller_jacobian_x) return
 matrices, (rows, cols) or (N, rows, cols): A[i, j] = d xdot_i / d x_j,
@@ -40,8 +42,9 @@ import math as _m
 
 import numpy as np
 
-__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "printed_controller", "printed_controller_status", "plant_jacobian_x", "plant_jacobian_x_status", "plant_jacobian_u", "plant_jacobian_u_status", "controller_jacobian_x", "controller_jacobian_x_status", "thrusts", "thrusts_status", "inputs_from_thrusts", "inputs_from_thrusts_status", "dynext_controller", "dynext_controller_status", "dynext_init", "dynext_init_status", "integral_controller", "integral_controller_status", "integral_antiwindup", "integral_antiwindup_status", "COS_PHI_MIN", "A_MIN",
-"EPS1_MIN", "EPS1_MAX", "GAIN_MAX",            "UBAR_MIN", "LAB_HELICOPTER", "LAB_PHYSICAL", "P_NAMES", "P_UNITS"]
+__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "printed_controller", "printed_controller_status", "plant_jacobian_x", "plant_jacobian_x_status", "plant_jacobian_u", "plant_jacobian_u_status", "controller_jacobian_x", "controller_jacobian_x_status", "thrusts", "thrusts_status", "inputs_from_thrusts", "inputs_from_thrusts_status", "estimator_init", "estimator_init_status", "estimator_update", "estimator_update_status", "differentiator_init", "differentiator_init_status", "differentiator_update", "differentiator_update_status", "reference_update", "reference_update_status", "voltages", "voltages_status", "inputs_from_voltages", "inputs_from_voltages_status", "dynext_controller", "dynext_controller_status", "dynext_init", "dynext_init_status", "integral_controller", "integral_controller_status", "integral_antiwindup", "integral_antiwindup_status", "COS_PHI_MIN", "A_MIN",
+"EPS1_MIN", "EPS1_MAX", "GAIN_MAX",            "UBAR_MIN", "LAB_HELICOPTER", "LAB_PHYSICAL", "P_NAMES", "P_UNITS",
+"ESTIMATOR_NS", "ESTIMATOR_NQ", "REFERENCE_NQ", "ESTIMATOR_Q_NAMES", "REFERENCE_Q_NAMES", ]
 
 OK = 0
 E_NONFINITE = 1
@@ -62,8 +65,17 @@ GAIN_MAX = 1000000000000.0
 #: Plant parameters of the documented lab helicopter (derive/physical.py, DERIVATION.md):
 #: epsilon [1], Omega2 and omega2 [rad/s^2]. A whole p by name: heli3dof.LAB_P.
 LAB_HELICOPTER = { "Omega2": 0.5272083870967741, "epsilon": 0.007217058501913614, "omega2": 1.2535 }
-#: ``physical`` of the lab helicopter: l1, d, I_thetatheta, I_phiphi, F_min, F_max.
-LAB_PHYSICAL = (0.66, 0.177, 0.93, 0.036, 0.0, 2.8512)
+#: ``physical`` of the lab helicopter: l1, d, I_thetatheta, I_phiphi, F_min, F_max, K_f,
+#: V_min, V_max.
+LAB_PHYSICAL = (0.66, 0.177, 0.93, 0.036, 0.0, 2.8512, 0.1188, -24.0, 24.0)
+#: Sizes of the estimators' state and settings and of the command generator's settings.
+ESTIMATOR_NS = 6
+ESTIMATOR_NQ = 5
+REFERENCE_NQ = 7
+#: Entries of the settings q, in order (q by name: heli3dof.estimator_settings,
+#: heli3dof.reference_settings).
+ESTIMATOR_Q_NAMES = ("dt", "f_psi", "f_theta", "f_phi", "zeta", )
+REFERENCE_Q_NAMES = ("dt", "f_psib", "f_thb", "rate_psib", "rate_thb", "thb_min", "thb_max", )
 #: Entries of p, in order (p by name: heli3dof.parameter_vector).
 P_NAMES = ("epsilon", "Omega2", "eps1", "k1", "k2", "k3", "k4", "k5", "k6", )
 #: Unit of each entry of p ("1": dimensionless).
@@ -1515,7 +1527,7 @@ def _thrusts_chunk(u, physical, out, flags, W, B, R):
 
 
 def _thrusts_scalar(u, physical):
-    if not (_m.isfinite(physical[4]) and _m.isfinite(physical[5])):
+    if not (_m.isfinite(physical[4]) and _m.isfinite(physical[5]) and _m.isfinite(physical[6]) and _m.isfinite(physical[7]) and _m.isfinite(physical[8])):
         return None
     flags = 0
     w0 = physical[3]
@@ -1545,7 +1557,7 @@ def _thrusts_scalar(u, physical):
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_THRUSTS = (_thrusts_chunk, 2, (15, 14, 2), [(), (4, 5)])
+_THRUSTS = (_thrusts_chunk, 2, (15, 14, 2), [(), (4, 5, 6, 7, 8)])
 
 
 def thrusts(u, physical):
@@ -1553,7 +1565,7 @@ def thrusts(u, physical):
 
     Args:
         u: (2,) or (N, 2): u_s [rad/s^2], u_d [rad/s^2].
-        physical: (6,) or (N, 6): l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N].
+        physical: (9,) or (N, 9): l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N], K_f [N/V], V_min [V], V_max [V].
 
     Returns:
         F, (2,) or (N, 2): F1 [N], F2 [N].
@@ -1561,15 +1573,15 @@ def thrusts(u, physical):
     Raises:
         ValueError: A wrong shape, a non-finite entry, an invalid parameter (physical[0..3] (l1, d, I_thetatheta, I_phiphi) must be > 0 and F_min <= F_max) or an overflowed result.
     """
-    out = _scalar(_thrusts_scalar, ((u, 2), (physical, 6), ))
+    out = _scalar(_thrusts_scalar, ((u, 2), (physical, 9), ))
     if out is None:
-        out = _evaluate(_THRUSTS, "thrusts", (("u", u, 2), ("physical", physical, 6)), "physical[0..3] (l1, d, I_thetatheta, I_phiphi) must be > 0 and F_min <= F_max")
+        out = _evaluate(_THRUSTS, "thrusts", (("u", u, 2), ("physical", physical, 9)), "physical[0..3] (l1, d, I_thetatheta, I_phiphi) must be > 0 and F_min <= F_max")
     return out
 
 
 def thrusts_status(u, physical):
     """C status bits of :func:`thrusts` per row (int array, or int for one vector)."""
-    return _status(_THRUSTS, "thrusts_status", (("u", u, 2), ("physical", physical, 6)))
+    return _status(_THRUSTS, "thrusts_status", (("u", u, 2), ("physical", physical, 9)))
 
 
 def _inputs_from_thrusts_chunk(F, physical, out, flags, W, B, R):
@@ -1610,7 +1622,7 @@ def _inputs_from_thrusts_chunk(F, physical, out, flags, W, B, R):
 
 
 def _inputs_from_thrusts_scalar(F, physical):
-    if not (_m.isfinite(physical[2]) and _m.isfinite(physical[3]) and _m.isfinite(physical[4]) and _m.isfinite(physical[5])):
+    if not (_m.isfinite(physical[2]) and _m.isfinite(physical[3]) and _m.isfinite(physical[4]) and _m.isfinite(physical[5]) and _m.isfinite(physical[6]) and _m.isfinite(physical[7]) and _m.isfinite(physical[8])):
         return None
     flags = 0
     w1 = F[0]
@@ -1633,7 +1645,7 @@ def _inputs_from_thrusts_scalar(F, physical):
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_INPUTS_FROM_THRUSTS = (_inputs_from_thrusts_chunk, 2, (7, 7, 2), [(), (2, 3, 4, 5)])
+_INPUTS_FROM_THRUSTS = (_inputs_from_thrusts_chunk, 2, (7, 7, 2), [(), (2, 3, 4, 5, 6, 7, 8)])
 
 
 def inputs_from_thrusts(F, physical):
@@ -1641,7 +1653,7 @@ def inputs_from_thrusts(F, physical):
 
     Args:
         F: (2,) or (N, 2): F1 [N], F2 [N].
-        physical: (6,) or (N, 6): l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N].
+        physical: (9,) or (N, 9): l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N], K_f [N/V], V_min [V], V_max [V].
 
     Returns:
         u, (2,) or (N, 2): u_s [rad/s^2], u_d [rad/s^2].
@@ -1649,15 +1661,1383 @@ def inputs_from_thrusts(F, physical):
     Raises:
         ValueError: A wrong shape, a non-finite entry, an invalid parameter (physical[0..3] (l1, d, I_thetatheta, I_phiphi) must be > 0 and F_min <= F_max) or an overflowed result.
     """
-    out = _scalar(_inputs_from_thrusts_scalar, ((F, 2), (physical, 6), ))
+    out = _scalar(_inputs_from_thrusts_scalar, ((F, 2), (physical, 9), ))
     if out is None:
-        out = _evaluate(_INPUTS_FROM_THRUSTS, "inputs_from_thrusts", (("F", F, 2), ("physical", physical, 6)), "physical[0..3] (l1, d, I_thetatheta, I_phiphi) must be > 0 and F_min <= F_max")
+        out = _evaluate(_INPUTS_FROM_THRUSTS, "inputs_from_thrusts", (("F", F, 2), ("physical", physical, 9)), "physical[0..3] (l1, d, I_thetatheta, I_phiphi) must be > 0 and F_min <= F_max")
     return out
 
 
 def inputs_from_thrusts_status(F, physical):
     """C status bits of :func:`inputs_from_thrusts` per row (int array, or int for one vector)."""
-    return _status(_INPUTS_FROM_THRUSTS, "inputs_from_thrusts_status", (("F", F, 2), ("physical", physical, 6)))
+    return _status(_INPUTS_FROM_THRUSTS, "inputs_from_thrusts_status", (("F", F, 2), ("physical", physical, 9)))
+
+
+def _estimator_init_chunk(y, p, q, out, flags, W, B, R):
+    w0 = y[0]
+    out[:, 0] = w0
+    w0 = 0.0
+    out[:, 1] = w0
+    w1 = y[1]
+    out[:, 2] = w1
+    out[:, 3] = w0
+    w1 = y[2]
+    out[:, 4] = w1
+    out[:, 5] = w0
+    w1 = 10.0
+    w2 = q[4]
+    b1 = np.less(w1, w2, out=B[1])
+    w3 = q[0]
+    w4 = q[3]
+    w5 = np.fmin(w3, w4, out=W[5])
+    w6 = q[1]
+    w5 = np.fmin(w5, w6, out=W[5])
+    w7 = q[2]
+    w5 = np.fmin(w5, w7, out=W[5])
+    w5 = np.fmin(w5, w2, out=W[5])
+    b5 = np.less_equal(w5, w0, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    w5 = 0.5
+    w4 = np.multiply(w3, w4, out=W[4])
+    w6 = np.multiply(w3, w6, out=W[6])
+    w4 = np.fmax(w4, w6, out=W[4])
+    w3 = np.multiply(w3, w7, out=W[3])
+    w4 = np.fmax(w4, w3, out=W[4])
+    b5 = np.less(w5, w4, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    np.bitwise_or(flags, 8, out=flags, where=b1)
+
+
+def _estimator_init_scalar(y, p, q):
+    if not (_m.isfinite(p[0]) and _m.isfinite(p[1]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8]) and _m.isfinite(q[0]) and _m.isfinite(q[1]) and _m.isfinite(q[2]) and _m.isfinite(q[3]) and _m.isfinite(q[4])):
+        return None
+    flags = 0
+    o0 = y[0]
+    w2 = 0.0
+    o1 = w2
+    o2 = y[1]
+    o3 = w2
+    o4 = y[2]
+    o5 = w2
+    w11 = q[4]
+    w13 = q[0]
+    w14 = q[3]
+    w15 = (w13 if w13 < w14 else w14)
+    w16 = q[1]
+    w17 = (w15 if w15 < w16 else w16)
+    w18 = q[2]
+    w19 = (w17 if w17 < w18 else w18)
+    w24 = (w13*w14)
+    w25 = (w13*w16)
+    w26 = (w24 if w24 > w25 else w25)
+    w27 = (w13*w18)
+    if (((10.0<w11) or ((w19 if w19 < w11 else w11)<=w2)) or (0.5<(w26 if w26 > w27 else w27))): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5)):
+        return None
+    return [o0, o1, o2, o3, o4, o5]
+
+
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
+_ESTIMATOR_INIT = (_estimator_init_chunk, 6, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)])
+
+
+def estimator_init(y, p, q):
+    """Starting state s of estimator_update: the measured angles, zero rates.
+
+    Args:
+        y: (3,) or (N, 3): psi_meas [rad], theta_meas [rad], phi_meas [rad].
+        p: (9,) or (N, 9): epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1].
+        q: (5,) or (N, 5): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1].
+
+    Returns:
+        s, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+
+    Raises:
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]) or an overflowed result.
+    """
+    out = _scalar(_estimator_init_scalar, ((y, 3), (p, 9), (q, 5), ))
+    if out is None:
+        out = _evaluate(_ESTIMATOR_INIT, "estimator_init", (("y", y, 3), ("p", p, 9), ("q", q, 5)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]")
+    return out
+
+
+def estimator_init_status(y, p, q):
+    """C status bits of :func:`estimator_init` per row (int array, or int for one vector)."""
+    return _status(_ESTIMATOR_INIT, "estimator_init_status", (("y", y, 3), ("p", p, 9), ("q", q, 5)))
+
+
+def _estimator_update_chunk(s, y, u, p, q, out, flags, W, B, R):
+    w0 = s[0]
+    w1 = q[0]
+    w2 = s[1]
+    w3 = np.multiply(w1, w2, out=W[3])
+    w0 = np.add(w0, w3, out=W[0])
+    w3 = 0.5
+    w4 = p[0]
+    w5 = u[1]
+    w4 = np.multiply(w4, w5, out=W[4])
+    w6 = s[4]
+    w7 = np.cos(w6, out=W[7])
+    w8 = np.multiply(w4, w7, out=W[8])
+    w9 = u[0]
+    w10 = np.sin(w6, out=W[10])
+    w11 = np.multiply(w9, w10, out=W[11])
+    w8 = np.subtract(w8, w11, out=W[8])
+    w11 = np.multiply(w1, w1, out=W[11])
+    w12 = np.multiply(w8, w11, out=W[12])
+    w12 = np.multiply(w3, w12, out=W[12])
+    w0 = np.add(w0, w12, out=W[0])
+    w12 = 6.283185307179586
+    w13 = q[1]
+    w14 = np.multiply(w12, w13, out=W[14])
+    w15 = np.multiply(w1, w14, out=W[15])
+    w16 = np.add(w15, w15, out=W[16])
+    w17 = y[0]
+    w17 = np.subtract(w17, w0, out=W[17])
+    w16 = np.multiply(w16, w17, out=W[16])
+    w18 = 1.0
+    w19 = np.multiply(w3, w15, out=W[19])
+    w19 = np.multiply(w19, w19, out=W[19])
+    w19 = np.add(w18, w19, out=W[19])
+    w20 = q[4]
+    w15 = np.multiply(w15, w20, out=W[15])
+    w19 = np.add(w19, w15, out=W[19])
+    r0 = np.divide(1.0, w19, out=R[0])
+    w16 = np.multiply(w16, r0, out=W[16])
+    w16 = np.multiply(w16, w20, out=W[16])
+    w0 = np.add(w0, w16, out=W[0])
+    out[:, 0] = w0
+    w8 = np.multiply(w8, w1, out=W[8])
+    w2 = np.add(w2, w8, out=W[2])
+    w17 = np.multiply(w1, w17, out=W[17])
+    w17 = np.multiply(w17, r0, out=W[17])
+    w14 = np.multiply(w14, w14, out=W[14])
+    w17 = np.multiply(w17, w14, out=W[17])
+    w2 = np.add(w2, w17, out=W[2])
+    out[:, 1] = w2
+    w17 = s[2]
+    w14 = s[3]
+    w19 = np.multiply(w1, w14, out=W[19])
+    w17 = np.add(w17, w19, out=W[17])
+    w9 = np.multiply(w9, w7, out=W[9])
+    w7 = p[1]
+    w9 = np.subtract(w9, w7, out=W[9])
+    w4 = np.multiply(w4, w10, out=W[4])
+    w9 = np.add(w9, w4, out=W[9])
+    w4 = np.multiply(w9, w11, out=W[4])
+    w4 = np.multiply(w3, w4, out=W[4])
+    w17 = np.add(w17, w4, out=W[17])
+    w4 = q[2]
+    w10 = np.multiply(w12, w4, out=W[10])
+    w7 = np.multiply(w1, w10, out=W[7])
+    w19 = np.add(w7, w7, out=W[19])
+    w8 = y[1]
+    w8 = np.subtract(w8, w17, out=W[8])
+    w19 = np.multiply(w19, w8, out=W[19])
+    w16 = np.multiply(w3, w7, out=W[16])
+    w16 = np.multiply(w16, w16, out=W[16])
+    w16 = np.add(w18, w16, out=W[16])
+    w7 = np.multiply(w7, w20, out=W[7])
+    w16 = np.add(w16, w7, out=W[16])
+    r1 = np.divide(1.0, w16, out=R[1])
+    w19 = np.multiply(w19, r1, out=W[19])
+    w19 = np.multiply(w19, w20, out=W[19])
+    w17 = np.add(w17, w19, out=W[17])
+    out[:, 2] = w17
+    w9 = np.multiply(w9, w1, out=W[9])
+    w14 = np.add(w14, w9, out=W[14])
+    w8 = np.multiply(w1, w8, out=W[8])
+    w8 = np.multiply(w8, r1, out=W[8])
+    w10 = np.multiply(w10, w10, out=W[10])
+    w8 = np.multiply(w8, w10, out=W[8])
+    w14 = np.add(w14, w8, out=W[14])
+    out[:, 3] = w14
+    w8 = s[5]
+    w10 = np.multiply(w1, w8, out=W[10])
+    w6 = np.add(w6, w10, out=W[6])
+    w11 = np.multiply(w5, w11, out=W[11])
+    w11 = np.multiply(w3, w11, out=W[11])
+    w6 = np.add(w6, w11, out=W[6])
+    w11 = q[3]
+    w12 = np.multiply(w12, w11, out=W[12])
+    w10 = np.multiply(w1, w12, out=W[10])
+    w16 = np.add(w10, w10, out=W[16])
+    w9 = y[2]
+    w9 = np.subtract(w9, w6, out=W[9])
+    w16 = np.multiply(w16, w9, out=W[16])
+    w19 = np.multiply(w3, w10, out=W[19])
+    w19 = np.multiply(w19, w19, out=W[19])
+    w18 = np.add(w18, w19, out=W[18])
+    w10 = np.multiply(w10, w20, out=W[10])
+    w18 = np.add(w18, w10, out=W[18])
+    r2 = np.divide(1.0, w18, out=R[2])
+    w16 = np.multiply(w16, r2, out=W[16])
+    w16 = np.multiply(w16, w20, out=W[16])
+    w6 = np.add(w6, w16, out=W[6])
+    out[:, 4] = w6
+    w5 = np.multiply(w5, w1, out=W[5])
+    w8 = np.add(w8, w5, out=W[8])
+    w9 = np.multiply(w1, w9, out=W[9])
+    w9 = np.multiply(w9, r2, out=W[9])
+    w12 = np.multiply(w12, w12, out=W[12])
+    w9 = np.multiply(w9, w12, out=W[9])
+    w8 = np.add(w8, w9, out=W[8])
+    out[:, 5] = w8
+    out[:, 6] = w0
+    out[:, 7] = w2
+    out[:, 8] = w17
+    out[:, 9] = w14
+    out[:, 10] = w6
+    out[:, 11] = w8
+    w8 = 10.0
+    b8 = np.less(w8, w20, out=B[8])
+    w6 = np.fmin(w1, w11, out=W[6])
+    w6 = np.fmin(w6, w13, out=W[6])
+    w6 = np.fmin(w6, w4, out=W[6])
+    w6 = np.fmin(w6, w20, out=W[6])
+    w20 = 0.0
+    b6 = np.less_equal(w6, w20, out=B[6])
+    b8 = np.logical_or(b8, b6, out=B[8])
+    w11 = np.multiply(w1, w11, out=W[11])
+    w13 = np.multiply(w1, w13, out=W[13])
+    w11 = np.fmax(w11, w13, out=W[11])
+    w1 = np.multiply(w1, w4, out=W[1])
+    w11 = np.fmax(w11, w1, out=W[11])
+    b3 = np.less(w3, w11, out=B[3])
+    b8 = np.logical_or(b8, b3, out=B[8])
+    np.bitwise_or(flags, 8, out=flags, where=b8)
+
+
+def _estimator_update_scalar(s, y, u, p, q):
+    if not (_m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8])):
+        return None
+    flags = 0
+    w9 = s[4]
+    w10 = _m.cos(w9)
+    w13 = _m.sin(w9)
+    w1 = q[0]
+    w2 = s[1]
+    w7 = u[1]
+    w8 = (p[0]*w7)
+    w12 = u[0]
+    w15 = ((w8*w10)-(w12*w13))
+    w16 = (w1*w1)
+    w5 = 0.5
+    w19 = ((s[0]+(w1*w2))+(w5*(w15*w16)))
+    w20 = 6.283185307179586
+    w21 = q[1]
+    w22 = (w20*w21)
+    w23 = (w1*w22)
+    w26 = (y[0]-w19)
+    w29 = (w5*w23)
+    w28 = 1.0
+    w32 = q[4]
+    r0 = (1.0/((w28+(w29*w29))+(w23*w32)))
+    w37 = (w19+((((w23+w23)*w26)*r0)*w32))
+    o0 = w37
+    w45 = ((w2+(w15*w1))+(((w1*w26)*r0)*(w22*w22)))
+    o1 = w45
+    w48 = s[3]
+    w55 = (((w12*w10)-p[1])+(w8*w13))
+    w58 = ((s[2]+(w1*w48))+(w5*(w55*w16)))
+    w59 = q[2]
+    w60 = (w20*w59)
+    w61 = (w1*w60)
+    w64 = (y[1]-w58)
+    w66 = (w5*w61)
+    r1 = (1.0/((w28+(w66*w66))+(w61*w32)))
+    w73 = (w58+((((w61+w61)*w64)*r1)*w32))
+    o2 = w73
+    w81 = ((w48+(w55*w1))+(((w1*w64)*r1)*(w60*w60)))
+    o3 = w81
+    w83 = s[5]
+    w88 = ((w9+(w1*w83))+(w5*(w7*w16)))
+    w89 = q[3]
+    w90 = (w20*w89)
+    w91 = (w1*w90)
+    w94 = (y[2]-w88)
+    w96 = (w5*w91)
+    r2 = (1.0/((w28+(w96*w96))+(w91*w32)))
+    w103 = (w88+((((w91+w91)*w94)*r2)*w32))
+    o4 = w103
+    w111 = ((w83+(w7*w1))+(((w1*w94)*r2)*(w90*w90)))
+    o5 = w111
+    o6 = w37
+    o7 = w45
+    o8 = w73
+    o9 = w81
+    o10 = w103
+    o11 = w111
+    w121 = (w1 if w1 < w89 else w89)
+    w122 = (w121 if w121 < w21 else w21)
+    w123 = (w122 if w122 < w59 else w59)
+    w128 = (w1*w89)
+    w129 = (w1*w21)
+    w130 = (w128 if w128 > w129 else w129)
+    w131 = (w1*w59)
+    if (((10.0<w32) or ((w123 if w123 < w32 else w32)<=0.0)) or (w5<(w130 if w130 > w131 else w131))): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9) and _m.isfinite(o10) and _m.isfinite(o11)):
+        return None
+    return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]
+
+
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
+_ESTIMATOR_UPDATE = (_estimator_update_chunk, 12, (21, 9, 3), [(), (), (), (2, 3, 4, 5, 6, 7, 8), ()])
+
+
+def estimator_update(s, y, u, p, q):
+    """Model-based observer of x from the measured angles and the applied u (plant step with u, Tustin-placed correction; docs/estimator.md).
+
+    s is the estimate of x at the last sample; u the input applied since then.
+    Estimation error per axis: z^2 + c1 z + c0 = 0, the Tustin image of s^2 + 2 zeta w s + w^2, w = 2 pi f.
+
+    Args:
+        s: (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        y: (3,) or (N, 3): psi_meas [rad], theta_meas [rad], phi_meas [rad].
+        u: (2,) or (N, 2): u_s [rad/s^2], u_d [rad/s^2].
+        p: (9,) or (N, 9): epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1].
+        q: (5,) or (N, 5): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1].
+
+    Returns:
+        s_next, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        xhat, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+
+    Raises:
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]) or an overflowed result.
+    """
+    out = _scalar(_estimator_update_scalar, ((s, 6), (y, 3), (u, 2), (p, 9), (q, 5), ))
+    if out is None:
+        out = _evaluate(_ESTIMATOR_UPDATE, "estimator_update", (("s", s, 6), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 5)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]")
+    return out[..., 0:6], out[..., 6:12]
+
+
+def estimator_update_status(s, y, u, p, q):
+    """C status bits of :func:`estimator_update` per row (int array, or int for one vector)."""
+    return _status(_ESTIMATOR_UPDATE, "estimator_update_status", (("s", s, 6), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 5)))
+
+
+def _differentiator_init_chunk(y, p, q, out, flags, W, B, R):
+    w0 = y[0]
+    out[:, 0] = w0
+    w0 = 0.0
+    out[:, 1] = w0
+    w1 = y[1]
+    out[:, 2] = w1
+    out[:, 3] = w0
+    w1 = y[2]
+    out[:, 4] = w1
+    out[:, 5] = w0
+    w1 = 10.0
+    w2 = q[4]
+    b1 = np.less(w1, w2, out=B[1])
+    w3 = q[0]
+    w4 = q[3]
+    w5 = np.fmin(w3, w4, out=W[5])
+    w6 = q[1]
+    w5 = np.fmin(w5, w6, out=W[5])
+    w7 = q[2]
+    w5 = np.fmin(w5, w7, out=W[5])
+    w5 = np.fmin(w5, w2, out=W[5])
+    b5 = np.less_equal(w5, w0, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    w5 = 0.5
+    w4 = np.multiply(w3, w4, out=W[4])
+    w6 = np.multiply(w3, w6, out=W[6])
+    w4 = np.fmax(w4, w6, out=W[4])
+    w3 = np.multiply(w3, w7, out=W[3])
+    w4 = np.fmax(w4, w3, out=W[4])
+    b5 = np.less(w5, w4, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    np.bitwise_or(flags, 8, out=flags, where=b1)
+
+
+def _differentiator_init_scalar(y, p, q):
+    if not (_m.isfinite(p[0]) and _m.isfinite(p[1]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8]) and _m.isfinite(q[0]) and _m.isfinite(q[1]) and _m.isfinite(q[2]) and _m.isfinite(q[3]) and _m.isfinite(q[4])):
+        return None
+    flags = 0
+    o0 = y[0]
+    w2 = 0.0
+    o1 = w2
+    o2 = y[1]
+    o3 = w2
+    o4 = y[2]
+    o5 = w2
+    w11 = q[4]
+    w13 = q[0]
+    w14 = q[3]
+    w15 = (w13 if w13 < w14 else w14)
+    w16 = q[1]
+    w17 = (w15 if w15 < w16 else w16)
+    w18 = q[2]
+    w19 = (w17 if w17 < w18 else w18)
+    w24 = (w13*w14)
+    w25 = (w13*w16)
+    w26 = (w24 if w24 > w25 else w25)
+    w27 = (w13*w18)
+    if (((10.0<w11) or ((w19 if w19 < w11 else w11)<=w2)) or (0.5<(w26 if w26 > w27 else w27))): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5)):
+        return None
+    return [o0, o1, o2, o3, o4, o5]
+
+
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
+_DIFFERENTIATOR_INIT = (_differentiator_init_chunk, 6, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)])
+
+
+def differentiator_init(y, p, q):
+    """Starting state s of differentiator_update: the measured angles, zero rates.
+
+    Args:
+        y: (3,) or (N, 3): psi_meas [rad], theta_meas [rad], phi_meas [rad].
+        p: (9,) or (N, 9): epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1].
+        q: (5,) or (N, 5): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1].
+
+    Returns:
+        s, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+
+    Raises:
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]) or an overflowed result.
+    """
+    out = _scalar(_differentiator_init_scalar, ((y, 3), (p, 9), (q, 5), ))
+    if out is None:
+        out = _evaluate(_DIFFERENTIATOR_INIT, "differentiator_init", (("y", y, 3), ("p", p, 9), ("q", q, 5)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]")
+    return out
+
+
+def differentiator_init_status(y, p, q):
+    """C status bits of :func:`differentiator_init` per row (int array, or int for one vector)."""
+    return _status(_DIFFERENTIATOR_INIT, "differentiator_init_status", (("y", y, 3), ("p", p, 9), ("q", q, 5)))
+
+
+def _differentiator_update_chunk(s, y, u, p, q, out, flags, W, B, R):
+    w0 = s[0]
+    w1 = q[0]
+    w2 = 1.0
+    w3 = 6.283185307179586
+    w4 = q[1]
+    w5 = np.multiply(w3, w4, out=W[5])
+    w6 = np.multiply(w1, w5, out=W[6])
+    w7 = q[4]
+    w6 = np.multiply(w6, w7, out=W[6])
+    w6 = np.add(w2, w6, out=W[6])
+    w8 = 0.25
+    w9 = np.multiply(w1, w1, out=W[9])
+    w5 = np.multiply(w5, w5, out=W[5])
+    w10 = np.multiply(w9, w5, out=W[10])
+    w10 = np.multiply(w8, w10, out=W[10])
+    w6 = np.add(w6, w10, out=W[6])
+    r0 = np.divide(1.0, w6, out=R[0])
+    w6 = np.multiply(w1, r0, out=W[6])
+    w10 = s[1]
+    w11 = 0.5
+    w12 = y[0]
+    w13 = np.subtract(w12, w0, out=W[13])
+    w14 = np.multiply(w1, w13, out=W[14])
+    w14 = np.multiply(w14, w5, out=W[14])
+    w14 = np.multiply(w11, w14, out=W[14])
+    w14 = np.add(w10, w14, out=W[14])
+    w14 = np.multiply(w6, w14, out=W[14])
+    w0 = np.add(w0, w14, out=W[0])
+    out[:, 0] = w0
+    w13 = np.multiply(w13, w5, out=W[13])
+    w5 = np.multiply(w1, w5, out=W[5])
+    w5 = np.multiply(w11, w5, out=W[5])
+    w0 = 12.566370614359172
+    w14 = np.multiply(w0, w4, out=W[14])
+    w14 = np.multiply(w14, w7, out=W[14])
+    w5 = np.add(w5, w14, out=W[5])
+    w5 = np.multiply(w10, w5, out=W[5])
+    w13 = np.subtract(w13, w5, out=W[13])
+    w6 = np.multiply(w6, w13, out=W[6])
+    w10 = np.add(w10, w6, out=W[10])
+    out[:, 1] = w10
+    w6 = s[2]
+    w13 = q[2]
+    w5 = np.multiply(w3, w13, out=W[5])
+    w14 = np.multiply(w1, w5, out=W[14])
+    w14 = np.multiply(w14, w7, out=W[14])
+    w14 = np.add(w2, w14, out=W[14])
+    w5 = np.multiply(w5, w5, out=W[5])
+    w15 = np.multiply(w9, w5, out=W[15])
+    w15 = np.multiply(w8, w15, out=W[15])
+    w14 = np.add(w14, w15, out=W[14])
+    r1 = np.divide(1.0, w14, out=R[1])
+    w14 = np.multiply(w1, r1, out=W[14])
+    w15 = s[3]
+    w16 = y[1]
+    w17 = np.subtract(w16, w6, out=W[17])
+    w18 = np.multiply(w1, w17, out=W[18])
+    w18 = np.multiply(w18, w5, out=W[18])
+    w18 = np.multiply(w11, w18, out=W[18])
+    w18 = np.add(w15, w18, out=W[18])
+    w18 = np.multiply(w14, w18, out=W[18])
+    w6 = np.add(w6, w18, out=W[6])
+    out[:, 2] = w6
+    w17 = np.multiply(w17, w5, out=W[17])
+    w5 = np.multiply(w1, w5, out=W[5])
+    w5 = np.multiply(w11, w5, out=W[5])
+    w6 = np.multiply(w0, w13, out=W[6])
+    w6 = np.multiply(w6, w7, out=W[6])
+    w5 = np.add(w5, w6, out=W[5])
+    w5 = np.multiply(w15, w5, out=W[5])
+    w17 = np.subtract(w17, w5, out=W[17])
+    w14 = np.multiply(w14, w17, out=W[14])
+    w15 = np.add(w15, w14, out=W[15])
+    out[:, 3] = w15
+    w14 = s[4]
+    w17 = q[3]
+    w3 = np.multiply(w3, w17, out=W[3])
+    w5 = np.multiply(w1, w3, out=W[5])
+    w5 = np.multiply(w5, w7, out=W[5])
+    w2 = np.add(w2, w5, out=W[2])
+    w3 = np.multiply(w3, w3, out=W[3])
+    w9 = np.multiply(w9, w3, out=W[9])
+    w8 = np.multiply(w8, w9, out=W[8])
+    w2 = np.add(w2, w8, out=W[2])
+    r2 = np.divide(1.0, w2, out=R[2])
+    w2 = np.multiply(w1, r2, out=W[2])
+    w8 = s[5]
+    w9 = y[2]
+    w5 = np.subtract(w9, w14, out=W[5])
+    w6 = np.multiply(w1, w5, out=W[6])
+    w6 = np.multiply(w6, w3, out=W[6])
+    w6 = np.multiply(w11, w6, out=W[6])
+    w6 = np.add(w8, w6, out=W[6])
+    w6 = np.multiply(w2, w6, out=W[6])
+    w14 = np.add(w14, w6, out=W[14])
+    out[:, 4] = w14
+    w5 = np.multiply(w5, w3, out=W[5])
+    w3 = np.multiply(w1, w3, out=W[3])
+    w3 = np.multiply(w11, w3, out=W[3])
+    w0 = np.multiply(w0, w17, out=W[0])
+    w0 = np.multiply(w0, w7, out=W[0])
+    w3 = np.add(w3, w0, out=W[3])
+    w3 = np.multiply(w8, w3, out=W[3])
+    w5 = np.subtract(w5, w3, out=W[5])
+    w2 = np.multiply(w2, w5, out=W[2])
+    w8 = np.add(w8, w2, out=W[8])
+    out[:, 5] = w8
+    out[:, 6] = w12
+    out[:, 7] = w10
+    out[:, 8] = w16
+    out[:, 9] = w15
+    out[:, 10] = w9
+    out[:, 11] = w8
+    w8 = 10.0
+    b8 = np.less(w8, w7, out=B[8])
+    w9 = np.fmin(w1, w17, out=W[9])
+    w9 = np.fmin(w9, w4, out=W[9])
+    w9 = np.fmin(w9, w13, out=W[9])
+    w9 = np.fmin(w9, w7, out=W[9])
+    w7 = 0.0
+    b9 = np.less_equal(w9, w7, out=B[9])
+    b8 = np.logical_or(b8, b9, out=B[8])
+    w17 = np.multiply(w1, w17, out=W[17])
+    w4 = np.multiply(w1, w4, out=W[4])
+    w17 = np.fmax(w17, w4, out=W[17])
+    w1 = np.multiply(w1, w13, out=W[1])
+    w17 = np.fmax(w17, w1, out=W[17])
+    b11 = np.less(w11, w17, out=B[11])
+    b8 = np.logical_or(b8, b11, out=B[8])
+    np.bitwise_or(flags, 8, out=flags, where=b8)
+
+
+def _differentiator_update_scalar(s, y, u, p, q):
+    if not (_m.isfinite(u[0]) and _m.isfinite(u[1]) and _m.isfinite(p[0]) and _m.isfinite(p[1]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8])):
+        return None
+    flags = 0
+    w3 = 6.283185307179586
+    w4 = q[1]
+    w5 = (w3*w4)
+    w1 = q[0]
+    w7 = q[4]
+    w2 = 1.0
+    w11 = (w1*w1)
+    w12 = (w5*w5)
+    w10 = 0.25
+    w16 = (w1*(1.0/((w2+((w1*w5)*w7))+(w10*(w11*w12)))))
+    w19 = y[0]
+    w0 = s[0]
+    w20 = (w19-w0)
+    w18 = 0.5
+    w17 = s[1]
+    o0 = (w0+(w16*(w17+(w18*((w1*w20)*w12)))))
+    w31 = 12.566370614359172
+    w38 = (w17+(w16*((w20*w12)-(w17*((w18*(w1*w12))+((w31*w4)*w7))))))
+    o1 = w38
+    w41 = q[2]
+    w42 = (w3*w41)
+    w46 = (w42*w42)
+    w50 = (w1*(1.0/((w2+((w1*w42)*w7))+(w10*(w11*w46)))))
+    w52 = y[1]
+    w40 = s[2]
+    w53 = (w52-w40)
+    w51 = s[3]
+    o2 = (w40+(w50*(w51+(w18*((w1*w53)*w46)))))
+    w70 = (w51+(w50*((w53*w46)-(w51*((w18*(w1*w46))+((w31*w41)*w7))))))
+    o3 = w70
+    w73 = q[3]
+    w74 = (w3*w73)
+    w78 = (w74*w74)
+    w82 = (w1*(1.0/((w2+((w1*w74)*w7))+(w10*(w11*w78)))))
+    w84 = y[2]
+    w72 = s[4]
+    w85 = (w84-w72)
+    w83 = s[5]
+    o4 = (w72+(w82*(w83+(w18*((w1*w85)*w78)))))
+    w102 = (w83+(w82*((w85*w78)-(w83*((w18*(w1*w78))+((w31*w73)*w7))))))
+    o5 = w102
+    o6 = w19
+    o7 = w38
+    o8 = w52
+    o9 = w70
+    o10 = w84
+    o11 = w102
+    w112 = (w1 if w1 < w73 else w73)
+    w113 = (w112 if w112 < w4 else w4)
+    w114 = (w113 if w113 < w41 else w41)
+    w119 = (w1*w73)
+    w120 = (w1*w4)
+    w121 = (w119 if w119 > w120 else w120)
+    w122 = (w1*w41)
+    if (((10.0<w7) or ((w114 if w114 < w7 else w7)<=0.0)) or (w18<(w121 if w121 > w122 else w122))): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9) and _m.isfinite(o10) and _m.isfinite(o11)):
+        return None
+    return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]
+
+
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
+_DIFFERENTIATOR_UPDATE = (_differentiator_update_chunk, 12, (19, 12, 3), [(), (), (0, 1), (0, 1, 2, 3, 4, 5, 6, 7, 8), ()])
+
+
+def differentiator_update(s, y, u, p, q):
+    """Filtered differentiator (baseline estimator): the measured angles and their rates through s^2 + 2 zeta w s + w^2 (Tustin).
+
+    s holds the filtered angles and rates; p and u are not used (the same signature as estimator_update).
+
+    Args:
+        s: (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        y: (3,) or (N, 3): psi_meas [rad], theta_meas [rad], phi_meas [rad].
+        u: (2,) or (N, 2): u_s [rad/s^2], u_d [rad/s^2].
+        p: (9,) or (N, 9): epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1].
+        q: (5,) or (N, 5): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1].
+
+    Returns:
+        s_next, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        xhat, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+
+    Raises:
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]) or an overflowed result.
+    """
+    out = _scalar(_differentiator_update_scalar, ((s, 6), (y, 3), (u, 2), (p, 9), (q, 5), ))
+    if out is None:
+        out = _evaluate(_DIFFERENTIATOR_UPDATE, "differentiator_update", (("s", s, 6), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 5)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]")
+    return out[..., 0:6], out[..., 6:12]
+
+
+def differentiator_update_status(s, y, u, p, q):
+    """C status bits of :func:`differentiator_update` per row (int array, or int for one vector)."""
+    return _status(_DIFFERENTIATOR_UPDATE, "differentiator_update_status", (("s", s, 6), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 5)))
+
+
+def _reference_update_chunk(ref, setpoint, q, out, flags, W, B, R):
+    w0 = ref[0]
+    w1 = 0.16666666666666666
+    w2 = q[0]
+    w3 = ref[1]
+    w4 = ref[2]
+    w5 = 0.5
+    w6 = ref[3]
+    w7 = ref[4]
+    w8 = np.multiply(w2, w7, out=W[8])
+    w8 = np.multiply(w5, w8, out=W[8])
+    w8 = np.add(w6, w8, out=W[8])
+    w9 = np.multiply(w2, w8, out=W[9])
+    w9 = np.multiply(w5, w9, out=W[9])
+    w9 = np.add(w4, w9, out=W[9])
+    w10 = np.multiply(w2, w9, out=W[10])
+    w10 = np.add(w3, w10, out=W[10])
+    w11 = np.add(w3, w10, out=W[11])
+    w12 = np.multiply(w2, w4, out=W[12])
+    w12 = np.multiply(w5, w12, out=W[12])
+    w12 = np.add(w3, w12, out=W[12])
+    w13 = np.add(w12, w12, out=W[13])
+    w11 = np.add(w11, w13, out=W[11])
+    w13 = np.multiply(w2, w6, out=W[13])
+    w13 = np.multiply(w5, w13, out=W[13])
+    w13 = np.add(w4, w13, out=W[13])
+    w14 = np.multiply(w2, w13, out=W[14])
+    w14 = np.multiply(w5, w14, out=W[14])
+    w14 = np.add(w3, w14, out=W[14])
+    w15 = np.add(w14, w14, out=W[15])
+    w11 = np.add(w11, w15, out=W[11])
+    w11 = np.multiply(w2, w11, out=W[11])
+    w11 = np.multiply(w1, w11, out=W[11])
+    w11 = np.add(w0, w11, out=W[11])
+    out[:, 0] = w11
+    w11 = 31.41592653589793
+    w15 = q[1]
+    w16 = np.multiply(w11, w15, out=W[16])
+    w17 = 12.566370614359172
+    w18 = np.multiply(w17, w15, out=W[18])
+    w19 = 6.283185307179586
+    w20 = np.multiply(w19, w15, out=W[20])
+    w21 = 0.8710042679209129
+    w22 = q[3]
+    w23 = np.multiply(w21, w22, out=W[23])
+    w24 = 0.2
+    w25 = setpoint[0]
+    w26 = np.subtract(w25, w0, out=W[26])
+    w26 = np.multiply(w20, w26, out=W[26])
+    w26 = np.multiply(w24, w26, out=W[26])
+    w27 = np.negative(w26, out=W[27])
+    b27 = np.less(w23, w27, out=B[27])
+    w28 = np.negative(w23, out=W[28])
+    b30 = np.less(w23, w26, out=B[30])
+    w31 = np.where(b30, w23, w26)
+    w29 = np.where(b27, w28, w31)
+    w29 = np.subtract(w29, w3, out=W[29])
+    w29 = np.multiply(w20, w29, out=W[29])
+    w29 = np.multiply(w5, w29, out=W[29])
+    w29 = np.subtract(w29, w4, out=W[29])
+    w29 = np.multiply(w20, w29, out=W[29])
+    w29 = np.subtract(w29, w6, out=W[29])
+    w29 = np.multiply(w18, w29, out=W[29])
+    w29 = np.subtract(w29, w7, out=W[29])
+    w29 = np.multiply(w16, w29, out=W[29])
+    w27 = np.multiply(w2, w29, out=W[27])
+    w27 = np.multiply(w5, w27, out=W[27])
+    w27 = np.add(w7, w27, out=W[27])
+    w31 = np.multiply(w2, w27, out=W[31])
+    w31 = np.multiply(w5, w31, out=W[31])
+    w31 = np.add(w6, w31, out=W[31])
+    w30 = np.multiply(w2, w31, out=W[30])
+    w30 = np.add(w4, w30, out=W[30])
+    w26 = np.add(w4, w30, out=W[26])
+    w32 = np.add(w13, w13, out=W[32])
+    w26 = np.add(w26, w32, out=W[26])
+    w32 = np.add(w9, w9, out=W[32])
+    w26 = np.add(w26, w32, out=W[26])
+    w26 = np.multiply(w2, w26, out=W[26])
+    w26 = np.multiply(w1, w26, out=W[26])
+    w26 = np.add(w3, w26, out=W[26])
+    out[:, 1] = w26
+    w3 = np.multiply(w2, w3, out=W[3])
+    w3 = np.multiply(w5, w3, out=W[3])
+    w3 = np.add(w0, w3, out=W[3])
+    w3 = np.subtract(w25, w3, out=W[3])
+    w3 = np.multiply(w20, w3, out=W[3])
+    w3 = np.multiply(w24, w3, out=W[3])
+    w26 = np.negative(w3, out=W[26])
+    b26 = np.less(w23, w26, out=B[26])
+    b33 = np.less(w23, w3, out=B[33])
+    w34 = np.where(b33, w23, w3)
+    w32 = np.where(b26, w28, w34)
+    w32 = np.subtract(w32, w12, out=W[32])
+    w32 = np.multiply(w20, w32, out=W[32])
+    w32 = np.multiply(w5, w32, out=W[32])
+    w32 = np.subtract(w32, w13, out=W[32])
+    w32 = np.multiply(w20, w32, out=W[32])
+    w32 = np.subtract(w32, w8, out=W[32])
+    w32 = np.multiply(w18, w32, out=W[32])
+    w32 = np.subtract(w32, w27, out=W[32])
+    w32 = np.multiply(w16, w32, out=W[32])
+    w13 = np.multiply(w2, w32, out=W[13])
+    w13 = np.multiply(w5, w13, out=W[13])
+    w13 = np.add(w7, w13, out=W[13])
+    w26 = np.multiply(w2, w13, out=W[26])
+    w26 = np.add(w6, w26, out=W[26])
+    w34 = np.add(w6, w26, out=W[34])
+    w8 = np.add(w8, w8, out=W[8])
+    w34 = np.add(w34, w8, out=W[34])
+    w8 = np.add(w31, w31, out=W[8])
+    w34 = np.add(w34, w8, out=W[34])
+    w34 = np.multiply(w2, w34, out=W[34])
+    w34 = np.multiply(w1, w34, out=W[34])
+    w4 = np.add(w4, w34, out=W[4])
+    out[:, 2] = w4
+    w12 = np.multiply(w2, w12, out=W[12])
+    w12 = np.multiply(w5, w12, out=W[12])
+    w12 = np.add(w0, w12, out=W[12])
+    w12 = np.subtract(w25, w12, out=W[12])
+    w12 = np.multiply(w20, w12, out=W[12])
+    w12 = np.multiply(w24, w12, out=W[12])
+    w4 = np.negative(w12, out=W[4])
+    b4 = np.less(w23, w4, out=B[4])
+    b8 = np.less(w23, w12, out=B[8])
+    w33 = np.where(b8, w23, w12)
+    w34 = np.where(b4, w28, w33)
+    w34 = np.subtract(w34, w14, out=W[34])
+    w34 = np.multiply(w20, w34, out=W[34])
+    w34 = np.multiply(w5, w34, out=W[34])
+    w34 = np.subtract(w34, w9, out=W[34])
+    w34 = np.multiply(w20, w34, out=W[34])
+    w34 = np.subtract(w34, w31, out=W[34])
+    w34 = np.multiply(w18, w34, out=W[34])
+    w34 = np.subtract(w34, w13, out=W[34])
+    w34 = np.multiply(w16, w34, out=W[34])
+    w31 = np.multiply(w2, w34, out=W[31])
+    w31 = np.add(w7, w31, out=W[31])
+    w9 = np.add(w7, w31, out=W[9])
+    w27 = np.add(w27, w27, out=W[27])
+    w9 = np.add(w9, w27, out=W[9])
+    w13 = np.add(w13, w13, out=W[13])
+    w9 = np.add(w9, w13, out=W[9])
+    w9 = np.multiply(w2, w9, out=W[9])
+    w9 = np.multiply(w1, w9, out=W[9])
+    w6 = np.add(w6, w9, out=W[6])
+    out[:, 3] = w6
+    w14 = np.multiply(w2, w14, out=W[14])
+    w0 = np.add(w0, w14, out=W[0])
+    w25 = np.subtract(w25, w0, out=W[25])
+    w25 = np.multiply(w20, w25, out=W[25])
+    w25 = np.multiply(w24, w25, out=W[25])
+    w0 = np.negative(w25, out=W[0])
+    b0 = np.less(w23, w0, out=B[0])
+    b14 = np.less(w23, w25, out=B[14])
+    w23 = np.where(b14, w23, w25)
+    w28 = np.where(b0, w28, w23)
+    w28 = np.subtract(w28, w10, out=W[28])
+    w28 = np.multiply(w20, w28, out=W[28])
+    w28 = np.multiply(w5, w28, out=W[28])
+    w28 = np.subtract(w28, w30, out=W[28])
+    w20 = np.multiply(w20, w28, out=W[20])
+    w20 = np.subtract(w20, w26, out=W[20])
+    w18 = np.multiply(w18, w20, out=W[18])
+    w18 = np.subtract(w18, w31, out=W[18])
+    w16 = np.multiply(w16, w18, out=W[16])
+    w29 = np.add(w29, w16, out=W[29])
+    w32 = np.add(w32, w32, out=W[32])
+    w29 = np.add(w29, w32, out=W[29])
+    w34 = np.add(w34, w34, out=W[34])
+    w29 = np.add(w29, w34, out=W[29])
+    w29 = np.multiply(w2, w29, out=W[29])
+    w29 = np.multiply(w1, w29, out=W[29])
+    w7 = np.add(w7, w29, out=W[7])
+    out[:, 4] = w7
+    w7 = ref[5]
+    w29 = ref[6]
+    w34 = ref[7]
+    w32 = ref[8]
+    w16 = ref[9]
+    w18 = np.multiply(w2, w16, out=W[18])
+    w18 = np.multiply(w5, w18, out=W[18])
+    w18 = np.add(w32, w18, out=W[18])
+    w31 = np.multiply(w2, w18, out=W[31])
+    w31 = np.multiply(w5, w31, out=W[31])
+    w31 = np.add(w34, w31, out=W[31])
+    w20 = np.multiply(w2, w31, out=W[20])
+    w20 = np.add(w29, w20, out=W[20])
+    w26 = np.add(w29, w20, out=W[26])
+    w28 = np.multiply(w2, w34, out=W[28])
+    w28 = np.multiply(w5, w28, out=W[28])
+    w28 = np.add(w29, w28, out=W[28])
+    w30 = np.add(w28, w28, out=W[30])
+    w26 = np.add(w26, w30, out=W[26])
+    w30 = np.multiply(w2, w32, out=W[30])
+    w30 = np.multiply(w5, w30, out=W[30])
+    w30 = np.add(w34, w30, out=W[30])
+    w10 = np.multiply(w2, w30, out=W[10])
+    w10 = np.multiply(w5, w10, out=W[10])
+    w10 = np.add(w29, w10, out=W[10])
+    w0 = np.add(w10, w10, out=W[0])
+    w26 = np.add(w26, w0, out=W[26])
+    w26 = np.multiply(w2, w26, out=W[26])
+    w26 = np.multiply(w1, w26, out=W[26])
+    w26 = np.add(w7, w26, out=W[26])
+    out[:, 5] = w26
+    w26 = q[2]
+    w11 = np.multiply(w11, w26, out=W[11])
+    w17 = np.multiply(w17, w26, out=W[17])
+    w19 = np.multiply(w19, w26, out=W[19])
+    w0 = q[4]
+    w21 = np.multiply(w21, w0, out=W[21])
+    w23 = setpoint[1]
+    w14 = q[5]
+    b25 = np.less(w23, w14, out=B[25])
+    w9 = q[6]
+    b13 = np.less(w9, w23, out=B[13])
+    w27 = np.where(b13, w9, w23)
+    w6 = np.where(b25, w14, w27)
+    w25 = np.subtract(w6, w7, out=W[25])
+    w25 = np.multiply(w19, w25, out=W[25])
+    w25 = np.multiply(w24, w25, out=W[25])
+    w27 = np.negative(w25, out=W[27])
+    b27 = np.less(w21, w27, out=B[27])
+    w13 = np.negative(w21, out=W[13])
+    b4 = np.less(w21, w25, out=B[4])
+    w33 = np.where(b4, w21, w25)
+    w23 = np.where(b27, w13, w33)
+    w23 = np.subtract(w23, w29, out=W[23])
+    w23 = np.multiply(w19, w23, out=W[23])
+    w23 = np.multiply(w5, w23, out=W[23])
+    w23 = np.subtract(w23, w34, out=W[23])
+    w23 = np.multiply(w19, w23, out=W[23])
+    w23 = np.subtract(w23, w32, out=W[23])
+    w23 = np.multiply(w17, w23, out=W[23])
+    w23 = np.subtract(w23, w16, out=W[23])
+    w23 = np.multiply(w11, w23, out=W[23])
+    w27 = np.multiply(w2, w23, out=W[27])
+    w27 = np.multiply(w5, w27, out=W[27])
+    w27 = np.add(w16, w27, out=W[27])
+    w33 = np.multiply(w2, w27, out=W[33])
+    w33 = np.multiply(w5, w33, out=W[33])
+    w33 = np.add(w32, w33, out=W[33])
+    w4 = np.multiply(w2, w33, out=W[4])
+    w4 = np.add(w34, w4, out=W[4])
+    w25 = np.add(w34, w4, out=W[25])
+    w8 = np.add(w30, w30, out=W[8])
+    w25 = np.add(w25, w8, out=W[25])
+    w8 = np.add(w31, w31, out=W[8])
+    w25 = np.add(w25, w8, out=W[25])
+    w25 = np.multiply(w2, w25, out=W[25])
+    w25 = np.multiply(w1, w25, out=W[25])
+    w25 = np.add(w29, w25, out=W[25])
+    out[:, 6] = w25
+    w29 = np.multiply(w2, w29, out=W[29])
+    w29 = np.multiply(w5, w29, out=W[29])
+    w29 = np.add(w7, w29, out=W[29])
+    w29 = np.subtract(w6, w29, out=W[29])
+    w29 = np.multiply(w19, w29, out=W[29])
+    w29 = np.multiply(w24, w29, out=W[29])
+    w25 = np.negative(w29, out=W[25])
+    b25 = np.less(w21, w25, out=B[25])
+    b12 = np.less(w21, w29, out=B[12])
+    w3 = np.where(b12, w21, w29)
+    w8 = np.where(b25, w13, w3)
+    w8 = np.subtract(w8, w28, out=W[8])
+    w8 = np.multiply(w19, w8, out=W[8])
+    w8 = np.multiply(w5, w8, out=W[8])
+    w8 = np.subtract(w8, w30, out=W[8])
+    w8 = np.multiply(w19, w8, out=W[8])
+    w8 = np.subtract(w8, w18, out=W[8])
+    w8 = np.multiply(w17, w8, out=W[8])
+    w8 = np.subtract(w8, w27, out=W[8])
+    w8 = np.multiply(w11, w8, out=W[8])
+    w30 = np.multiply(w2, w8, out=W[30])
+    w30 = np.multiply(w5, w30, out=W[30])
+    w30 = np.add(w16, w30, out=W[30])
+    w25 = np.multiply(w2, w30, out=W[25])
+    w25 = np.add(w32, w25, out=W[25])
+    w3 = np.add(w32, w25, out=W[3])
+    w18 = np.add(w18, w18, out=W[18])
+    w3 = np.add(w3, w18, out=W[3])
+    w18 = np.add(w33, w33, out=W[18])
+    w3 = np.add(w3, w18, out=W[3])
+    w3 = np.multiply(w2, w3, out=W[3])
+    w3 = np.multiply(w1, w3, out=W[3])
+    w34 = np.add(w34, w3, out=W[34])
+    out[:, 7] = w34
+    w28 = np.multiply(w2, w28, out=W[28])
+    w28 = np.multiply(w5, w28, out=W[28])
+    w28 = np.add(w7, w28, out=W[28])
+    w28 = np.subtract(w6, w28, out=W[28])
+    w28 = np.multiply(w19, w28, out=W[28])
+    w28 = np.multiply(w24, w28, out=W[28])
+    w34 = np.negative(w28, out=W[34])
+    b34 = np.less(w21, w34, out=B[34])
+    b18 = np.less(w21, w28, out=B[18])
+    w12 = np.where(b18, w21, w28)
+    w3 = np.where(b34, w13, w12)
+    w3 = np.subtract(w3, w10, out=W[3])
+    w3 = np.multiply(w19, w3, out=W[3])
+    w3 = np.multiply(w5, w3, out=W[3])
+    w3 = np.subtract(w3, w31, out=W[3])
+    w3 = np.multiply(w19, w3, out=W[3])
+    w3 = np.subtract(w3, w33, out=W[3])
+    w3 = np.multiply(w17, w3, out=W[3])
+    w3 = np.subtract(w3, w30, out=W[3])
+    w3 = np.multiply(w11, w3, out=W[3])
+    w33 = np.multiply(w2, w3, out=W[33])
+    w33 = np.add(w16, w33, out=W[33])
+    w31 = np.add(w16, w33, out=W[31])
+    w27 = np.add(w27, w27, out=W[27])
+    w31 = np.add(w31, w27, out=W[31])
+    w30 = np.add(w30, w30, out=W[30])
+    w31 = np.add(w31, w30, out=W[31])
+    w31 = np.multiply(w2, w31, out=W[31])
+    w31 = np.multiply(w1, w31, out=W[31])
+    w32 = np.add(w32, w31, out=W[32])
+    out[:, 8] = w32
+    w10 = np.multiply(w2, w10, out=W[10])
+    w7 = np.add(w7, w10, out=W[7])
+    w6 = np.subtract(w6, w7, out=W[6])
+    w6 = np.multiply(w19, w6, out=W[6])
+    w24 = np.multiply(w24, w6, out=W[24])
+    w6 = np.negative(w24, out=W[6])
+    b6 = np.less(w21, w6, out=B[6])
+    b7 = np.less(w21, w24, out=B[7])
+    w21 = np.where(b7, w21, w24)
+    w13 = np.where(b6, w13, w21)
+    w13 = np.subtract(w13, w20, out=W[13])
+    w13 = np.multiply(w19, w13, out=W[13])
+    w5 = np.multiply(w5, w13, out=W[5])
+    w5 = np.subtract(w5, w4, out=W[5])
+    w19 = np.multiply(w19, w5, out=W[19])
+    w19 = np.subtract(w19, w25, out=W[19])
+    w17 = np.multiply(w17, w19, out=W[17])
+    w17 = np.subtract(w17, w33, out=W[17])
+    w11 = np.multiply(w11, w17, out=W[11])
+    w23 = np.add(w23, w11, out=W[23])
+    w8 = np.add(w8, w8, out=W[8])
+    w23 = np.add(w23, w8, out=W[23])
+    w3 = np.add(w3, w3, out=W[3])
+    w23 = np.add(w23, w3, out=W[23])
+    w23 = np.multiply(w2, w23, out=W[23])
+    w1 = np.multiply(w1, w23, out=W[1])
+    w16 = np.add(w16, w1, out=W[16])
+    out[:, 9] = w16
+    w16 = np.fmin(w2, w15, out=W[16])
+    w16 = np.fmin(w16, w26, out=W[16])
+    w16 = np.fmin(w16, w22, out=W[16])
+    w16 = np.fmin(w16, w0, out=W[16])
+    w0 = 0.0
+    b16 = np.less_equal(w16, w0, out=B[16])
+    w0 = 0.05
+    w15 = np.multiply(w2, w15, out=W[15])
+    w2 = np.multiply(w2, w26, out=W[2])
+    w15 = np.fmax(w15, w2, out=W[15])
+    b0 = np.less(w0, w15, out=B[0])
+    b16 = np.logical_or(b16, b0, out=B[16])
+    b9 = np.less(w9, w14, out=B[9])
+    b16 = np.logical_or(b16, b9, out=B[16])
+    np.bitwise_or(flags, 8, out=flags, where=b16)
+
+
+def _reference_update_scalar(ref, setpoint, q):
+    if not (_m.isfinite(setpoint[0]) and _m.isfinite(setpoint[1]) and _m.isfinite(q[3]) and _m.isfinite(q[4]) and _m.isfinite(q[5]) and _m.isfinite(q[6])):
+        return None
+    flags = 0
+    w2 = q[0]
+    w7 = ref[4]
+    w5 = 0.5
+    w6 = ref[3]
+    w10 = (w6+(w5*(w2*w7)))
+    w4 = ref[2]
+    w13 = (w4+(w5*(w2*w10)))
+    w3 = ref[1]
+    w15 = (w3+(w2*w13))
+    w19 = (w3+(w5*(w2*w4)))
+    w24 = (w4+(w5*(w2*w6)))
+    w27 = (w3+(w5*(w2*w24)))
+    w1 = 0.16666666666666666
+    w0 = ref[0]
+    o0 = (w0+(w1*(w2*(((w3+w15)+(w19+w19))+(w27+w27)))))
+    w34 = 31.41592653589793
+    w35 = q[1]
+    w36 = (w34*w35)
+    w37 = 12.566370614359172
+    w38 = (w37*w35)
+    w39 = 6.283185307179586
+    w40 = (w39*w35)
+    w41 = 0.8710042679209129
+    w42 = q[3]
+    w43 = (w41*w42)
+    w45 = setpoint[0]
+    w44 = 0.2
+    w48 = (w44*(w40*(w45-w0)))
+    w51 = (-w43)
+    w69 = (w36*((w38*((w40*((w5*(w40*((w51 if (w43<(-w48)) else (w43 if (w43<w48) else w48))-w3)))-w4))-w6))-w7))
+    w72 = (w7+(w5*(w2*w69)))
+    w75 = (w6+(w5*(w2*w72)))
+    w77 = (w4+(w2*w75))
+    o1 = (w3+(w1*(w2*(((w4+w77)+(w24+w24))+(w13+w13)))))
+    w92 = (w44*(w40*(w45-(w0+(w5*(w2*w3))))))
+    w112 = (w36*((w38*((w40*((w5*(w40*((w51 if (w43<(-w92)) else (w43 if (w43<w92) else w92))-w19)))-w24))-w10))-w72))
+    w115 = (w7+(w5*(w2*w112)))
+    w117 = (w6+(w2*w115))
+    o2 = (w4+(w1*(w2*(((w6+w117)+(w10+w10))+(w75+w75)))))
+    w132 = (w44*(w40*(w45-(w0+(w5*(w2*w19))))))
+    w152 = (w36*((w38*((w40*((w5*(w40*((w51 if (w43<(-w132)) else (w43 if (w43<w132) else w132))-w27)))-w13))-w75))-w115))
+    w154 = (w7+(w2*w152))
+    o3 = (w6+(w1*(w2*(((w7+w154)+(w72+w72))+(w115+w115)))))
+    w168 = (w44*(w40*(w45-(w0+(w2*w27)))))
+    o4 = (w7+(w1*(w2*(((w69+(w36*((w38*((w40*((w5*(w40*((w51 if (w43<(-w168)) else (w43 if (w43<w168) else w168))-w15)))-w77))-w117))-w154)))+(w112+w112))+(w152+w152)))))
+    w202 = ref[9]
+    w201 = ref[8]
+    w205 = (w201+(w5*(w2*w202)))
+    w200 = ref[7]
+    w208 = (w200+(w5*(w2*w205)))
+    w199 = ref[6]
+    w210 = (w199+(w2*w208))
+    w214 = (w199+(w5*(w2*w200)))
+    w219 = (w200+(w5*(w2*w201)))
+    w222 = (w199+(w5*(w2*w219)))
+    w198 = ref[5]
+    o5 = (w198+(w1*(w2*(((w199+w210)+(w214+w214))+(w222+w222)))))
+    w229 = q[2]
+    w230 = (w34*w229)
+    w231 = (w37*w229)
+    w232 = (w39*w229)
+    w233 = q[4]
+    w234 = (w41*w233)
+    w235 = setpoint[1]
+    w236 = q[5]
+    w240 = q[6]
+    w247 = (w236 if (w235<w236) else (w240 if (w240<w235) else w235))
+    w250 = (w44*(w232*(w247-w198)))
+    w253 = (-w234)
+    w271 = (w230*((w231*((w232*((w5*(w232*((w253 if (w234<(-w250)) else (w234 if (w234<w250) else w250))-w199)))-w200))-w201))-w202))
+    w274 = (w202+(w5*(w2*w271)))
+    w277 = (w201+(w5*(w2*w274)))
+    w279 = (w200+(w2*w277))
+    o6 = (w199+(w1*(w2*(((w200+w279)+(w219+w219))+(w208+w208)))))
+    w294 = (w44*(w232*(w247-(w198+(w5*(w2*w199))))))
+    w314 = (w230*((w231*((w232*((w5*(w232*((w253 if (w234<(-w294)) else (w234 if (w234<w294) else w294))-w214)))-w219))-w205))-w274))
+    w317 = (w202+(w5*(w2*w314)))
+    w319 = (w201+(w2*w317))
+    o7 = (w200+(w1*(w2*(((w201+w319)+(w205+w205))+(w277+w277)))))
+    w334 = (w44*(w232*(w247-(w198+(w5*(w2*w214))))))
+    w354 = (w230*((w231*((w232*((w5*(w232*((w253 if (w234<(-w334)) else (w234 if (w234<w334) else w334))-w222)))-w208))-w277))-w317))
+    w356 = (w202+(w2*w354))
+    o8 = (w201+(w1*(w2*(((w202+w356)+(w274+w274))+(w317+w317)))))
+    w370 = (w44*(w232*(w247-(w198+(w2*w222)))))
+    o9 = (w202+(w1*(w2*(((w271+(w230*((w231*((w232*((w5*(w232*((w253 if (w234<(-w370)) else (w234 if (w234<w370) else w370))-w210)))-w279))-w319))-w356)))+(w314+w314))+(w354+w354)))))
+    w400 = (w2 if w2 < w35 else w35)
+    w401 = (w400 if w400 < w229 else w229)
+    w402 = (w401 if w401 < w42 else w42)
+    w407 = (w2*w35)
+    w408 = (w2*w229)
+    if ((((w402 if w402 < w233 else w233)<=0.0) or (0.05<(w407 if w407 > w408 else w408))) or (w240<w236)): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9)):
+        return None
+    return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9]
+
+
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
+_REFERENCE_UPDATE = (_reference_update_chunk, 10, (35, 35, 0), [(), (0, 1), (3, 4, 5, 6)])
+
+
+def reference_update(ref, setpoint, q):
+    """Command generator: ref one sample towards the set-point through a fifth-order chain per channel (continuous 4th derivative) with bandwidth, rate and range limits (docs/reference.md).
+
+    Unlimited, each channel is (s + w)^5 r = w^5 sp, w = 2 pi f; |r'| <= rate; thb_sp is clamped to [thb_min, thb_max].
+
+    Args:
+        ref: (10,) or (N, 10): psib_c [rad], psib_c' [rad/s], psib_c'' [rad/s^2], psib_c''' [rad/s^3], psib_c'''' [rad/s^4], thb_c [rad], thb_c' [rad/s], thb_c'' [rad/s^2], thb_c''' [rad/s^3], thb_c'''' [rad/s^4].
+        setpoint: (2,) or (N, 2): psib_sp [rad], thb_sp [rad].
+        q: (7,) or (N, 7): dt [s], f_psib [Hz], f_thb [Hz], rate_psib [rad/s], rate_thb [rad/s], thb_min [rad], thb_max [rad].
+
+    Returns:
+        ref_next, (10,) or (N, 10): psib_c [rad], psib_c' [rad/s], psib_c'' [rad/s^2], psib_c''' [rad/s^3], psib_c'''' [rad/s^4], thb_c [rad], thb_c' [rad/s], thb_c'' [rad/s^2], thb_c''' [rad/s^3], thb_c'''' [rad/s^4].
+
+    Raises:
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..2] (f_psib, f_thb) in (0, 0.05/dt], q[3..4] (rate_psib, rate_thb) > 0 and q[5] (thb_min) <= q[6] (thb_max)) or an overflowed result.
+    """
+    out = _scalar(_reference_update_scalar, ((ref, 10), (setpoint, 2), (q, 7), ))
+    if out is None:
+        out = _evaluate(_REFERENCE_UPDATE, "reference_update", (("ref", ref, 10), ("setpoint", setpoint, 2), ("q", q, 7)), "q[0] (dt) must be > 0, q[1..2] (f_psib, f_thb) in (0, 0.05/dt], q[3..4] (rate_psib, rate_thb) > 0 and q[5] (thb_min) <= q[6] (thb_max)")
+    return out
+
+
+def reference_update_status(ref, setpoint, q):
+    """C status bits of :func:`reference_update` per row (int array, or int for one vector)."""
+    return _status(_REFERENCE_UPDATE, "reference_update_status", (("ref", ref, 10), ("setpoint", setpoint, 2), ("q", q, 7)))
+
+
+def _voltages_chunk(u, physical, out, flags, W, B, R):
+    w0 = physical[3]
+    w1 = physical[0]
+    w2 = np.multiply(w0, w1, out=W[2])
+    w3 = u[1]
+    w2 = np.multiply(w2, w3, out=W[2])
+    w3 = physical[2]
+    w4 = physical[1]
+    w5 = np.multiply(w3, w4, out=W[5])
+    w6 = u[0]
+    w5 = np.multiply(w5, w6, out=W[5])
+    w6 = np.add(w2, w5, out=W[6])
+    w7 = 0.5
+    w8 = physical[6]
+    r0 = np.divide(1.0, w8, out=R[0])
+    w7 = np.multiply(w7, r0, out=W[7])
+    r1 = np.divide(1.0, w4, out=R[1])
+    w7 = np.multiply(w7, r1, out=W[7])
+    r2 = np.divide(1.0, w1, out=R[2])
+    w7 = np.multiply(w7, r2, out=W[7])
+    w6 = np.multiply(w6, w7, out=W[6])
+    w9 = physical[7]
+    b10 = np.less(w6, w9, out=B[10])
+    w13 = physical[8]
+    b14 = np.less(w13, w6, out=B[14])
+    w15 = np.where(b14, w13, w6)
+    w11 = np.where(b10, w9, w15)
+    out[:, 0] = w11
+    w5 = np.subtract(w5, w2, out=W[5])
+    w5 = np.multiply(w5, w7, out=W[5])
+    b7 = np.less(w5, w9, out=B[7])
+    b12 = np.less(w13, w5, out=B[12])
+    w15 = np.where(b12, w13, w5)
+    w2 = np.where(b7, w9, w15)
+    out[:, 1] = w2
+    w0 = np.fmin(w0, w3, out=W[0])
+    w0 = np.fmin(w0, w8, out=W[0])
+    w0 = np.fmin(w0, w4, out=W[0])
+    w0 = np.fmin(w0, w1, out=W[0])
+    w1 = 0.0
+    b0 = np.less_equal(w0, w1, out=B[0])
+    b13 = np.less(w13, w9, out=B[13])
+    b0 = np.logical_or(b0, b13, out=B[0])
+    np.bitwise_or(flags, 8, out=flags, where=b0)
+    b10 = np.logical_or(b10, b7, out=B[10])
+    b10 = np.logical_or(b10, b14, out=B[10])
+    b10 = np.logical_or(b10, b12, out=B[10])
+    np.bitwise_or(flags, 128, out=flags, where=b10)
+
+
+def _voltages_scalar(u, physical):
+    if not (_m.isfinite(physical[4]) and _m.isfinite(physical[5]) and _m.isfinite(physical[6]) and _m.isfinite(physical[7]) and _m.isfinite(physical[8])):
+        return None
+    flags = 0
+    w0 = physical[3]
+    w1 = physical[0]
+    w4 = ((w0*w1)*u[1])
+    w5 = physical[2]
+    w6 = physical[1]
+    w9 = ((w5*w6)*u[0])
+    w12 = physical[6]
+    w15 = (((0.5*(1.0/w12))*(1.0/w6))*(1.0/w1))
+    w16 = ((w4+w9)*w15)
+    w17 = physical[7]
+    b18 = (w16<w17)
+    w21 = physical[8]
+    b22 = (w21<w16)
+    o0 = (w17 if b18 else (w21 if b22 else w16))
+    w31 = ((w9-w4)*w15)
+    b32 = (w31<w17)
+    b35 = (w21<w31)
+    o1 = (w17 if b32 else (w21 if b35 else w31))
+    w43 = (w0 if w0 < w5 else w5)
+    w44 = (w43 if w43 < w12 else w12)
+    w45 = (w44 if w44 < w6 else w6)
+    if (((w45 if w45 < w1 else w1)<=0.0) or (w21<w17)): flags |= 8
+    if (((b18 or b32) or b22) or b35): flags |= 128
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1)):
+        return None
+    return [o0, o1]
+
+
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
+_VOLTAGES = (_voltages_chunk, 2, (16, 15, 3), [(), (4, 5, 6, 7, 8)])
+
+
+def voltages(u, physical):
+    """Motor voltages V = (V1, V2) that produce u (F = K_f V, definitions under Eq. 3), clamped to [V_min, V_max]; status E_THRUST_LIMIT when one was clamped.
+
+    Args:
+        u: (2,) or (N, 2): u_s [rad/s^2], u_d [rad/s^2].
+        physical: (9,) or (N, 9): l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N], K_f [N/V], V_min [V], V_max [V].
+
+    Returns:
+        V, (2,) or (N, 2): V1 [V], V2 [V].
+
+    Raises:
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (physical[0..3] (l1, d, I_thetatheta, I_phiphi) and physical[6] (K_f) must be > 0 and V_min <= V_max) or an overflowed result.
+    """
+    out = _scalar(_voltages_scalar, ((u, 2), (physical, 9), ))
+    if out is None:
+        out = _evaluate(_VOLTAGES, "voltages", (("u", u, 2), ("physical", physical, 9)), "physical[0..3] (l1, d, I_thetatheta, I_phiphi) and physical[6] (K_f) must be > 0 and V_min <= V_max")
+    return out
+
+
+def voltages_status(u, physical):
+    """C status bits of :func:`voltages` per row (int array, or int for one vector)."""
+    return _status(_VOLTAGES, "voltages_status", (("u", u, 2), ("physical", physical, 9)))
+
+
+def _inputs_from_voltages_chunk(V, physical, out, flags, W, B, R):
+    w0 = physical[0]
+    w1 = physical[6]
+    w2 = V[0]
+    w3 = np.multiply(w1, w2, out=W[3])
+    w4 = V[1]
+    w5 = np.multiply(w1, w4, out=W[5])
+    w6 = np.add(w3, w5, out=W[6])
+    w6 = np.multiply(w0, w6, out=W[6])
+    w7 = physical[2]
+    r0 = np.divide(1.0, w7, out=R[0])
+    w6 = np.multiply(w6, r0, out=W[6])
+    out[:, 0] = w6
+    w6 = physical[1]
+    w3 = np.subtract(w3, w5, out=W[3])
+    w3 = np.multiply(w6, w3, out=W[3])
+    w5 = physical[3]
+    r1 = np.divide(1.0, w5, out=R[1])
+    w3 = np.multiply(w3, r1, out=W[3])
+    out[:, 1] = w3
+    w5 = np.fmin(w5, w7, out=W[5])
+    w5 = np.fmin(w5, w1, out=W[5])
+    w5 = np.fmin(w5, w6, out=W[5])
+    w5 = np.fmin(w5, w0, out=W[5])
+    w0 = 0.0
+    b5 = np.less_equal(w5, w0, out=B[5])
+    w0 = physical[8]
+    w6 = physical[7]
+    b1 = np.less(w0, w6, out=B[1])
+    b5 = np.logical_or(b5, b1, out=B[5])
+    np.bitwise_or(flags, 8, out=flags, where=b5)
+    b5 = np.less(w2, w6, out=B[5])
+    b6 = np.less(w4, w6, out=B[6])
+    b5 = np.logical_or(b5, b6, out=B[5])
+    b2 = np.less(w0, w2, out=B[2])
+    b5 = np.logical_or(b5, b2, out=B[5])
+    b0 = np.less(w0, w4, out=B[0])
+    b5 = np.logical_or(b5, b0, out=B[5])
+    np.bitwise_or(flags, 128, out=flags, where=b5)
+
+
+def _inputs_from_voltages_scalar(V, physical):
+    if not (_m.isfinite(physical[2]) and _m.isfinite(physical[3]) and _m.isfinite(physical[4]) and _m.isfinite(physical[5]) and _m.isfinite(physical[7]) and _m.isfinite(physical[8])):
+        return None
+    flags = 0
+    w1 = physical[6]
+    w2 = V[0]
+    w3 = (w1*w2)
+    w4 = V[1]
+    w5 = (w1*w4)
+    w0 = physical[0]
+    w8 = physical[2]
+    o0 = ((w0*(w3+w5))*(1.0/w8))
+    w11 = physical[1]
+    w14 = physical[3]
+    o1 = ((w11*(w3-w5))*(1.0/w14))
+    w17 = (w14 if w14 < w8 else w8)
+    w18 = (w17 if w17 < w1 else w1)
+    w19 = (w18 if w18 < w11 else w11)
+    w23 = physical[8]
+    w24 = physical[7]
+    if (((w19 if w19 < w0 else w0)<=0.0) or (w23<w24)): flags |= 8
+    if ((((w2<w24) or (w4<w24)) or (w23<w2)) or (w23<w4)): flags |= 128
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1)):
+        return None
+    return [o0, o1]
+
+
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
+_INPUTS_FROM_VOLTAGES = (_inputs_from_voltages_chunk, 2, (8, 7, 2), [(), (2, 3, 4, 5, 7, 8)])
+
+
+def inputs_from_voltages(V, physical):
+    """Inputs u = (u_s, u_d) produced by the motor voltages V (F = K_f V; inverse of voltages); status E_THRUST_LIMIT when a V is outside [V_min, V_max].
+
+    Args:
+        V: (2,) or (N, 2): V1 [V], V2 [V].
+        physical: (9,) or (N, 9): l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N], K_f [N/V], V_min [V], V_max [V].
+
+    Returns:
+        u, (2,) or (N, 2): u_s [rad/s^2], u_d [rad/s^2].
+
+    Raises:
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (physical[0..3] (l1, d, I_thetatheta, I_phiphi) and physical[6] (K_f) must be > 0 and V_min <= V_max) or an overflowed result.
+    """
+    out = _scalar(_inputs_from_voltages_scalar, ((V, 2), (physical, 9), ))
+    if out is None:
+        out = _evaluate(_INPUTS_FROM_VOLTAGES, "inputs_from_voltages", (("V", V, 2), ("physical", physical, 9)), "physical[0..3] (l1, d, I_thetatheta, I_phiphi) and physical[6] (K_f) must be > 0 and V_min <= V_max")
+    return out
+
+
+def inputs_from_voltages_status(V, physical):
+    """C status bits of :func:`inputs_from_voltages` per row (int array, or int for one vector)."""
+    return _status(_INPUTS_FROM_VOLTAGES, "inputs_from_voltages_status", (("V", V, 2), ("physical", physical, 9)))
 
 
 def _dynext_controller_chunk(x, xi, ref, p, out, flags, W, B, R):

@@ -14,7 +14,7 @@ arm's own axial inertia ``A_x`` and the rotor assembly's ``I_phiphi`` are left a
 the travel axis) and the viscous friction ``c_theta = b_theta / I_thetatheta``,
 ``c_psi = b_psi / I_psipsi`` (``derive/mechanics.py`` derives them from the rig's
 Lagrangian). The physical set ``(l1, d, I_thetatheta,
-I_phiphi, F_min, F_max)`` is what the emitted thrust functions take
+I_phiphi, F_min, F_max, K_f, V_min, V_max)`` is what the emitted thrust and voltage functions take
 (``generated.LAB_PHYSICAL`` for the lab helicopter).
 
 The defaults are the lab table of ``derive/physical.py``; :func:`rig_parameters`
@@ -30,9 +30,13 @@ LAB_MR = 0.575  # kg, one rotor assembly (half of 1.15 kg)
 LAB_TABLE = {"l1": 0.66, "d": 0.177, "h": 0.004, "m_r": LAB_MR, "I_thetatheta": 0.93,
              "I_phiphi": 0.036, "M": 0.92, "l0": 0.0, "M_c": 1.5,
              "l_c": (2 * LAB_MR * 0.66 - 0.04998) / 1.5, "g": 9.81, "kappa": 0.05,
-             "F_min": 0.0, "F_max": 0.1188 * 24.0}
+             "F_min": 0.0, "F_max": 0.1188 * 24.0, "K_f": 0.1188, "V_min": -24.0, "V_max": 24.0}
 
-PHYSICAL_NAMES = ("l1", "d", "I_thetatheta", "I_phiphi", "F_min", "F_max")
+#: ``physical`` of the emitted thrust and voltage functions, in order.
+PHYSICAL_NAMES = ("l1", "d", "I_thetatheta", "I_phiphi", "F_min", "F_max", "K_f", "V_min",
+                  "V_max")
+#: Entries a physical set may omit (the motor and its amplifier), with the lab's values.
+MOTOR_DEFAULTS = {"K_f": LAB_TABLE["K_f"], "V_min": LAB_TABLE["V_min"], "V_max": LAB_TABLE["V_max"]}
 
 
 @dataclass(frozen=True)
@@ -47,8 +51,9 @@ class RigParameters:
         nu: Fall of the travel inertia with elevation (1; ``quanser_full``).
         c_theta: Elevation friction, 1/s (``quanser_full``).
         c_psi: Travel friction, 1/s (``quanser_full``).
-        physical: ``(l1, d, I_thetatheta, I_phiphi, F_min, F_max)`` in m, m, kg m^2,
-            kg m^2, N, N: the argument of the emitted thrust functions.
+        physical: ``(l1, d, I_thetatheta, I_phiphi, F_min, F_max, K_f, V_min, V_max)``
+            in m, m, kg m^2, kg m^2, N, N, N/V, V, V: the argument of the emitted thrust
+            and voltage functions.
     """
 
     epsilon: float
@@ -74,7 +79,8 @@ def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
                    l0: float = LAB_TABLE["l0"], M_c: float = LAB_TABLE["M_c"],
                    l_c: float = LAB_TABLE["l_c"], g: float = LAB_TABLE["g"],
                    kappa: float = LAB_TABLE["kappa"], F_min: float = LAB_TABLE["F_min"],
-                   F_max: float = LAB_TABLE["F_max"],
+                   F_max: float = LAB_TABLE["F_max"], K_f: float = LAB_TABLE["K_f"],
+                   V_min: float = LAB_TABLE["V_min"], V_max: float = LAB_TABLE["V_max"],
                    I_psipsi: float | None = None, A_x: float = 0.0, b_theta: float = 0.0,
                    b_psi: float = 0.0) -> RigParameters:
     """The model parameters of a rig from its geometry, masses and inertias.
@@ -94,6 +100,9 @@ def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
         kappa: Thrust misalignment, rad.
         F_min: Lowest thrust one rotor delivers, N.
         F_max: Highest thrust one rotor delivers, N.
+        K_f: Motor constant, N/V (``F = K_f V``).
+        V_min: Lowest motor voltage, V (negative: the rotor pushes both ways).
+        V_max: Highest motor voltage, V.
         I_psipsi: Yaw inertia, kg m^2; None takes ``I_thetatheta`` (J_ratio = 1, the
             paper's unit yaw gain: the lab table gives no yaw inertia).
         A_x: The arm's inertia about its own long axis, kg m^2 (0: a slender arm).
@@ -106,19 +115,21 @@ def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
 
     Raises:
         ValueError: A non-finite value, a nonpositive length ``l1``, ``d``, inertia or
-            ``g``, a negative ``A_x`` or friction, ``F_min >= F_max``, ``Omega2 <= 0``
+            ``g`` or ``K_f``, a negative ``A_x`` or friction, ``F_min >= F_max``,
+            ``V_min >= V_max``, ``Omega2 <= 0``
             (the counterweight outweighs the rotors: the rig cannot hover), or
             ``A_x + I_phiphi > I_psipsi`` (``nu < 0``: no rigid rig has it).
     """
     values = dict(l1=l1, d=d, h=h, m_r=m_r, I_thetatheta=I_thetatheta, I_phiphi=I_phiphi, M=M,
                   l0=l0, M_c=M_c, l_c=l_c, g=g, kappa=kappa, F_min=F_min, F_max=F_max,
+                  K_f=K_f, V_min=V_min, V_max=V_max,
                   A_x=A_x, b_theta=b_theta, b_psi=b_psi)
     if I_psipsi is not None:
         values["I_psipsi"] = I_psipsi
     for name, v in values.items():
         if not isinstance(v, (int, float)) or not math.isfinite(v):
             raise ValueError(f"rig parameter {name} must be a finite number, got {v!r}")
-    for name in ("l1", "d", "I_thetatheta", "I_phiphi", "g", "I_psipsi"):
+    for name in ("l1", "d", "I_thetatheta", "I_phiphi", "g", "I_psipsi", "K_f"):
         if name in values and not values[name] > 0.0:
             raise ValueError(f"rig parameter {name} must be > 0, got {values[name]!r}")
     for name in ("A_x", "b_theta", "b_psi"):
@@ -126,6 +137,8 @@ def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
             raise ValueError(f"rig parameter {name} must be >= 0, got {values[name]!r}")
     if not F_min < F_max:
         raise ValueError(f"rig thrust limits: need F_min < F_max, got {F_min!r}, {F_max!r}")
+    if not V_min < V_max:
+        raise ValueError(f"rig voltage limits: need V_min < V_max, got {V_min!r}, {V_max!r}")
     Omega2 = g * (M * l0 - M_c * l_c + 2.0 * m_r * l1) / I_thetatheta
     if not Omega2 > 0.0:
         raise ValueError(f"Omega2 = {Omega2:.4g} <= 0: gravity does not pull the rotor side down")
@@ -137,7 +150,7 @@ def rig_parameters(l1: float = LAB_TABLE["l1"], d: float = LAB_TABLE["d"],
     if nu < 0.0:
         raise ValueError(f"A_x + I_phiphi = {A_x + I_phiphi:.4g} kg m^2 exceeds the travel "
                          f"inertia {i_psi:.4g} kg m^2 (nu = {nu:.4g} < 0)")
-    physical = (float(l1), float(d), float(I_thetatheta), float(I_phiphi), float(F_min),
-                float(F_max))
+    physical = tuple(float(v) for v in (l1, d, I_thetatheta, I_phiphi, F_min, F_max, K_f,
+                                        V_min, V_max))
     return RigParameters(float(epsilon), float(Omega2), float(omega2), float(J_ratio), physical,
                          float(nu), b_theta / I_thetatheta, b_psi / i_psi)

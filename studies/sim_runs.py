@@ -72,7 +72,7 @@ def _printed(r, opts, lines: bool) -> dict:
     """What ``python -m sim simulate`` prints for the run, and its exit status."""
     from sim.cli.simulate import command_check, run_warning
 
-    limits = opts.thrust_limits or (opts.physical[4:] if opts.physical is not None else None)
+    limits = opts.thrust_limits or (opts.physical[4:6] if opts.physical is not None else None)
     check_line, violation = command_check(opts, limits) if limits is not None else (None, None)
     applied = run_warning(r, opts, limits)
     summary = summary_lines(r, opts)

@@ -35,7 +35,7 @@ def test_each_formula_against_sympy():
     for name in ("epsilon", "Omega2", "omega2"):
         assert got.model()[name] == pytest.approx(want[name], rel=1e-13), name
     assert got.J_ratio == pytest.approx(0.5, rel=1e-15)
-    assert got.physical == (0.5, 0.2, 0.7, 0.05, 0.1, 4.0)
+    assert got.physical == (0.5, 0.2, 0.7, 0.05, 0.1, 4.0, 0.1188, -24.0, 24.0)
     assert sp is not None
 
 
@@ -43,6 +43,8 @@ def test_each_formula_against_sympy():
     ({"d": 0.0}, "d must be > 0"),
     ({"kappa": math.nan}, "kappa must be a finite number"),
     ({"F_min": 3.0, "F_max": 2.0}, "F_min < F_max"),
+    ({"V_min": 3.0, "V_max": 2.0}, "V_min < V_max"),
+    ({"K_f": 0.0}, "K_f must be > 0"),
     ({"M_c": 10.0}, "Omega2 = "),
     ({"I_psipsi": -1.0}, "I_psipsi must be > 0"),
 ])
@@ -57,7 +59,8 @@ def test_lab_table_is_derive_physical():
                                 MR)
 
     sym = {"l1": L1, "d": D, "h": H, "m_r": MR, "I_thetatheta": I_TT, "I_phiphi": I_PP, "M": M,
-           "l0": L0, "M_c": MC, "l_c": LC, "g": G, "kappa": KAPPA, "F_min": F_MIN, "F_max": F_MAX}
+           "l0": L0, "M_c": MC, "l_c": LC, "g": G, "kappa": KAPPA, "F_min": F_MIN, "F_max": F_MAX,
+           "K_f": P.K_F, "V_min": P.V_MIN, "V_max": P.V_MAX}
     assert set(sym) == set(LAB_TABLE) and len(P.LAB_HELICOPTER) == len(LAB_TABLE)
     for name, s in sym.items():
         assert LAB_TABLE[name] == pytest.approx(float(P.LAB_HELICOPTER[s]), rel=1e-15), name

@@ -1,7 +1,8 @@
 """Thrust maps of Eq. 3: ``thrusts(u, physical)``, ``inputs_from_thrusts(F, physical)``.
 
 The definitions under Eq. 3: u_s = l1/I_thetatheta (F1 + F2), u_d = d/I_phiphi (F1 - F2).
-``physical = (l1, d, I_thetatheta, I_phiphi, F_min, F_max)``.
+``physical = (l1, d, I_thetatheta, I_phiphi, F_min, F_max, K_f, V_min, V_max)``: the thrust
+maps read the first six entries.
 """
 import ctypes
 
@@ -14,7 +15,7 @@ from studies.reference.cbuild import STRICT_FLOAT, build_shared, call_c
 from studies.reference.compare import assert_close
 
 LAB = np.array(gen.LAB_PHYSICAL)
-L1, D, ITT, IPP, FMIN, FMAX = LAB
+L1, D, ITT, IPP, FMIN, FMAX = LAB[:6]
 CDIR = REPO / "generated" / "c"
 NAMES = ("thrusts", "inputs_from_thrusts")
 
@@ -26,8 +27,10 @@ def hand_thrusts(u):
 
 
 def test_lab_set_is_the_documented_rig():
-    # l1, d, I_thetatheta, I_phiphi of derive/physical.py; push-only rotors, 0.1188 N/V * 24 V
-    np.testing.assert_array_equal(LAB, [0.66, 0.177, 0.93, 0.036, 0.0, 0.1188 * 24])
+    # l1, d, I_thetatheta, I_phiphi of derive/physical.py; push-only rotors, 0.1188 N/V * 24 V;
+    # the motor: K_f = 0.1188 N/V and the +-24 V amplifier
+    np.testing.assert_array_equal(LAB, [0.66, 0.177, 0.93, 0.036, 0.0, 0.1188 * 24, 0.1188,
+                                        -24.0, 24.0])
 
 
 def test_hand_computed_thrusts_for_the_lab_set():

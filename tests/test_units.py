@@ -18,12 +18,14 @@ from studies.reference.sampling import argument_samples
 
 FUNCTIONS = ["controller", "plant", "flat_outputs", "normal_form", "baseline", "thrusts",
              "inputs_from_thrusts", "dynext_controller", "dynext_init", "integral_controller",
-             "integral_antiwindup"]
+             "integral_antiwindup", "estimator_init", "estimator_update", "differentiator_init",
+             "differentiator_update", "reference_update", "voltages", "inputs_from_voltages"]
 C = 3.0     # new time unit: 1/3 s
 
 
 #: Time exponent of each base unit (N = kg m s^-2).
-BASE = {"s": 1, "N": -2, "rad": 0, "1": 0, "m": 0, "kg": 0}
+#: The volt is kg m^2 s^-3 A^-1 (the ampere is not rescaled).
+BASE = {"s": 1, "N": -2, "rad": 0, "1": 0, "m": 0, "kg": 0, "Hz": -1, "V": -3}
 
 
 def _time_exponent(unit: str) -> int:

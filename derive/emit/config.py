@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from derive.emit.printers import c_float_literal
 
@@ -30,6 +30,8 @@ class EmitConstants:
         param_limits: ``EPS1_MIN``, ``EPS1_MAX``, ``GAIN_MAX`` of the range rule.
         lab_physical: ``physical`` of the documented lab helicopter (thrust maps).
         divisor: The guarded divisor of Eq. 58, in words (documentation).
+        sizes: Sizes of the rig functions' vectors (``ESTIMATOR_NS`` ...), module constants.
+        names: Entry names of their settings (``ESTIMATOR_Q_NAMES`` ...), module constants.
     """
 
     status: Mapping[str, int]
@@ -40,6 +42,8 @@ class EmitConstants:
     param_limits: Mapping[str, float]
     lab_physical: tuple[float, ...]
     divisor: str
+    sizes: Mapping[str, int] = field(default_factory=dict)
+    names: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
 
     def printed(self, literal: Callable[[float], str]) -> dict:
         """Template context: the numeric constants as literals of one language."""
@@ -47,7 +51,8 @@ class EmitConstants:
                 "cos_phi_min": literal(self.cos_phi_min), "a_min": literal(self.a_min),
                 "ubar_min": literal(self.ubar_min),
                 "limits": {k: literal(v) for k, v in self.param_limits.items()},
-                "lab_physical": [literal(v) for v in self.lab_physical]}
+                "lab_physical": [literal(v) for v in self.lab_physical],
+                "sizes": self.sizes, "names": self.names}
 
 
 @dataclass(frozen=True)

@@ -17,12 +17,14 @@ STATUS_DOC = {
     "E_THRUST": "thb_c'' + Omega2 < A_MIN; law evaluated with A_MIN",
     "E_PARAM": "parameter outside its valid range (eps1 outside [EPS1_MIN, EPS1_MAX], a gain "
                "k outside (0, GAIN_MAX], epsilon = 0 where Eqs. 4-5 need it, or a physical "
-               "length or inertia <= 0 or F_min > F_max; returned alone); outputs set to 0",
+               "length or inertia <= 0 or F_min > F_max, or an estimator's or command generator's "
+               "setting outside its range; returned alone); outputs set to 0",
     "E_OVERFLOW": "the result overflowed; outputs set to 0",
     "E_NULL": "an argument pointer is NULL (returned alone); a non-NULL output is set to 0",
     "E_UBAR_S": "|ubar_s| < UBAR_MIN: the dynamic extension's decoupling matrix is singular; "
                 "law evaluated with ubar_s = +-UBAR_MIN",
-    "E_THRUST_LIMIT": "a rotor thrust is outside [F_min, F_max]; thrusts() returns it clamped",
+    "E_THRUST_LIMIT": "a rotor thrust is outside [F_min, F_max] (a motor voltage outside "
+                      "[V_min, V_max]); thrusts() (voltages()) returns it clamped",
 }
 
 

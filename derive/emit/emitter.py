@@ -18,6 +18,7 @@ from derive.emit.python_backend import emit_python, serialize_casadi
 from derive.emit.render import render_template
 from derive.emit.spec import FunctionSpec
 from derive.emit.thrust_functions import inputs_from_thrusts_spec, thrusts_spec
+from derive.emit.rig_functions import rig_constants, rig_specs
 from derive.physical import (DEFINITIONS, INPUTS, LAB_HELICOPTER, lab_physical, plant_parameters,
                              thrusts)
 from derive.pipeline import Derivation, NotDerived, timed
@@ -33,13 +34,14 @@ def emit_constants(divisor: str = "thb_c'' + Omega2",
     ``divisor`` names the plant's guarded divisor of Eq. 58, ``floors`` the guards' floors."""
     return EmitConstants(status=STATUS, status_doc=status_doc(divisor), cos_phi_min=floors.cos_phi,
                          a_min=floors.a, ubar_min=floors.ubar, param_limits=PARAM_LIMITS,
-                         lab_physical=lab_physical(), divisor=divisor)
+                         lab_physical=lab_physical(), divisor=divisor, **rig_constants())
 
 
 def specs_for(d: Derivation, floors: Floors = DEFAULT_FLOORS) -> list[FunctionSpec]:
     """The contract's functions, in header order (the printed law for the paper's plant only),
-    then the Jacobians for linearization, the thrust maps and the comparison controllers
-    (those that exist for the plant).
+    then the Jacobians for linearization, the thrust maps, the rig's functions (estimators,
+    command generator, voltages) and the comparison controllers (those that exist for
+    the plant).
 
     Each result of ``d`` is read here, once, and each builder gets what it needs; the
     controller's and the plant's functions are built once and the others derived from them.
@@ -55,6 +57,7 @@ def specs_for(d: Derivation, floors: Floors = DEFAULT_FLOORS) -> list[FunctionSp
         specs.append(printed_controller_spec(ctl, floors))
     specs += plant_jacobian_specs(field) + [controller_jacobian_spec(control)]
     specs += [thrusts_spec(), inputs_from_thrusts_spec()]
+    specs += rig_specs(plant, p)
     if not isinstance(d.dynext_law, NotDerived):
         p_dx = dynext_params(plant.params)
         specs += [dynext_controller_spec(x, p_dx, d.dynext_law, floors),

@@ -16,7 +16,7 @@ from derive.symbols import U_D, U_S
 #: ``physical`` as emitted-function arguments (real symbols: the positivity of the
 #: derivation's symbols is checked at run time, status E_PARAM).
 ARGS = tuple(sp.Symbol(n, real=True) for n in PHYSICAL_NAMES)
-_TO_ARGS = dict(zip(PHYSICAL, ARGS))
+TO_ARGS = dict(zip(PHYSICAL, ARGS))
 F_MIN, F_MAX = ARGS[4], ARGS[5]
 PARAM_RULE = "physical[0..3] (l1, d, I_thetatheta, I_phiphi) must be > 0 and F_min <= F_max"
 _PARAM_FLAGS = tuple((STATUS["E_PARAM"], sp.Le(a, 0)) for a in ARGS[:4]) + (
@@ -36,7 +36,7 @@ def thrusts_spec() -> FunctionSpec:
     """Rotor thrusts ``F = (F1, F2)`` for ``u``, clamped to ``[F_min, F_max]``."""
     sol = thrusts()
     raw = sp.symbols("F1_raw F2_raw", real=True)
-    steps = tuple((r, sol[f].subs(_TO_ARGS)) for r, f in zip(raw, (F1, F2)))
+    steps = tuple((r, sol[f].subs(TO_ARGS)) for r, f in zip(raw, (F1, F2)))
     return FunctionSpec(
         "thrusts", "Rotor thrusts F = (F1, F2) that produce u (definitions under Eq. 3), "
                    "clamped to [F_min, F_max]; status E_THRUST_LIMIT when one was clamped",
@@ -53,6 +53,6 @@ def inputs_from_thrusts_spec() -> FunctionSpec:
                                "(definitions under Eq. 3; inverse of thrusts); status "
                                "E_THRUST_LIMIT when an F is outside [F_min, F_max]",
         (("F", (F1, F2)), ("physical", ARGS)), ("u", ("u_s", "u_d")), (),
-        tuple(INPUTS[s].subs(_TO_ARGS) for s in (U_S, U_D)),
+        tuple(INPUTS[s].subs(TO_ARGS) for s in (U_S, U_D)),
         ((STATUS["E_THRUST_LIMIT"], _outside(F1)), (STATUS["E_THRUST_LIMIT"], _outside(F2)))
         + _PARAM_FLAGS, PARAM_RULE)

@@ -18,9 +18,12 @@
  *   u[2]    u_s, u_d (collective and differential input, Eqs. 1-3; rad/s^2: the
  *           thrusts scaled by l1/I_thetatheta and d/I_phiphi, see DERIVATION.md)
  *   F[2]    F1, F2: rotor thrusts (N), definitions under Eq. 3
- *   physical[6] l1 (m), d (m), I_thetatheta, I_phiphi (kg m^2), F_min, F_max (N):
- *           the constants of the thrust maps and the per-rotor thrust limits
- *           (HELI3DOF_LAB_PHYSICAL: the lab helicopter)
+ *   physical[9] l1 (m), d (m), I_thetatheta, I_phiphi (kg m^2), F_min, F_max (N),
+ *           K_f (N/V), V_min, V_max (V): the constants of the thrust and voltage maps,
+ *           the per-rotor thrust limits, the motor constant (F = K_f V) and the
+ *           voltage range (HELI3DOF_LAB_PHYSICAL: the lab helicopter)
+ *   y[3]    psi, theta, phi measured (rad); s[HELI3DOF_ESTIMATOR_NS] an estimator's state
+ *   setpoint[2] psib_sp, thb_sp (rad): the command generator's target
  *
  * Jacobians (linearization for LQR, EKF) are flattened row-major:
  *   A[i*6 + j] = d xdot_i / d x_j, B[i*2 + j] = d xdot_i / d u_j,
@@ -45,11 +48,11 @@ extern "C" {
 #define HELI3DOF_E_NONFINITE 1  /**< an input is NaN or Inf (returned alone); outputs set to 0 */
 #define HELI3DOF_E_COS_PHI 2  /**< |cos phi| < COS_PHI_MIN; law evaluated with cos phi replaced by copysign(COS_PHI_MIN, cos phi) (the output jumps where cos phi changes sign) */
 #define HELI3DOF_E_THRUST 4  /**< thb_c'' + Omega2 < A_MIN; law evaluated with A_MIN */
-#define HELI3DOF_E_PARAM 8  /**< parameter outside its valid range (eps1 outside [EPS1_MIN, EPS1_MAX], a gain k outside (0, GAIN_MAX], epsilon = 0 where Eqs. 4-5 need it, or a physical length or inertia <= 0 or F_min > F_max; returned alone); outputs set to 0 */
+#define HELI3DOF_E_PARAM 8  /**< parameter outside its valid range (eps1 outside [EPS1_MIN, EPS1_MAX], a gain k outside (0, GAIN_MAX], epsilon = 0 where Eqs. 4-5 need it, or a physical length or inertia <= 0 or F_min > F_max, or an estimator's or command generator's setting outside its range; returned alone); outputs set to 0 */
 #define HELI3DOF_E_OVERFLOW 16  /**< the result overflowed; outputs set to 0 */
 #define HELI3DOF_E_NULL 32  /**< an argument pointer is NULL (returned alone); a non-NULL output is set to 0 */
 #define HELI3DOF_E_UBAR_S 64  /**< |ubar_s| < UBAR_MIN: the dynamic extension's decoupling matrix is singular; law evaluated with ubar_s = +-UBAR_MIN */
-#define HELI3DOF_E_THRUST_LIMIT 128  /**< a rotor thrust is outside [F_min, F_max]; thrusts() returns it clamped */
+#define HELI3DOF_E_THRUST_LIMIT 128  /**< a rotor thrust is outside [F_min, F_max] (a motor voltage outside [V_min, V_max]); thrusts() (voltages()) returns it clamped */
 #endif
 
 /** Singular-state thresholds of the controller (see HELI3DOF_E_COS_PHI / _E_THRUST). */
@@ -62,9 +65,18 @@ extern "C" {
 #define HELI3DOF_EPS1_MAX 10000.0
 #define HELI3DOF_GAIN_MAX 1000000000000.0
 
-/** physical[6] of the lab helicopter (DERIVATION.md), an initializer:
- *  const double physical[6] = HELI3DOF_LAB_PHYSICAL; */
-#define HELI3DOF_LAB_PHYSICAL { 0.66, 0.177, 0.93, 0.036, 0.0, 2.8512 }
+/** physical[9] of the lab helicopter (DERIVATION.md), an initializer:
+ *  const double physical[9] = HELI3DOF_LAB_PHYSICAL; */
+#define HELI3DOF_LAB_PHYSICAL { 0.66, 0.177, 0.93, 0.036, 0.0, 2.8512, 0.1188, -24.0, 24.0 }
+
+/** Sizes of the estimators' state s and settings q and of the command generator's q;
+ *  q's entries, in order:
+ *  ESTIMATOR_Q_NAMES: dt, f_psi, f_theta, f_phi, zeta
+ *  REFERENCE_Q_NAMES: dt, f_psib, f_thb, rate_psib, rate_thb, thb_min, thb_max
+ */
+#define HELI3DOF_ESTIMATOR_NS 6
+#define HELI3DOF_ESTIMATOR_NQ 5
+#define HELI3DOF_REFERENCE_NQ 7
 
 /**
  * Two-timescale tracking law u = (u_s, u_d) of Eqs. 55-65.
@@ -158,20 +170,98 @@ int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], cons
 /**
  * Rotor thrusts F = (F1, F2) that produce u (definitions under Eq. 3), clamped to [F_min, F_max]; status E_THRUST_LIMIT when one was clamped.
  * @param u [2] u_s [rad/s^2], u_d [rad/s^2]
- * @param physical [6] l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N]
+ * @param physical [9] l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N], K_f [N/V], V_min [V], V_max [V]
  * @param F [out, 2] F1 [N], F2 [N]
  * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_THRUST_LIMIT, HELI3DOF_E_OVERFLOW.
  */
-int heli3dof_thrusts(const double u[2], const double physical[6], double F[2]);
+int heli3dof_thrusts(const double u[2], const double physical[9], double F[2]);
 
 /**
  * Inputs u = (u_s, u_d) produced by the rotor thrusts F (definitions under Eq. 3; inverse of thrusts); status E_THRUST_LIMIT when an F is outside [F_min, F_max].
  * @param F [2] F1 [N], F2 [N]
- * @param physical [6] l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N]
+ * @param physical [9] l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N], K_f [N/V], V_min [V], V_max [V]
  * @param u [out, 2] u_s [rad/s^2], u_d [rad/s^2]
  * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_THRUST_LIMIT, HELI3DOF_E_OVERFLOW.
  */
-int heli3dof_inputs_from_thrusts(const double F[2], const double physical[6], double u[2]);
+int heli3dof_inputs_from_thrusts(const double F[2], const double physical[9], double u[2]);
+
+/**
+ * Starting state s of estimator_update: the measured angles, zero rates.
+ * @param y [3] psi_meas [rad], theta_meas [rad], phi_meas [rad]
+ * @param p [9] epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1]
+ * @param q [5] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1]
+ * @param s [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
+ */
+int heli3dof_estimator_init(const double y[3], const double p[9], const double q[5], double s[6]);
+
+/**
+ * Model-based observer of x from the measured angles and the applied u (plant step with u, Tustin-placed correction; docs/estimator.md).
+ * s is the estimate of x at the last sample; u the input applied since then.
+ * Estimation error per axis: z^2 + c1 z + c0 = 0, the Tustin image of s^2 + 2 zeta w s + w^2, w = 2 pi f.
+ * @param s [6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param y [3] psi_meas [rad], theta_meas [rad], phi_meas [rad]
+ * @param u [2] u_s [rad/s^2], u_d [rad/s^2]
+ * @param p [9] epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1]
+ * @param q [5] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1]
+ * @param s_next [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param xhat [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
+ */
+int heli3dof_estimator_update(const double s[6], const double y[3], const double u[2], const double p[9], const double q[5], double s_next[6], double xhat[6]);
+
+/**
+ * Starting state s of differentiator_update: the measured angles, zero rates.
+ * @param y [3] psi_meas [rad], theta_meas [rad], phi_meas [rad]
+ * @param p [9] epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1]
+ * @param q [5] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1]
+ * @param s [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
+ */
+int heli3dof_differentiator_init(const double y[3], const double p[9], const double q[5], double s[6]);
+
+/**
+ * Filtered differentiator (baseline estimator): the measured angles and their rates through s^2 + 2 zeta w s + w^2 (Tustin).
+ * s holds the filtered angles and rates; p and u are not used (the same signature as estimator_update).
+ * @param s [6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param y [3] psi_meas [rad], theta_meas [rad], phi_meas [rad]
+ * @param u [2] u_s [rad/s^2], u_d [rad/s^2]
+ * @param p [9] epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1]
+ * @param q [5] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1]
+ * @param s_next [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param xhat [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
+ */
+int heli3dof_differentiator_update(const double s[6], const double y[3], const double u[2], const double p[9], const double q[5], double s_next[6], double xhat[6]);
+
+/**
+ * Command generator: ref one sample towards the set-point through a fifth-order chain per channel (continuous 4th derivative) with bandwidth, rate and range limits (docs/reference.md).
+ * Unlimited, each channel is (s + w)^5 r = w^5 sp, w = 2 pi f; |r'| <= rate; thb_sp is clamped to [thb_min, thb_max].
+ * @param ref [10] psib_c [rad], psib_c' [rad/s], psib_c'' [rad/s^2], psib_c''' [rad/s^3], psib_c'''' [rad/s^4], thb_c [rad], thb_c' [rad/s], thb_c'' [rad/s^2], thb_c''' [rad/s^3], thb_c'''' [rad/s^4]
+ * @param setpoint [2] psib_sp [rad], thb_sp [rad]
+ * @param q [7] dt [s], f_psib [Hz], f_thb [Hz], rate_psib [rad/s], rate_thb [rad/s], thb_min [rad], thb_max [rad]
+ * @param ref_next [out, 10] psib_c [rad], psib_c' [rad/s], psib_c'' [rad/s^2], psib_c''' [rad/s^3], psib_c'''' [rad/s^4], thb_c [rad], thb_c' [rad/s], thb_c'' [rad/s^2], thb_c''' [rad/s^3], thb_c'''' [rad/s^4]
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
+ */
+int heli3dof_reference_update(const double ref[10], const double setpoint[2], const double q[7], double ref_next[10]);
+
+/**
+ * Motor voltages V = (V1, V2) that produce u (F = K_f V, definitions under Eq. 3), clamped to [V_min, V_max]; status E_THRUST_LIMIT when one was clamped.
+ * @param u [2] u_s [rad/s^2], u_d [rad/s^2]
+ * @param physical [9] l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N], K_f [N/V], V_min [V], V_max [V]
+ * @param V [out, 2] V1 [V], V2 [V]
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_THRUST_LIMIT, HELI3DOF_E_OVERFLOW.
+ */
+int heli3dof_voltages(const double u[2], const double physical[9], double V[2]);
+
+/**
+ * Inputs u = (u_s, u_d) produced by the motor voltages V (F = K_f V; inverse of voltages); status E_THRUST_LIMIT when a V is outside [V_min, V_max].
+ * @param V [2] V1 [V], V2 [V]
+ * @param physical [9] l1 [m], d [m], I_thetatheta [kg m^2], I_phiphi [kg m^2], F_min [N], F_max [N], K_f [N/V], V_min [V], V_max [V]
+ * @param u [out, 2] u_s [rad/s^2], u_d [rad/s^2]
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_THRUST_LIMIT, HELI3DOF_E_OVERFLOW.
+ */
+int heli3dof_inputs_from_voltages(const double V[2], const double physical[9], double u[2]);
 
 /**
  * Dynamic extension of the flat outputs (Remark 1): u and xi_dot, xi = (ubar_s, ubar_s').

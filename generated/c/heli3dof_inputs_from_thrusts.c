@@ -21,7 +21,7 @@
 
 #include "heli3dof.h"
 
-int heli3dof_inputs_from_thrusts(const double F[2], const double physical[6], double u[2])
+int heli3dof_inputs_from_thrusts(const double F[2], const double physical[9], double u[2])
 {
   double res_[2], probe;
   double w0, w1, w2, w3, w4, w5, w6, w8, w9, w10, w11, w12, w14, w15, w16, w17, w19, w20;
@@ -72,7 +72,7 @@ int heli3dof_inputs_from_thrusts(const double F[2], const double physical[6], do
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry), and in the
      entries of a parameter range, which its filter catches. */
-  probe = (res_[0] + res_[1] + physical[2] + physical[3] + physical[4] + physical[5]) * 0.0;
+  probe = (res_[0] + res_[1] + physical[2] + physical[3] + physical[4] + physical[5] + physical[6] + physical[7] + physical[8]) * 0.0;
   if (probe != probe) goto check;
   if (b22 | b30) goto check;
   u[0] = res_[0];
@@ -85,7 +85,7 @@ check:
   if (b30) status |= HELI3DOF_E_THRUST_LIMIT;
   probe = 0.0;
   for (i = 0; i < 2; ++i) probe += F[i] * 0.0;
-  for (i = 0; i < 6; ++i) probe += physical[i] * 0.0;
+  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
   if (probe != 0.0) goto nonfinite;
   if (status & HELI3DOF_E_PARAM) {
     status = HELI3DOF_E_PARAM;

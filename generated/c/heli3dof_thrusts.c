@@ -21,7 +21,7 @@
 
 #include "heli3dof.h"
 
-int heli3dof_thrusts(const double u[2], const double physical[6], double F[2])
+int heli3dof_thrusts(const double u[2], const double physical[9], double F[2])
 {
   double res_[2], probe;
   double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w19, w24, w26, w28, w29, w37, w39, w41, w42, w43, w44;
@@ -81,7 +81,7 @@ int heli3dof_thrusts(const double u[2], const double physical[6], double F[2])
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry), and in the
      entries of a parameter range, which its filter catches. */
-  probe = (res_[0] + res_[1] + physical[4] + physical[5]) * 0.0;
+  probe = (res_[0] + res_[1] + physical[4] + physical[5] + physical[6] + physical[7] + physical[8]) * 0.0;
   if (probe != probe) goto check;
   if (b47 | b51) goto check;
   F[0] = res_[0];
@@ -94,7 +94,7 @@ check:
   if (b51) status |= HELI3DOF_E_THRUST_LIMIT;
   probe = 0.0;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
-  for (i = 0; i < 6; ++i) probe += physical[i] * 0.0;
+  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
   if (probe != 0.0) goto nonfinite;
   if (status & HELI3DOF_E_PARAM) {
     status = HELI3DOF_E_PARAM;

@@ -41,7 +41,7 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         if path is not None:
             check_file(option, path, force)
     infeasible = None
-    limits = opts.thrust_limits or (opts.physical[4:] if opts.physical is not None else None)
+    limits = opts.thrust_limits or (opts.physical[4:6] if opts.physical is not None else None)
     if limits is not None and opts.law_dir is not None:
         print("feasibility: with --law-dir the command is not checked before the run (the "
               "check uses the flat-output model of Eqs. 11-16); the thrusts as applied are")

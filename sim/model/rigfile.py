@@ -15,6 +15,9 @@ A rig file is TOML (read with :mod:`tomllib`, Python >= 3.11)::
     I_phiphi = 0.03                         # kg m^2
     F_min = 0.0                             # N, per rotor
     F_max = 3.0                             # N, per rotor
+    K_f = 0.1188                            # N/V, F = K_f V (optional: the lab's)
+    V_min = -24.0                           # V (optional: the lab's -24 V)
+    V_max = 24.0                            # V (optional: the lab's 24 V)
 
 The base is the named set of ``--params`` (lab or vtol): its ``epsilon``, ``Omega2``
 and (lab only) the lab physical set ``generated.LAB_PHYSICAL``. The file's entries
@@ -29,9 +32,9 @@ from pathlib import Path
 
 from heli3dof import generated
 from heli3dof.models import get_params
-from heli3dof.rig import PHYSICAL_NAMES
+from heli3dof.rig import MOTOR_DEFAULTS, PHYSICAL_NAMES
 
-PHYSICAL_UNITS = ("m", "m", "kg m^2", "kg m^2", "N", "N")
+PHYSICAL_UNITS = ("m", "m", "kg m^2", "kg m^2", "N", "N", "N/V", "V", "V")
 #: Entries of the laws' parameter vectors that are tuning, not plant parameters.
 GAIN_NAMES = frozenset({"eps1", "k1", "k2", "k3", "k4", "k5", "k6", "ki_psi", "ki_th",
                         "a0", "a1", "a2", "a3", "b0", "b1", "b2", "b3"})
@@ -46,8 +49,8 @@ class Rig:
         name: Short name (titles, summaries).
         description: One line; default the base set's.
         model: Plant-parameter entries of the law's ``p`` given for this rig, by name.
-        physical: ``(l1, d, I_thetatheta, I_phiphi, F_min, F_max)`` (m, m, kg m^2,
-            kg m^2, N, N), or None for a set without a rig (vtol).
+        physical: ``(l1, d, I_thetatheta, I_phiphi, F_min, F_max, K_f, V_min, V_max)``
+            (m, m, kg m^2, kg m^2, N, N, N/V, V, V), or None for a set without a rig (vtol).
         source: The TOML file it was read from, if any.
     """
 
@@ -122,10 +125,11 @@ def load_rig(path: str | Path, base: Rig) -> Rig:
         if extra:
             raise ValueError(f"{where} [physical]: unknown name(s) {extra}; it has "
                              f"{list(PHYSICAL_NAMES)}")
+        sec = {**MOTOR_DEFAULTS, **sec}
         missing = [n for n in PHYSICAL_NAMES if n not in sec]
         if missing:
             raise ValueError(f"{where} [physical]: missing {missing} (it needs all of "
-                             f"{list(PHYSICAL_NAMES)})")
+                             f"{list(PHYSICAL_NAMES[:6])}; {list(MOTOR_DEFAULTS)} are optional)")
         physical = tuple(_finite(f"{where} [physical]", n, sec[n]) for n in PHYSICAL_NAMES)
         check_physical(physical, f"{where} [physical]")
     name = data.get("name", Path(path).stem)
@@ -133,12 +137,17 @@ def load_rig(path: str | Path, base: Rig) -> Rig:
 
 
 def check_physical(physical: tuple, where: str) -> None:
-    """Raises ValueError unless lengths and inertias are > 0 and F_min < F_max."""
+    """Raises ValueError unless lengths, inertias and K_f are > 0, F_min < F_max and
+    V_min < V_max."""
     for n, v in zip(PHYSICAL_NAMES[:4], physical[:4]):
         if not v > 0.0:
             raise ValueError(f"{where}: {n} must be > 0, got {v!r}")
     if not physical[4] < physical[5]:
         raise ValueError(f"{where}: need F_min < F_max, got {physical[4]!r}, {physical[5]!r}")
+    if not physical[6] > 0.0:
+        raise ValueError(f"{where}: K_f must be > 0, got {physical[6]!r}")
+    if not physical[7] < physical[8]:
+        raise ValueError(f"{where}: need V_min < V_max, got {physical[7]!r}, {physical[8]!r}")
 
 
 def model_values(rig: Rig, names: tuple[str, ...], overrides: dict[str, float],

@@ -2,7 +2,7 @@
 
 ``u_s = l1 (F1 + F2) / I_thth`` and ``u_d = d (F1 - F2) / I_phph``. The generated
 ``thrusts(u, physical)`` gives the thrusts of an input, clamped to the limits in
-``physical = (l1, d, I_thth, I_phph, F_min, F_max)``, and ``inputs_from_thrusts``
+``physical = (l1, d, I_thth, I_phph, F_min, F_max, K_f, V_min, V_max)``, and ``inputs_from_thrusts``
 the input that clamped thrusts deliver. The map is linear, so without limits
 it is a 2x2 matrix ``A`` (``F = A u``), read off at the unit inputs, which the
 peak and feasibility figures use.
@@ -19,10 +19,11 @@ _UNLIMITED = 1e300  # N: thrust bounds that never clamp (the generated code want
 
 
 def physical_rig(rig: str | tuple | np.ndarray | None) -> np.ndarray:
-    """``(l1, d, I_thth, I_phph, F_min, F_max)``: the given physical set, or that of a named set.
+    """``(l1, d, I_thth, I_phph, F_min, F_max, K_f, V_min, V_max)``: the given physical set,
+    or that of a named set.
 
     Args:
-        rig: A physical set (6 numbers), or the name of a parameter set ("lab": the
+        rig: A physical set (9 numbers), or the name of a parameter set ("lab": the
             lab helicopter's ``generated.LAB_PHYSICAL``), or None (no physical set).
 
     Raises:
@@ -41,7 +42,7 @@ def thrust_matrix(rig: str | tuple | np.ndarray | None) -> np.ndarray:
     """``A`` with ``(F1, F2) = A (u_s, u_d)``, in N per rad/s^2 (no limits), of a
     physical set or a named set (see :func:`physical_rig`)."""
     rig = physical_rig(rig)
-    rig[4:] = -_UNLIMITED, _UNLIMITED
+    rig[4:6] = -_UNLIMITED, _UNLIMITED
     return np.asarray(generated.thrusts(np.eye(2), rig)).T
 
 
@@ -57,7 +58,7 @@ class ThrustLimits:
     """Per-rotor thrust limits, one row per run.
 
     Attributes:
-        rig: ``physical`` rows (R, 6) of the generated thrust functions, with each
+        rig: ``physical`` rows (R, 9) of the generated thrust functions, with each
             run's ``F_min, F_max`` in the last two entries.
     """
 
