@@ -11,6 +11,8 @@ This is the canonical namespace of the installed toolchain:
   the simulator's too (:mod:`heli3dof.models`);
 - :func:`rig_parameters`: ``epsilon``, ``Omega2``, ``J_ratio`` and the physical set
   (thrust geometry and limits) of a rig from its masses and lengths (:mod:`heli3dof.rig`);
+- :func:`estimator_settings`, :func:`reference_settings`: the settings ``q`` of the
+  emitted estimators and command generator by name (:mod:`heli3dof.settings`);
 - :mod:`heli3dof.iosys`: the plant and the closed loop as python-control systems
   (extra ``[control]``).
 
@@ -25,12 +27,14 @@ from heli3dof.models import (DEFAULT_GAINS, LAB_HELICOPTER_DEFAULTS, PLANAR_VTOL
 from heli3dof.parameters import (LAB, LAB_P, P_NAMES, UNITS, check_ranges, gains_from_poles,
                                  parameter_vector)
 from heli3dof.rig import RigParameters, rig_parameters
+from heli3dof.settings import estimator_settings, reference_settings
 
 generated = own_package("generated")
 
 __all__ = ["generated", "LAB", "LAB_P", "P_NAMES", "UNITS", "check_ranges", "gains_from_poles",
            "parameter_vector", "DEFAULT_GAINS", "LAB_HELICOPTER_DEFAULTS", "PLANAR_VTOL", "Gains",
            "PlantParams", "design_gains", "get_params", "RigParameters", "rig_parameters",
+           "estimator_settings", "reference_settings",
            *generated.__all__]
 
 

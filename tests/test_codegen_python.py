@@ -337,6 +337,10 @@ def test_lab_helicopter_from_the_table_by_hand():
 CASADI_FUNCS = {**FUNCS, "printed_controller": ((("x", "x"), ("ref", "ref"), ("p", "p")), 2)}
 
 
+#: Valid settings of the estimators (5 entries) and the command generator (7).
+VALID_Q = {5: (1e-3, 20.0, 20.0, 20.0, 0.9), 7: (1e-3, 0.5, 0.5, 0.5, 0.5, -0.48, 0.48)}
+
+
 def test_every_casadi_file_holds_the_function_it_is_named_after():
     """Name, argument names and sizes of each file's function equal the NumPy package's."""
     import inspect
@@ -349,7 +353,9 @@ def test_every_casadi_file_holds_the_function_it_is_named_after():
         py = getattr(gen, path.stem)
         assert f.name_in() == list(inspect.signature(py).parameters), path.name
         sizes = [f.size1_in(i) * f.size2_in(i) for i in range(f.n_in())]
-        out = py(*[np.full(n, 0.5) for n in sizes])
+        # settings q at 1 kHz (0.5 s sample time is outside the command generator's range)
+        out = py(*[np.array(VALID_Q[n]) if a == "q" else np.full(n, 0.5)
+                   for a, n in zip(f.name_in(), sizes)])
         assert np.size(out) == f.size1_out(0) * f.size2_out(0), path.name
 
 
