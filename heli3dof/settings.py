@@ -13,7 +13,7 @@ import math
 import numpy as np
 
 #: Observer bandwidths (Hz) per axis (psi, theta, phi) and damping: docs/estimator.md.
-OBSERVER_DEFAULTS = {"f_psi": 2.0, "f_theta": 2.0, "f_phi": 5.0, "zeta": 0.9}
+OBSERVER_DEFAULTS = {"f_psi": 2.0, "f_theta": 2.0, "f_phi": 2.0, "zeta": 0.9}
 #: The usual filtered differentiator: 20 Hz on every angle, zeta 0.9.
 DIFFERENTIATOR_DEFAULTS = {"f_psi": 20.0, "f_theta": 20.0, "f_phi": 20.0, "zeta": 0.9}
 #: Elevation command range of the lab rigs (about +-27.5 deg, rad).
