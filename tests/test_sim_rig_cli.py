@@ -81,6 +81,10 @@ def test_model_override_on_the_lab_set_changes_the_controller(capsys):
     ("[physical]\nl1 = 0.5\n", "[physical]: missing ['d', 'I_thetatheta'"),
     ("[physical]\nl1 = 0.5\nd = 0.1\nI_thetatheta = 1\nI_phiphi = 1\nF_min = 3\nF_max = 2\n",
      "need F_min < F_max"),
+    ("[physical]\nl1 = 0.5\nd = 0.1\nI_thetatheta = 1\nI_phiphi = 1\nF_min = 0\nF_max = 2\n"
+     "V_min = 5\nV_max = 5\n", "need V_min < V_max"),
+    ("[physical]\nl1 = 0.5\nd = 0.1\nI_thetatheta = 1\nI_phiphi = 1\nF_min = 0\nF_max = 2\n"
+     "K_f = 0\n", "K_f must be > 0"),
     ("colour = 'red'\n", "unknown key(s) ['colour']"),
     ("[model]\nepsilon = 'x'\n", "epsilon must be a number"),
 ])
@@ -210,3 +214,17 @@ def test_law_dir_without_an_emitted_law_is_refused(tmp_path, capsys):
     with pytest.raises(SystemExit):
         main(["simulate", "--scenario", "step", "--law-dir", str(tmp_path)])
     assert "holds no emitted law (its module lacks ['controller'" in capsys.readouterr().err
+
+
+def test_rig_file_motor_entries_are_optional(tmp_path):
+    """A [physical] section of six entries gets the lab's motor (K_f, V_min, V_max); given,
+    they are read."""
+    from sim.model.rigfile import base_rig, load_rig
+
+    six = "[physical]\nl1 = 0.5\nd = 0.1\nI_thetatheta = 1\nI_phiphi = 1\nF_min = 0\nF_max = 2\n"
+    path = tmp_path / "six.toml"
+    path.write_text(six)
+    assert load_rig(path, base_rig("lab")).physical == (0.5, 0.1, 1.0, 1.0, 0.0, 2.0, 0.1188,
+                                                        -24.0, 24.0)
+    path.write_text(six + "K_f = 0.2\nV_min = 0\nV_max = 12\n")
+    assert load_rig(path, base_rig("lab")).physical[6:] == (0.2, 0.0, 12.0)

@@ -44,7 +44,7 @@ def summary_lines(r: SimResult, opts: RunOptions) -> list[str]:
                                                       for k, v in opts.model_values.items()))
     if opts.physical is not None:
         lines.append("physical set: " + ", ".join(
-            f"{n} = {v:.6g} {u}" for n, v, u in zip(PHYSICAL_NAMES, opts.physical,
+            f"{n} = {v:.6g} {u}" for n, v, u in zip(PHYSICAL_NAMES[:6], opts.physical,
                                                     PHYSICAL_UNITS)))
     if opts.law_dir is not None:
         ctrl, plant = opts.model_values, opts.plant_values
