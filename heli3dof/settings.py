@@ -67,7 +67,7 @@ def estimator_settings(dt: float = 1e-3, f_psi: float | None = None, f_theta: fl
     return q
 
 
-def reference_settings(dt: float = 1e-3, f_psib: float = 0.5, f_thb: float = 0.5,
+def reference_settings(dt: float = 1e-3, f_psib: float = 0.2, f_thb: float = 0.5,
                        rate_psib: float = 0.5, rate_thb: float = 0.3,
                        thb_min: float = -THB_LIMIT, thb_max: float = THB_LIMIT) -> np.ndarray:
     """``q`` of the command generator ``reference_update``.

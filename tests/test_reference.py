@@ -61,7 +61,7 @@ def test_linear_step_is_the_fifth_order_chain():
 def test_final_value_and_limits():
     """From rest to (1.0, 0.3) rad and to an elevation beyond the range: the command settles
     at the (clamped) set-point, never exceeds the rate limits, stays in range."""
-    q = heli3dof.reference_settings()                    # 0.5 Hz, 0.5 and 0.3 rad/s, +-27.5 deg
+    q = heli3dof.reference_settings(f_psib=0.5)          # 0.5 Hz, 0.5 and 0.3 rad/s, +-27.5 deg
     for target in ((1.0, 0.3), (-2.0, 0.9), (0.5, -0.9)):
         got = run(np.tile(target, (20000, 1)), q)
         lo, hi = q[5], q[6]
@@ -134,6 +134,9 @@ def test_bad_settings():
         with pytest.raises(ValueError, match=text):
             heli3dof.reference_settings(**kw)
     assert gen.REFERENCE_NQ == 7 == len(q)
+    assert dict(zip(gen.REFERENCE_Q_NAMES, q)) == {
+        "dt": 1e-3, "f_psib": 0.2, "f_thb": 0.5, "rate_psib": 0.5, "rate_thb": 0.3,
+        "thb_min": -math.radians(27.5), "thb_max": math.radians(27.5)}
 
 
 @pytest.mark.parametrize("prec", ["double", "float"])
