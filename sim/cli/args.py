@@ -12,6 +12,8 @@ from sim.model.laws import LAWS
 from heli3dof.models import PARAM_SETS
 from sim.run.options import PLANT_NAMES, RunOptions
 from sim.model.scenarios import SCENARIOS
+from sim.model import setpoint as sp
+from sim.run.rig_io import ENCODER_COUNTS, ESTIMATORS, SENSORS
 
 
 def program_name(argv0: str | None = None) -> str:
@@ -78,7 +80,7 @@ def model_assignments(text: str) -> dict[str, float]:
 
 def add_run_options(p: argparse.ArgumentParser, integrator: str) -> None:
     """The options of one run (the ``simulate`` table of the docs)."""
-    p.add_argument("--scenario", required=True, choices=sorted(SCENARIOS))
+    p.add_argument("--scenario", required=True, choices=sorted([*SCENARIOS, sp.NAME]))
     p.add_argument("--params", default="lab", choices=sorted(PARAM_SETS),
                    help="physical parameter set of the controller (and plant) (default lab)")
     p.add_argument("--rig", default=None, metavar="FILE.toml",
@@ -122,6 +124,33 @@ def add_run_options(p: argparse.ArgumentParser, integrator: str) -> None:
                         "of the run (default 1e-2 rad; above: exit status 4)")
     p.add_argument("--remark3", action="store_true",
                    help="treat the commands as (psi_c, theta_c) and convert them (Remark 3)")
+    add_rig_options(p)
+
+
+def add_rig_options(p: argparse.ArgumentParser) -> None:
+    """The options of the rig as its firmware sees it (docs/rig-owner.md)."""
+    p.add_argument("--sensors", default="ideal", choices=SENSORS,
+                   help="ideal: the law sees the state; encoders: the angles as integer "
+                        "counts (rounded), the rates from --estimator")
+    p.add_argument("--encoder-counts", type=numbers(3), default=ENCODER_COUNTS,
+                   metavar="PSI,THETA,PHI", help="counts per revolution of travel, elevation, "
+                   "pitch/roll (default %s)" % ",".join(map(str, ENCODER_COUNTS)))
+    p.add_argument("--estimator", default="none", choices=ESTIMATORS,
+                   help="the emitted estimator that gives the law its state from the angles "
+                        "and the input written (default none: the state itself)")
+    p.add_argument("--estimator-settings", type=model_assignments, default={},
+                   metavar="NAME=VALUE,...", help="f_psi, f_theta, f_phi (Hz), zeta over "
+                   "heli3dof.estimator_settings' defaults at the control rate")
+    p.add_argument("--motor-lag", type=numbers(1), default=(0.0,), metavar="TAU",
+                   help="first-order lag of each rotor's thrust, s (default 0: none)")
+    p.add_argument("--voltage-limits", type=numbers(2), default=None, metavar="VMIN,VMAX",
+                   help="motor voltages clamped to [VMIN, VMAX] V (F = K_f V of the physical "
+                        "set; VMIN < 0: reverse thrust)")
+    p.add_argument("--setpoint", type=numbers(2), default=None, metavar="PSIB,THB",
+                   help="--scenario setpoint: the set-point in rad (default %g,%g)" % sp.SETPOINT)
+    p.add_argument("--reference-settings", type=model_assignments, default={},
+                   metavar="NAME=VALUE,...", help="--scenario setpoint: f_psib, f_thb (Hz), "
+                   "rate_psib, rate_thb (rad/s), thb_min, thb_max (rad) of reference_update")
 
 
 def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> RunOptions:
@@ -161,9 +190,22 @@ def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Ru
         integrator=args.integrator,
         rate=args.rate or 1000.0, hold=args.hold, delay=args.delay, noise=args.noise,
         seed=args.seed, thrust_limits=args.thrust_limits, t_final=args.t_final,
-        remark3=args.remark3, rig=rig, model=args.model, law_dir=args.law_dir)
+        remark3=args.remark3, rig=rig, model=args.model, law_dir=args.law_dir,
+        sensors=args.sensors, encoder_counts=args.encoder_counts, estimator=args.estimator,
+        estimator_settings=args.estimator_settings, motor_lag=args.motor_lag[0],
+        voltage_limits=args.voltage_limits, setpoint=args.setpoint or sp.SETPOINT,
+        reference_settings=args.reference_settings)
+    if args.scenario != sp.NAME and (args.setpoint is not None or args.reference_settings):
+        parser.error("--setpoint and --reference-settings apply to --scenario setpoint")
+    if args.scenario == sp.NAME and args.integrator != "rk4":
+        parser.error("--scenario setpoint generates the command at the control rate: "
+                     "use --integrator rk4")
     try:  # the law, the model and plant entries against its names, before anything runs
+        from sim.run.rig_options import check_rig
+
         opts.law_obj, opts.controller_params, opts.plant_values
+        check_rig(opts)
+        opts.limits_range, opts.scenario_obj
     except ValueError as exc:
         parser.error(str(exc))
     return opts

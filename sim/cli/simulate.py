@@ -22,10 +22,10 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
     """Runs ``opts``; returns the exit status (see :mod:`sim.cli.main`).
 
     The command is checked against the thrust limits before simulating:
-    ``opts.thrust_limits`` when given, else ``F_min, F_max`` of the physical set
-    (none for a set without one, vtol). Outside them: a warning line on stderr and
+    ``opts.thrust_limits`` when given, else ``K_f`` times ``opts.voltage_limits``,
+    else ``F_min, F_max`` of the physical set (none for a set without one, vtol). Outside them: a warning line on stderr and
     exit status 3 after the run (1 takes precedence), or only the warning with
-    ``allow_infeasible``. Without ``opts.thrust_limits`` nothing clips the thrusts:
+    ``allow_infeasible``. Without thrust or voltage limits nothing clips the thrusts:
     a run whose applied thrusts (the transient from ``x0`` included) leave the
     physical set's limits is infeasible too, with its own warning line. ``stream``
     receives the progress of the integration (default stderr; drawn only on a terminal).
@@ -41,7 +41,7 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         if path is not None:
             check_file(option, path, force)
     infeasible = None
-    limits = opts.thrust_limits or (opts.physical[4:6] if opts.physical is not None else None)
+    limits = opts.limits_range
     if limits is not None and opts.law_dir is not None:
         print("feasibility: with --law-dir the command is not checked before the run (the "
               "check uses the flat-output model of Eqs. 11-16); the thrusts as applied are")
@@ -93,7 +93,8 @@ def command_check(opts: RunOptions, limits) -> tuple[str, str | None]:
 def run_warning(r, opts: RunOptions, limits) -> str | None:
     """The warning line on the thrusts as applied when nothing clipped them and they left
     ``limits``, or None (also for a lost run: its thrusts say nothing more)."""
-    if opts.thrust_limits or limits is None or r.lost_at is not None:
+    clipped = opts.thrust_limits or opts.voltage_limits is not None
+    if clipped or limits is None or r.lost_at is not None:
         return None
     applied = applied_violation(r, limits)
     return applied and (f"warning: infeasible run: {applied} ({opts.rig_obj.name}); clip them "

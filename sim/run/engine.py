@@ -5,7 +5,14 @@ evaluated at every stage. Sampled control (``hold=True``): at each sample
 ``t_k = k / rate`` the law sees the state plus white noise, its output is
 delayed by ``delay`` samples (before the first delayed output arrives the first
 computed input is applied) and held while the plant is integrated with RK4
-substeps of at most 1 ms. Thrust limits clip what the rotors deliver.
+substeps of at most 1 ms. Thrust (or voltage) limits clip what the rotors deliver.
+
+A batch with a :class:`sim.run.rig_io.RigLoop` (sampled control only) shows the law
+the rig as its firmware sees it: encoder angles and an emitted estimator's state in
+place of the state, the estimator fed with the input written over the previous
+sample (after delay and limits); with a rotor lag the delivered input is two more
+entries of the integrated state, starting at the first input written, and it is
+what the records and peaks show.
 
 A stateful law's controller state ``s`` (``law.n_state`` entries) starts at
 ``law.start`` on the state the law sees at t = 0. Under continuous control it is
@@ -39,6 +46,7 @@ import numpy as np
 from sim.model.laws import Law, guarded
 from sim.run.metrics import Metrics
 from sim.model.thrust import ThrustLimits
+from sim.run.rig_io import RigLoop
 
 MAX_SUBSTEP = 1e-3  # s: plant integration step under a held input
 NOISE_BLOCK = 1 << 21  # noise values drawn per block (over all runs)
@@ -56,6 +64,7 @@ class Batch:
     seed: np.ndarray  # (R,) noise seed of each run
     limits: ThrustLimits | None = None
     p_law: np.ndarray | None = None  # (R, n) the law's parameters (default p_ctrl)
+    rig: RigLoop | None = None  # sensors, estimator, rotor lag (sampled control)
 
     def __len__(self) -> int:
         return len(self.x0)
@@ -126,25 +135,33 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
 
     x = metrics.check(batch.x0.astype(float).copy(), 0.0)
     s = None
+    rig = batch.rig if hold else None
+    lagged = rig is not None and rig.lagged
+    u_prev = ud = None
     is_sample = np.zeros(n + 1, bool)
     is_sample[sample_steps(t_final, rate, dt_out)] = True
     j = 0
     for k in range(n + 1):
         c0 = commands[2 * k]
         xm = x + noise.sample(k) if hold else x
+        if rig is not None:
+            xm = rig.sees(xm, u_prev)
         if s is None:
             s = law.start(xm, c0, pc)
         metrics.singular(law.singular(s), k * h)
         if hold:
             buf[k % len(buf)], s_dot = control(xm, s, c0)
-            u0 = buf[np.maximum(k - batch.delay, 0) % len(buf), rows]
+            u_prev = u0 = buf[np.maximum(k - batch.delay, 0) % len(buf), rows]
+            if lagged:
+                ud = u0.copy() if ud is None else np.where(rig.tau[:, None] > 0.0, ud, u0)
         else:
             u0, s_dot = control(x, s, c0)
-        metrics.update(k * h, x, u0, is_sample[k])
+        u_out = ud if lagged else u0
+        metrics.update(k * h, x, u_out, is_sample[k])
         if is_sample[k]:
             metrics.guards(law.status_of(xm, s, c0, pc), k * h)
         if record and is_sample[k]:
-            xs[:, j], us[:, j], ss[:, j] = x, u0, s
+            xs[:, j], us[:, j], ss[:, j] = x, u_out, s
             j += 1
         if k == n:
             break
@@ -157,7 +174,10 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
             progress(200 * len(batch))
         if hold:
             for _ in range(sub):
-                x = _rk4(lambda y: f(y, u0), x, h / sub)
+                if lagged:
+                    x, ud = _rk4_lagged(f, rig, x, ud, u0, h / sub)
+                else:
+                    x = _rk4(lambda y: f(y, u0), x, h / sub)
                 x = metrics.check(x, (k + 1) * h)
             s = s + h * s_dot
         else:
@@ -206,6 +226,16 @@ def sample_steps(t_final: float, rate: float, dt_out: float = 0.01) -> np.ndarra
     n, stride = steps(t_final, rate), max(1, round(dt_out * rate))
     ks = np.arange(0, n + 1, stride)
     return ks if ks[-1] == n else np.append(ks, n)
+
+
+def _rk4_lagged(f, rig: RigLoop, x: np.ndarray, ud: np.ndarray, u: np.ndarray,
+                h: float) -> tuple[np.ndarray, np.ndarray]:
+    """One RK4 step of the plant and the rotor lag: ``x' = f(x, ud)``, ``ud' = (u - ud) / tau``."""
+    def g(z: np.ndarray) -> np.ndarray:
+        return np.concatenate([f(z[:, :6], z[:, 6:]), rig.lag_rate(z[:, 6:], u)], axis=1)
+
+    z = _rk4(g, np.concatenate([x, ud], axis=1), h)
+    return z[:, :6], z[:, 6:]
 
 
 def _rk4(g, x: np.ndarray, h: float) -> np.ndarray:

@@ -84,9 +84,10 @@ def check(opts: RunOptions, dt: float = 1e-3) -> Feasibility:
 def infeasible_rows(opts: RunOptions, table: dict[str, np.ndarray], dt: float = 1e-2) -> np.ndarray:
     """Which runs of a sweep table have a command outside their thrust limits (bool (R,))."""
     r = len(next(iter(table.values())))
-    if opts.thrust_limits is None and "thrust_max" not in table:
+    if opts.thrust_limits is None and opts.voltage_limits is None and "thrust_max" not in table:
         return np.zeros(r, bool)
-    f_min, f_max = opts.thrust_limits or (0.0, np.inf)
+    f_min, f_max = opts.limits_range if opts.voltage_limits is not None else (
+        opts.thrust_limits or (0.0, np.inf))
     f_max = table.get("thrust_max", np.full(r, f_max))
     pl = opts.plant
     scales = np.stack([table.get("epsilon_scale", np.ones(r)),

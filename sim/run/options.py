@@ -19,9 +19,13 @@ from sim.run.metrics import Metrics
 from sim.model.scenarios import Scenario, get_scenario
 from sim.model.rigfile import GAIN_NAMES, Rig, base_rig, model_values, named_physical
 from sim.model.thrust import ThrustLimits, thrust_matrix
+from sim.model.voltage import VoltageLimits
+from sim.model import setpoint as sp
+from sim.run.rig_io import ENCODER_COUNTS
+from sim.run.rig_options import RIG_SWEEP_NAMES, check_rig, rig_loop
 
 SWEEP_NAMES = ("epsilon_scale", "Omega2_scale", "phi0_deg", "psi0", "theta0", "eps1", "rate",
-               "delay", "noise_angle", "noise_rate", "thrust_max")
+               "delay", "noise_angle", "noise_rate", "thrust_max", *RIG_SWEEP_NAMES)
 PLANT_NAMES = ("epsilon", "Omega2")
 
 
@@ -51,6 +55,14 @@ class RunOptions:
     rig: Rig | None = None  # --rig FILE: the controller's model and the physical set
     model: dict = field(default_factory=dict)  # --model: entries of the controller's model
     law_dir: str | None = None  # --law-dir: a law emitted with python -m derive --out DIR
+    sensors: str = "ideal"  # --sensors {ideal,encoders}
+    encoder_counts: tuple = ENCODER_COUNTS  # counts per revolution of psi, theta, phi
+    estimator: str = "none"  # --estimator {none,differentiator,observer}
+    estimator_settings: dict = field(default_factory=dict)  # f_psi, f_theta, f_phi, zeta
+    motor_lag: float = 0.0  # s, first-order rotor lag (0: none)
+    voltage_limits: tuple | None = None  # (V_min, V_max) V, through K_f of the physical set
+    setpoint: tuple = sp.SETPOINT  # --scenario setpoint: (psib_sp, thb_sp) rad
+    reference_settings: dict = field(default_factory=dict)  # of reference_update, by name
 
     @property
     def law_obj(self) -> Law:
@@ -126,10 +138,37 @@ class RunOptions:
 
     @property
     def scenario_obj(self) -> Scenario:
+        if self.scenario == sp.NAME:
+            return self._setpoint_scenario()
         if isinstance(self.scenario, Scenario):
             return self.scenario if self.t_final is None else dataclasses.replace(
                 self.scenario, t_final=float(self.t_final))
         return get_scenario(self.scenario, original=self.remark3, t_final=self.t_final)
+
+    def _setpoint_scenario(self) -> Scenario:
+        """The set-point scenario: ``reference_update`` at the control rate from rest."""
+        if self.remark3:
+            raise ValueError("--scenario setpoint generates flat-output commands: no --remark3")
+        sp.check_settings(self.reference_settings)
+        t_final = sp.T_FINAL if self.t_final is None else float(self.t_final)
+        ctrl = self.controller_params
+        dt = 1.0 / self.rate
+        start = sp.flat_start(self.x0, np.asarray(self.gains_obj.vector(ctrl))[:9])
+        ref = sp.generated_command(tuple(map(float, self.setpoint)),
+                                   tuple(sorted(self.reference_settings.items())), dt, t_final,
+                                   start)
+        return Scenario(sp.NAME, sp.HeldSignal(ref[:, :5], dt), sp.HeldSignal(ref[:, 5:], dt),
+                        t_final)
+
+    @property
+    def limits_range(self) -> tuple | None:
+        """The rotor thrust range (N) the run is held to: ``--thrust-limits``, else
+        ``K_f`` times ``--voltage-limits``, else the physical set's ``F_min, F_max``."""
+        if self.thrust_limits:
+            return tuple(self.thrust_limits)
+        if self.voltage_limits is not None:
+            return VoltageLimits.of(self.physical, *self.voltage_limits, 1).thrust_range
+        return None if self.physical is None else tuple(self.physical[4:6])
 
     @property
     def gains_obj(self) -> Gains:
@@ -172,7 +211,11 @@ def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
                       _column(over, "noise_rate", opts.noise[1], r)], axis=1)
     delay = _column(over, "delay", opts.delay, r).astype(int)
     limits = None
-    if opts.thrust_limits or "thrust_max" in over:
+    if opts.voltage_limits is not None:
+        if opts.thrust_limits or "thrust_max" in over:
+            raise ValueError("--voltage-limits and --thrust-limits (or thrust_max): give one")
+        limits = VoltageLimits.of(opts.physical, *opts.voltage_limits, r)
+    elif opts.thrust_limits or "thrust_max" in over:
         f_min, f_max = opts.thrust_limits or (0.0, np.inf)
         limits = ThrustLimits.of(opts.physical, np.full(r, float(f_min)),
                                  _column(over, "thrust_max", f_max, r))
@@ -189,7 +232,9 @@ def build(opts: RunOptions, over: dict[str, np.ndarray], r: int,
     if law.folder is not None:  # the emitted law's own p, by name, and its plant's
         p_law, p_ctrl, p_plant = _folder_rows(law, opts, p_ctrl, p_law, p_plant)
         p_flat = p_ctrl
-    batch = Batch(p_ctrl, p_plant, x0, delay, noise, seeds, limits, p_law)
+    check_rig(opts, set(over))
+    batch = Batch(p_ctrl, p_plant, x0, delay, noise, seeds, limits, p_law,
+                  rig_loop(opts, over, r, p_ctrl))
     h = 1.0 / opts.rate
     t_half = np.arange(2 * steps(sc.t_final, opts.rate) + 1) * (h / 2)
     commands = sc.reference(t_half, ctrl) if law.kind == "ref" else sc.command(t_half)

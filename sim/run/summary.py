@@ -15,6 +15,7 @@ import numpy as np
 from sim.model.rigfile import PHYSICAL_NAMES, PHYSICAL_UNITS
 from sim.run.result import SimResult
 from sim.run.options import RunOptions
+from sim.run.rig_options import rig_line
 
 from sim.run.metrics import LOST_REASONS, TRACK_TOL, tracked
 
@@ -42,6 +43,9 @@ def summary_lines(r: SimResult, opts: RunOptions) -> list[str]:
                      + f": {rig.description}")
         lines.append("controller model: " + ", ".join(f"{k} = {v:.6g}"
                                                       for k, v in opts.model_values.items()))
+    rig_loop = rig_line(opts)
+    if rig_loop:
+        lines.append(rig_loop)
     if opts.physical is not None:
         lines.append("physical set: " + ", ".join(
             f"{n} = {v:.6g} {u}" for n, v, u in zip(PHYSICAL_NAMES[:6], opts.physical,
