@@ -6,7 +6,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: help venv derive check test docs bench figures robustness comparison rig-docs sim-docs unclamped clean-venv
+.PHONY: help venv derive check test docs bench figures robustness comparison rig-docs sim-docs rig-owner unclamped clean-venv
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -73,8 +73,14 @@ rig-docs: $(STAMP)
 sim-docs: $(STAMP)
 	$(PY) -m studies.sim_docs --out docs/simulation.md
 
-## make docs: regenerate every measured page: figures, robustness, comparison, rig-docs, sim-docs, bench
-docs: figures robustness comparison rig-docs sim-docs bench
+## make rig-owner: the measured blocks of docs/rig-owner.md (the lab sine and the set-point run
+## through encoders, the emitted estimators and the command generator; docs/rig-owner.results.json)
+rig-owner: $(STAMP)
+	$(PY) -m studies.rig_owner --out docs/rig-owner.md
+
+## make docs: regenerate every measured page: figures, robustness, comparison, rig-docs, sim-docs,
+## rig-owner, bench
+docs: figures robustness comparison rig-docs sim-docs rig-owner bench
 
 ## make firmware-pil: the float controller and plant on an emulated Cortex-M4F against the host
 ## (firmware/firmware.mk; needs gcc-arm-none-eabi and qemu-system-arm)

@@ -1,0 +1,145 @@
+"""``python -m studies.rig_owner`` (``make rig-owner``): the measured blocks of docs/rig-owner.md.
+
+The lab sine at 1 kHz as the firmware sees it (``python -m sim sweep`` options: RK4 plant,
+zero-order hold, one sample of delay, the default encoders, the emitted estimators), with
+and without a rotor lag of 1/6 s, and the set-point scenario from rest to (1.0, 0.3) rad
+through ``reference_update`` with the lab's +-24 V. Saved in docs/rig-owner.results.json;
+the page's ``<!-- results NAME -->`` blocks are rendered from it (:func:`render_blocks`).
+``--size smoke`` runs 0.5 s of each; ``--render`` renders again without running.
+"""
+from __future__ import annotations
+
+import os
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from typing import Sequence
+
+import numpy as np
+
+from studies.pages import fill_study, page_main, study_parser
+
+NAME = "rig-owner"
+PAGE = "docs/rig-owner.md"
+LAG = 1.0 / 6.0
+ROWS = (("full", "ideal", "none"), ("differentiator", "encoders", "differentiator"),
+        ("observer", "encoders", "observer"))
+KEYS = ("max_err_psib", "max_err_thb", "lost_control", "max_abs_phi_deg", "min_F1", "max_F1",
+        "min_F2", "max_F2")
+COMMAND = ("python -m sim sweep --scenario {scenario} --integrator rk4 --hold --delay 1 "
+           "--sensors {sensors} --estimator {estimator}{extra} --grid motor_lag=0,{lag:.5g}")
+
+
+def _job(job: tuple) -> dict:
+    """One batch (no lag, lag) of a row: the sweep's figures of merit."""
+    from sim.run.options import RunOptions
+    from sim.sweeps.runner import run_sweep
+
+    scenario, sensors, estimator, t_final = job
+    extra = {"voltage_limits": (-24.0, 24.0)} if scenario == "setpoint" else {}
+    opts = RunOptions(scenario=scenario, integrator="rk4", hold=True, delay=1, t_final=t_final,
+                      sensors=sensors, estimator=estimator, dt_out=1e-3, **extra)
+    res = run_sweep(opts, {"motor_lag": np.array([0.0, LAG])})
+    return {k: [float(v) for v in res[k]] for k in KEYS}
+
+
+def collect(size: str, on_done=None) -> dict:
+    """Every batch, on two worker processes."""
+    t_sine, t_sp = (40.0, 20.0) if size == "full" else (0.5, 0.5)
+    jobs = [("sine", s, e, t_sine) for _, s, e in ROWS] + [("setpoint", "encoders", "observer", t_sp)]
+    start = time.perf_counter()
+    with ProcessPoolExecutor(2) as pool:
+        out = list(pool.map(_job, jobs))
+    if on_done is not None:
+        on_done("the lab sine and the set-point run", time.perf_counter() - start)
+    data = {"size": size, "t_sine": t_sine, "t_setpoint": t_sp, "lag": LAG,
+            "sine": {name: r for (name, _, _), r in zip(ROWS, out)}, "setpoint": out[-1]}
+    data["commands"] = [COMMAND.format(scenario="sine", sensors=s, estimator=e, extra="",
+                                       lag=LAG) + f" --t-final {t_sine:g}" for _, s, e in ROWS]
+    data["commands"].append(COMMAND.format(scenario="setpoint", sensors="encoders",
+                                           estimator="observer", lag=LAG,
+                                           extra=" --voltage-limits -24,24")
+                            + f" --t-final {t_sp:g}")
+    return data
+
+
+def _table(res: dict) -> str:
+    lines = ["| law sees | yaw `psib` (rad) | pitch `thb` (rad) | yaw, rotor lag 1/6 s | "
+             "pitch, rotor lag 1/6 s |", "|---|---|---|---|---|"]
+    label = {"full": "full state (no encoders)", "differentiator": "differentiator 20 Hz "
+             "(default)", "observer": "**observer 2 Hz (default)**"}
+    for name, r in res["sine"].items():
+        cells = [f"{r['max_err_psib'][i]:.2e}" + (" (lost)" if r["lost_control"][i] else "")
+                 for i in (0, 1)]
+        th = [f"{r['max_err_thb'][i]:.2e}" for i in (0, 1)]
+        lines.append(f"| {label[name]} | {cells[0]} | {th[0]} | {cells[1]} | {th[1]} |")
+    return "\n".join(lines)
+
+
+def _goals(res: dict) -> str:
+    obs = res["sine"]["observer"]
+    ok = lambda v, lim: "met" if v <= lim else "**missed**"
+    out = []
+    for i, what in ((0, "without a rotor lag"), (1, "with the rotor lag of 1/6 s")):
+        out.append(f"- {what}: yaw {obs['max_err_psib'][i]:.2e} rad against 7.7e-4 "
+                   f"({ok(obs['max_err_psib'][i], 7.7e-4)}), pitch {obs['max_err_thb'][i]:.2e} "
+                   f"rad against 1.5e-3 ({ok(obs['max_err_thb'][i], 1.5e-3)})")
+    return "\n".join(out)
+
+
+def _setpoint(res: dict) -> str:
+    sp, lines = res["setpoint"], []
+    for i, what in ((0, "no rotor lag"), (1, "rotor lag 1/6 s")):
+        f = (min(sp["min_F1"][i], sp["min_F2"][i]), max(sp["max_F1"][i], sp["max_F2"][i]))
+        inside = -2.8512 - 1e-9 <= f[0] and f[1] <= 2.8512 + 1e-9
+        lines.append(f"| {what} | {'lost' if sp['lost_control'][i] else 'kept'} | "
+                     f"{sp['max_abs_phi_deg'][i]:.3g} | {f[0]:.3g} .. {f[1]:.3g} "
+                     f"({'inside' if inside else 'outside'} +-2.85) | {sp['max_err_psib'][i]:.2e} "
+                     f"| {sp['max_err_thb'][i]:.2e} |")
+    head = ["| run | control | max roll (deg) | rotor thrust (N) | yaw error, last quarter "
+            "(rad) | pitch error, last quarter (rad) |", "|---|---|---|---|---|---|"]
+    return "\n".join(head + lines)
+
+
+def _commands(res: dict) -> str:
+    return "```sh\n" + "\n".join(res["commands"]) + "\n```"
+
+
+def _footer(res: dict) -> str:
+    from studies.footer import footer_lines
+
+    return "\n".join(footer_lines(res["run"])).strip()
+
+
+RENDER = {"rig-commands": _commands, "rig-table": _table, "rig-goals": _goals,
+          "rig-setpoint": _setpoint, "rig-footer": _footer}
+
+
+def render_blocks(results: dict) -> dict[str, str]:
+    """The page's blocks from the results alone."""
+    return {name: fn(results) for name, fn in RENDER.items()}
+
+
+def write(args, job):
+    from studies.footer import run_record
+
+    def measure() -> dict:
+        load, start = os.getloadavg(), time.perf_counter()
+        data = collect(args.size, job.done)
+        command = "make rig-owner" if args.out == PAGE and args.size == "full" else \
+            f"python -m studies.rig_owner --out {args.out} --size {args.size}"
+        data["run"] = run_record(command, time.perf_counter() - start,
+                                 [f"2 worker processes; load average at the start {load[0]:.2f}"])
+        return data
+
+    return fill_study(args.out, NAME, RENDER, measure, render_blocks, args.force, args.render)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """``python -m studies.rig_owner [--out PAGE] [--size full|smoke] [--render] [--force]``."""
+    parser = study_parser("python -m studies.rig_owner", __doc__, PAGE, unclamped=False)
+    return page_main(parser, argv, NAME, 1, write)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

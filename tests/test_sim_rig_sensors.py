@@ -1,0 +1,137 @@
+"""The rig as its firmware sees it: encoder angles, the emitted estimators in the loop,
+the rotor lag, voltage limits, the set-point scenario through reference_update."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import heli3dof
+from sim.cli.main import main
+from sim.run.engine import _rk4_lagged
+from sim.run.integrate import run
+from sim.run.options import RunOptions
+from sim.run.rig_io import RigLoop
+from sim.sweeps.runner import run_sweep
+
+STEP_PSI = 7.669903939428206e-4  # 2 pi / 8192 rad, by hand
+STEP_TH = 1.5339807878856412e-3  # 2 pi / 4096 rad
+
+
+def _loop(estimator="differentiator", steps=(STEP_PSI, STEP_TH, STEP_TH), tau=0.0, r=1):
+    q = np.tile(heli3dof.estimator_settings(kind="differentiator"), (r, 1))
+    return RigLoop(np.tile(steps, (r, 1)), estimator, q, np.tile(heli3dof.LAB_P, (r, 1)),
+                   np.full(r, tau))
+
+
+def test_encoder_angles_are_whole_counts_of_two_pi_over_counts():
+    x = np.array([[0.001, 0.0, 0.002, 0.0, -0.0031, 0.0]])
+    seen = _loop().sees(x, None)  # the differentiator passes the measured angles on
+    # 0.001 / 7.67e-4 = 1.30 -> 1 count; 0.002 / 1.53e-3 = 1.30 -> 1; -0.0031 -> -2.02 -> -2
+    np.testing.assert_allclose(seen[0, 0::2], [STEP_PSI, STEP_TH, -2 * STEP_TH], rtol=1e-12)
+    np.testing.assert_array_equal(seen[0, 1::2], 0.0)  # zero rates at the start
+
+
+def test_a_slow_ramp_is_seen_in_steps_of_one_count():
+    loop = _loop()
+    ramp = np.linspace(0.0, 0.02, 2001)
+    seen = []
+    for k, a in enumerate(ramp):
+        x = np.array([[a, 0.0, a, 0.0, a, 0.0]])
+        seen.append(loop.sees(x, None if k == 0 else np.zeros((1, 2)))[0, 0::2])
+    jumps = np.diff(np.array(seen), axis=0)
+    for axis, step in enumerate((STEP_PSI, STEP_TH, STEP_TH)):
+        nz = jumps[np.abs(jumps[:, axis]) > 0, axis]
+        np.testing.assert_allclose(nz, step, rtol=1e-9)  # every change is one count
+        assert len(nz) == math.floor(0.02 / step + 0.5)  # counts passed on the way
+
+
+def test_rotor_lag_reaches_63_percent_at_tau():
+    tau, h = 0.2, 1e-3
+    loop = _loop("none", tau=tau)
+    x, ud, u = np.zeros((1, 6)), np.zeros((1, 2)), np.array([[1.0, -2.0]])
+    for _ in range(round(tau / h)):
+        x, ud = _rk4_lagged(lambda y, v: np.zeros_like(y), loop, x, ud, u, h)
+    np.testing.assert_allclose(ud[0], [0.632120559, -1.264241118], rtol=1e-9)  # 1 - 1/e
+
+
+def test_without_lag_the_rotors_deliver_what_is_written():
+    loop = _loop("none", tau=0.0)
+    assert not loop.lagged
+    np.testing.assert_array_equal(loop.lag_rate(np.zeros((1, 2)), np.ones((1, 2))), 0.0)
+
+
+SINE = dict(scenario="sine", t_final=4.0, integrator="rk4", hold=True, delay=1)
+
+
+def test_observer_on_ideal_sensors_tracks_as_the_full_state():
+    full = run(RunOptions(**SINE)).summary
+    obs = run(RunOptions(**SINE, estimator="observer")).summary
+    for k in ("max_err_psib", "max_err_thb"):
+        assert abs(obs[k] - full[k]) < 2e-5, (k, obs[k], full[k])
+    assert abs(obs["rms_err_psib"] - full["rms_err_psib"]) < 1e-4 * full["rms_err_psib"]
+
+
+def test_encoders_with_observer_record_delivered_lagged_input():
+    o = RunOptions(**{**SINE, "t_final": 0.5}, sensors="encoders", estimator="observer",
+                   motor_lag=0.1, dt_out=1e-3)
+    r = run(o)
+    w = run(o.replace(motor_lag=0.0))
+    np.testing.assert_allclose(r.u[0], w.u[0])  # the rotors start at the first input written
+    assert np.max(np.abs(r.u[5:50] - w.u[5:50])) > 1e-3  # then lag it
+
+
+def test_setpoint_reaches_the_setpoint_within_the_lab_voltages():
+    o = RunOptions(scenario="setpoint", t_final=12.0, integrator="rk4", hold=True, delay=1,
+                   sensors="encoders", estimator="observer", voltage_limits=(-24.0, 24.0))
+    r = run(o)
+    assert r.lost_at is None
+    np.testing.assert_allclose(r.ref[-1, [0, 5]], [1.0, 0.3], atol=1e-6)  # the command arrived
+    assert r.summary["max_err_psib"] < 5e-3 and r.summary["max_err_thb"] < 5e-3
+    k_f_v = 0.1188 * 24.0
+    for j in (1, 2):
+        assert -k_f_v - 1e-9 <= r.summary[f"min_F{j}"] and r.summary[f"max_F{j}"] <= k_f_v + 1e-9
+
+
+@pytest.mark.parametrize("extra, words", [
+    (["--sensors", "encoders"], "--estimator observer or differentiator"),
+    (["--sensors", "encoders", "--estimator", "observer", "--encoder-counts", "8192,-4096,4096"],
+     "--encoder-counts"),
+    (["--motor-lag", "-0.1"], "--motor-lag"),
+    (["--estimator", "observer", "--estimator-settings", "f_psy=2"], "unknown name 'f_psy'"),
+    (["--estimator", "observer", "--estimator-settings", "zeta=-1"], "zeta"),
+    (["--estimator-settings", "f_psi=2"], "needs --estimator"),
+    (["--voltage-limits", "24,-24"], "VMIN < VMAX"),
+    (["--voltage-limits", "-24,24", "--thrust-limits", "0,2"], "give one"),
+    (["--setpoint", "1,0.3"], "apply to --scenario setpoint"),
+])
+def test_bad_rig_values_are_one_line_and_exit_2(extra, words, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "--scenario", "sine", "--integrator", "rk4", "--hold",
+              "--t-final", "0.05", *extra])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert words in err[-1] and "Traceback" not in "".join(err)
+
+
+def test_bad_setpoint_settings_and_no_hold(capsys):
+    for extra, words in ((["--scenario", "setpoint", "--reference-settings", "f_psib=0"], "f_psib"),
+                         (["--scenario", "setpoint", "--reference-settings", "dt=1"], "dt"),
+                         (["--scenario", "sine", "--estimator", "observer"], "--hold")):
+        with pytest.raises(SystemExit) as exc:
+            main(["simulate", "--integrator", "rk4", "--t-final", "0.05", *extra])
+        assert exc.value.code == 2 and words in capsys.readouterr().err
+
+
+def test_sweep_names_of_the_rig():
+    opts = RunOptions(scenario="sine", t_final=0.3, integrator="rk4", hold=True,
+                      sensors="encoders", estimator="observer")
+    table = {"encoder_counts_scale": np.array([1.0, 1.0, 0.01]),
+             "motor_lag": np.array([0.0, 0.05, 0.0])}
+    res = run_sweep(opts, table)
+    alone = run(opts).summary
+    assert res["rms_err_psib"][0] == alone["rms_err_psib"]  # a row is the run alone
+    assert len(set(res["rms_err_psib"].tolist())) == 3
+    with pytest.raises(ValueError, match="needs --sensors encoders"):
+        run_sweep(opts.replace(sensors="ideal"), {"encoder_counts_scale": np.array([1.0])})
