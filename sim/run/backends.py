@@ -9,8 +9,11 @@ BACKENDS = ("numpy", "c", "c-float")
 C_LAWS = ("two-timescale", "printed", "baseline", "dynext", "integral", "integral-aw")
 
 
-def check(backend: str, law: str, law_dir: str | None, integrator: str) -> None:
-    """Raises ValueError (one line naming it) for what ``backend`` does not support."""
+def check(backend: str, law: str, law_dir: str | None, integrator: str,
+          rig_io: tuple[str, ...] = ()) -> None:
+    """Raises ValueError (one line naming it) for what ``backend`` does not support;
+    ``rig_io`` names the rig-as-firmware-sees-it options in use (sensors, estimator,
+    motor lag, voltage limits, set-point scenario), which only the NumPy engine runs."""
     if backend not in BACKENDS:
         raise ValueError(f"unknown backend {backend!r}; choose one of {list(BACKENDS)}")
     if backend == "numpy":
@@ -23,6 +26,9 @@ def check(backend: str, law: str, law_dir: str | None, integrator: str) -> None:
                          f"use --backend numpy")
     if integrator != "rk4":
         raise ValueError(f"--backend {backend} runs the fixed-step engine: add --integrator rk4")
+    if rig_io:
+        raise ValueError(f"--backend {backend} does not run {', '.join(rig_io)} "
+                         "(use --backend numpy)")
 
 
 def run_batch(backend: str, *args, **kwargs):
