@@ -22,13 +22,14 @@ from derive.emit.config import DEFAULT_PREFIX, c_configs
 from derive.emit.emitter import emit_all
 from derive.emit.files import diff_files
 from derive.emit.render import IN_CHECKOUT, ROOT
-from derive.model import paper_plant, quanser_rig_plant, roll_stiffness_plant
+from derive.model import (paper_plant, quanser_full_plant, quanser_rig_plant,
+                          roll_stiffness_plant)
 from derive.pipeline import run_derivation
 from heli3dof.outdir import MANIFEST, OutputDir, OutputError, manifest_text
 
 GENERATED = ROOT / "generated"
 PLANTS = {"paper": paper_plant, "roll_stiffness": roll_stiffness_plant,
-          "quanser_rig": quanser_rig_plant}
+          "quanser_rig": quanser_rig_plant, "quanser_full": quanser_full_plant}
 #: The tool named in the output folder's manifest.
 TOOL = "derive"
 

@@ -1,7 +1,9 @@
 """Lie derivatives and the symbolic checks every step relies on."""
 from __future__ import annotations
 
-from collections.abc import Mapping
+import contextlib
+import contextvars
+from collections.abc import Iterator, Mapping
 
 import sympy as sp
 from sympy.polys.polyerrors import ExactQuotientFailed
@@ -27,8 +29,25 @@ def lie_chain(h: sp.Expr, field: Field, n: int) -> list[sp.Expr]:
     return out
 
 
+_LIGHT = contextvars.ContextVar("light_simplification", default=False)
+
+
+@contextlib.contextmanager
+def simplification(light: bool) -> Iterator[None]:
+    """Within the block, :func:`simplify` skips ``trigsimp`` if ``light`` (a plant whose
+    expressions are too large for it, see :attr:`derive.model.Plant.light`)."""
+    token = _LIGHT.set(light)
+    try:
+        yield
+    finally:
+        _LIGHT.reset(token)
+
+
 def simplify(expr: sp.Expr) -> sp.Expr:
-    """Deterministic trigonometric simplification used throughout."""
+    """Deterministic trigonometric simplification used throughout (rational only, without
+    ``trigsimp``, inside :func:`simplification` with ``light``)."""
+    if _LIGHT.get():
+        return sp.factor_terms(sp.cancel(sp.expand_trig(expr)))
     return sp.factor_terms(sp.trigsimp(sp.cancel(sp.expand_trig(expr))))
 
 

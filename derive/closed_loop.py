@@ -43,6 +43,14 @@ class ClosedLoop:
 def derive_closed_loop(lc: LieChain, fo: FlatOutputs) -> ClosedLoop:
     """Close the slow loop and prove Lemma 1 for the derived law."""
     psib, psib_d, phi, phi_d = lc.z
+    if lc.general:
+        # Eqs. 32-35 are L_f^k h - psib_c^(k) and u_d solves L_f^4 h + L_g L_f^3 h u_d = v2:
+        # the chain is linear by construction. The state inverse (Eqs. 46-49) is implicit
+        # (ebar5 is not affine in tan(phi)): only psib, psib' are given.
+        eb5, eb6 = EB[2], EB[3]
+        dynamics = (EB[1], eb5, eb6, lc.v2 - PSIB_C[4])
+        inverse = {psib: EB[0] + PSIB_C[0], psib_d: EB[1] + PSIB_C[1]}
+        return ClosedLoop(lc.errors, dynamics, inverse, (), sp.nan, (sp.nan, sp.nan))
     errors = tuple(simplify(e) for e in lc.errors)                              # Eqs. 32-35
     u_d = lc.u_d.subs(V2, lc.v2_z)
     field = {k: lc.drift[k] + lc.input_field.get(k, 0) * u_d for k in lc.drift}

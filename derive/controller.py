@@ -57,6 +57,7 @@ class Controller:
     outputs: tuple[sp.Symbol, sp.Symbol]
     gravity: sp.Expr
     gain: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
+    general: bool = False
 
     @property
     def slow_gain(self) -> sp.Expr:
@@ -67,6 +68,8 @@ class Controller:
     def divisor_name(self) -> str:
         """The guarded divisor of Eq. 58 in plain names (status documentation)."""
         plain = lambda e: sp.sstr(e.subs({s: sp.Symbol(plain_name(s)) for s in e.free_symbols}))
+        if self.general:
+            return "a_c = -cos(phi)^2 d(psib'')/d(phi) of the slow model"
         return f"a_c = {plain(self.gain[0][1])}" if self.gain else f"thb_c'' + {plain(self.gravity)}"
 
     def u(self) -> tuple[sp.Expr, sp.Expr]:
@@ -104,6 +107,13 @@ class Controller:
         slow = {GAIN[0]: A_SAFE} if self.gain else {THB_C[2]: A_SAFE - self.gravity}
         out = []
         for sym, expr in self.steps:
+            if self.general:              # large expressions: substitute, do not expand
+                if sym not in (PSIB, PSIB_D, EB1, EB2, GAIN[0]):
+                    expr = expr.subs(law)
+                if sym == U_D:
+                    expr = expr.subs(slow)
+                out.append((sym, expr))
+                continue
             if sym not in (PSIB, PSIB_D, EB1, EB2):
                 expr = sp.expand_trig(expr).subs(law)
             if sym in EBAR[4:] + (U_D,):
@@ -129,4 +139,4 @@ def assemble_controller(plant: Plant, fo: FlatOutputs, tt: TwoTimescale,
         (U_D, lc.u_d),                                  # Eq. 58
     ]
     return Controller(plant.x, REF, parameters(plant), tuple(steps), (U_S, U_D), fo.gravity,
-                      lc.gain)
+                      lc.gain, lc.general)

@@ -8,9 +8,9 @@ read off: ``(psib'', thb'' + G)`` must be parallel to the ``u_s`` direction.
 
 Generalization (a rig whose gravity and yaw gain depend on the pitch): where
 the ratio depends on other coordinates as well, ``a`` is integrated in ``phi``
-with them held, and the ``u_d`` it leaves in ``(y + a)''`` must be one order of
-``epsilon`` above the correction (it is neglected and recorded, see
-:mod:`derive.neglect`). Where no constant ``G`` exists, ``G(q)`` is the
+with them held; the ``u_d`` it leaves in ``(y + a)''`` is one order of ``epsilon``
+higher and is integrated away the same way, pass after pass, up to the order set
+(``--order``); what is left is neglected and recorded (:mod:`derive.neglect`). Where no constant ``G`` exists, ``G(q)`` is the
 gravity of ``thb''`` at rest and ``ubar_s`` absorbs the velocity terms.
 """
 from __future__ import annotations
@@ -19,9 +19,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.calculus import is_zero, lie, require_nonzero, simplify
+from derive.calculus import is_zero, lie, require_nonzero, simplification, simplify
 from derive.model import Plant
-from derive.neglect import EXACT, Neglected, epsilon_order, neglect
+from derive.neglect import DEFAULT_ORDER, EXACT, MAX_ORDER, Neglected, epsilon_order, neglect
 
 PSIB, PSIB_D, THB, THB_D, UBAR_S = sp.symbols("psibar psibar_dot thetabar thetabar_dot ubar_s",
                                               real=True)
@@ -61,28 +61,52 @@ class FlatOutputs:
 STEP = "flat outputs (Eqs. 11-12)"
 
 
-def _flat_correction(plant: Plant, y: sp.Symbol) -> tuple[sp.Expr, int]:
+def _flat_correction(plant: Plant, y: sp.Symbol, order: int) -> tuple[sp.Expr, int]:
     """``a(q)`` such that ``(y + a)''`` does not depend on ``u_d`` (to the order returned).
+
+    The first correction integrates the ``u_d`` ratio in ``phi``. Where the ratio depends
+    on other coordinates as well, ``u_d`` is left in ``(y + a)''`` at a higher order of
+    ``epsilon``; each further pass integrates that remainder in ``phi`` (the other
+    coordinates held) and raises its order by one, until it is above ``order`` (at least
+    the first correction is kept: it is the paper's structure).
 
     Returns:
         ``a`` and the order of ``epsilon`` to which ``u_d`` must cancel: exact
-        (``MAX_ORDER``) when the ratio depends on ``phi`` alone.
+        (``0``) when the ratio depends on ``phi`` alone.
     """
     phi, u_d = plant.roll, plant.u[1]
-    ratio = simplify(sp.diff(plant.acc(y), u_d) / sp.diff(plant.acc(phi), u_d))
+    gain = sp.diff(plant.acc(phi), u_d)
+    ratio = simplify(sp.diff(plant.acc(y), u_d) / gain)
     others = ratio.free_symbols & (set(plant.x) - {phi})
     if others & set(plant.qd):
         raise ValueError(f"{STEP}: no flat output of the form {y} + a(q): the u_d ratio "
                          f"{ratio} depends on the rates {sorted(map(str, others))}")
-    return -sp.integrate(ratio, phi), (epsilon_order(ratio) + 1 if others else 0)
+    a = -sp.integrate(ratio, phi)
+    if not others:
+        return a, 0
+    keep = max(order, epsilon_order(ratio))
+    f = plant.f
+    for _ in range(MAX_ORDER):
+        rest = simplify(sp.diff(lie(lie(y + a, f), f), u_d))
+        if is_zero(rest) or epsilon_order(rest) > keep:
+            break
+        if rest.free_symbols & set(plant.qd):
+            break                                   # not a correction a(q): stop here
+        a = a - sp.integrate(simplify(rest / gain), phi)
+    return a, keep + 1
 
 
-def derive_flat_outputs(plant: Plant) -> FlatOutputs:
-    """Derive Eqs. 11-16 for ``plant``."""
+def derive_flat_outputs(plant: Plant, order: int = DEFAULT_ORDER) -> FlatOutputs:
+    """Derive Eqs. 11-16 for ``plant``; corrections are kept up to ``epsilon^order``."""
+    with simplification(plant.light):
+        return _derive_flat_outputs(plant, order)
+
+
+def _derive_flat_outputs(plant: Plant, order: int) -> FlatOutputs:
     (psi, theta), phi = plant.outputs, plant.roll
     u_s = plant.u[0]
     f = plant.f
-    (a_psi, order_psi), (a_theta, order_theta) = (_flat_correction(plant, y) for y in (psi, theta))
+    (a_psi, order_psi), (a_theta, order_theta) = (_flat_correction(plant, y, order) for y in (psi, theta))
     psib, thb = psi + a_psi, theta + a_theta
     psib_d, thb_d = simplify(lie(psib, f)), simplify(lie(thb, f))
     psib_dd, thb_dd = simplify(lie(psib_d, f)), simplify(lie(thb_d, f))

@@ -66,6 +66,10 @@ def derive_integral_law(plant: Plant, fo: FlatOutputs, tt: TwoTimescale,
     Raises:
         ValueError: If a closed-loop error derivative still depends on the state.
     """
+    if lc.general:
+        raise NotImplementedError("the slow model is not -a(commands) tan(phi) (it depends on "
+                                  "psib' or on phi otherwise): the integral law is derived for "
+                                  "that form only")
     k1, k2, k3, k4, k5, k6 = K
     z_dot = (fo.psib - PSIB_C[0], fo.thb - THB_C[0])
     v1 = tt.v1_ebar - KI_TH * EB0                                               # Eq. 57 + integral

@@ -19,11 +19,11 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.calculus import is_zero, lie, merge, simplify
+from derive.calculus import is_zero, lie, merge, simplification, simplify
 from derive.flat_outputs import PSIB, PSIB_D, FlatOutputs
 from derive.model import Plant
 from derive.symbols import EBAR, K, PSIB_C, THB_C, V2, exosystem
-from derive.two_timescale import TwoTimescale
+from derive.two_timescale import _EXO, PHI_FF, TwoTimescale, ddt
 
 S_VAR = sp.Symbol("s")
 #: The slow gain a_c, a_c', a_c'' where it is not thb_c'' + G (see the module docstring).
@@ -48,7 +48,10 @@ class LieChain:
         v2_z: Eq. 30 in terms of ``z`` and commands.
         char_poly: Eq. 31.
         gain: ``((a_c, expr), (a_c', expr), (a_c'', expr))`` in the commands where the
-            chain is written in the slow gain; empty for the paper's form.
+            chain is written in the slow gain; empty for the paper's form. For a general
+            slow model, ``(a_c, expr)`` with ``a_c = -cos^2(phi) L_g L_f^3 h`` in the state
+            and commands, then the feed-forward signals it uses.
+        general: The chain is taken on a slow model outside ``-a(commands) tan(phi)``.
     """
 
     z: tuple[sp.Symbol, ...]
@@ -64,6 +67,7 @@ class LieChain:
     v2_z: sp.Expr
     char_poly: sp.Expr
     gain: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
+    general: bool = False
 
 
 def slow_gain(slow_psib_dd: sp.Expr, phi: sp.Symbol) -> tuple[sp.Expr, dict, tuple]:
@@ -85,6 +89,47 @@ def slow_gain(slow_psib_dd: sp.Expr, phi: sp.Symbol) -> tuple[sp.Expr, dict, tup
 
 def derive_lie_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChain:
     """Differentiate the slow output until ``u_d`` appears and solve for it."""
+    with simplification(plant.light):
+        if tt.general:
+            return _general_chain(plant, fo, tt)
+        return _derive_lie_chain(plant, fo, tt)
+
+
+def _general_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChain:
+    """The chain on ``psib'' = F(psib', phi, commands[, phi_ff'])`` as it is (not expanded).
+
+    ``L_g L_f^3 h = dF/dphi``; the slow gain ``a_c = -cos^2(phi) dF/dphi`` (``a`` of
+    ``-a tan(phi)`` where ``F`` has that form) is the guarded divisor of Eq. 29.
+    """
+    phi, phi_d, u_d = plant.roll, plant.f[plant.roll], plant.u[1]
+    slow = {PSIB: PSIB_D, PSIB_D: tt.slow_psib_dd, phi: phi_d, phi_d: tt.phi_dd}
+    exo = merge(_EXO, {PHI_FF[0]: PHI_FF[1], PHI_FF[1]: PHI_FF[2]} if tt.feedforward else {})
+    drift = merge({k: v.subs(u_d, 0) for k, v in slow.items()}, exo)
+    g = {k: sp.diff(v, u_d) for k, v in slow.items()}
+    lf = [PSIB]
+    for _ in range(4):
+        lf.append(ddt(lf[-1], drift))
+    lglf = [sp.sympify(ddt(h, g)) for h in lf[:4]]
+    if any(v != 0 for v in lglf[:3]) or is_zero(lglf[3]):
+        raise ValueError("Lie chain (Eqs. 27-29): the slow subsystem does not have relative "
+                         f"degree 4 (L_g L_f^k h = {lglf})")
+    a_c = simplify(-sp.cos(phi)**2 * lglf[3])
+    in_x = a_c.subs(dict(tt.feedforward)).subs(PSIB_D, fo.psib_d)
+    lglf3 = -GAIN[0] / sp.cos(phi)**2
+    psib_4 = lf[4] + lglf3 * u_d                                                  # Eq. 28
+    u_d_law = (V2 - lf[4]) / lglf3                                                # Eq. 29
+    k3, k4, k5, k6 = K[2:]
+    e3, e4, e5, e6 = EBAR[2:]
+    errors = tuple(lf[k] - PSIB_C[k] for k in range(4))                          # Eqs. 32-35
+    v2_law = PSIB_C[4] - k6 * e6 - k5 * e5 - k4 * e4 - k3 * e3                   # Eq. 30
+    companion = sp.Matrix([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [-k3, -k4, -k5, -k6]])
+    char_poly = (S_VAR * sp.eye(4) - companion).det().expand()                    # Eq. 31
+    return LieChain((PSIB, PSIB_D, phi, phi_d), drift, g, lf, lglf[:3] + [lglf3], 4,
+                    psib_4, u_d_law, errors, v2_law, v2_law.subs(dict(zip(EBAR[2:], errors))),
+                    char_poly, ((GAIN[0], in_x),) + tt.feedforward, True)
+
+
+def _derive_lie_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChain:
     phi, phi_d, u_d = plant.roll, plant.f[plant.roll], plant.u[1]
     psib_dd, exo, gain = slow_gain(tt.slow_psib_dd, phi)
     slow = {PSIB: PSIB_D, PSIB_D: psib_dd, phi: phi_d, phi_d: tt.phi_dd}

@@ -5,8 +5,10 @@ results from the vector field alone, so a changed plant re-derives without
 editing the derivation. Two plants are provided: the paper's model
 (:func:`paper_plant`, the default) and the variant with the roll stiffness
 ``omega^2`` that the paper defines under Eq. 3 but drops
-(:func:`roll_stiffness_plant`), and a lab rig of the Quanser type whose gravity
-moment and yaw gain depend on the pitch angle (:func:`quanser_rig_plant`).
+(:func:`roll_stiffness_plant`), a lab rig of the Quanser type whose gravity
+moment and yaw gain depend on the pitch angle (:func:`quanser_rig_plant`), and
+that rig with the pitch-dependent travel inertia and viscous friction of published
+models (:func:`quanser_full_plant`).
 """
 from __future__ import annotations
 
@@ -14,7 +16,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.symbols import (EPS, J_RATIO, OMEGA2, OMEGA2_ROLL, PHI, PHI_D, PSI, PSI_D,
+from derive.symbols import (C_PSI, C_THETA, EPS, J_RATIO, NU, OMEGA2, OMEGA2_ROLL, PHI, PHI_D, PSI, PSI_D,
                             THETA, THETA_D, U_D, U_S)
 
 
@@ -29,6 +31,8 @@ class Plant:
         u: Inputs ``(u_s, u_d)``: collective and differential thrust.
         qdd: Accelerations, same order as ``q`` (Eqs. 1-3 for the paper).
         params: Physical parameters appearing in ``qdd``.
+        light: Simplify without ``trigsimp`` (rational simplification only) in every
+            step: for a plant whose expressions are too large for it.
     """
 
     name: str
@@ -37,6 +41,7 @@ class Plant:
     u: tuple[sp.Symbol, ...]
     qdd: tuple[sp.Expr, ...]
     params: tuple[sp.Symbol, ...]
+    light: bool = False
 
     @property
     def x(self) -> tuple[sp.Symbol, ...]:
@@ -58,7 +63,7 @@ class Plant:
         """The same plant with some parameters given values."""
         return Plant(self.name, self.q, self.qd, self.u,
                      tuple(sp.sympify(a).subs(values) for a in self.qdd),
-                     tuple(p for p in self.params if p not in values))
+                     tuple(p for p in self.params if p not in values), self.light)
 
     @property
     def outputs(self) -> tuple[sp.Symbol, sp.Symbol]:
@@ -116,4 +121,33 @@ def quanser_rig_plant() -> Plant:
              U_S * sp.cos(PHI) + EPS * U_D * sp.sin(PHI) - OMEGA2 * sp.cos(THETA),
              U_D),
         params=(EPS, OMEGA2, J_RATIO),
+    )
+
+
+def quanser_full_plant() -> Plant:
+    """:func:`quanser_rig_plant` with a pitch-dependent travel inertia and viscous friction.
+
+    The travel (yaw) inertia falls as the arm rises, ``I_psi(theta) = I_psi0 (1 - nu
+    sin^2 theta)``: the centrifugal term of the travel rate acts on the elevation axis
+    and the Coriolis term on the travel axis; ``c_theta, c_psi`` are viscous friction
+    rates (1/s)::
+
+        theta'' = u_s cos(phi) + epsilon u_d sin(phi) - Omega2 cos(theta)
+                  - (nu / J_ratio) sin(theta) cos(theta) psi'^2 - c_theta theta'
+        psi''   = [J_ratio cos(theta) (-u_s sin(phi) + epsilon u_d cos(phi))
+                   + 2 nu sin(theta) cos(theta) theta' psi' - c_psi psi'] / (1 - nu sin^2 theta)
+        phi''   = u_d
+    """
+    s_th, c_th = sp.sin(THETA), sp.cos(THETA)
+    inertia = 1 - NU * s_th**2
+    return Plant(
+        name="quanser_full",
+        q=(PSI, THETA, PHI), qd=(PSI_D, THETA_D, PHI_D), u=(U_S, U_D),
+        qdd=((J_RATIO * c_th * (-U_S * sp.sin(PHI) + EPS * U_D * sp.cos(PHI))
+              + 2 * NU * s_th * c_th * THETA_D * PSI_D - C_PSI * PSI_D) / inertia,
+             U_S * sp.cos(PHI) + EPS * U_D * sp.sin(PHI) - OMEGA2 * c_th
+             - NU / J_RATIO * s_th * c_th * PSI_D**2 - C_THETA * THETA_D,
+             U_D),
+        params=(EPS, OMEGA2, J_RATIO, NU, C_THETA, C_PSI),
+        light=True,
     )

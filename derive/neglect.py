@@ -20,6 +20,9 @@ from derive.symbols import EPS
 MAX_ORDER = 4
 #: ``min_order`` of a step that must be exact.
 EXACT = MAX_ORDER + 1
+#: The order in epsilon to which the flat-output correction and the slow model are kept by
+#: default (``python -m derive --order N``).
+DEFAULT_ORDER = 2
 
 
 @dataclass(frozen=True)
@@ -32,6 +35,10 @@ class Neglected:
         term: The dropped term (exact, as the step computed it).
         order: Its order in ``epsilon``: the term is ``O(epsilon^order)``.
         leading: Its leading part, ``epsilon^order/order! d^order term/d epsilon^order`` at 0.
+        size: Its largest value on the lab sine (filled in by the report, see
+            :func:`derive.lab_sizes.sizes`).
+        how: ``"dropped"``, or how the term is approximated instead (e.g. evaluated along
+            the command's feed-forward).
     """
 
     step: str
@@ -39,6 +46,8 @@ class Neglected:
     term: sp.Expr
     order: int
     leading: sp.Expr
+    size: float | None = None
+    how: str = "dropped"
 
 
 def epsilon_order(term: sp.Expr) -> int:

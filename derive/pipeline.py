@@ -12,8 +12,9 @@ from derive.flat_outputs import FlatOutputs, derive_flat_outputs
 from derive.integral_action import IntegralLaw, derive_integral_law
 from derive.integral_offset import Offsets, derive_offsets
 from derive.lie_chain import LieChain, derive_lie_chain
+from derive.calculus import simplification
 from derive.model import Plant, paper_plant
-from derive.neglect import Neglected
+from derive.neglect import DEFAULT_ORDER, Neglected
 from derive.normal_form import NormalForm, derive_normal_form
 from derive.two_timescale import TwoTimescale, derive_two_timescale
 from derive.zero_dynamics import (DynamicExtension, ZeroDynamics, derive_dynamic_extension,
@@ -25,6 +26,7 @@ class Derivation:
     """All results for one plant, in paper order.
 
     Attributes:
+        order: Order in epsilon kept by the flat outputs and the slow model.
         plant: The plant (Eqs. 1-3).
         normal_form: Normal form of the original outputs (Eqs. 4-9).
         zero_dynamics: Its zero dynamics (Eq. 10).
@@ -39,6 +41,7 @@ class Derivation:
         integral_offsets: Equilibria of the plain and integral laws under a model error.
     """
 
+    order: int
     plant: Plant
     normal_form: NormalForm
     zero_dynamics: ZeroDynamics
@@ -85,15 +88,26 @@ def timed(label: str, fn: Callable, log: Callable[[str], None] | None):
 
 
 def run_derivation(plant: Plant | None = None,
-                   log: Callable[[str], None] | None = None) -> Derivation:
-    """Derive Eqs. 4-65 for ``plant`` (default: the paper's Eqs. 1-3)."""
+                   log: Callable[[str], None] | None = None,
+                   order: int = DEFAULT_ORDER) -> Derivation:
+    """Derive Eqs. 4-65 for ``plant`` (default: the paper's Eqs. 1-3).
+
+    ``order``: the flat-output correction and the slow model keep every term up to
+    ``epsilon^order`` that does not lower the relative degree (nothing is dropped for
+    the paper's plant, whatever the order).
+    """
     pl = plant or paper_plant()
+    with simplification(pl.light):
+        return _run(pl, log, order)
+
+
+def _run(pl: Plant, log, order: int) -> Derivation:
     nf = timed("normal form (Eqs. 4-9)", lambda: derive_normal_form(pl), log)
     zd = timed("zero dynamics (Eq. 10)", lambda: derive_zero_dynamics(nf), log)
     de = timed("epsilon = 0: dynamic extension", lambda: derive_dynamic_extension(pl), log)
-    fo = timed("flat outputs, minimum-phase model (Eqs. 11-16)", lambda: derive_flat_outputs(pl), log)
+    fo = timed("flat outputs, minimum-phase model (Eqs. 11-16)", lambda: derive_flat_outputs(pl, order), log)
     tt = timed("two-timescale law, slow subsystem (Eqs. 17-26)",
-               lambda: derive_two_timescale(pl, fo), log)
+               lambda: derive_two_timescale(pl, fo, order), log)
     lc = timed("Lie chain and u_d (Eqs. 27-31)", lambda: derive_lie_chain(pl, fo, tt), log)
     cl = timed("closed loop, Lemma 1, Remark 3 (Eqs. 32-49)", lambda: derive_closed_loop(lc, fo), log)
     ctl = timed("main-result controller (Eqs. 55-65)",
@@ -105,6 +119,6 @@ def run_derivation(plant: Plant | None = None,
     off = attempt("constant model error: equilibria of the plain and integral laws",
                   lambda: derive_offsets(pl, fo, ctl.u(), ia), log) \
         if isinstance(ia, IntegralLaw) else ia
-    return Derivation(plant=pl, normal_form=nf, zero_dynamics=zd, eps0_extension=de,
+    return Derivation(order=order, plant=pl, normal_form=nf, zero_dynamics=zd, eps0_extension=de,
                       flat_outputs=fo, two_timescale=tt, lie_chain=lc, closed_loop=cl,
                       controller=ctl, dynext_law=dx, integral_law=ia, integral_offsets=off)

@@ -112,7 +112,14 @@ def compare(p: Printed, d: Derivation) -> Entry:
     a paper error: the verdict says so and the residual is not printed.
     """
     lhs, get = DERIVED[p.eq]
-    derived = get(d)
+    try:
+        derived = get(d)
+    except KeyError:                    # the state inverse of a general slow model
+        return Entry(p.eq, lhs, r"\text{implicit}", p.latex, "not derived (implicit for this plant)",
+                     "", "the slow model is not -a tan(phi): Eq. 48 has no closed form")
+    if derived is sp.nan or (isinstance(derived, sp.MatrixBase) and derived.has(sp.nan)):
+        return Entry(p.eq, lhs, r"\text{implicit}", p.latex, "not derived (implicit for this plant)",
+                     "", "the slow model is not -a tan(phi): no closed form")
     residual, res = "", None
     if p.same_as:
         verdict = "restatement"

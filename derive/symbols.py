@@ -14,6 +14,11 @@ OMEGA2 = sp.Symbol("Omega2", real=True)
 OMEGA2_ROLL = sp.Symbol("omega2", real=True)
 # Inertia ratio I_thetatheta / I_psipsi of the lab-rig model (yaw gain, derive.model).
 J_RATIO = sp.Symbol("J_ratio", real=True)
+# Published-type rig (derive.model.quanser_full_plant): the travel inertia falls with the pitch,
+# I_psi(theta) = I_psi0 (1 - nu sin^2 theta), and viscous friction on pitch and travel (1/s).
+NU = sp.Symbol("nu", real=True)
+C_THETA = sp.Symbol("c_theta", real=True)
+C_PSI = sp.Symbol("c_psi", real=True)
 # Physical quantities under Eq. 3 (derive/physical.py): rotor thrusts F1, F2 (N), lengths
 # (m), masses (kg), inertias (kg m^2), thrust misalignment kappa (rad), thrust limits (N).
 F1, F2 = sp.symbols("F_1 F_2", real=True)
@@ -70,7 +75,8 @@ NAMES: dict[sp.Symbol, tuple[str, str]] = {
     PHI_D: ("phi_dot", r"\dot\phi"), OMEGA2: ("Omega2", r"\Omega^2"),
     sp.Symbol("xi1", real=True): ("ubar_s", r"\xi_1"),        # dynamic extension state
     sp.Symbol("xi2", real=True): ("ubar_s_dot", r"\xi_2"),
-    OMEGA2_ROLL: ("omega2", r"\omega^2"), J_RATIO: ("J_ratio", r"J"), EPS1: ("eps1", r"\varepsilon_1"),
+    OMEGA2_ROLL: ("omega2", r"\omega^2"), J_RATIO: ("J_ratio", r"J"),
+    NU: ("nu", r"\nu"), C_THETA: ("c_theta", r"c_\theta"), C_PSI: ("c_psi", r"c_\psi"), EPS1: ("eps1", r"\varepsilon_1"),
     F1: ("F1", "F_{1}"), F2: ("F2", "F_{2}"),
     F_MIN: ("F_min", r"F_{\min}"), F_MAX: ("F_max", r"F_{\max}"),
     **_command_names(PSI_C, "psi", r"\psi"), **_command_names(THETA_C, "theta", r"\theta"),

@@ -14,6 +14,7 @@ import re
 
 #: Parameters of ``p`` ("1": dimensionless).
 PARAMETER_UNITS = {"epsilon": "1", "Omega2": "rad/s^2", "omega2": "rad/s^2", "J_ratio": "1",
+                   "nu": "1", "c_theta": "s^-1", "c_psi": "s^-1",
                    "eps1": "s",
                    "k1": "1", "k2": "1", "k3": "s^-4", "k4": "s^-3", "k5": "s^-2",
                    "k6": "s^-1",
