@@ -24,6 +24,7 @@ from derive.emit.files import diff_files
 from derive.emit.render import IN_CHECKOUT, ROOT
 from derive.model import (paper_plant, quanser_full_plant, quanser_rig_plant,
                           roll_stiffness_plant)
+from derive.neglect import DEFAULT_ORDER, MAX_ORDER
 from derive.pipeline import run_derivation
 from heli3dof.outdir import MANIFEST, OutputDir, OutputError, manifest_text
 
@@ -66,7 +67,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--prefix", default=DEFAULT_PREFIX, metavar="PFX",
                     help="prefix of every C symbol, status macro, include guard and header "
                          f"(PFX.h, PFX_f32.h, PFX_controller, PFX_E_NONFINITE; default {DEFAULT_PREFIX})")
+    ap.add_argument("--order", type=int, default=DEFAULT_ORDER, metavar="N",
+                    help="keep every term up to epsilon^N in the flat-output correction and in "
+                         "the slow model that does not lower the relative degree; the report "
+                         f"lists what is dropped (default {DEFAULT_ORDER}, 0..{MAX_ORDER - 1}; "
+                         "nothing is dropped for the paper's plant)")
     args = ap.parse_args(argv)
+    if not 0 <= args.order < MAX_ORDER:
+        ap.error(f"--order must be in 0..{MAX_ORDER - 1}")
     if args.out is None:
         if not (IN_CHECKOUT or args.check):
             ap.error("give --out DIR (outside a source checkout the installed generated "
@@ -87,7 +95,7 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(str(exc))
     t0 = time.perf_counter()
     print(f"derive: Eqs. 1-3 -> Eqs. 4-65 (plant '{args.plant}')")
-    d = run_derivation(PLANTS[args.plant](), log=print)
+    d = run_derivation(PLANTS[args.plant](), log=print, order=args.order)
     print(f"emit: {args.out}/ (prefix '{args.prefix}')")
     files = emit_all(d, args.prefix, log=print)
     if args.check:

@@ -30,6 +30,28 @@ def lie_chain(h: sp.Expr, field: Field, n: int) -> list[sp.Expr]:
 
 
 _LIGHT = contextvars.ContextVar("light_simplification", default=False)
+#: Under light simplification, larger expressions are left as they are.
+LIGHT_OPS = 400
+#: ... and simplified (rationally) up to this size.
+LIGHT_SIMPLIFY_OPS = 3000
+
+
+def is_zero_numerically(expr: sp.Expr, points: int = 4, digits: int = 40) -> bool:
+    """``expr`` vanishes at ``points`` pseudo-random real points (fixed seed), to ``digits``.
+
+    A nonzero analytic expression vanishes on a set of measure zero, so a zero at
+    several random points is an identity with probability one (used for large
+    expressions under light simplification, where the symbolic test is too slow).
+    """
+    import random
+    rng = random.Random(1)
+    syms = sorted(sp.sympify(expr).free_symbols, key=str)
+    for _ in range(points):
+        vals = {s: sp.Rational(rng.randint(150, 650), 1000) for s in syms}
+        v = sp.sympify(expr).evalf(digits, subs=vals)
+        if not v.is_number or abs(v) > sp.Float(10)**(-(digits // 2)):
+            return False
+    return True
 
 
 @contextlib.contextmanager
@@ -47,6 +69,8 @@ def simplify(expr: sp.Expr) -> sp.Expr:
     """Deterministic trigonometric simplification used throughout (rational only, without
     ``trigsimp``, inside :func:`simplification` with ``light``)."""
     if _LIGHT.get():
+        if sp.count_ops(expr) > LIGHT_SIMPLIFY_OPS:
+            return expr
         return sp.factor_terms(sp.cancel(sp.expand_trig(expr)))
     return sp.factor_terms(sp.trigsimp(sp.cancel(sp.expand_trig(expr))))
 
@@ -57,6 +81,8 @@ def is_zero(expr: sp.Expr) -> bool:
     Fast path: with ``sin a -> S``, ``cos a -> C`` the numerator is a polynomial
     that must vanish modulo ``S^2 + C^2 - 1``; otherwise fall back to ``simplify``.
     """
+    if _LIGHT.get() and sp.count_ops(expr) > LIGHT_OPS:
+        return sp.sympify(expr) == 0 or is_zero_numerically(expr)
     e = sp.expand_trig(sp.sympify(expr))
     if e == 0:
         return True

@@ -134,15 +134,19 @@ def slow_series(slow: sp.Expr, plant: Plant, to_ebar: dict[sp.Symbol, sp.Expr],
     if slow.has(psi):
         raise ValueError(f"{STEP}: psib'' on the fast manifold depends on {psi}")
     if slow.has(psi_d):
-        (psi_d_of,) = sp.solve(sp.Eq(fo.psib_d.subs(manifold), PSIB_D), psi_d)
-        slow = slow.subs(psi_d, psi_d_of)
+        rate = fo.psib_d.subs(manifold)                  # affine in psi' (Eq. 11, d/dt)
+        gain = sp.diff(rate, psi_d)
+        if gain.has(psi_d):
+            raise ValueError(f"{STEP}: psib' is not affine in {psi_d}")
+        slow = slow.subs(psi_d, (PSIB_D - rate.subs(psi_d, 0)) / gain)
     states = slow.free_symbols & (set(plant.x) - {phi, phi_d})
     if states:
         raise ValueError(f"{STEP}: psib'' on the fast manifold depends on {sorted(map(str, states))}")
     coeff, d = [], slow
     for k in range(order + 2):
         coeff.append(simplify(d.subs(EPS, 0) / sp.factorial(k)))
-        d = sp.diff(d, EPS)
+        if k <= order:
+            d = sp.diff(d, EPS)
     f0 = coeff[0]
     if f0.has(phi_d):
         raise ValueError(f"{STEP}: psib'' at epsilon = 0 depends on {phi_d} "

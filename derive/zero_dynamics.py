@@ -48,9 +48,13 @@ def _classify(jac: sp.Matrix) -> str:
     ``det < 0``: saddle; ``det > 0``: centre. Where the sign of ``det`` depends on the
     parameters, the condition is stated.
     """
-    if sp.simplify(jac.trace()) != 0:
-        return "undetermined (nonzero trace)"
     det = sp.simplify(jac.det())
+    if sp.simplify(jac.trace()) != 0:
+        # The eigenvalues multiply to det: real and of opposite sign where det < 0.
+        if det.is_negative:
+            return f"{SADDLE} (eigenvalue product {sp.sstr(det)} < 0)"
+        return (f"eigenvalue product {sp.sstr(det)}: {SADDLE} where it is < 0 "
+                "(e.g. cos(theta_c) > 0, Omega2 > 0)")
     if det.is_negative:
         return SADDLE
     if det.is_positive:

@@ -3,7 +3,11 @@ from __future__ import annotations
 
 from dataclasses import replace
 
+import sympy as sp
+
+from derive.calculus import is_zero
 from derive.emit.algorithm import walk
+from derive.lab_sizes import sizes
 from derive.emit.c_backend import emit_c
 from derive.emit.comparison_specs import (dynext_controller_spec, dynext_init_spec, dynext_params,
                                           integral_controller_spec)
@@ -75,14 +79,30 @@ def report_text(d: Derivation, p_names: tuple[str, ...]) -> str:
         de_b0=latex(de.decoupling_eps0), de_det=latex(de.determinant),
         de_rel=de.relative_degree, de_dim=de.dimension,
         lglf=[latex(v) for v in lc.lglf], rel=lc.relative_degree,
-        gravity=latex(d.flat_outputs.gravity), gain=[(latex(k), latex(v)) for k, v in lc.gain],
-        neglected=[replace(n, leading=latex(n.leading)) for n in d.neglected],
+        gravity=latex(d.flat_outputs.gravity),
+        gain=[] if lc.general else [(latex(k), latex(v)) for k, v in lc.gain],
+        general=lc.general, order=d.order,
+        slow=latex(d.two_timescale.slow_psib_dd) if sp.count_ops(d.two_timescale.slow_psib_dd) < 400 else "",
+        neglected=[dict(step=n.step, what=n.what, order=n.order, how=n.how,
+                        leading=latex(n.leading) if sp.count_ops(n.leading) < 400 else
+                        r"\text{(large: see derive.neglect records)}",
+                        size="" if n.size is None else f"{n.size:.2g}",
+                        hover=_vanishes_at_hover(n, d.plant))
+                   for n in sizes(d.neglected, d.plant, d.two_timescale.slow_psib_dd)],
         physical=[(latex(k), latex(v)) for k, v in (INPUTS | DEFINITIONS).items()],
         thrusts=[(latex(k), latex(v)) for k, v in thrusts().items()],
         lab=[(latex(k), f"{v:.6g}", unit_or_unknown(str(k))) for k, v in LAB_HELICOPTER.items()],
         p_units=[(n, unit_or_unknown(n)) for n in p_names],
         lab_plant={k: f"{v:.6g}" for k, v in plant_parameters().items()},
         cmp=comparison_context(d))
+
+
+def _vanishes_at_hover(n, plant) -> str:
+    """Whether a dropped u_d coefficient vanishes at hover (phi = 0): where the relative
+    degree of the truncated flat output is not what the truncation suggests."""
+    if not n.what.startswith("u_d coefficient"):
+        return ""
+    return "vanishes at phi = 0 (hover)" if is_zero(n.term.subs(plant.roll, 0)) else ""
 
 
 def emit_all(d: Derivation, prefix: str = DEFAULT_PREFIX, log=None) -> Files:
