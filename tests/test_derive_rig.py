@@ -25,7 +25,7 @@ from derive.emit.python_backend import emit_python
 from derive.flat_outputs import derive_flat_outputs
 from derive.lie_chain import GAIN, derive_lie_chain
 from derive.model import Plant, paper_plant, quanser_rig_plant
-from derive.symbols import EPS, OMEGA2, PHI, PHI_D, PSI_D, U_D, U_S
+from derive.symbols import EPS, J_RATIO as J, OMEGA2, PHI, PHI_D, PSI_D, U_D, U_S
 from derive.two_timescale import derive_two_timescale
 from generated import LAB_HELICOPTER
 from generated import controller as paper_controller
@@ -37,10 +37,11 @@ EPS_LAB, OMEGA2_LAB = LAB_HELICOPTER["epsilon"], LAB_HELICOPTER["Omega2"]
 GAINS = [0.2, 1.0, 2.0, 1.0, 4.0, 6.0, 4.0]          # eps1, k1..k6 (heli3dof.models defaults)
 
 
-def slow_steps(plant: Plant):
+def slow_steps(plant: Plant, order: int | None = None):
     """Eqs. 11-65 without the normal form (the controller needs none of Eqs. 4-10)."""
-    fo = derive_flat_outputs(plant)
-    tt = derive_two_timescale(plant, fo)
+    kw = {} if order is None else {"order": order}
+    fo = derive_flat_outputs(plant, **kw)
+    tt = derive_two_timescale(plant, fo, **kw)
     lc = derive_lie_chain(plant, fo, tt)
     return types.SimpleNamespace(flat_outputs=fo, two_timescale=tt, lie_chain=lc,
                                  closed_loop=derive_closed_loop(lc, fo),
@@ -49,7 +50,34 @@ def slow_steps(plant: Plant):
 
 @pytest.fixture(scope="module")
 def rig():
+    """``--order 0``: the first-order flat outputs and the epsilon = 0 slow model (the hand
+    entries); the default order is tested below (:func:`rig2`)."""
+    return slow_steps(quanser_rig_plant(), order=0)
+
+
+@pytest.fixture(scope="module")
+def rig2():
+    """The default order (2)."""
     return slow_steps(quanser_rig_plant())
+
+
+def test_default_order_keeps_the_harmless_terms(rig2):
+    """Order 2: the yaw flat output carries the elementary correction
+    J eps^2 sin(theta) (sin(2 phi)/4 - phi/2), which leaves u_d at order eps^3; the slow
+    model keeps the phi-only order-eps terms as they are and evaluates the thb_c' phi' term
+    along the feed-forward roll rate (relative degree 4)."""
+    th = sp.Symbol("theta", real=True)
+    h2 = J * EPS**2 * sp.sin(th) * (sp.sin(2 * PHI) / 4 - PHI / 2)
+    assert_same(rig2.flat_outputs.psib, R.PSIB_OF_X + h2)
+    (n,) = rig2.flat_outputs.neglected
+    assert n.order == 3 and sp.simplify(n.term.subs(PHI, 0)) == 0          # vanishes at hover
+    slow = rig2.two_timescale.slow_psib_dd
+    first = sp.diff(slow, EPS).subs(EPS, 0)
+    ff = sp.Symbol("phi_ff^{(1)}", real=True)
+    assert_same(first.subs(ff, PHI_D), R.SLOW_NEGLECTED_LEADING / EPS)      # all of order eps kept
+    assert not slow.has(PHI_D) and rig2.lie_chain.relative_degree == 4
+    orders = sorted((n.order, n.how.split()[0]) for n in rig2.two_timescale.neglected)
+    assert orders == [(1, "evaluated"), (2, "evaluated"), (3, "dropped")]
 
 
 def test_flat_outputs_need_the_pitch(rig):
@@ -109,11 +137,13 @@ def test_paper_plant_is_untouched():
 @pytest.mark.derivation
 def test_step_names_the_failed_assumption():
     paper, base = paper_plant(), quanser_rig_plant()
-    # Yaw friction: psib'' on the fast manifold depends on psi' (no slow law of Eqs. 27-31).
+    # Yaw friction: psib'' on the fast manifold depends on psib' = psi' at epsilon = 0; the
+    # slow model -a tan(phi) - c psib' keeps relative degree 4 (coefficient -a/cos^2(phi)).
     friction = Plant("friction", paper.q, paper.qd, paper.u,
                      (paper.qdd[0] - sp.Rational(1, 10) * PSI_D,) + paper.qdd[1:], paper.params)
-    with pytest.raises(ValueError, match=r"slow subsystem \(Eq. 25\).*psi_dot"):
-        slow_steps(friction)
+    fr = slow_steps(friction.subs({EPS: 0}))
+    assert fr.lie_chain.relative_degree == 4 and fr.two_timescale.general
+    assert fr.two_timescale.slow_psib_dd.has(sp.Symbol("psibar_dot", real=True))
     # Roll couples into pitch at order 1: the pitch correction cos(phi) is not small, and the
     # u_d it leaves in psib'' is O(epsilon), not O(epsilon^2): no flat output of this form.
     strong = Plant("strong", base.q, base.qd, base.u,
@@ -138,14 +168,27 @@ def rig_xdot(x, u, eps, om2, j):
             u[0] * c + eps * u[1] * s - om2 * ct, x[5], u[1]]
 
 
-@pytest.fixture(scope="module")
-def rig_law(rig):
-    spec = controller_spec(rig.controller)
+def emitted(steps):
+    spec = controller_spec(steps.controller)
     mod = types.ModuleType("rig_law")
     text = emit_python([spec], algorithms_for([spec]),
-                       emit_constants(rig.controller.divisor_name), {})["__init__.py"]
+                       emit_constants(steps.controller.divisor_name), {})["__init__.py"]
     exec(compile(text, "rig_law", "exec"), mod.__dict__)
     return mod
+
+
+@pytest.fixture(scope="module")
+def rig_law(rig):
+    return emitted(rig)
+
+
+def test_default_order_law_tracks_the_sine(rig2):
+    """The default-order law on the rig, lab sine, lab epsilon: 0.12 deg at --order 0 falls
+    to ~7e-6 deg (J = 1) once the phi-only order-eps terms are kept and the phi' ones are
+    evaluated along the feed-forward; 1e-3 deg is the goal."""
+    law = emitted(rig2).controller
+    assert tracking_error(law, "sine", EPS_LAB, 1.0, order=2) < 1e-3
+    assert tracking_error(law, "sine", EPS_LAB, 0.5, order=2) < 1e-3
 
 
 def test_guard_is_on_the_slow_gain(rig_law):
@@ -162,7 +205,7 @@ def test_guard_is_on_the_slow_gain(rig_law):
     assert "where a_c = J_ratio*(Omega2*cos(thb_c) + thb_c'')*cos(thb_c) < A_MIN with A_MIN" in rig_law.__doc__
 
 
-def tracking_error(law, scenario_name, eps, j):
+def tracking_error(law, scenario_name, eps, j, order=0):
     """max |psib - psib_c| (deg, rig flat output) over the last 10 s of 40 s from rest."""
     scen = get_scenario(scenario_name, t_final=40.0)
     plant = PlantParams("rig", eps, OMEGA2_LAB)
@@ -174,6 +217,8 @@ def tracking_error(law, scenario_name, eps, j):
                     rtol=1e-9, atol=1e-11)
     x, ref = sol.y.T, scen.reference(sol.t, plant)
     psib = x[:, 0] - j * eps * np.cos(x[:, 2]) * np.sin(x[:, 4])
+    if order >= 2:                                   # the order-eps^2 correction, typed
+        psib = psib + j * eps**2 * np.sin(x[:, 2]) * (np.sin(2 * x[:, 4]) / 4 - x[:, 4] / 2)
     return float(np.max(np.abs(psib - ref[:, 0]))) * 180 / math.pi
 
 
