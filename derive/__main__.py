@@ -24,6 +24,7 @@ from derive.emit.files import diff_files
 from derive.emit.render import IN_CHECKOUT, ROOT
 from derive.model import (paper_plant, quanser_full_plant, quanser_rig_plant,
                           roll_stiffness_plant)
+from derive.calculus import simplification
 from derive.neglect import DEFAULT_ORDER, MAX_ORDER
 from derive.pipeline import run_derivation
 from heli3dof.outdir import MANIFEST, OutputDir, OutputError, manifest_text
@@ -97,7 +98,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"derive: Eqs. 1-3 -> Eqs. 4-65 (plant '{args.plant}')")
     d = run_derivation(PLANTS[args.plant](), log=print, order=args.order)
     print(f"emit: {args.out}/ (prefix '{args.prefix}')")
-    files = emit_all(d, args.prefix, log=print)
+    with simplification(d.plant.light):
+        files = emit_all(d, args.prefix, log=print)
     if args.check:
         diff = diff_files({**files, MANIFEST: manifest_text(TOOL, files)}, args.out)
         if diff:
