@@ -84,6 +84,24 @@ def _least_squares(targets: list[sp.Expr], exprs: list[sp.Expr], unknown: sp.Sym
     return simplify(-grad.subs(unknown, 0) / slope)
 
 
+def _early_inputs(chains, rel, inputs, roll) -> str:
+    """Why the extension stops: the first derivative of each output where ``(w, u_d)``
+    enter, with each coefficient, and whether it vanishes at hover (``phi = 0``), where
+    the relative degree is then higher than that derivative suggests."""
+    early = []
+    for name, chain, r in zip(("psib", "thb"), chains, rel):
+        if r >= 4:
+            continue
+        for i in inputs:
+            coeff = simplify(sp.diff(chain[r], i))
+            if coeff != 0:
+                hover = ", zero at hover (phi = 0)" if sp.simplify(coeff.subs(roll, 0)) == 0 else ""
+                early.append(f"{i} in the derivative {r} of {name}, coefficient "
+                             f"{sp.sstr(coeff)}{hover}")
+    return (f"(w, u_d) enter before the fourth derivative of the flat outputs ({'; '.join(early)}): "
+            "the extension needs relative degree (4, 4) everywhere")
+
+
 def derive_dynext_law(plant: Plant, fo: FlatOutputs) -> DynExtLaw:
     """Extend ``ubar_s`` by two integrators, linearize ``(psib, thb)`` at relative degree (4, 4).
 
@@ -101,9 +119,7 @@ def derive_dynext_law(plant: Plant, fo: FlatOutputs) -> DynExtLaw:
             chain.append(simplify(lie(chain[-1], field)))
     rel = tuple(len(c) - 1 for c in chains)
     if rel != (4, 4):
-        early = [f"{n}: derivative {r}" for n, r in zip(("psib", "thb"), rel) if r < 4]
-        raise ValueError(f"(w, u_d) appear before the fourth derivative of the flat outputs "
-                         f"({', '.join(early)}): relative degree {rel}, the extension needs (4, 4)")
+        raise ValueError(_early_inputs(chains, rel, inputs, plant.roll))
     top = sp.Matrix([c[4] for c in chains])
     b = top.jacobian(sp.Matrix(inputs)).applyfunc(simplify)
     det = simplify(b.det())

@@ -19,7 +19,7 @@ import sympy as sp
 
 from derive.flat_outputs import PSIB_D
 from derive.neglect import Neglected
-from derive.physical import RIG_LAB, plant_parameters
+from derive.mechanics import full_rig_parameters
 from derive.symbols import EPS, PSIB_C, THB_C
 from derive.two_timescale import PHI_FF
 
@@ -31,8 +31,8 @@ SINE = {"psib_c": 90 * _DEG * sp.sin(sp.pi * _T / 20),
 
 
 def lab_values(params: tuple[sp.Symbol, ...]) -> dict[sp.Symbol, float]:
-    """Lab values of a plant's parameters (``epsilon, Omega2`` from Eq. 3, the rest RIG_LAB)."""
-    lab = plant_parameters() | RIG_LAB
+    """Lab values of a plant's parameters (the rig's Lagrangian, :func:`full_rig_parameters`)."""
+    lab = full_rig_parameters()
     return {p: float(lab[str(p)]) for p in params}
 
 

@@ -44,20 +44,6 @@ PHYSICAL = (L1, D, I_TT, I_PP, F_MIN, F_MAX)
 PHYSICAL_NAMES = ("l1", "d", "I_thetatheta", "I_phiphi", "F_min", "F_max")
 
 
-#: The travel-inertia parameter of ``quanser_full`` (``I_psi(theta) = I_psi0 (1 - nu sin^2
-#: theta)``) from the same table: the rotor assembly (2 m_r at l1) and the counterweight
-#: (M_c at l_c) are point masses on the arm, whose travel inertia falls with cos^2(theta);
-#: with I_psi0 = I_thetatheta (J_ratio = 1) the falling share is their pitch inertia over
-#: I_thetatheta, 0.836 / 0.93 = 0.899. The remaining 0.094 kg m^2 of I_thetatheta (beam,
-#: motors' own inertia) is taken as not falling with the pitch (a lower bound on nu).
-NU_LAB = (2 * MR * L1**2 + MC * LC**2) / I_TT
-#: Lab values of the rig parameters beyond Eq. 3 (``quanser_rig``, ``quanser_full``):
-#: J_ratio = 1 (I_psi0 = I_thetatheta), nu from :data:`NU_LAB`, and no friction (the
-#: table gives none; c_theta = c_psi = 0 1/s).
-RIG_LAB = {"J_ratio": 1.0, "nu": float(NU_LAB.subs(LAB_HELICOPTER)), "c_theta": 0.0,
-           "c_psi": 0.0}
-
-
 def thrusts() -> dict[sp.Symbol, sp.Expr]:
     """``F1, F2`` as functions of ``u_s, u_d`` (the input map of Eq. 3 inverted)."""
     sol = sp.solve([sp.Eq(U_S, INPUTS[U_S]), sp.Eq(U_D, INPUTS[U_D])], [F1, F2], dict=True)

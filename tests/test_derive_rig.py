@@ -246,8 +246,11 @@ def test_comparison_laws_on_the_rig(rig):
     from derive.integral_offset import derive_offsets
 
     plant = quanser_rig_plant()
-    with pytest.raises(ValueError, match=r"psib: derivative 2\): relative degree \(2, 4\)"):
-        derive_dynext_law(plant, rig.flat_outputs)          # u_d is in the rig's psib'' (neglected term)
+    # u_d is in the rig's psib'' (the order-1 output's neglected term), with a coefficient
+    # that vanishes at hover: no relative degree (2, 4) there, and no extension anywhere
+    with pytest.raises(ValueError, match=r"u_d in the derivative 2 of psib, coefficient "
+                                         r".*sin\(theta\), zero at hover \(phi = 0\)"):
+        derive_dynext_law(plant, rig.flat_outputs)
     ia = derive_integral_law(plant, rig.flat_outputs, rig.two_timescale, rig.lie_chain)
     assert_same(ia.fast, L.INTEGRAL_FAST)
     assert_same(ia.slow[1:], L.INTEGRAL_SLOW)
