@@ -49,17 +49,31 @@ def _classify(jac: sp.Matrix) -> str:
     parameters, the condition is stated.
     """
     det = sp.simplify(jac.det())
-    if sp.simplify(jac.trace()) != 0:
-        # The eigenvalues multiply to det: real and of opposite sign where det < 0.
-        if det.is_negative:
-            return f"{SADDLE} (eigenvalue product {sp.sstr(det)} < 0)"
-        return (f"eigenvalue product {sp.sstr(det)}: {SADDLE} where it is < 0 "
-                "(e.g. cos(theta_c) > 0, Omega2 > 0)")
+    trace = sp.simplify(jac.trace())
+    if trace != 0:
+        return _classify_with_trace(det, trace)
     if det.is_negative:
         return SADDLE
     if det.is_positive:
         return CENTER
     return f"{SADDLE} where {sp.simplify(-det)} > 0, {CENTER} where it is < 0"
+
+
+def _classify_with_trace(det: sp.Expr, trace: sp.Expr) -> str:
+    """Planar type from the eigenvalue product ``det`` where the trace is not zero: real
+    eigenvalues of opposite sign where ``det < 0``; where ``det > 0`` they share the sign of
+    the trace. A sign that needs the commanded pitch is given for ``cos(theta_c) > 0`` (the
+    arm below the vertical)."""
+    if det.is_negative:
+        return f"{SADDLE} (eigenvalue product {sp.sstr(det)} < 0)"
+    working = det.replace(sp.cos, lambda _: sp.Symbol("c", positive=True))
+    where = "" if working == det else " for cos(theta_c) > 0"
+    if working.is_negative:
+        return f"{SADDLE}{where} (eigenvalue product {sp.sstr(det)} < 0)"
+    if working.is_positive:
+        return (f"node or focus{where} (eigenvalue product {sp.sstr(det)} > 0): stable where "
+                f"the trace {sp.sstr(trace)} < 0, unstable where it is > 0")
+    return f"eigenvalue product {sp.sstr(det)}: {SADDLE} where it is < 0"
 
 
 def derive_zero_dynamics(nf: NormalForm) -> ZeroDynamics:

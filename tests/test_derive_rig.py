@@ -256,3 +256,28 @@ def test_comparison_laws_on_the_rig(rig):
     assert_same(ia.slow[1:], L.INTEGRAL_SLOW)
     with pytest.raises(ValueError, match="not affine"):   # gravity ~ cos(theta)
         derive_offsets(plant, rig.flat_outputs, rig.controller.u(), ia)
+
+
+def test_zero_dynamics_are_a_saddle_for_positive_epsilon():
+    """The rig's zero dynamics have a nonzero trace; their eigenvalues, computed numerically
+    at lab values, are real and of opposite sign (eigenvalue product -Omega2 cos(theta_c) /
+    epsilon), as the classification says; for epsilon < 0 they share the trace's sign."""
+    from derive.normal_form import derive_normal_form
+    from derive.zero_dynamics import derive_zero_dynamics
+
+    zd = derive_zero_dynamics(derive_normal_form(quanser_rig_plant()))
+    assert zd.classification[r"\epsilon > 0"].startswith("saddle")
+    assert zd.classification[r"\epsilon < 0"].startswith("node or focus")
+    names = {str(s): s for s in zd.jacobian.free_symbols}
+    for eps, th, th_d in ((EPS_LAB, 0.3, 0.1), (EPS_LAB, -0.5, -0.2), (-EPS_LAB, 0.3, 0.1)):
+        values = {names[n]: v for n, v in (("epsilon", eps), ("Omega2", 0.53), ("J_ratio", 1.0),
+                                            (r"\theta_c^{(0)}", th), (r"\theta_c^{(1)}", th_d))
+                  if n in names}
+        assert set(values) == set(zd.jacobian.free_symbols)
+        lam = np.linalg.eigvals(np.array(zd.jacobian.subs(values), dtype=float))
+        assert np.prod(lam).real == pytest.approx(-0.53 * math.cos(th) / eps, rel=1e-9)
+        if eps > 0:
+            assert np.all(np.isreal(lam)) and lam.real.min() < 0 < lam.real.max()
+        else:
+            assert np.all(np.sign(lam.real) == np.sign(np.trace(np.array(
+                zd.jacobian.subs(values), dtype=float))))
