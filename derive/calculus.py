@@ -5,8 +5,12 @@ import contextlib
 import contextvars
 from collections.abc import Iterator, Mapping
 
+import mpmath
 import sympy as sp
 from sympy.polys.polyerrors import ExactQuotientFailed
+
+from derive import graph
+from derive.graph import ddt  # noqa: F401  (re-exported: the steps import it from here)
 from sympy.polys.rings import sring
 
 Field = Mapping[sp.Symbol, sp.Expr]
@@ -45,12 +49,13 @@ def is_zero_numerically(expr: sp.Expr, points: int = 4, digits: int = 40) -> boo
     """
     import random
     rng = random.Random(1)
-    syms = sorted(sp.sympify(expr).free_symbols, key=str)
-    for _ in range(points):
-        vals = {s: sp.Rational(rng.randint(150, 650), 1000) for s in syms}
-        v = sp.sympify(expr).evalf(digits, subs=vals)
-        if not v.is_number or abs(v) > sp.Float(10)**(-(digits // 2)):
-            return False
+    expr = sp.sympify(expr)
+    syms = sorted(graph.free_symbols(expr), key=str)
+    with mpmath.workdps(digits):
+        for _ in range(points):
+            v = graph.evaluate(expr, {s: mpmath.mpf(rng.randint(150, 650)) / 1000 for s in syms})
+            if not mpmath.isfinite(v) or abs(v) > mpmath.mpf(10) ** (-(digits // 2)):
+                return False
     return True
 
 
@@ -65,11 +70,16 @@ def simplification(light: bool) -> Iterator[None]:
         _LIGHT.reset(token)
 
 
+def is_light() -> bool:
+    """Whether the caller runs under light simplification (:func:`simplification`)."""
+    return _LIGHT.get()
+
+
 def simplify(expr: sp.Expr) -> sp.Expr:
     """Deterministic trigonometric simplification used throughout (rational only, without
     ``trigsimp``, inside :func:`simplification` with ``light``)."""
     if _LIGHT.get():
-        if sp.count_ops(expr) > LIGHT_SIMPLIFY_OPS:
+        if graph.size(expr, LIGHT_SIMPLIFY_OPS) > LIGHT_SIMPLIFY_OPS:
             return expr
         return sp.factor_terms(sp.cancel(sp.expand_trig(expr)))
     return sp.factor_terms(sp.trigsimp(sp.cancel(sp.expand_trig(expr))))
@@ -81,7 +91,7 @@ def is_zero(expr: sp.Expr) -> bool:
     Fast path: with ``sin a -> S``, ``cos a -> C`` the numerator is a polynomial
     that must vanish modulo ``S^2 + C^2 - 1``; otherwise fall back to ``simplify``.
     """
-    if _LIGHT.get() and sp.count_ops(expr) > LIGHT_OPS:
+    if _LIGHT.get() and graph.size(sp.sympify(expr), LIGHT_OPS) > LIGHT_OPS:
         return sp.sympify(expr) == 0 or is_zero_numerically(expr)
     e = sp.expand_trig(sp.sympify(expr))
     if e == 0:
@@ -185,3 +195,4 @@ def _homogenize(f, it, p, q):
         k, m[it] = m[it], 0
         parts[k] = parts.get(k, f.ring.zero) + f.ring({tuple(m): c})
     return sum((c * p**k * q**(n - k) for k, c in parts.items()), f.ring.zero), n
+

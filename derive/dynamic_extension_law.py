@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.calculus import lie, merge, require_nonzero, simplify
+from derive.calculus import is_zero, lie, merge, require_nonzero, simplify
 from derive.flat_outputs import UBAR_S, FlatOutputs
 from derive.lie_chain import S_VAR
 from derive.model import Plant
@@ -95,7 +95,7 @@ def _early_inputs(chains, rel, inputs, roll) -> str:
         for i in inputs:
             coeff = simplify(sp.diff(chain[r], i))
             if coeff != 0:
-                hover = ", zero at hover (phi = 0)" if sp.simplify(coeff.subs(roll, 0)) == 0 else ""
+                hover = ", zero at hover (phi = 0)" if is_zero(coeff.subs(roll, 0)) else ""
                 early.append(f"{i} in the derivative {r} of {name}, coefficient "
                              f"{sp.sstr(coeff)}{hover}")
     return (f"(w, u_d) enter before the fourth derivative of the flat outputs ({'; '.join(early)}): "

@@ -19,11 +19,11 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.calculus import is_zero, lie, merge, simplification, simplify
+from derive.calculus import ddt, is_zero, lie, merge, simplification, simplify
 from derive.flat_outputs import PSIB, PSIB_D, FlatOutputs
 from derive.model import Plant
 from derive.symbols import EBAR, K, PSIB_C, THB_C, V2, exosystem
-from derive.two_timescale import _EXO, PHI_FF, TwoTimescale, ddt
+from derive.two_timescale import _EXO, PHI_FF, TwoTimescale
 
 S_VAR = sp.Symbol("s")
 #: The slow gain a_c, a_c', a_c'' where it is not thb_c'' + G (see the module docstring).

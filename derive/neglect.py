@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.calculus import is_zero
+from derive.calculus import ddt, is_light, is_zero, simplify
 from derive.symbols import EPS
 
 #: Orders of epsilon checked; a term with all of them zero is "order >= MAX_ORDER".
@@ -56,7 +56,7 @@ def epsilon_order(term: sp.Expr) -> int:
     for k in range(MAX_ORDER):
         if not is_zero(d.subs(EPS, 0)):
             return k
-        d = sp.diff(d, EPS)
+        d = ddt(d, {EPS: 1})
     return MAX_ORDER
 
 
@@ -83,5 +83,9 @@ def neglect(step: str, what: str, term: sp.Expr, min_order: int) -> Neglected | 
         raise ValueError(f"{step}: the {what} is {sp.simplify(term)}, of order epsilon^{k}; "
                          f"the step holds only if it is O(epsilon^{min_order}) (it cannot be "
                          "neglected, and no exact form was found)")
-    leading = sp.simplify(sp.diff(term, EPS, k).subs(EPS, 0) / sp.factorial(k) * EPS**k)
+    tidy = simplify if is_light() else sp.simplify         # sympy's simplify: for the report
+    dk = term
+    for _ in range(k):
+        dk = ddt(dk, {EPS: 1})
+    leading = tidy(dk.subs(EPS, 0) / sp.factorial(k) * EPS**k)
     return Neglected(step, what, term, k, leading)

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.calculus import is_zero, lie, merge, simplification, simplify
+from derive.calculus import ddt, is_zero, lie, merge, simplification, simplify
 from derive.flat_outputs import PSIB_D, UBAR_S, FlatOutputs
 from derive.model import Plant
 from derive.neglect import DEFAULT_ORDER, Neglected, neglect
@@ -85,11 +85,6 @@ PHI_FF = tuple(sp.Symbol(f"phi_ff^{{({k})}}", real=True) for k in (1, 2, 3))
 _EXO = merge(exosystem(THB_C[:5], PSIB_C[:5]), {THB_C[4]: 0, PSIB_C[4]: 0})
 
 
-def ddt(expr: sp.Expr, field: dict[sp.Symbol, sp.Expr]) -> sp.Expr:
-    """Total time derivative along ``field`` without expanding (large expressions)."""
-    return sp.Add(*(sp.diff(expr, v) * fv for v, fv in field.items() if expr.has(v)))
-
-
 def slow_model(psib_dd: sp.Expr, plant: Plant, to_ebar: dict[sp.Symbol, sp.Expr],
                fo: FlatOutputs | None = None, order: int = 0):
     """Eq. 25: ``psib''`` on the fast manifold, exact if it has the slow law's form.
@@ -146,33 +141,38 @@ def slow_series(slow: sp.Expr, plant: Plant, to_ebar: dict[sp.Symbol, sp.Expr],
     for k in range(order + 2):
         coeff.append(simplify(d.subs(EPS, 0) / sp.factorial(k)))
         if k <= order:
-            d = sp.diff(d, EPS)
+            d = ddt(d, {EPS: 1})
     f0 = coeff[0]
     if f0.has(phi_d):
         raise ValueError(f"{STEP}: psib'' at epsilon = 0 depends on {phi_d} "
                          "(relative degree 3): Eqs. 27-31 need relative degree 4")
     # Feed-forward: F_0 = alpha + beta tan(phi) (psib' = psib_c') solved for phi at psib'' = psib_c''.
-    alpha, beta = simplify(f0.subs(phi, 0)), simplify(sp.diff(f0, phi) * sp.cos(phi)**2)
-    affine = not beta.has(phi) and is_zero(f0 - alpha - beta * sp.tan(phi))
+    # (beta from phi = pi/4, where tan = 1: free of phi without trigsimp, then checked)
+    alpha = simplify(f0.subs(phi, 0))
+    beta = simplify(f0.subs(phi, sp.pi / 4) - alpha)
+    affine = is_zero(f0 - alpha - beta * sp.tan(phi))
+    u_d = plant.u[1]
     ff, dropped, kept = (), [], f0
-    if affine and any(c.has(phi_d) for c in coeff[1:order + 1]):
+    if affine and any(c.has(phi_d) or c.has(u_d) for c in coeff[1:order + 1]):
         tan_ff = ((PSIB_C[2] - alpha) / beta).subs(PSIB_D, PSIB_C[1])
         w1 = ddt(tan_ff, _EXO) / (1 + tan_ff**2)
         w2 = ddt(w1, _EXO)
         ff = ((PHI_FF[0], w1), (PHI_FF[1], w2), (PHI_FF[2], ddt(w2, _EXO)))
     for k in range(1, order + 1):
-        rate_free = simplify(coeff[k].subs(phi_d, 0))
+        # The part in phi' and u_d (which would lower the relative degree): often zero
+        # though not simplified to 0 (u_d, cancelled by the flat-output correction).
+        rate_free = simplify(coeff[k].subs({phi_d: 0, u_d: 0}))
         rates = simplify(coeff[k] - rate_free)
         kept = kept + EPS**k * rate_free
         if is_zero(rates):
             continue
         if ff:
-            kept = kept + EPS**k * rates.subs(phi_d, PHI_FF[0])
+            kept = kept + EPS**k * rates.subs({phi_d: PHI_FF[0], u_d: PHI_FF[1]})
             how = "evaluated at the command's feed-forward roll rate phi_ff'"
         else:
             how = "dropped (lowers the relative degree to 3)"
         dropped.append(dataclasses.replace(
-            neglect(STEP, f"phi'-dependent part of the order-epsilon^{k} term of psib''",
+            neglect(STEP, f"phi'- and u_d-dependent part of the order-epsilon^{k} term of psib''",
                     EPS**k * rates, k), how=how))
     rest = slow - sum((EPS**k * c for k, c in enumerate(coeff[:order + 1])), sp.S.Zero)
     leading = EPS**(order + 1) * coeff[order + 1]

@@ -37,7 +37,8 @@ def test_roll_travel_coupling_is_an_assumption():
                for a in mech.rigid_body_model(coupling=True)]
     full = [sp.sympify(a).subs(mech.PARAMETERS) for a in mech.quanser_full_field()]
     rng = np.random.default_rng(3)
-    point = {s: float(rng.uniform(0.1, 1.0)) for s in set().union(*(c.free_symbols for c in coupled))}
+    symbols = sorted(set().union(*(c.free_symbols for c in coupled)), key=str)   # a fixed order
+    point = {s: float(rng.uniform(0.1, 1.0)) for s in symbols}
     res = [float((c - f).subs(point)) for c, f in zip(coupled, full)]
     assert min(abs(r) for r in res) > 1e-3
 
