@@ -79,7 +79,7 @@ def simplify(expr: sp.Expr) -> sp.Expr:
     """Deterministic trigonometric simplification used throughout (rational only, without
     ``trigsimp``, inside :func:`simplification` with ``light``)."""
     if _LIGHT.get():
-        if graph.size(expr, LIGHT_SIMPLIFY_OPS) > LIGHT_SIMPLIFY_OPS:
+        if graph.tree_size(sp.sympify(expr)) > LIGHT_SIMPLIFY_OPS:
             return expr
         return sp.factor_terms(sp.cancel(sp.expand_trig(expr)))
     return sp.factor_terms(sp.trigsimp(sp.cancel(sp.expand_trig(expr))))
@@ -91,7 +91,7 @@ def is_zero(expr: sp.Expr) -> bool:
     Fast path: with ``sin a -> S``, ``cos a -> C`` the numerator is a polynomial
     that must vanish modulo ``S^2 + C^2 - 1``; otherwise fall back to ``simplify``.
     """
-    if _LIGHT.get() and graph.size(sp.sympify(expr), LIGHT_OPS) > LIGHT_OPS:
+    if _LIGHT.get() and graph.tree_size(sp.sympify(expr)) > LIGHT_OPS:
         return sp.sympify(expr) == 0 or is_zero_numerically(expr)
     e = sp.expand_trig(sp.sympify(expr))
     if e == 0:

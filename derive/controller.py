@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from derive.graph import substitute
 from derive.flat_outputs import PSIB, PSIB_D, UBAR_S, FlatOutputs
 from derive.lie_chain import GAIN, LieChain
 from derive.model import Plant
@@ -109,9 +110,9 @@ class Controller:
         for sym, expr in self.steps:
             if self.general:              # large expressions: substitute, do not expand
                 if sym not in (PSIB, PSIB_D, EB1, EB2, GAIN[0]):
-                    expr = expr.subs(law)
+                    expr = substitute(expr, law)
                 if sym == U_D:
-                    expr = expr.subs(slow)
+                    expr = substitute(expr, slow)
                 out.append((sym, expr))
                 continue
             if sym not in (PSIB, PSIB_D, EB1, EB2):

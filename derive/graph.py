@@ -17,16 +17,21 @@ _MPMATH = {sp.sin: mpmath.sin, sp.cos: mpmath.cos, sp.tan: mpmath.tan, sp.atan: 
            sp.exp: mpmath.exp, sp.log: mpmath.log, sp.sqrt: mpmath.sqrt}
 
 
-def size(expr: sp.Basic, limit: int) -> int:
-    """Number of distinct subexpressions of ``expr``, counted up to ``limit + 1``."""
-    seen: set[sp.Basic] = set()
-    stack = [expr]
-    while stack and len(seen) <= limit:
-        e = stack.pop()
-        if e not in seen:
-            seen.add(e)
-            stack.extend(e.args)
-    return len(seen)
+def tree_size(expr: sp.Basic) -> int:
+    """Number of nodes of ``expr`` as a tree (what a tree traversal visits), computed on
+    the graph: a shared subexpression counts once per path to it, but is sized once."""
+    memo: dict[sp.Basic, int] = {}
+    stack: list[tuple[sp.Basic, bool]] = [(expr, False)]
+    while stack:                                   # post-order without recursion
+        e, children_done = stack.pop()
+        if e in memo:
+            continue
+        if children_done:
+            memo[e] = 1 + sum(memo[a] for a in e.args)
+        else:
+            stack.append((e, True))
+            stack.extend((a, False) for a in e.args if a not in memo)
+    return memo[expr]
 
 
 def free_symbols(expr: sp.Basic) -> set[sp.Symbol]:
@@ -112,3 +117,23 @@ def ddt(expr: sp.Expr, field: Mapping[sp.Symbol, sp.Expr]) -> sp.Expr:
         return out
 
     return d(sp.sympify(expr))
+
+
+def substitute(expr: sp.Basic, mapping: Mapping[sp.Basic, sp.Basic]) -> sp.Basic:
+    """``expr`` with each key of ``mapping`` (symbols, or subexpressions matched exactly)
+    replaced, each distinct subexpression rebuilt once (``xreplace`` on the graph)."""
+    memo: dict[sp.Basic, sp.Basic] = {k: sp.sympify(v) for k, v in mapping.items()}
+    stack: list[tuple[sp.Basic, bool]] = [(sp.sympify(expr), False)]
+    while stack:
+        e, children_done = stack.pop()
+        if e in memo:
+            continue
+        if not e.args:
+            memo[e] = e
+        elif children_done:
+            args = tuple(memo[a] for a in e.args)
+            memo[e] = e if args == e.args else e.func(*args)
+        else:
+            stack.append((e, True))
+            stack.extend((a, False) for a in e.args if a not in memo)
+    return memo[sp.sympify(expr)]

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import sympy as sp
 
 from derive.calculus import ddt, is_zero, lie, merge, simplification, simplify
+from derive.graph import substitute
 from derive.flat_outputs import PSIB, PSIB_D, FlatOutputs
 from derive.model import Plant
 from derive.symbols import EBAR, K, PSIB_C, THB_C, V2, exosystem
@@ -104,7 +105,7 @@ def _general_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChain:
     phi, phi_d, u_d = plant.roll, plant.f[plant.roll], plant.u[1]
     slow = {PSIB: PSIB_D, PSIB_D: tt.slow_psib_dd, phi: phi_d, phi_d: tt.phi_dd}
     exo = merge(_EXO, {PHI_FF[0]: PHI_FF[1], PHI_FF[1]: PHI_FF[2]} if tt.feedforward else {})
-    drift = merge({k: v.subs(u_d, 0) for k, v in slow.items()}, exo)
+    drift = merge({k: substitute(v, {u_d: 0}) for k, v in slow.items()}, exo)
     g = {k: sp.diff(v, u_d) for k, v in slow.items()}
     lf = [PSIB]
     for _ in range(4):
@@ -114,7 +115,7 @@ def _general_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChain:
         raise ValueError("Lie chain (Eqs. 27-29): the slow subsystem does not have relative "
                          f"degree 4 (L_g L_f^k h = {lglf})")
     a_c = simplify(-sp.cos(phi)**2 * lglf[3])
-    in_x = a_c.subs(dict(tt.feedforward)).subs(PSIB_D, fo.psib_d)
+    in_x = substitute(substitute(a_c, dict(tt.feedforward)), {PSIB_D: fo.psib_d})
     lglf3 = -GAIN[0] / sp.cos(phi)**2
     psib_4 = lf[4] + lglf3 * u_d                                                  # Eq. 28
     u_d_law = (V2 - lf[4]) / lglf3                                                # Eq. 29
@@ -125,7 +126,7 @@ def _general_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChain:
     companion = sp.Matrix([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [-k3, -k4, -k5, -k6]])
     char_poly = (S_VAR * sp.eye(4) - companion).det().expand()                    # Eq. 31
     return LieChain((PSIB, PSIB_D, phi, phi_d), drift, g, lf, lglf[:3] + [lglf3], 4,
-                    psib_4, u_d_law, errors, v2_law, v2_law.subs(dict(zip(EBAR[2:], errors))),
+                    psib_4, u_d_law, errors, v2_law, substitute(v2_law, dict(zip(EBAR[2:], errors))),
                     char_poly, ((GAIN[0], in_x),) + tt.feedforward, True)
 
 

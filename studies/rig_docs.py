@@ -43,8 +43,11 @@ def _load(folder: Path | None, plant: str) -> tuple[ModuleType | None, str | Non
     try:
         return load_law(folder), None
     except FileNotFoundError:
-        return None, (f"the {plant} law ({folder} holds no emitted package: "
-                      f"python -m derive --plant {plant} --out {folder})")
+        from derive.__main__ import PLANTS
+
+        hint = (f"python -m derive --plant {plant} --out {folder}" if plant in PLANTS
+                else "derive does not emit it yet, see above")
+        return None, f"the {plant} law ({folder} holds no emitted package: {hint})"
 
 
 def _num(v: float | None) -> float | None:

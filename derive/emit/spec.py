@@ -13,7 +13,9 @@ from dataclasses import dataclass, replace
 import casadi as ca
 import sympy as sp
 
-from derive.emit.translate import to_casadi
+from derive.calculus import is_light
+from derive.emit.translate import Memo, to_casadi
+from derive.graph import substitute
 from derive.symbols import plain_name
 from derive.units import labelled
 
@@ -84,14 +86,14 @@ class FunctionSpec:
         """The same function where every status condition is false: each guard's
         ``Piecewise`` reduces to its unguarded branch (the C wrappers' fast path)."""
         off = {c: sp.false for _, c in self.flags}
-        return replace(self, steps=tuple((s, e.xreplace(off)) for s, e in self.steps),
-                       result=tuple(e.xreplace(off) for e in self.result))
+        return replace(self, steps=tuple((s, substitute(e, off)) for s, e in self.steps),
+                       result=tuple(substitute(e, off) for e in self.result))
 
     def _symbolic(self) -> tuple[list[ca.SX], ca.SX, list[ca.SX]]:
         """Input symbols, result and one 0/1 condition per status bit (its conditions OR-ed)."""
         args = [ca.SX.sym(n, len(s)) for n, s in self.inputs]
         env = {sym: a[i] for (_, syms), a in zip(self.inputs, args) for i, sym in enumerate(syms)}
-        memo: dict = {}
+        memo = Memo(by_value=not is_light())
         for sym, expr in self.steps:
             env[sym] = to_casadi(expr, env, memo)
         res = ca.vertcat(*[to_casadi(e, env, memo) for e in self.result])

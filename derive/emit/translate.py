@@ -41,17 +41,49 @@ def _power(base: ca.SX, n: int) -> ca.SX:
     return sq * base if n % 2 else sq
 
 
+class Memo:
+    """The translations made so far, found by identity and (unless ``by_value`` is False)
+    by value. Finding a large expression by value compares it with an equal one node by
+    node, which the large expression graphs of the lab-rig plants cannot afford; there
+    the shared subexpressions are the same objects, and identity finds them."""
+
+    def __init__(self, by_value: bool = True) -> None:
+        self._by_id: dict[int, tuple[sp.Basic, ca.SX]] = {}
+        self._by_value: dict[sp.Basic, ca.SX] | None = {} if by_value else None
+        self.reciprocals: Memo | None = None
+
+    def get(self, expr: sp.Basic) -> ca.SX | None:
+        """The translation of ``expr``, if made."""
+        hit = self._by_id.get(id(expr))
+        if hit is not None and hit[0] is expr:
+            return hit[1]
+        return None if self._by_value is None else self._by_value.get(expr)
+
+    def put(self, expr: sp.Basic, value: ca.SX) -> None:
+        """Record the translation of ``expr`` (the entry keeps ``expr`` alive: ids stay unique)."""
+        self._by_id[id(expr)] = (expr, value)
+        if self._by_value is not None:
+            self._by_value[expr] = value
+
+    def reciprocal_memo(self) -> Memo:
+        """The memo of the shared reciprocals ``1/base``, by base."""
+        if self.reciprocals is None:
+            self.reciprocals = Memo(self._by_value is not None)
+        return self.reciprocals
+
+
 def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
-              memo: dict[sp.Basic, ca.SX] | None = None) -> ca.SX:
+              memo: Memo | None = None) -> ca.SX:
     """Translate ``expr`` with symbols bound by ``env``.
 
     Raises:
         KeyError: A free symbol has no binding (names it).
         NotImplementedError: The expression uses a function with no CasADi mapping.
     """
-    memo = {} if memo is None else memo
-    if expr in memo:
-        return memo[expr]
+    memo = Memo() if memo is None else memo
+    hit = memo.get(expr)
+    if hit is not None:
+        return hit
     tr = lambda e: to_casadi(e, env, memo)  # noqa: E731
     if isinstance(expr, sp.Symbol):
         if expr not in env:
@@ -113,7 +145,7 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
         out = _RELATIONAL[type(expr)](tr(expr.lhs), tr(expr.rhs))
     else:
         raise NotImplementedError(f"no CasADi translation for {expr.func}: {expr}")
-    memo[expr] = out
+    memo.put(expr, out)
     return out
 
 
@@ -143,7 +175,7 @@ def _bound_tests(expr: sp.Or, tr: Callable[[sp.Basic], ca.SX]) -> list[ca.SX]:
     return out + rest
 
 
-def _over(den: sp.Expr, tr: Callable[[sp.Basic], ca.SX], memo: dict) -> ca.SX:
+def _over(den: sp.Expr, tr: Callable[[sp.Basic], ca.SX], memo: Memo) -> ca.SX:
     """``1/den`` as a product of the shared reciprocals of its factors."""
     factors = []
     for factor in sp.Mul.make_args(den):
@@ -152,12 +184,14 @@ def _over(den: sp.Expr, tr: Callable[[sp.Basic], ca.SX], memo: dict) -> ca.SX:
     return _product(factors)
 
 
-def _reciprocal(base: sp.Expr, tr: Callable[[sp.Basic], ca.SX], memo: dict) -> ca.SX:
+def _reciprocal(base: sp.Expr, tr: Callable[[sp.Basic], ca.SX], memo: Memo) -> ca.SX:
     """``1/base``, computed once per function and shared (one division per denominator)."""
-    key = ("reciprocal", base)
-    if key not in memo:
-        memo[key] = 1 / tr(base)
-    return memo[key]
+    shared = memo.reciprocal_memo()
+    out = shared.get(base)
+    if out is None:
+        out = 1 / tr(base)
+        shared.put(base, out)
+    return out
 
 
 def _product(factors: list[ca.SX]) -> ca.SX:
