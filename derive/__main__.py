@@ -27,11 +27,16 @@ from derive.emit.emitter import emit_all
 from derive.emit.files import diff_files
 from derive.emit.render import IN_CHECKOUT, ROOT
 from derive.model import paper_plant, quanser_rig_plant, roll_stiffness_plant
+from derive.calculus import simplification
+from derive.neglect import DEFAULT_ORDER, MAX_ORDER
 from derive.pipeline import run_derivation
 from heli3dof.cli import Parser, program_name
 from heli3dof.outdir import MANIFEST, OutputDir, OutputError, manifest_text
 
 GENERATED = ROOT / "generated"
+#: The plants ``--plant`` emits. ``quanser_full`` (derive.model.quanser_full_plant) derives
+#: through the Lie chain, but its law is not emitted yet: unsimplified, its controller has
+#: about 25 000 operations after CSE (docs/quanser_rig.md).
 PLANTS = {"paper": paper_plant, "roll_stiffness": roll_stiffness_plant,
           "quanser_rig": quanser_rig_plant}
 #: The tool named in the output folder's manifest.
@@ -62,7 +67,14 @@ def main(argv: list[str] | None = None) -> int:
                          "in what is emitted (default: the contract's 1e-2); only with --out "
                          "DIR, never for generated/ (a tiny V such as 1e-12 runs the laws "
                          "without their clamps, for studies)")
+    ap.add_argument("--order", type=int, default=DEFAULT_ORDER, metavar="N",
+                    help="keep every term up to epsilon^N in the flat-output correction and in "
+                         "the slow model that does not lower the relative degree; the report "
+                         f"lists what is dropped (default {DEFAULT_ORDER}, 0..{MAX_ORDER - 1}; "
+                         "nothing is dropped for the paper's plant)")
     args = ap.parse_args(argv)
+    if not 0 <= args.order < MAX_ORDER:
+        ap.error(f"--order must be in 0..{MAX_ORDER - 1}")
     floors = DEFAULT_FLOORS
     if args.guard_floor is not None:
         if args.out is None or args.out.resolve() == GENERATED.resolve():
@@ -92,10 +104,11 @@ def main(argv: list[str] | None = None) -> int:
         ap.error(str(exc))
     t0 = time.perf_counter()
     print(f"derive: Eqs. 1-3 -> Eqs. 4-65 (plant '{args.plant}')")
-    d = run_derivation(PLANTS[args.plant](), log=print)
+    d = run_derivation(PLANTS[args.plant](), log=print, order=args.order)
     print(f"emit: {args.out}/ (prefix '{args.prefix}'"
           + ("" if floors == DEFAULT_FLOORS else f", guard floor {args.guard_floor:g}") + ")")
-    files = emit_all(d, args.prefix, log=print, floors=floors)
+    with simplification(d.plant.light):
+        files = emit_all(d, args.prefix, log=print, floors=floors)
     if args.check:
         diff = diff_files({**files, MANIFEST: manifest_text(TOOL, files)}, args.out)
         if diff:

@@ -13,13 +13,16 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.calculus import is_zero
+from derive.calculus import ddt, is_light, is_zero, simplify
 from derive.symbols import EPS
 
 #: Orders of epsilon checked; a term with all of them zero is "order >= MAX_ORDER".
 MAX_ORDER = 4
 #: ``min_order`` of a step that must be exact.
 EXACT = MAX_ORDER + 1
+#: The order in epsilon to which the flat-output correction and the slow model are kept by
+#: default (``python -m derive --order N``).
+DEFAULT_ORDER = 2
 
 
 @dataclass(frozen=True)
@@ -32,6 +35,10 @@ class Neglected:
         term: The dropped term (exact, as the step computed it).
         order: Its order in ``epsilon``: the term is ``O(epsilon^order)``.
         leading: Its leading part, ``epsilon^order/order! d^order term/d epsilon^order`` at 0.
+        size: Its largest value on the lab sine (filled in by the report, see
+            :func:`derive.lab_sizes.sizes`).
+        how: ``"dropped"``, or how the term is approximated instead (e.g. evaluated along
+            the command's feed-forward).
     """
 
     step: str
@@ -39,6 +46,8 @@ class Neglected:
     term: sp.Expr
     order: int
     leading: sp.Expr
+    size: float | None = None
+    how: str = "dropped"
 
 
 def epsilon_order(term: sp.Expr) -> int:
@@ -47,7 +56,7 @@ def epsilon_order(term: sp.Expr) -> int:
     for k in range(MAX_ORDER):
         if not is_zero(d.subs(EPS, 0)):
             return k
-        d = sp.diff(d, EPS)
+        d = ddt(d, {EPS: 1})
     return MAX_ORDER
 
 
@@ -74,5 +83,9 @@ def neglect(step: str, what: str, term: sp.Expr, min_order: int) -> Neglected | 
         raise ValueError(f"{step}: the {what} is {sp.simplify(term)}, of order epsilon^{k}; "
                          f"the step holds only if it is O(epsilon^{min_order}) (it cannot be "
                          "neglected, and no exact form was found)")
-    leading = sp.simplify(sp.diff(term, EPS, k).subs(EPS, 0) / sp.factorial(k) * EPS**k)
+    tidy = simplify if is_light() else sp.simplify         # sympy's simplify: for the report
+    dk = term
+    for _ in range(k):
+        dk = ddt(dk, {EPS: 1})
+    leading = tidy(dk.subs(EPS, 0) / sp.factorial(k) * EPS**k)
     return Neglected(step, what, term, k, leading)
