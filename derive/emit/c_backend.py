@@ -10,6 +10,7 @@ import re
 from dataclasses import replace
 
 from derive.emit.algorithm import Algorithm, walk
+from derive.emit.fast_path import conditions_first, fast, shared_calls, without
 from derive.emit.config import DEFAULT_PREFIX, CConfig, EmitConstants, c_configs
 from derive.emit.spec import FunctionSpec
 from derive.emit.param_check import c_kernel_spec, c_rule, families
@@ -29,39 +30,52 @@ def _signature(spec: FunctionSpec, cfg: CConfig, status: dict[str, int]) -> dict
 def _kernels(spec: FunctionSpec, alg: Algorithm) -> tuple[Algorithm, Algorithm | None]:
     """What both precisions print: the algorithm with the per-call parameter tests instead
     of the range rule (that is the family's params_check: derive/emit/param_check.py) and
-    the fast path's algorithm (None where no guard can fire)."""
+    the fast path cut from it (derive/emit/fast_path.py; None where no guard selects)."""
     kernel_spec, ranges = c_kernel_spec(spec)
     if ranges:
         alg = walk(kernel_spec.kernel(), kernel_spec.status_bits)
-    fast_spec, falg = kernel_spec.flags_false(), None
-    if fast_spec != kernel_spec:
-        falg = _renamed(walk(fast_spec.kernel(), fast_spec.status_bits).single_assignment(), "f")
-    return alg.single_assignment(), falg
+    alg = alg.single_assignment()
+    return alg, fast(alg)
 
 
 def _body(spec: FunctionSpec, kernels: tuple, cfg: CConfig, status: dict[str, int]) -> dict:
     """Declarations, statements, the up-front probe and the parameter-range checks of one
     function in one precision.
 
-    ``fast``: where a guard can fire, the statements once more with every status
-    condition false (no select on the way), tried first; ``lines`` (with the guards)
-    run only when a condition or the probe fires.
+    ``fast``: where a guard can fire, the statements with every status condition false
+    (no select on the way), tried first: ``front`` (the conditions and what they need)
+    before its one condition test, then the rest. ``lines`` (with the guards) run only
+    when a condition or the probe fires; ``passed`` are the fast path's libm calls it
+    receives. ``param_front``: the first lines, after which an invalid parameter
+    (``E_PARAM``: the outputs are 0) skips the rest of the work.
     """
     alg, falg = kernels
     macros = {v: cfg.macro + k for k, v in status.items()}
     pr = c_printer(spec.arg_names, cfg.literal, cfg.suffix)
-    decl = {space: [name(r) for r in alg.names if r[0] == space] for space in "wrb"}
-    fast = None
+    fast_body, passed = None, ()
     if falg is not None:
+        passed = shared_calls(falg)
+        falg, n_front = conditions_first(_renamed(falg, "f"),
+                                         also=tuple(("f" + r[0], r[1]) for r in passed))
         lines, conds = _conditions_inline(render(falg, pr), [c for _, c in flags(falg)])
-        fast = {"lines": lines, "flags": conds}
-        decl |= {"f" + space: [name(r) for r in falg.names if r[0] == "f" + space
-                               and name(r) not in fast["flags"] and any(
-                                   re.search(rf"\b{name(r)}\b", ln) for ln in lines)]
-                 for space in "wrb"}
-    return {"lines": render(alg, pr), "decl": decl, "fast": fast,
+        n_front -= sum(1 for c in conds if not re.fullmatch(r"\w+", c))   # inlined ones
+        fast_body = {"front": lines[:n_front], "lines": lines[n_front:], "flags": conds,
+                     "passed": [name(("f" + r[0], r[1])) for r in passed],
+                     "decl": {space: [name(r) for r in falg.names if r[0] == "f" + space
+                                      and any(
+                                          re.search(rf"\b{name(r)}\b", ln) for ln in lines)]
+                              for space in "wrb"}}
+        alg = without(alg, passed)
+    param = macros.get(8)
+    alg, n_param = conditions_first(alg, (8,)) if any(
+        s.kind == "flag" and s.target[1] == 8 for s in alg.stmts) else (alg, 0)
+    all_flags = [(macros[bit], cond) for bit, cond in flags(alg)]
+    return {"lines": render(alg, pr), "param_front": n_param,
+            "decl": {space: [name(r) for r in alg.names if r[0] == space] for space in "wrb"},
+            "fast": fast_body, "passed": [name(r) for r in passed],
             "results": [f"res_[{j}]" for j in range(len(spec.result))],
-            "flags": [(macros[bit], cond) for bit, cond in flags(alg)],
+            "flags": [f for f in all_flags if not (n_param and f[0] == param)],
+            "param": next((c for m, c in all_flags if n_param and m == param), None),
             "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed]}
 
 

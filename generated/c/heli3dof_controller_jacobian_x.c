@@ -18,8 +18,41 @@
 #error "heli3dof_controller_jacobian_x: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
+   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
+   promotes a float to double). The union read is the one type pun of this file. */
+typedef union {
+  double value;
+  uint64_t bits;
+} bits_;
+
+/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+static int nonzero_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
+
+/* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
+   general path (and compare it with the fast path). */
+#if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
+#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#else
+#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#endif
 
 /* The law with its guards and the status of every check: where the fast path in
    heli3dof_controller_jacobian_x below gives up. Out of line, so that no value of the fast path
@@ -27,20 +60,19 @@
 #if defined(__GNUC__)
 __attribute__((noinline))
 #endif
-static int heli3dof_controller_jacobian_x_general_(const double x[6], const double ref[10], const double p[9], double du_dx[12])
+static int heli3dof_controller_jacobian_x_general_(const double x[6], const double ref[10], const double p[9], double du_dx[12], double w9, double w28)
 {
   double res_[12], probe;
-  double w0, w3, w4, w6, w7, w8, w9, w10, w11, w13, w17, w18, w19, w21, w22, w23, w24, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w56, w57, w58, w59, w61, w62, w63, w64, w65, w67, w68, w69, w70, w75, w76, w78, w79, w80, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142, w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155, w156, w157, w158, w159, w160, w161, w162, w163, w165, w166, w167, w168, w169, w170, w171, w172, w173, w174, w175, w176;
+  double w0, w3, w4, w6, w7, w10, w11, w13, w17, w18, w19, w21, w22, w23, w24, w26, w27, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w56, w57, w58, w59, w61, w62, w63, w64, w65, w67, w68, w69, w70, w75, w76, w78, w79, w80, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142, w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155, w156, w157, w158, w159, w160, w161, w162, w163, w165, w166, w167, w168, w169, w170, w171, w172, w173, w174, w175, w176;
   double r0, r1, r2;
   int b12, b15, b71, b180;
   int i, status = HELI3DOF_OK;
-  w8 = x[4];
-  w9 = cos(w8);
-  w28 = sin(w8);
   w0 = 0.0;
+  w4 = p[2];
+  b180 = (w4<=w0);
+  if (b180) goto param;   /* outputs 0: skip the work (and its divisions) */
   res_[0] = w0;
   res_[1] = w0;
-  w4 = p[2];
   r0 = (1.0/w4);
   w6 = (r0*r0);
   w3 = p[3];
@@ -208,28 +240,30 @@ static int heli3dof_controller_jacobian_x_general_(const double x[6], const doub
   w175 = (w174*w61);
   w176 = (w172+w175);
   res_[11] = w176;
-  b180 = (w4<=w0);
   /* A status condition holds or a result is not finite: which status applies. */
   if (b12) status |= HELI3DOF_E_COS_PHI;
   if (b71) status |= HELI3DOF_E_THRUST;
-  if (b180) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
-  if (probe != 0.0) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 12; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 12; ++i) du_dx[i] = res_[i];
   return status;
+param:
+  probe = 0.0;
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
+  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
@@ -246,7 +280,7 @@ __attribute__((optimize("no-tree-slp-vectorize")))
 int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], const double p[9], double du_dx[12])
 {
   double res_[12], probe;
-  double fw0, fw3, fw4, fw6, fw7, fw8, fw9, fw10, fw11, fw13, fw14, fw15, fw16, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw48, fw49, fw50, fw52, fw53, fw54, fw55, fw56, fw58, fw59, fw60, fw61, fw62, fw64, fw65, fw66, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw114, fw115, fw116, fw117, fw118, fw119, fw120, fw121, fw122, fw123, fw124, fw125, fw126, fw127, fw128, fw129, fw130, fw131, fw132, fw133, fw134, fw135, fw136, fw137, fw138, fw139, fw141, fw142, fw143, fw144, fw145, fw146, fw147, fw148, fw149, fw150, fw151, fw152, fw154, fw155;
+  double fw0, fw3, fw4, fw6, fw7, fw8, fw9, fw10, fw11, fw18, fw19, fw21, fw22, fw23, fw24, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw56, fw57, fw59, fw61, fw62, fw63, fw64, fw65, fw67, fw68, fw69, fw70, fw76, fw78, fw79, fw80, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw114, fw115, fw116, fw117, fw118, fw119, fw120, fw121, fw122, fw123, fw124, fw125, fw126, fw127, fw128, fw130, fw131, fw132, fw133, fw134, fw135, fw137, fw138, fw139, fw140, fw141, fw142, fw143, fw144, fw145, fw146, fw147, fw148, fw149, fw151, fw152, fw153, fw154, fw155, fw156, fw157, fw158, fw159, fw160, fw161, fw162, fw163, fw165, fw166, fw167, fw168, fw169, fw170, fw171, fw172, fw173, fw174, fw175, fw176;
   double fr0, fr1, fr2;
   if (!x || !ref || !p || !du_dx) {
     if (du_dx) {
@@ -254,172 +288,182 @@ int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], cons
     }
     return HELI3DOF_E_NULL;
   }
-  /* Fast path: the law with every status condition false (no guard on the way). A
-     condition or a non-finite result hands the call to heli3dof_controller_jacobian_x_general_. */
+  /* Fast path: the law with every status condition false (no guard on the way), the
+     general path's statements without its selects. The conditions are tested first
+     (before any division by a guarded value); a condition or a non-finite result hands
+     the call to heli3dof_controller_jacobian_x_general_, with the sine and cosine already computed. */
   fw8 = x[4];
   fw9 = cos(fw8);
-  fw20 = sin(fw8);
+  fw28 = sin(fw8);
   fw0 = 0.0;
+  fw4 = p[2];
+  fw10 = fabs(fw9);
+  fw11 = 0.01;
+  fw37 = ref[7];
+  fw36 = p[1];
+  fw70 = (fw36+fw37);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw10<fw11) || (fw70<fw11) || (fw4<=fw0)) return heli3dof_controller_jacobian_x_general_(x, ref, p, du_dx, fw9, fw28);
   res_[0] = fw0;
   res_[1] = fw0;
-  fw4 = p[2];
   fr0 = (1.0/fw4);
   fw6 = (fr0*fr0);
   fw3 = p[3];
   fw7 = (fw3*fw6);
   fr1 = (1.0/fw9);
-  fw10 = (fw7*fr1);
-  fw11 = (-fw10);
-  res_[2] = fw11;
-  fw13 = p[4];
-  fw14 = (fw13*fr0);
-  fw15 = (fw14*fr1);
-  fw16 = (-fw15);
-  res_[3] = fw16;
-  fw18 = p[0];
-  fw19 = (fw7*fw18);
-  fw21 = (fw19*fw20);
-  fw22 = (fw14*fw18);
-  fw23 = x[5];
-  fw24 = (fw22*fw23);
-  fw25 = (fw24*fw9);
-  fw26 = (fw21+fw25);
-  fw27 = (fw26*fr1);
-  fw30 = x[2];
-  fw31 = ref[5];
-  fw32 = (fw30-fw31);
-  fw33 = (fw18*fw9);
-  fw34 = (fw32+fw33);
-  fw35 = (fw7*fw34);
-  fw29 = ref[7];
-  fw36 = (fw29-fw35);
-  fw37 = x[3];
-  fw38 = ref[6];
-  fw39 = (fw37-fw38);
-  fw40 = (fw18*fw23);
-  fw41 = (fw40*fw20);
-  fw42 = (fw39-fw41);
-  fw43 = (fw14*fw42);
-  fw44 = (fw36-fw43);
-  fw28 = p[1];
-  fw45 = (fw28+fw44);
-  fw46 = (fw20*fw45);
-  fw48 = (fr1*fr1);
-  fw49 = (fw46*fw48);
-  fw50 = (fw27+fw49);
-  res_[4] = fw50;
-  fw52 = (fw20*fr1);
-  fw53 = (fw22*fw52);
-  fw54 = (fw18+fw18);
-  fw55 = (fw54*fw23);
-  fw56 = (fw53+fw55);
-  res_[5] = fw56;
-  fw59 = (fw9*fw9);
-  fw58 = p[5];
-  fw60 = (fw58*fw59);
-  fw61 = (fw28+fw29);
-  fr2 = (1.0/fw61);
-  fw62 = (fw60*fr2);
-  res_[6] = fw62;
-  fw64 = p[6];
-  fw65 = (fw64*fw59);
-  fw66 = (fw65*fr2);
-  res_[7] = fw66;
+  fw18 = (fw7*fr1);
+  fw19 = (-fw18);
+  res_[2] = fw19;
+  fw21 = p[4];
+  fw22 = (fw21*fr0);
+  fw23 = (fw22*fr1);
+  fw24 = (-fw23);
+  res_[3] = fw24;
+  fw26 = p[0];
+  fw27 = (fw7*fw26);
+  fw29 = (fw27*fw28);
+  fw30 = (fw22*fw26);
+  fw31 = x[5];
+  fw32 = (fw30*fw31);
+  fw33 = (fw32*fw9);
+  fw34 = (fw29+fw33);
+  fw35 = (fw34*fr1);
+  fw38 = x[2];
+  fw39 = ref[5];
+  fw40 = (fw38-fw39);
+  fw41 = (fw26*fw9);
+  fw42 = (fw40+fw41);
+  fw43 = (fw7*fw42);
+  fw44 = (fw37-fw43);
+  fw45 = x[3];
+  fw46 = ref[6];
+  fw47 = (fw45-fw46);
+  fw48 = (fw26*fw31);
+  fw49 = (fw48*fw28);
+  fw50 = (fw47-fw49);
+  fw51 = (fw22*fw50);
+  fw52 = (fw44-fw51);
+  fw53 = (fw36+fw52);
+  fw54 = (fw28*fw53);
+  fw56 = (fr1*fr1);
+  fw57 = (fw54*fw56);
+  fw59 = (fw35+fw57);
+  res_[4] = fw59;
+  fw61 = (fw28*fr1);
+  fw62 = (fw30*fw61);
+  fw63 = (fw26+fw26);
+  fw64 = (fw63*fw31);
+  fw65 = (fw62+fw64);
+  res_[5] = fw65;
+  fw68 = (fw9*fw9);
+  fw67 = p[5];
+  fw69 = (fw67*fw68);
+  fr2 = (1.0/fw70);
+  fw76 = (fw69*fr2);
+  res_[6] = fw76;
+  fw78 = p[6];
+  fw79 = (fw78*fw68);
+  fw80 = (fw79*fr2);
+  res_[7] = fw80;
   res_[8] = fw0;
   res_[9] = fw0;
-  fw71 = (fw23*fw23);
-  fw70 = -2.0;
-  fw72 = (fw70*fw71);
-  fw73 = (fw70*fw9);
-  fw76 = (fw18*fw20);
-  fw75 = x[0];
-  fw77 = (fw75-fw76);
-  fw78 = ref[0];
-  fw79 = (fw77-fw78);
-  fw80 = (fw79*fw58);
-  fw74 = ref[4];
-  fw81 = (fw74-fw80);
-  fw83 = (fw40*fw9);
-  fw82 = x[1];
-  fw84 = (fw82-fw83);
-  fw85 = ref[1];
-  fw86 = (fw84-fw85);
-  fw87 = (fw86*fw64);
-  fw88 = (fw81-fw87);
-  fw90 = (fw61*fw52);
-  fw89 = ref[2];
-  fw91 = (fw89+fw90);
-  fw92 = p[7];
-  fw93 = (fw91*fw92);
-  fw94 = (fw88+fw93);
-  fw96 = ref[8];
-  fw97 = (fw96*fw52);
-  fw95 = ref[3];
-  fw98 = (fw95+fw97);
-  fw99 = (fw61*fw23);
-  fw100 = (fw99*fw48);
-  fw101 = (fw98+fw100);
-  fw102 = p[8];
-  fw103 = (fw101*fw102);
-  fw104 = (fw94+fw103);
-  fw105 = (fw73*fw104);
-  fw106 = ref[9];
-  fw107 = (fw106*fw20);
-  fw108 = (fw105-fw107);
-  fw109 = (fw108*fr2);
-  fw110 = (fw71+fw71);
-  fw111 = (fw20*fw48);
-  fw112 = (fw110*fw111);
-  fw113 = (fw109+fw112);
-  fw114 = (fw20*fw113);
-  fw115 = (fw33*fw58);
-  fw116 = (fw41*fw64);
-  fw117 = (fw115-fw116);
-  fw118 = (fw61*fw20);
-  fw119 = (fw118*fw111);
-  fw120 = (fw61+fw119);
-  fw121 = (fw120*fw92);
-  fw122 = (fw117+fw121);
-  fw123 = (fw96*fw111);
-  fw124 = (fw61+fw61);
-  fw125 = (fw124*fw23);
-  fw126 = (fw48*fr1);
-  fw127 = (fw125*fw126);
-  fw128 = (fw123+fw127);
-  fw129 = (fw20*fw128);
-  fw130 = (fw129+fw96);
-  fw131 = (fw130*fw102);
-  fw132 = (fw122+fw131);
-  fw133 = (fw132*fw59);
-  fw134 = (fw106*fw9);
-  fw135 = (fw134*fw9);
-  fw136 = (fw133+fw135);
-  fw137 = (fw136*fr2);
-  fw138 = (fw114+fw137);
-  fw139 = (fw72-fw138);
-  res_[10] = fw139;
-  fw141 = (fw70*fw96);
-  fw142 = (fw33*fw64);
-  fw143 = (fw61*fw48);
-  fw144 = (fw143*fw102);
-  fw145 = (fw142+fw144);
-  fw146 = (fw145*fw59);
-  fw147 = (fw141-fw146);
-  fw148 = (fw147*fr2);
-  fw149 = -4.0;
-  fw150 = (fw149*fw23);
-  fw151 = (fw150*fw52);
-  fw152 = (fw148+fw151);
-  res_[11] = fw152;
-  fw154 = fabs(fw9);
-  fw155 = 0.01;
+  fw84 = -2.0;
+  fw85 = (fw84*fw9);
+  fw88 = (fw26*fw28);
+  fw87 = x[0];
+  fw89 = (fw87-fw88);
+  fw90 = ref[0];
+  fw91 = (fw89-fw90);
+  fw92 = (fw91*fw67);
+  fw86 = ref[4];
+  fw93 = (fw86-fw92);
+  fw95 = (fw48*fw9);
+  fw94 = x[1];
+  fw96 = (fw94-fw95);
+  fw97 = ref[1];
+  fw98 = (fw96-fw97);
+  fw99 = (fw98*fw78);
+  fw100 = (fw93-fw99);
+  fw102 = (fw70*fw61);
+  fw101 = ref[2];
+  fw103 = (fw101+fw102);
+  fw104 = p[7];
+  fw105 = (fw103*fw104);
+  fw106 = (fw100+fw105);
+  fw108 = ref[8];
+  fw109 = (fw108*fw61);
+  fw107 = ref[3];
+  fw110 = (fw107+fw109);
+  fw111 = (fw70*fw31);
+  fw112 = (fw111*fw56);
+  fw113 = (fw110+fw112);
+  fw114 = p[8];
+  fw115 = (fw113*fw114);
+  fw116 = (fw106+fw115);
+  fw117 = (fw85*fw116);
+  fw118 = ref[9];
+  fw119 = (fw118*fw28);
+  fw120 = (fw117-fw119);
+  fw121 = (fw120*fr2);
+  fw122 = (fw31*fw31);
+  fw123 = (fw122+fw122);
+  fw124 = (fw28*fw56);
+  fw125 = (fw123*fw124);
+  fw126 = (fw121+fw125);
+  fw127 = (fw28*fw126);
+  fw128 = (-fw127);
+  fw130 = (fw41*fw67);
+  fw131 = (fw49*fw78);
+  fw132 = (fw130-fw131);
+  fw133 = (fw70*fw28);
+  fw134 = (fw133*fw124);
+  fw135 = (-fw134);
+  fw137 = (fw9*fr1);
+  fw138 = (fw70*fw137);
+  fw139 = (fw135-fw138);
+  fw140 = (fw139*fw104);
+  fw141 = (fw132-fw140);
+  fw142 = (fw108*fw124);
+  fw143 = (fw70+fw70);
+  fw144 = (fw143*fw31);
+  fw145 = (fw56*fr1);
+  fw146 = (fw144*fw145);
+  fw147 = (fw142+fw146);
+  fw148 = (fw28*fw147);
+  fw149 = (-fw148);
+  fw151 = (fw108*fw137);
+  fw152 = (fw149-fw151);
+  fw153 = (fw152*fw114);
+  fw154 = (fw141-fw153);
+  fw155 = (fw154*fw68);
+  fw156 = (fw118*fw9);
+  fw157 = (fw156*fw9);
+  fw158 = (fw155+fw157);
+  fw159 = (fw158*fr2);
+  fw160 = (fw128-fw159);
+  fw161 = (fw84*fw122);
+  fw162 = (fw161*fw137);
+  fw163 = (fw160+fw162);
+  res_[10] = fw163;
+  fw165 = (fw84*fw108);
+  fw166 = (fw41*fw78);
+  fw167 = (fw70*fw56);
+  fw168 = (fw167*fw114);
+  fw169 = (fw166+fw168);
+  fw170 = (fw169*fw68);
+  fw171 = (fw165-fw170);
+  fw172 = (fw171*fr2);
+  fw173 = -4.0;
+  fw174 = (fw173*fw31);
+  fw175 = (fw174*fw61);
+  fw176 = (fw172+fw175);
+  res_[11] = fw176;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + p[2]) * 0.0;
-  if (probe != probe || (fw154<fw155) || (fw61<fw155) || (fw4<=fw0)) return heli3dof_controller_jacobian_x_general_(x, ref, p, du_dx);
+  if (nonzero_(probe)) return heli3dof_controller_jacobian_x_general_(x, ref, p, du_dx, fw9, fw28);
   du_dx[0] = res_[0];
   du_dx[1] = res_[1];
   du_dx[2] = res_[2];

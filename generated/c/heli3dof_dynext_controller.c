@@ -18,8 +18,41 @@
 #error "heli3dof_dynext_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
+   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
+   promotes a float to double). The union read is the one type pun of this file. */
+typedef union {
+  double value;
+  uint64_t bits;
+} bits_;
+
+/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+static int nonzero_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
+
+/* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
+   general path (and compare it with the fast path). */
+#if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
+#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#else
+#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#endif
 
 /* The law with its guards and the status of every check: where the fast path in
    heli3dof_dynext_controller below gives up. Out of line, so that no value of the fast path
@@ -27,16 +60,13 @@
 #if defined(__GNUC__)
 __attribute__((noinline))
 #endif
-static int heli3dof_dynext_controller_general_(const double x[6], const double xi[2], const double ref[10], const double p[10], double u[2], double xi_dot[2])
+static int heli3dof_dynext_controller_general_(const double x[6], const double xi[2], const double ref[10], const double p[10], double u[2], double xi_dot[2], double w17, double w27)
 {
   double res_[4], probe;
-  double w0, w1, w2, w3, w4, w5, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w87, w91, w92, w95, w96, w97, w98, w99;
+  double w0, w1, w2, w3, w4, w5, w7, w8, w9, w10, w11, w12, w13, w14, w15, w18, w19, w20, w21, w22, w23, w24, w25, w26, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w87, w91, w92, w95, w96, w97, w98, w99;
   double r0;
   int b86;
   int i, status = HELI3DOF_OK;
-  w16 = x[4];
-  w17 = sin(w16);
-  w27 = cos(w16);
   w2 = x[5];
   w3 = (w2*w2);
   w1 = p[0];
@@ -140,13 +170,9 @@ static int heli3dof_dynext_controller_general_(const double x[6], const double x
   for (i = 0; i < 2; ++i) probe += xi[i] * 0.0;
   for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
   for (i = 0; i < 10; ++i) probe += p[i] * 0.0;
-  if (probe != 0.0) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 4; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
@@ -171,7 +197,7 @@ __attribute__((optimize("no-tree-slp-vectorize")))
 int heli3dof_dynext_controller(const double x[6], const double xi[2], const double ref[10], const double p[10], double u[2], double xi_dot[2])
 {
   double res_[4], probe;
-  double fw0, fw1, fw2, fw3, fw4, fw5, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw87, fw88, fw89, fw90, fw91, fw93, fw94;
+  double fw0, fw1, fw2, fw3, fw4, fw5, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw92, fw95, fw96, fw97, fw98, fw99;
   double fr0;
   if (!x || !xi || !ref || !p || !u || !xi_dot) {
     if (u) {
@@ -182,16 +208,21 @@ int heli3dof_dynext_controller(const double x[6], const double xi[2], const doub
     }
     return HELI3DOF_E_NULL;
   }
-  /* Fast path: the law with every status condition false (no guard on the way). A
-     condition or a non-finite result hands the call to heli3dof_dynext_controller_general_. */
+  /* Fast path: the law with every status condition false (no guard on the way), the
+     general path's statements without its selects. The conditions are tested first
+     (before any division by a guarded value); a condition or a non-finite result hands
+     the call to heli3dof_dynext_controller_general_, with the sine and cosine already computed. */
   fw16 = x[4];
   fw17 = sin(fw16);
   fw27 = cos(fw16);
+  fw0 = xi[0];
+  fw84 = fabs(fw0);
+  fw85 = 0.01;
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw84<fw85)) return heli3dof_dynext_controller_general_(x, xi, ref, p, u, xi_dot, fw17, fw27);
   fw2 = x[5];
   fw3 = (fw2*fw2);
   fw1 = p[0];
   fw4 = (fw1*fw3);
-  fw0 = xi[0];
   fw5 = (fw0+fw4);
   res_[0] = fw5;
   fw7 = -2.0;
@@ -269,24 +300,22 @@ int heli3dof_dynext_controller(const double x[6], const double xi[2], const doub
   fw82 = (fw47+fw81);
   fw83 = (fw10-fw82);
   fr0 = (1.0/fw0);
-  fw84 = (fw83*fr0);
-  res_[1] = fw84;
+  fw92 = (fw83*fr0);
+  res_[1] = fw92;
   res_[2] = fw9;
-  fw87 = (fw80*fw27);
-  fw88 = (fw0*fw3);
-  fw89 = (fw87+fw88);
-  fw90 = (fw46*fw17);
-  fw91 = (fw89-fw90);
-  res_[3] = fw91;
-  fw93 = fabs(fw0);
-  fw94 = 0.01;
+  fw95 = (fw80*fw27);
+  fw96 = (fw0*fw3);
+  fw97 = (fw95+fw96);
+  fw98 = (fw46*fw17);
+  fw99 = (fw97-fw98);
+  res_[3] = fw99;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3]) * 0.0;
-  if (probe != probe || (fw93<fw94)) return heli3dof_dynext_controller_general_(x, xi, ref, p, u, xi_dot);
+  if (nonzero_(probe)) return heli3dof_dynext_controller_general_(x, xi, ref, p, u, xi_dot, fw17, fw27);
   u[0] = res_[0];
   u[1] = res_[1];
   xi_dot[0] = res_[2];

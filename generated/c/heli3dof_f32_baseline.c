@@ -18,8 +18,33 @@
 #error "heli3dof_f32_baseline: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof_f32.h"
+
+/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
+   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
+   promotes a float to double). The union read is the one type pun of this file. */
+typedef union {
+  float value;
+  uint32_t bits;
+} bits_;
+
+/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+static int nonzero_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7f800000u) != 0x7f800000u;
+}
 
 int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9], float u[2])
 {
@@ -34,6 +59,13 @@ int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9]
     }
     return HELI3DOF_E_NULL;
   }
+  w8 = p[2];
+  w50 = p[0];
+  w53 = 0.0f;
+  b54 = (w8<=w53);
+  b55 = (w50==w53);
+  b56 = (!!b54 | !!b55);
+  if (b56) goto param;   /* outputs 0: skip the work (and its divisions) */
   w1 = x[4];
   w2 = cosf(w1);
   w26 = sinf(w1);
@@ -42,7 +74,6 @@ int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9]
   w4 = cmd[5];
   w5 = (w4*w2);
   w6 = (w3+w5);
-  w8 = p[2];
   r0 = (1.0f/w8);
   w10 = (r0*r0);
   w7 = p[3];
@@ -84,45 +115,42 @@ int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9]
   w47 = (w45-w46);
   w48 = (w22*w26);
   w49 = (w47-w48);
-  w50 = p[0];
   r1 = (1.0f/w50);
   w51 = (w49*r1);
   res_[1] = w51;
-  w53 = 0.0f;
-  b54 = (w8<=w53);
-  b55 = (w50==w53);
-  b56 = (!!b54 | !!b55);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + x[5] + p[0] + p[2] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
-  if (probe != probe) goto check;
-  if (b56) goto check;
+  if (nonzero_(probe)) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b56) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0f;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
-  if (probe != 0.0f) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 2; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 2; ++i) u[i] = res_[i];
   return status;
+param:
+  probe = 0.0f;
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
+  for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0f;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:

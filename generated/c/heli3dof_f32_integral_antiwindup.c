@@ -18,8 +18,41 @@
 #error "heli3dof_f32_integral_antiwindup: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof_f32.h"
+
+/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
+   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
+   promotes a float to double). The union read is the one type pun of this file. */
+typedef union {
+  float value;
+  uint32_t bits;
+} bits_;
+
+/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+static int nonzero_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7f800000u) != 0x7f800000u;
+}
+
+/* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
+   general path (and compare it with the fast path). */
+#if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
+#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#else
+#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#endif
 
 /* The law with its guards and the status of every check: where the fast path in
    heli3dof_f32_integral_antiwindup below gives up. Out of line, so that no value of the fast path
@@ -27,16 +60,17 @@
 #if defined(__GNUC__)
 __attribute__((noinline))
 #endif
-static int heli3dof_f32_integral_antiwindup_general_(const float x[6], const float z[2], const float ref[10], const float p[11], const float u_applied[2], float z_dot[2])
+static int heli3dof_f32_integral_antiwindup_general_(const float x[6], const float z[2], const float ref[10], const float p[11], const float u_applied[2], float z_dot[2], float w3, float w31)
 {
   float res_[2], probe;
-  float w0, w1, w2, w3, w4, w5, w7, w11, w12, w13, w14, w15, w16, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w88, w90, w91, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w129;
+  float w0, w1, w4, w5, w7, w11, w12, w13, w14, w15, w16, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w88, w90, w91, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w129;
   float r0, r1, r2;
   int b6, b17, b86, b87, b127, b128, b133;
   int i, status = HELI3DOF_OK;
-  w2 = x[4];
-  w3 = cosf(w2);
-  w31 = sinf(w2);
+  w0 = 0.0f;
+  w91 = p[2];
+  b133 = (w91<=w0);
+  if (b133) goto param;   /* outputs 0: skip the work (and its divisions) */
   w4 = fabsf(w3);
   w5 = 0.01f;
   b6 = (w4<w5);
@@ -114,12 +148,10 @@ static int heli3dof_f32_integral_antiwindup_general_(const float x[6], const flo
   w83 = (w29-w34);
   w84 = (w83-w32);
   w85 = (w82*w84);
-  w0 = 0.0f;
   b86 = (w0<w85);
   b87 = (!b86);
   w88 = (b87 ? w84 : 0.0f);
   res_[0] = w88;
-  w91 = p[2];
   r2 = (1.0f/w91);
   w93 = (r2*r2);
   w94 = (w93*r2);
@@ -160,30 +192,34 @@ static int heli3dof_f32_integral_antiwindup_general_(const float x[6], const flo
   b128 = (!b127);
   w129 = (b128 ? w103 : 0.0f);
   res_[1] = w129;
-  b133 = (w91<=w0);
   /* A status condition holds or a result is not finite: which status applies. */
   if (b6) status |= HELI3DOF_E_COS_PHI;
   if (b17) status |= HELI3DOF_E_THRUST;
-  if (b133) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 2; ++i) probe += z[i] * 0.0f;
   for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
   for (i = 0; i < 11; ++i) probe += p[i] * 0.0f;
   for (i = 0; i < 2; ++i) probe += u_applied[i] * 0.0f;
-  if (probe != 0.0f) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 2; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 2; ++i) z_dot[i] = res_[i];
   return status;
+param:
+  probe = 0.0f;
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
+  for (i = 0; i < 2; ++i) probe += z[i] * 0.0f;
+  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
+  for (i = 0; i < 11; ++i) probe += p[i] * 0.0f;
+  for (i = 0; i < 2; ++i) probe += u_applied[i] * 0.0f;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
@@ -200,145 +236,148 @@ __attribute__((optimize("no-tree-slp-vectorize")))
 int heli3dof_f32_integral_antiwindup(const float x[6], const float z[2], const float ref[10], const float p[11], const float u_applied[2], float z_dot[2])
 {
   float res_[2], probe;
-  float fw0, fw1, fw2, fw3, fw4, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw75, fw77, fw78, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw116, fw118, fw119;
+  float fw0, fw1, fw2, fw3, fw4, fw5, fw12, fw13, fw14, fw15, fw16, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw88, fw90, fw91, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw114, fw115, fw116, fw117, fw118, fw119, fw120, fw121, fw122, fw123, fw124, fw125, fw126, fw129;
   float fr0, fr1, fr2;
-  int fb73, fb74, fb114, fb115;
+  int fb86, fb87, fb127, fb128;
   if (!x || !z || !ref || !p || !u_applied || !z_dot) {
     if (z_dot) {
       z_dot[0] = 0.0f; z_dot[1] = 0.0f;
     }
     return HELI3DOF_E_NULL;
   }
-  /* Fast path: the law with every status condition false (no guard on the way). A
-     condition or a non-finite result hands the call to heli3dof_f32_integral_antiwindup_general_. */
+  /* Fast path: the law with every status condition false (no guard on the way), the
+     general path's statements without its selects. The conditions are tested first
+     (before any division by a guarded value); a condition or a non-finite result hands
+     the call to heli3dof_f32_integral_antiwindup_general_, with the sine and cosine already computed. */
   fw2 = x[4];
   fw3 = cosf(fw2);
-  fw18 = sinf(fw2);
-  fw4 = (fw3*fw3);
-  fw1 = p[9];
-  fw5 = (fw1*fw4);
-  fw6 = p[1];
-  fw7 = ref[7];
-  fw8 = (fw6+fw7);
-  fr0 = (1.0f/fw8);
-  fw9 = (fw5*fr0);
-  fw10 = -2.0f;
-  fw11 = ref[8];
-  fw12 = (fw10*fw11);
-  fw13 = x[5];
-  fw14 = (fw12*fw13);
-  fw17 = p[0];
-  fw19 = (fw17*fw18);
-  fw16 = x[0];
-  fw20 = (fw16-fw19);
-  fw21 = ref[0];
-  fw22 = (fw20-fw21);
-  fw23 = p[5];
-  fw24 = (fw22*fw23);
-  fw15 = ref[4];
-  fw25 = (fw15-fw24);
-  fw27 = (fw17*fw13);
-  fw28 = (fw27*fw3);
-  fw26 = x[1];
-  fw29 = (fw26-fw28);
-  fw30 = ref[1];
-  fw31 = (fw29-fw30);
-  fw32 = p[6];
-  fw33 = (fw31*fw32);
-  fw34 = (fw25-fw33);
-  fr1 = (1.0f/fw3);
-  fw36 = (fw18*fr1);
-  fw37 = (fw8*fw36);
-  fw35 = ref[2];
-  fw38 = (fw35+fw37);
-  fw39 = p[7];
-  fw40 = (fw38*fw39);
-  fw41 = (fw34+fw40);
-  fw43 = (fw11*fw36);
-  fw42 = ref[3];
-  fw44 = (fw42+fw43);
-  fw45 = (fw8*fw13);
-  fw47 = (fr1*fr1);
-  fw48 = (fw45*fw47);
-  fw49 = (fw44+fw48);
-  fw50 = p[8];
-  fw51 = (fw49*fw50);
-  fw52 = (fw41+fw51);
-  fw53 = z[0];
-  fw54 = (fw1*fw53);
-  fw55 = (fw52-fw54);
-  fw56 = (fw55*fw4);
-  fw57 = (fw14-fw56);
-  fw58 = ref[9];
-  fw59 = (fw58*fw3);
-  fw60 = (fw59*fw18);
-  fw61 = (fw57-fw60);
-  fw62 = (fw61*fr0);
-  fw63 = (fw13*fw13);
-  fw64 = (fw10*fw63);
-  fw65 = (fw64*fw36);
-  fw66 = (fw62+fw65);
-  fw67 = u_applied[1];
-  fw68 = (fw66-fw67);
-  fw69 = (fw9*fw68);
-  fw70 = (fw16-fw21);
-  fw71 = (fw70-fw19);
-  fw72 = (fw69*fw71);
+  fw31 = sinf(fw2);
+  fw4 = fabsf(fw3);
+  fw5 = 0.01f;
+  fw14 = p[1];
+  fw15 = ref[7];
+  fw16 = (fw14+fw15);
   fw0 = 0.0f;
-  fb73 = (fw0<fw72);
-  fb74 = (!fb73);
-  fw75 = (fb74 ? fw71 : 0.0f);
-  res_[0] = fw75;
-  fw78 = p[2];
-  fr2 = (1.0f/fw78);
-  fw80 = (fr2*fr2);
-  fw81 = (fw80*fr2);
-  fw77 = p[10];
-  fw82 = (fw77*fw81);
-  fw83 = (fw82*fr1);
-  fw84 = p[3];
-  fw85 = (fw84*fw80);
-  fw86 = x[2];
-  fw87 = ref[5];
-  fw88 = (fw86-fw87);
-  fw89 = (fw17*fw3);
-  fw90 = (fw88+fw89);
-  fw91 = (fw85*fw90);
-  fw92 = (fw7-fw91);
-  fw93 = p[4];
+  fw91 = p[2];
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw4<fw5) || (fw16<fw5) || (fw91<=fw0)) return heli3dof_f32_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot, fw3, fw31);
+  fw12 = (fw3*fw3);
+  fw1 = p[9];
+  fw13 = (fw1*fw12);
+  fr0 = (1.0f/fw16);
+  fw22 = (fw13*fr0);
+  fw23 = -2.0f;
+  fw24 = ref[8];
+  fw25 = (fw23*fw24);
+  fw26 = x[5];
+  fw27 = (fw25*fw26);
+  fw30 = p[0];
+  fw32 = (fw30*fw31);
+  fw29 = x[0];
+  fw33 = (fw29-fw32);
+  fw34 = ref[0];
+  fw35 = (fw33-fw34);
+  fw36 = p[5];
+  fw37 = (fw35*fw36);
+  fw28 = ref[4];
+  fw38 = (fw28-fw37);
+  fw40 = (fw30*fw26);
+  fw41 = (fw40*fw3);
+  fw39 = x[1];
+  fw42 = (fw39-fw41);
+  fw43 = ref[1];
+  fw44 = (fw42-fw43);
+  fw45 = p[6];
+  fw46 = (fw44*fw45);
+  fw47 = (fw38-fw46);
+  fr1 = (1.0f/fw3);
+  fw49 = (fw31*fr1);
+  fw50 = (fw16*fw49);
+  fw48 = ref[2];
+  fw51 = (fw48+fw50);
+  fw52 = p[7];
+  fw53 = (fw51*fw52);
+  fw54 = (fw47+fw53);
+  fw56 = (fw24*fw49);
+  fw55 = ref[3];
+  fw57 = (fw55+fw56);
+  fw58 = (fw16*fw26);
+  fw60 = (fr1*fr1);
+  fw61 = (fw58*fw60);
+  fw62 = (fw57+fw61);
+  fw63 = p[8];
+  fw64 = (fw62*fw63);
+  fw65 = (fw54+fw64);
+  fw66 = z[0];
+  fw67 = (fw1*fw66);
+  fw68 = (fw65-fw67);
+  fw69 = (fw68*fw12);
+  fw70 = (fw27-fw69);
+  fw71 = ref[9];
+  fw72 = (fw71*fw3);
+  fw73 = (fw72*fw31);
+  fw74 = (fw70-fw73);
+  fw75 = (fw74*fr0);
+  fw76 = (fw26*fw26);
+  fw77 = (fw23*fw76);
+  fw78 = (fw77*fw49);
+  fw79 = (fw75+fw78);
+  fw80 = u_applied[1];
+  fw81 = (fw79-fw80);
+  fw82 = (fw22*fw81);
+  fw83 = (fw29-fw34);
+  fw84 = (fw83-fw32);
+  fw85 = (fw82*fw84);
+  fb86 = (fw0<fw85);
+  fb87 = (!fb86);
+  fw88 = (fb87 ? fw84 : 0.0f);
+  res_[0] = fw88;
+  fr2 = (1.0f/fw91);
+  fw93 = (fr2*fr2);
   fw94 = (fw93*fr2);
-  fw95 = x[3];
-  fw96 = ref[6];
-  fw97 = (fw95-fw96);
-  fw98 = (fw27*fw18);
-  fw99 = (fw97-fw98);
-  fw100 = (fw94*fw99);
-  fw101 = (fw92-fw100);
-  fw102 = z[1];
-  fw103 = (fw82*fw102);
-  fw104 = (fw101-fw103);
-  fw105 = (fw6+fw104);
-  fw106 = (fw105*fr1);
-  fw107 = (fw17*fw63);
-  fw108 = (fw106+fw107);
-  fw109 = u_applied[0];
+  fw90 = p[10];
+  fw95 = (fw90*fw94);
+  fw96 = (fw95*fr1);
+  fw97 = p[3];
+  fw98 = (fw97*fw93);
+  fw99 = x[2];
+  fw100 = ref[5];
+  fw101 = (fw99-fw100);
+  fw102 = (fw30*fw3);
+  fw103 = (fw101+fw102);
+  fw104 = (fw98*fw103);
+  fw105 = (fw15-fw104);
+  fw106 = p[4];
+  fw107 = (fw106*fr2);
+  fw108 = x[3];
+  fw109 = ref[6];
   fw110 = (fw108-fw109);
-  fw111 = (fw83*fw110);
-  fw112 = (fw111*fw90);
-  fw113 = (-fw112);
-  fb114 = (fw0<fw113);
-  fb115 = (!fb114);
-  fw116 = (fb115 ? fw90 : 0.0f);
-  res_[1] = fw116;
-  fw118 = fabsf(fw3);
-  fw119 = 0.01f;
+  fw111 = (fw40*fw31);
+  fw112 = (fw110-fw111);
+  fw113 = (fw107*fw112);
+  fw114 = (fw105-fw113);
+  fw115 = z[1];
+  fw116 = (fw95*fw115);
+  fw117 = (fw114-fw116);
+  fw118 = (fw14+fw117);
+  fw119 = (fw118*fr1);
+  fw120 = (fw30*fw76);
+  fw121 = (fw119+fw120);
+  fw122 = u_applied[0];
+  fw123 = (fw121-fw122);
+  fw124 = (fw96*fw123);
+  fw125 = (fw124*fw103);
+  fw126 = (-fw125);
+  fb127 = (fw0<fw126);
+  fb128 = (!fb127);
+  fw129 = (fb128 ? fw103 : 0.0f);
+  res_[1] = fw129;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + x[0] + x[1] + x[2] + x[3] + x[4] + x[5] + z[0] + z[1] + ref[0] + ref[1] + ref[2] + ref[3] + ref[4] + ref[5] + ref[6] + ref[7] + ref[8] + ref[9] + p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8] + p[9] + p[10] + u_applied[0] + u_applied[1]) * 0.0f;
-  if (probe != probe || (fw118<fw119) || (fw8<fw119) || (fw78<=fw0)) return heli3dof_f32_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot);
+  if (nonzero_(probe)) return heli3dof_f32_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot, fw3, fw31);
   z_dot[0] = res_[0];
   z_dot[1] = res_[1];
   return HELI3DOF_OK;

@@ -18,8 +18,41 @@
 #error "heli3dof_f32_integral_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof_f32.h"
+
+/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
+   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
+   promotes a float to double). The union read is the one type pun of this file. */
+typedef union {
+  float value;
+  uint32_t bits;
+} bits_;
+
+/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+static int nonzero_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7f800000u) != 0x7f800000u;
+}
+
+/* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
+   general path (and compare it with the fast path). */
+#if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
+#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#else
+#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#endif
 
 /* The law with its guards and the status of every check: where the fast path in
    heli3dof_f32_integral_controller below gives up. Out of line, so that no value of the fast path
@@ -27,17 +60,17 @@
 #if defined(__GNUC__)
 __attribute__((noinline))
 #endif
-static int heli3dof_f32_integral_controller_general_(const float x[6], const float z[2], const float ref[10], const float p[11], float u[2], float z_dot[2])
+static int heli3dof_f32_integral_controller_general_(const float x[6], const float z[2], const float ref[10], const float p[11], float u[2], float z_dot[2], float w12, float w24)
 {
   float res_[4], probe;
-  float w0, w1, w2, w3, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w39, w43, w44, w45, w46, w47, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w110, w111, w116;
+  float w0, w1, w2, w3, w5, w6, w7, w8, w9, w10, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w39, w43, w44, w45, w46, w47, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w110, w111, w116;
   float r0, r1, r2;
   int b38, b72, b117;
   int i, status = HELI3DOF_OK;
-  w11 = x[4];
-  w12 = cosf(w11);
-  w24 = sinf(w11);
   w3 = p[2];
+  w116 = 0.0f;
+  b117 = (w3<=w116);
+  if (b117) goto param;   /* outputs 0: skip the work (and its divisions) */
   r0 = (1.0f/w3);
   w5 = (r0*r0);
   w2 = p[3];
@@ -143,24 +176,17 @@ static int heli3dof_f32_integral_controller_general_(const float x[6], const flo
   w111 = (w110-w55);
   res_[2] = w111;
   res_[3] = w14;
-  w116 = 0.0f;
-  b117 = (w3<=w116);
   /* A status condition holds or a result is not finite: which status applies. */
   if (b38) status |= HELI3DOF_E_COS_PHI;
   if (b72) status |= HELI3DOF_E_THRUST;
-  if (b117) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 2; ++i) probe += z[i] * 0.0f;
   for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
   for (i = 0; i < 11; ++i) probe += p[i] * 0.0f;
-  if (probe != 0.0f) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 4; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
@@ -168,6 +194,15 @@ static int heli3dof_f32_integral_controller_general_(const float x[6], const flo
   for (i = 0; i < 2; ++i) u[i] = res_[i];
   for (i = 0; i < 2; ++i) z_dot[i] = res_[2 + i];
   return status;
+param:
+  probe = 0.0f;
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
+  for (i = 0; i < 2; ++i) probe += z[i] * 0.0f;
+  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
+  for (i = 0; i < 11; ++i) probe += p[i] * 0.0f;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
@@ -185,7 +220,7 @@ __attribute__((optimize("no-tree-slp-vectorize")))
 int heli3dof_f32_integral_controller(const float x[6], const float z[2], const float ref[10], const float p[11], float u[2], float z_dot[2])
 {
   float res_[4], probe;
-  float fw0, fw1, fw2, fw3, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw73, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw97, fw98, fw101, fw102, fw107;
+  float fw0, fw1, fw2, fw3, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw44, fw45, fw46, fw47, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw110, fw111, fw116;
   float fr0, fr1, fr2;
   if (!x || !z || !ref || !p || !u || !z_dot) {
     if (u) {
@@ -196,12 +231,21 @@ int heli3dof_f32_integral_controller(const float x[6], const float z[2], const f
     }
     return HELI3DOF_E_NULL;
   }
-  /* Fast path: the law with every status condition false (no guard on the way). A
-     condition or a non-finite result hands the call to heli3dof_f32_integral_controller_general_. */
+  /* Fast path: the law with every status condition false (no guard on the way), the
+     general path's statements without its selects. The conditions are tested first
+     (before any division by a guarded value); a condition or a non-finite result hands
+     the call to heli3dof_f32_integral_controller_general_, with the sine and cosine already computed. */
   fw11 = x[4];
   fw12 = cosf(fw11);
   fw24 = sinf(fw11);
   fw3 = p[2];
+  fw1 = ref[7];
+  fw0 = p[1];
+  fw36 = fabsf(fw12);
+  fw37 = 0.01f;
+  fw71 = (fw0+fw1);
+  fw116 = 0.0f;
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw36<fw37) || (fw71<fw37) || (fw3<=fw116)) return heli3dof_f32_integral_controller_general_(x, z, ref, p, u, z_dot, fw12, fw24);
   fr0 = (1.0f/fw3);
   fw5 = (fr0*fr0);
   fw2 = p[3];
@@ -213,7 +257,6 @@ int heli3dof_f32_integral_controller(const float x[6], const float z[2], const f
   fw13 = (fw10*fw12);
   fw14 = (fw9+fw13);
   fw15 = (fw6*fw14);
-  fw1 = ref[7];
   fw16 = (fw1-fw15);
   fw17 = p[4];
   fw18 = (fw17*fr0);
@@ -232,84 +275,79 @@ int heli3dof_f32_integral_controller(const float x[6], const float z[2], const f
   fw32 = z[1];
   fw33 = (fw31*fw32);
   fw34 = (fw28-fw33);
-  fw0 = p[1];
   fw35 = (fw0+fw34);
   fr1 = (1.0f/fw12);
-  fw36 = (fw35*fr1);
-  fw37 = (fw22*fw22);
-  fw38 = (fw10*fw37);
-  fw39 = (fw36+fw38);
-  res_[0] = fw39;
-  fw41 = -2.0f;
-  fw42 = ref[8];
-  fw43 = (fw41*fw42);
-  fw44 = (fw43*fw22);
-  fw47 = (fw10*fw24);
-  fw46 = x[0];
-  fw48 = (fw46-fw47);
-  fw49 = ref[0];
-  fw50 = (fw48-fw49);
-  fw51 = p[5];
-  fw52 = (fw50*fw51);
-  fw45 = ref[4];
-  fw53 = (fw45-fw52);
-  fw55 = (fw23*fw12);
-  fw54 = x[1];
+  fw44 = (fw35*fr1);
+  fw45 = (fw22*fw22);
+  fw46 = (fw10*fw45);
+  fw47 = (fw44+fw46);
+  res_[0] = fw47;
+  fw49 = -2.0f;
+  fw50 = ref[8];
+  fw51 = (fw49*fw50);
+  fw52 = (fw51*fw22);
+  fw55 = (fw10*fw24);
+  fw54 = x[0];
   fw56 = (fw54-fw55);
-  fw57 = ref[1];
+  fw57 = ref[0];
   fw58 = (fw56-fw57);
-  fw59 = p[6];
+  fw59 = p[5];
   fw60 = (fw58*fw59);
+  fw53 = ref[4];
   fw61 = (fw53-fw60);
-  fw63 = (fw0+fw1);
-  fw64 = (fw24*fr1);
-  fw65 = (fw63*fw64);
-  fw62 = ref[2];
-  fw66 = (fw62+fw65);
-  fw67 = p[7];
+  fw63 = (fw23*fw12);
+  fw62 = x[1];
+  fw64 = (fw62-fw63);
+  fw65 = ref[1];
+  fw66 = (fw64-fw65);
+  fw67 = p[6];
   fw68 = (fw66*fw67);
-  fw69 = (fw61+fw68);
-  fw71 = (fw42*fw64);
-  fw70 = ref[3];
-  fw72 = (fw70+fw71);
-  fw73 = (fw63*fw22);
-  fw75 = (fr1*fr1);
-  fw76 = (fw73*fw75);
-  fw77 = (fw72+fw76);
-  fw78 = p[8];
-  fw79 = (fw77*fw78);
-  fw80 = (fw69+fw79);
-  fw81 = p[9];
-  fw82 = z[0];
-  fw83 = (fw81*fw82);
-  fw84 = (fw80-fw83);
-  fw85 = (fw12*fw12);
-  fw86 = (fw84*fw85);
-  fw87 = (fw44-fw86);
-  fw88 = ref[9];
-  fw89 = (fw88*fw12);
-  fw90 = (fw89*fw24);
-  fw91 = (fw87-fw90);
-  fr2 = (1.0f/fw63);
-  fw92 = (fw91*fr2);
-  fw93 = (fw41*fw37);
-  fw94 = (fw93*fw64);
-  fw95 = (fw92+fw94);
-  res_[1] = fw95;
-  fw97 = (fw46-fw49);
-  fw98 = (fw97-fw47);
-  res_[2] = fw98;
+  fw69 = (fw61-fw68);
+  fw77 = (fw24*fr1);
+  fw78 = (fw71*fw77);
+  fw70 = ref[2];
+  fw79 = (fw70+fw78);
+  fw80 = p[7];
+  fw81 = (fw79*fw80);
+  fw82 = (fw69+fw81);
+  fw84 = (fw50*fw77);
+  fw83 = ref[3];
+  fw85 = (fw83+fw84);
+  fw86 = (fw71*fw22);
+  fw88 = (fr1*fr1);
+  fw89 = (fw86*fw88);
+  fw90 = (fw85+fw89);
+  fw91 = p[8];
+  fw92 = (fw90*fw91);
+  fw93 = (fw82+fw92);
+  fw94 = p[9];
+  fw95 = z[0];
+  fw96 = (fw94*fw95);
+  fw97 = (fw93-fw96);
+  fw98 = (fw12*fw12);
+  fw99 = (fw97*fw98);
+  fw100 = (fw52-fw99);
+  fw101 = ref[9];
+  fw102 = (fw101*fw12);
+  fw103 = (fw102*fw24);
+  fw104 = (fw100-fw103);
+  fr2 = (1.0f/fw71);
+  fw105 = (fw104*fr2);
+  fw106 = (fw49*fw45);
+  fw107 = (fw106*fw77);
+  fw108 = (fw105+fw107);
+  res_[1] = fw108;
+  fw110 = (fw54-fw57);
+  fw111 = (fw110-fw55);
+  res_[2] = fw111;
   res_[3] = fw14;
-  fw101 = fabsf(fw12);
-  fw102 = 0.01f;
-  fw107 = 0.0f;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + p[2]) * 0.0f;
-  if (probe != probe || (fw101<fw102) || (fw63<fw102) || (fw3<=fw107)) return heli3dof_f32_integral_controller_general_(x, z, ref, p, u, z_dot);
+  if (nonzero_(probe)) return heli3dof_f32_integral_controller_general_(x, z, ref, p, u, z_dot, fw12, fw24);
   u[0] = res_[0];
   u[1] = res_[1];
   z_dot[0] = res_[2];

@@ -18,8 +18,33 @@
 #error "heli3dof_f32_normal_form: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof_f32.h"
+
+/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
+   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
+   promotes a float to double). The union read is the one type pun of this file. */
+typedef union {
+  float value;
+  uint32_t bits;
+} bits_;
+
+/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+static int nonzero_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7f800000u) != 0x7f800000u;
+}
 
 int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p[9], float z[6])
 {
@@ -33,6 +58,10 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
     }
     return HELI3DOF_E_NULL;
   }
+  w23 = p[0];
+  w32 = 0.0f;
+  b33 = (w23==w32);
+  if (b33) goto param;   /* outputs 0: skip the work (and its divisions) */
   w16 = x[4];
   w18 = cosf(w16);
   w20 = sinf(w16);
@@ -56,7 +85,6 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
   w19 = (w5*w18);
   w21 = (w13*w20);
   w22 = (w19+w21);
-  w23 = p[0];
   w24 = x[5];
   w25 = (w23*w24);
   w26 = (w22+w25);
@@ -65,16 +93,13 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
   w29 = (w12*w20);
   w30 = (w28-w29);
   res_[5] = w30;
-  w32 = 0.0f;
-  b33 = (w23==w32);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + cmd[2] + cmd[5] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
-  if (probe != probe) goto check;
-  if (b33) goto check;
+  if (nonzero_(probe)) goto check;
   z[0] = res_[0];
   z[1] = res_[1];
   z[2] = res_[2];
@@ -84,24 +109,27 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b33) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
   for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0f;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
-  if (probe != 0.0f) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 6; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 6; ++i) z[i] = res_[i];
   return status;
+param:
+  probe = 0.0f;
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
+  for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0f;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:

@@ -18,29 +18,72 @@
 #error "heli3dof_f32_thrusts: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof_f32.h"
 
-int heli3dof_f32_thrusts(const float u[2], const float physical[6], float F[2])
+/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
+   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
+   promotes a float to double). The union read is the one type pun of this file. */
+typedef union {
+  float value;
+  uint32_t bits;
+} bits_;
+
+/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+static int nonzero_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7f800000u) != 0x7f800000u;
+}
+
+/* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
+   general path (and compare it with the fast path). */
+#if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
+#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#else
+#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#endif
+
+/* The law with its guards and the status of every check: where the fast path in
+   heli3dof_f32_thrusts below gives up. Out of line, so that no value of the fast path
+   lives on into it. */
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static int heli3dof_f32_thrusts_general_(const float u[2], const float physical[6], float F[2])
 {
   float res_[2], probe;
   float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w19, w24, w26, w28, w29, w37, w39, w41, w42, w43, w44;
   float r0, r1;
   int b16, b20, b30, b33, b45, b46, b47, b49, b50, b51;
   int i, status = HELI3DOF_OK;
-  if (!u || !physical || !F) {
-    if (F) {
-      F[0] = 0.0f; F[1] = 0.0f;
-    }
-    return HELI3DOF_E_NULL;
-  }
   w0 = physical[3];
   w1 = physical[0];
+  w5 = physical[2];
+  w6 = physical[1];
+  w15 = physical[4];
+  w19 = physical[5];
+  w41 = (w0 < w5 ? w0 : w5);
+  w42 = (w41 < w6 ? w41 : w6);
+  w43 = (w42 < w1 ? w42 : w1);
+  w44 = 0.0f;
+  b45 = (w43<=w44);
+  b46 = (w19<w15);
+  b47 = (!!b45 | !!b46);
+  if (b47) goto param;   /* outputs 0: skip the work (and its divisions) */
   w2 = (w0*w1);
   w3 = u[1];
   w4 = (w2*w3);
-  w5 = physical[2];
-  w6 = physical[1];
   w7 = (w5*w6);
   w8 = u[0];
   w9 = (w7*w8);
@@ -51,9 +94,7 @@ int heli3dof_f32_thrusts(const float u[2], const float physical[6], float F[2])
   r1 = (1.0f/w1);
   w13 = (w12*r1);
   w14 = (w10*w13);
-  w15 = physical[4];
   b16 = (w14<w15);
-  w19 = physical[5];
   b20 = (w19<w14);
   w24 = (b20 ? w19 : w14);
   w26 = (b16 ? w15 : w24);
@@ -65,50 +106,103 @@ int heli3dof_f32_thrusts(const float u[2], const float physical[6], float F[2])
   w37 = (b33 ? w19 : w29);
   w39 = (b30 ? w15 : w37);
   res_[1] = w39;
-  w41 = (w0 < w5 ? w0 : w5);
-  w42 = (w41 < w6 ? w41 : w6);
-  w43 = (w42 < w1 ? w42 : w1);
-  w44 = 0.0f;
-  b45 = (w43<=w44);
-  b46 = (w19<w15);
-  b47 = (!!b45 | !!b46);
   b49 = (!!b16 | !!b30);
   b50 = (!!b49 | !!b20);
   b51 = (!!b50 | !!b33);
-  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
-     overflows: then the check below finds nothing wrong); s - s would be the same, but
-     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
-     makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry). */
-  probe = (res_[0] + res_[1] + physical[4] + physical[5]) * 0.0f;
-  if (probe != probe) goto check;
-  if (b47 | b51) goto check;
-  F[0] = res_[0];
-  F[1] = res_[1];
-  return HELI3DOF_OK;
-check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b47) status |= HELI3DOF_E_PARAM;
   if (b51) status |= HELI3DOF_E_THRUST_LIMIT;
   probe = 0.0f;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0f;
   for (i = 0; i < 6; ++i) probe += physical[i] * 0.0f;
-  if (probe != 0.0f) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 2; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 2; ++i) F[i] = res_[i];
   return status;
+param:
+  probe = 0.0f;
+  for (i = 0; i < 2; ++i) probe += u[i] * 0.0f;
+  for (i = 0; i < 6; ++i) probe += physical[i] * 0.0f;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
   for (i = 0; i < 2; ++i) F[i] = 0.0f;
   return status;
+}
+
+/* GCC's basic-block (SLP) vectorizer pairs the law's two last reciprocals and
+   multiply-adds and pays more in shuffles than it saves (x86-64 -O2: 11 instructions a
+   call); the same operations one by one give the same results bit for bit. */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-slp-vectorize")))
+#endif
+int heli3dof_f32_thrusts(const float u[2], const float physical[6], float F[2])
+{
+  float res_[2], probe;
+  float fw0, fw1, fw2, fw3, fw4, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw19, fw28, fw29, fw41, fw42, fw43, fw44;
+  float fr0, fr1;
+  int fb16, fb20, fb30, fb33, fb45, fb46, fb49, fb50;
+  if (!u || !physical || !F) {
+    if (F) {
+      F[0] = 0.0f; F[1] = 0.0f;
+    }
+    return HELI3DOF_E_NULL;
+  }
+  /* Fast path: the law with every status condition false (no guard on the way), the
+     general path's statements without its selects. The conditions are tested first
+     (before any division by a guarded value); a condition or a non-finite result hands
+     the call to heli3dof_f32_thrusts_general_, with the sine and cosine already computed. */
+  fw0 = physical[3];
+  fw1 = physical[0];
+  fw2 = (fw0*fw1);
+  fw3 = u[1];
+  fw4 = (fw2*fw3);
+  fw5 = physical[2];
+  fw6 = physical[1];
+  fw7 = (fw5*fw6);
+  fw8 = u[0];
+  fw9 = (fw7*fw8);
+  fw10 = (fw4+fw9);
+  fr0 = (1.0f/fw6);
+  fw11 = 0.5f;
+  fw12 = (fw11*fr0);
+  fr1 = (1.0f/fw1);
+  fw13 = (fw12*fr1);
+  fw14 = (fw10*fw13);
+  fw15 = physical[4];
+  fb16 = (fw14<fw15);
+  fw19 = physical[5];
+  fb20 = (fw19<fw14);
+  fw28 = (fw9-fw4);
+  fw29 = (fw28*fw13);
+  fb30 = (fw29<fw15);
+  fb33 = (fw19<fw29);
+  fw41 = (fw0 < fw5 ? fw0 : fw5);
+  fw42 = (fw41 < fw6 ? fw41 : fw6);
+  fw43 = (fw42 < fw1 ? fw42 : fw1);
+  fw44 = 0.0f;
+  fb45 = (fw43<=fw44);
+  fb46 = (fw19<fw15);
+  fb49 = (!!fb16 | !!fb30);
+  fb50 = (!!fb49 | !!fb20);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (!!fb45 | !!fb46) || (!!fb50 | !!fb33)) return heli3dof_f32_thrusts_general_(u, physical, F);
+  res_[0] = fw14;
+  res_[1] = fw29;
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
+  probe = (res_[0] + res_[1] + physical[4] + physical[5]) * 0.0f;
+  if (nonzero_(probe)) return heli3dof_f32_thrusts_general_(u, physical, F);
+  F[0] = res_[0];
+  F[1] = res_[1];
+  return HELI3DOF_OK;
 }

@@ -18,8 +18,33 @@
 #error "heli3dof_inputs_from_thrusts: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
+   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
+   promotes a float to double). The union read is the one type pun of this file. */
+typedef union {
+  double value;
+  uint64_t bits;
+} bits_;
+
+/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+static int nonzero_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
 
 int heli3dof_inputs_from_thrusts(const double F[2], const double physical[6], double u[2])
 {
@@ -34,22 +59,10 @@ int heli3dof_inputs_from_thrusts(const double F[2], const double physical[6], do
     }
     return HELI3DOF_E_NULL;
   }
-  w1 = F[0];
-  w2 = F[1];
-  w3 = (w1+w2);
   w0 = physical[0];
-  w4 = (w0*w3);
   w5 = physical[2];
-  r0 = (1.0/w5);
-  w6 = (w4*r0);
-  res_[0] = w6;
-  w9 = (w1-w2);
   w8 = physical[1];
-  w10 = (w8*w9);
   w11 = physical[3];
-  r1 = (1.0/w11);
-  w12 = (w10*r1);
-  res_[1] = w12;
   w14 = (w11 < w5 ? w11 : w5);
   w15 = (w14 < w8 ? w14 : w8);
   w16 = (w15 < w0 ? w15 : w0);
@@ -59,6 +72,19 @@ int heli3dof_inputs_from_thrusts(const double F[2], const double physical[6], do
   w20 = physical[4];
   b21 = (w19<w20);
   b22 = (!!b18 | !!b21);
+  if (b22) goto param;   /* outputs 0: skip the work (and its divisions) */
+  w1 = F[0];
+  w2 = F[1];
+  w3 = (w1+w2);
+  w4 = (w0*w3);
+  r0 = (1.0/w5);
+  w6 = (w4*r0);
+  res_[0] = w6;
+  w9 = (w1-w2);
+  w10 = (w8*w9);
+  r1 = (1.0/w11);
+  w12 = (w10*r1);
+  res_[1] = w12;
   b24 = (w1<w20);
   b25 = (w2<w20);
   b26 = (!!b24 | !!b25);
@@ -72,31 +98,33 @@ int heli3dof_inputs_from_thrusts(const double F[2], const double physical[6], do
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + physical[2] + physical[3] + physical[4] + physical[5]) * 0.0;
-  if (probe != probe) goto check;
-  if (b22 | b30) goto check;
+  if (nonzero_(probe)) goto check;
+  if (b30) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b22) status |= HELI3DOF_E_PARAM;
   if (b30) status |= HELI3DOF_E_THRUST_LIMIT;
   probe = 0.0;
   for (i = 0; i < 2; ++i) probe += F[i] * 0.0;
   for (i = 0; i < 6; ++i) probe += physical[i] * 0.0;
-  if (probe != 0.0) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 2; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 2; ++i) u[i] = res_[i];
   return status;
+param:
+  probe = 0.0;
+  for (i = 0; i < 2; ++i) probe += F[i] * 0.0;
+  for (i = 0; i < 6; ++i) probe += physical[i] * 0.0;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:

@@ -18,8 +18,33 @@
 #error "heli3dof_plant_jacobian_u: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
+   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
+   promotes a float to double). The union read is the one type pun of this file. */
+typedef union {
+  double value;
+  uint64_t bits;
+} bits_;
+
+/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+static int nonzero_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
 
 int heli3dof_plant_jacobian_u(const double x[6], const double u[2], const double p[9], double B[12])
 {
@@ -59,7 +84,7 @@ int heli3dof_plant_jacobian_u(const double x[6], const double u[2], const double
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + x[0] + x[1] + x[2] + x[3] + x[5] + u[0] + u[1] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0;
-  if (probe != probe) goto check;
+  if (nonzero_(probe)) goto check;
   B[0] = res_[0];
   B[1] = res_[1];
   B[2] = res_[2];
@@ -79,13 +104,9 @@ check:
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
-  if (probe != 0.0) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 12; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }

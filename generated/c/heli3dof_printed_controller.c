@@ -18,8 +18,41 @@
 #error "heli3dof_printed_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
+   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
+   promotes a float to double). The union read is the one type pun of this file. */
+typedef union {
+  double value;
+  uint64_t bits;
+} bits_;
+
+/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+static int nonzero_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
+
+/* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
+   general path (and compare it with the fast path). */
+#if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
+#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#else
+#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#endif
 
 /* The law with its guards and the status of every check: where the fast path in
    heli3dof_printed_controller below gives up. Out of line, so that no value of the fast path
@@ -27,17 +60,17 @@
 #if defined(__GNUC__)
 __attribute__((noinline))
 #endif
-static int heli3dof_printed_controller_general_(const double x[6], const double ref[10], const double p[9], double u[2])
+static int heli3dof_printed_controller_general_(const double x[6], const double ref[10], const double p[9], double u[2], double w12, double w24)
 {
   double res_[2], probe;
-  double w0, w1, w2, w3, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w33, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w102;
+  double w0, w1, w2, w3, w5, w6, w7, w8, w9, w10, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w25, w26, w27, w28, w29, w30, w31, w33, w37, w38, w39, w40, w41, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w102;
   double r0, r1, r2;
   int b32, b66, b103;
   int i, status = HELI3DOF_OK;
-  w11 = x[4];
-  w12 = cos(w11);
-  w24 = sin(w11);
   w3 = p[2];
+  w102 = 0.0;
+  b103 = (w3<=w102);
+  if (b103) goto param;   /* outputs 0: skip the work (and its divisions) */
   r0 = (1.0/w3);
   w5 = (r0*r0);
   w2 = p[3];
@@ -129,29 +162,30 @@ static int heli3dof_printed_controller_general_(const double x[6], const double 
   w97 = (w96*w71);
   w98 = (w95+w97);
   res_[1] = w98;
-  w102 = 0.0;
-  b103 = (w3<=w102);
   /* A status condition holds or a result is not finite: which status applies. */
   if (b32) status |= HELI3DOF_E_COS_PHI;
   if (b66) status |= HELI3DOF_E_THRUST;
-  if (b103) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
-  if (probe != 0.0) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 2; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 2; ++i) u[i] = res_[i];
   return status;
+param:
+  probe = 0.0;
+  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
+  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
@@ -168,7 +202,7 @@ __attribute__((optimize("no-tree-slp-vectorize")))
 int heli3dof_printed_controller(const double x[6], const double ref[10], const double p[9], double u[2])
 {
   double res_[2], probe;
-  double fw0, fw1, fw2, fw3, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw87, fw88, fw93;
+  double fw0, fw1, fw2, fw3, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw38, fw39, fw40, fw41, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw82, fw83, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw102;
   double fr0, fr1, fr2;
   if (!x || !ref || !p || !u) {
     if (u) {
@@ -176,12 +210,21 @@ int heli3dof_printed_controller(const double x[6], const double ref[10], const d
     }
     return HELI3DOF_E_NULL;
   }
-  /* Fast path: the law with every status condition false (no guard on the way). A
-     condition or a non-finite result hands the call to heli3dof_printed_controller_general_. */
+  /* Fast path: the law with every status condition false (no guard on the way), the
+     general path's statements without its selects. The conditions are tested first
+     (before any division by a guarded value); a condition or a non-finite result hands
+     the call to heli3dof_printed_controller_general_, with the sine and cosine already computed. */
   fw11 = x[4];
   fw12 = cos(fw11);
   fw24 = sin(fw11);
   fw3 = p[2];
+  fw1 = ref[7];
+  fw0 = p[1];
+  fw30 = fabs(fw12);
+  fw31 = 0.01;
+  fw65 = (fw0+fw1);
+  fw102 = 0.0;
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw30<fw31) || (fw65<fw31) || (fw3<=fw102)) return heli3dof_printed_controller_general_(x, ref, p, u, fw12, fw24);
   fr0 = (1.0/fw3);
   fw5 = (fr0*fr0);
   fw2 = p[3];
@@ -193,7 +236,6 @@ int heli3dof_printed_controller(const double x[6], const double ref[10], const d
   fw13 = (fw10*fw12);
   fw14 = (fw9+fw13);
   fw15 = (fw6*fw14);
-  fw1 = ref[7];
   fw16 = (fw1-fw15);
   fw17 = p[4];
   fw18 = (fw17*fr0);
@@ -206,76 +248,71 @@ int heli3dof_printed_controller(const double x[6], const double ref[10], const d
   fw26 = (fw21-fw25);
   fw27 = (fw18*fw26);
   fw28 = (fw16-fw27);
-  fw0 = p[1];
   fw29 = (fw0+fw28);
   fr1 = (1.0/fw12);
-  fw30 = (fw29*fr1);
-  fw31 = (fw22*fw22);
-  fw32 = (fw10*fw31);
-  fw33 = (fw30+fw32);
-  res_[0] = fw33;
-  fw35 = -2.0;
-  fw36 = ref[8];
-  fw37 = (fw35*fw36);
-  fw38 = (fw37*fw22);
-  fw41 = (fw10*fw24);
-  fw40 = x[0];
-  fw42 = (fw40-fw41);
-  fw43 = ref[0];
-  fw44 = (fw42-fw43);
-  fw45 = p[5];
-  fw46 = (fw44*fw45);
-  fw39 = ref[4];
-  fw47 = (fw39-fw46);
-  fw49 = (fw23*fw12);
-  fw48 = x[1];
+  fw38 = (fw29*fr1);
+  fw39 = (fw22*fw22);
+  fw40 = (fw10*fw39);
+  fw41 = (fw38+fw40);
+  res_[0] = fw41;
+  fw43 = -2.0;
+  fw44 = ref[8];
+  fw45 = (fw43*fw44);
+  fw46 = (fw45*fw22);
+  fw49 = (fw10*fw24);
+  fw48 = x[0];
   fw50 = (fw48-fw49);
-  fw51 = ref[1];
+  fw51 = ref[0];
   fw52 = (fw50-fw51);
-  fw53 = p[6];
+  fw53 = p[5];
   fw54 = (fw52*fw53);
+  fw47 = ref[4];
   fw55 = (fw47-fw54);
-  fw57 = (fw0+fw1);
-  fw58 = (fw24*fr1);
-  fw59 = (fw57*fw58);
-  fw56 = ref[2];
-  fw60 = (fw56+fw59);
-  fw61 = p[7];
+  fw57 = (fw23*fw12);
+  fw56 = x[1];
+  fw58 = (fw56-fw57);
+  fw59 = ref[1];
+  fw60 = (fw58-fw59);
+  fw61 = p[6];
   fw62 = (fw60*fw61);
-  fw63 = (fw55+fw62);
-  fw65 = (fw36*fw58);
-  fw64 = ref[3];
-  fw66 = (fw64+fw65);
-  fw67 = (fw57*fw22);
-  fw69 = (fr1*fr1);
-  fw70 = (fw67*fw69);
-  fw71 = (fw66+fw70);
-  fw72 = p[8];
-  fw73 = (fw71*fw72);
-  fw74 = (fw63+fw73);
-  fw75 = (fw12*fw12);
-  fw76 = (fw74*fw75);
-  fw77 = (fw38-fw76);
-  fw78 = ref[9];
-  fw79 = (fw78*fw12);
-  fw80 = (fw79*fw24);
-  fw81 = (fw77-fw80);
-  fr2 = (1.0/fw57);
-  fw82 = (fw81*fr2);
-  fw83 = (fw31+fw31);
-  fw84 = (fw83*fw58);
-  fw85 = (fw82+fw84);
-  res_[1] = fw85;
-  fw87 = fabs(fw12);
-  fw88 = 0.01;
-  fw93 = 0.0;
+  fw63 = (fw55-fw62);
+  fw71 = (fw24*fr1);
+  fw72 = (fw65*fw71);
+  fw64 = ref[2];
+  fw73 = (fw64+fw72);
+  fw74 = p[7];
+  fw75 = (fw73*fw74);
+  fw76 = (fw63+fw75);
+  fw78 = (fw44*fw71);
+  fw77 = ref[3];
+  fw79 = (fw77+fw78);
+  fw80 = (fw65*fw22);
+  fw82 = (fr1*fr1);
+  fw83 = (fw80*fw82);
+  fw84 = (fw79+fw83);
+  fw85 = p[8];
+  fw86 = (fw84*fw85);
+  fw87 = (fw76+fw86);
+  fw88 = (fw12*fw12);
+  fw89 = (fw87*fw88);
+  fw90 = (fw46-fw89);
+  fw91 = ref[9];
+  fw92 = (fw91*fw12);
+  fw93 = (fw92*fw24);
+  fw94 = (fw90-fw93);
+  fr2 = (1.0/fw65);
+  fw95 = (fw94*fr2);
+  fw96 = (fw39+fw39);
+  fw97 = (fw96*fw71);
+  fw98 = (fw95+fw97);
+  res_[1] = fw98;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + p[2]) * 0.0;
-  if (probe != probe || (fw87<fw88) || (fw57<fw88) || (fw3<=fw93)) return heli3dof_printed_controller_general_(x, ref, p, u);
+  if (nonzero_(probe)) return heli3dof_printed_controller_general_(x, ref, p, u, fw12, fw24);
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
