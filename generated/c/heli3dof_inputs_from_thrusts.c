@@ -22,20 +22,39 @@
 
 #include "heli3dof.h"
 
-/* From templates/c_bits.c.j2: NaN and finiteness as tests of the bits (no floating-point
-   comparison: nothing for -Wfloat-equal, no flag raised, and no library macro that
-   promotes a float to double). The union read is the one type pun of this file. */
+/* No contraction to fused multiply-add in this file: each statement rounds once, as in
+   the Python module and in both paths of every function, so that the fast and the
+   general path agree bit for bit and the status (an overflow) does not depend on where a
+   compiler fused. GCC's GNU modes (-std=gnu11, the default) and Clang contract by
+   default. Clang ignores the pragma under an explicit -ffp-contract=fast (use
+   fast-honor-pragmas). */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+
+/* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
+   without the library's isfinite (newlib's fallback macro promotes a float to double
+   under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
+   union read is the one type pun of this file. */
 typedef union {
   double value;
   uint64_t bits;
 } bits_;
 
-/* v is not +-0: for a probe (a sum of v * 0 terms, +-0 or NaN), a NaN or Inf went in. */
+/* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
+   Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
+   library macro); other compilers: the bits (not +-0). */
 static int nonzero_(double v)
 {
+#if defined(__GNUC__)
+  return __builtin_isnan(v);
+#else
   bits_ b;
   b.value = v;
   return (b.bits << 1) != 0u;
+#endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
