@@ -108,3 +108,56 @@ def test_checks_hold_under_flags_that_are_not_refused(cc, tmp_path):
                        check=True, capture_output=True, text=True)
         out = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout
         assert out.strip() == EXPECTED, f"{cc} -O2 {flags}: statuses {out.strip()}"
+
+
+FENV_DRIVER = r"""
+#include <fenv.h>
+#include <math.h>
+#include <stdio.h>
+#include "heli3dof.h"
+#include "heli3dof_f32.h"
+/* handled singular cases: the cos guard, the thrust guard, eps1 = 0 and eps1 < 0 */
+static const double X[4][6] = {{0, 0, 0.3, 0, 1.5707963267948966, 0}, {0, 0, 0.3, 0, 0.1, 0},
+                               {0, 0, 0.3, 0, 0.1, 0}, {0, 0, 0.3, 0, 0.1, 0}};
+int main(void)
+{
+    int k, bad = 0;
+    for (k = 0; k < 4; ++k) {
+        double ref[10] = {0, 0, 0, 0, 0, 0.35, 0, 0, 0, 0}, u[2], J[12];
+        double p[9] = {0.05, 1.3, 0.1, 1, 2, 1, 4, 6, 4};
+        float xf[6], rf[10], pf[9], uf[2], Jf[12];
+        int i, st[4];
+        if (k == 1) ref[7] = -1.3;
+        if (k == 2) p[2] = 0.0;
+        if (k == 3) p[2] = -0.1;
+        for (i = 0; i < 6; ++i) xf[i] = (float)X[k][i];
+        for (i = 0; i < 10; ++i) rf[i] = (float)ref[i];
+        for (i = 0; i < 9; ++i) pf[i] = (float)p[i];
+        feclearexcept(FE_ALL_EXCEPT);
+        st[0] = heli3dof_controller(X[k], ref, p, u);
+        st[1] = heli3dof_f32_controller(xf, rf, pf, uf);
+        st[2] = heli3dof_controller_jacobian_x(X[k], ref, p, J);
+        st[3] = heli3dof_f32_controller_jacobian_x(xf, rf, pf, Jf);
+        if (fetestexcept(FE_DIVBYZERO | FE_INVALID)) bad |= 1 << k;
+        printf("%d %d %d %d ", st[0], st[1], st[2], st[3]);
+    }
+    printf("%d\n", bad);
+    return 0;
+}
+"""
+
+
+@pytest.mark.parametrize("flags", [("-std=c99", "-O2"), ("-std=gnu11", "-O3", "-march=native")])
+def test_handled_singular_cases_raise_no_divide_by_zero_or_invalid(tmp_path, flags):
+    """The guards and eps1 <= 0 are tested before any division by what they guard."""
+    _compiler("gcc")
+    drv = tmp_path / "fenv.c"
+    drv.write_text(FENV_DRIVER)
+    srcs = [str(CDIR / f"heli3dof{p}_{n}.c") for p in ("", "_f32")
+            for n in ("controller", "controller_jacobian_x")]
+    exe = tmp_path / "fenv"
+    subprocess.run(["gcc", *flags, "-frounding-math", f"-I{CDIR}", str(drv), *srcs, "-lm", "-o", str(exe)],
+                   check=True, capture_output=True, text=True)
+    out = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.split()
+    assert out[:16] == ["2"] * 4 + ["4"] * 4 + ["8"] * 8, out      # the statuses of the cases
+    assert out[16] == "0", f"flags raised in cases (bit k = case k): {out[16]}"

@@ -51,6 +51,12 @@ extern "C" {
 #define HELI3DOF_E_NULL 32  /**< an argument pointer is NULL (returned alone); a non-NULL output is set to 0 */
 #define HELI3DOF_E_UBAR_S 64  /**< |ubar_s| < UBAR_MIN: the dynamic extension's decoupling matrix is singular; law evaluated with ubar_s = +-UBAR_MIN */
 #define HELI3DOF_E_THRUST_LIMIT 128  /**< a rotor thrust is outside [F_min, F_max]; thrusts() returns it clamped */
+/** A status as an unsigned bit set (the functions return int; every status fits in its
+ *  low 8 bits): for firmware that masks and stores statuses, `(HELI3DOF_status_t)st`. */
+typedef unsigned int HELI3DOF_status_t;
+/** The bits after which the outputs are 0 (no usable command): NULL argument, non-finite
+ *  input, invalid parameter, overflow. The guard bits leave a finite, clamped command. */
+#define HELI3DOF_NO_COMMAND ((HELI3DOF_status_t)(HELI3DOF_E_NULL | HELI3DOF_E_NONFINITE | HELI3DOF_E_PARAM | HELI3DOF_E_OVERFLOW))
 #endif
 
 /** Singular-state thresholds of the controller (see HELI3DOF_E_COS_PHI / _E_THRUST). */
