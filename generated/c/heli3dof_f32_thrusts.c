@@ -25,13 +25,11 @@
 /* No contraction to fused multiply-add in this file: each statement rounds once, as in
    the Python module and in both paths of every function, so that the fast and the
    general path agree bit for bit and the status (an overflow) does not depend on where a
-   compiler fused. GCC's GNU modes (-std=gnu11, the default) and Clang contract by
+   compiler fused (GCC: the optimize attribute of each function). GCC's GNU modes (-std=gnu11, the default) and Clang contract by
    default. Clang ignores the pragma under an explicit -ffp-contract=fast (use
    fast-honor-pragmas). */
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
 #endif
 
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
@@ -76,7 +74,9 @@ static int finite_(float v)
 /* The law with its guards and the status of every check: where the fast path in
    heli3dof_f32_thrusts below gives up. Out of line, so that no value of the fast path
    lives on into it. */
-#if defined(__GNUC__)
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((noinline, optimize("fp-contract=off")))
+#elif defined(__GNUC__)
 __attribute__((noinline))
 #endif
 static int heli3dof_f32_thrusts_general_(const float u[2], const float physical[6], float F[2])
@@ -160,7 +160,7 @@ zero:
    multiply-adds and pays more in shuffles than it saves (x86-64 -O2: 11 instructions a
    call); the same operations one by one give the same results bit for bit. */
 #if defined(__GNUC__) && !defined(__clang__)
-__attribute__((optimize("no-tree-slp-vectorize")))
+__attribute__((optimize("no-tree-slp-vectorize", "fp-contract=off")))
 #endif
 int heli3dof_f32_thrusts(const float u[2], const float physical[6], float F[2])
 {

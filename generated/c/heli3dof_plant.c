@@ -25,13 +25,11 @@
 /* No contraction to fused multiply-add in this file: each statement rounds once, as in
    the Python module and in both paths of every function, so that the fast and the
    general path agree bit for bit and the status (an overflow) does not depend on where a
-   compiler fused. GCC's GNU modes (-std=gnu11, the default) and Clang contract by
+   compiler fused (GCC: the optimize attribute of each function). GCC's GNU modes (-std=gnu11, the default) and Clang contract by
    default. Clang ignores the pragma under an explicit -ffp-contract=fast (use
    fast-honor-pragmas). */
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize("fp-contract=off")
 #endif
 
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
