@@ -18,8 +18,50 @@
 #error "heli3dof_differentiator_update: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* No contraction to fused multiply-add in this file: each statement rounds once, as in
+   the Python module and in both paths of every function, so that the fast and the
+   general path agree bit for bit and the status (an overflow) does not depend on where a
+   compiler fused (GCC: the optimize attribute of each function). GCC's GNU modes (-std=gnu11, the default) and Clang contract by
+   default. Clang ignores the pragma under an explicit -ffp-contract=fast (use
+   fast-honor-pragmas). */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
+/* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
+   without the library's isfinite (newlib's fallback macro promotes a float to double
+   under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
+   union read is the one type pun of this file. */
+typedef union {
+  double value;
+  uint64_t bits;
+} bits_;
+
+/* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
+   Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
+   library macro); other compilers: the bits (not +-0). */
+static int nonzero_(double v)
+{
+#if defined(__GNUC__)
+  return __builtin_isnan(v);
+#else
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+#endif
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
 
 int heli3dof_differentiator_update(const double s[6], const double y[3], const double u[2], const double p[9], const double q[5], double s_next[6], double xhat[6])
 {
@@ -37,10 +79,26 @@ int heli3dof_differentiator_update(const double s[6], const double y[3], const d
     }
     return HELI3DOF_E_NULL;
   }
-  w3 = 6.283185307179586;
   w4 = q[1];
-  w5 = (w3*w4);
   w1 = q[0];
+  w18 = 0.5;
+  w41 = q[2];
+  w73 = q[3];
+  w110 = (w1 < w73 ? w1 : w73);
+  w111 = (w110 < w4 ? w110 : w4);
+  w112 = (w111 < w41 ? w111 : w41);
+  w113 = 0.0;
+  b114 = (w112<=w113);
+  w115 = (w1*w73);
+  w116 = (w1*w4);
+  w117 = (w115 > w116 ? w115 : w116);
+  w118 = (w1*w41);
+  w119 = (w117 > w118 ? w117 : w118);
+  b120 = (w18<w119);
+  b121 = (!!b114 | !!b120);
+  if (b121) goto param;   /* outputs 0: skip the work (and its divisions) */
+  w3 = 6.283185307179586;
+  w5 = (w3*w4);
   w6 = (w1*w5);
   w7 = q[4];
   w8 = (w6*w7);
@@ -59,7 +117,6 @@ int heli3dof_differentiator_update(const double s[6], const double y[3], const d
   w20 = (w19-w0);
   w21 = (w1*w20);
   w22 = (w21*w12);
-  w18 = 0.5;
   w23 = (w18*w22);
   w17 = s[1];
   w24 = (w17+w23);
@@ -78,7 +135,6 @@ int heli3dof_differentiator_update(const double s[6], const double y[3], const d
   w37 = (w16*w36);
   w38 = (w17+w37);
   res_[1] = w38;
-  w41 = q[2];
   w42 = (w3*w41);
   w43 = (w1*w42);
   w44 = (w43*w7);
@@ -111,7 +167,6 @@ int heli3dof_differentiator_update(const double s[6], const double y[3], const d
   w69 = (w50*w68);
   w70 = (w51+w69);
   res_[3] = w70;
-  w73 = q[3];
   w74 = (w3*w73);
   w75 = (w1*w74);
   w76 = (w75*w7);
@@ -150,26 +205,13 @@ int heli3dof_differentiator_update(const double s[6], const double y[3], const d
   res_[9] = w70;
   res_[10] = w84;
   res_[11] = w102;
-  w110 = (w1 < w73 ? w1 : w73);
-  w111 = (w110 < w4 ? w110 : w4);
-  w112 = (w111 < w41 ? w111 : w41);
-  w113 = 0.0;
-  b114 = (w112<=w113);
-  w115 = (w1*w73);
-  w116 = (w1*w4);
-  w117 = (w115 > w116 ? w115 : w116);
-  w118 = (w1*w41);
-  w119 = (w117 > w118 ? w117 : w118);
-  b120 = (w18<w119);
-  b121 = (!!b114 | !!b120);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + u[0] + u[1] + p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0;
-  if (probe != probe) goto check;
-  if (b121) goto check;
+  if (nonzero_(probe)) goto check;
   s_next[0] = res_[0];
   s_next[1] = res_[1];
   s_next[2] = res_[2];
@@ -185,20 +227,15 @@ int heli3dof_differentiator_update(const double s[6], const double y[3], const d
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b121) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += s[i] * 0.0;
   for (i = 0; i < 3; ++i) probe += y[i] * 0.0;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
   for (i = 0; i < 5; ++i) probe += q[i] * 0.0;
-  if (probe != 0.0) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 12; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
@@ -206,6 +243,16 @@ check:
   for (i = 0; i < 6; ++i) s_next[i] = res_[i];
   for (i = 0; i < 6; ++i) xhat[i] = res_[6 + i];
   return status;
+param:
+  probe = 0.0;
+  for (i = 0; i < 6; ++i) probe += s[i] * 0.0;
+  for (i = 0; i < 3; ++i) probe += y[i] * 0.0;
+  for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
+  for (i = 0; i < 5; ++i) probe += q[i] * 0.0;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:

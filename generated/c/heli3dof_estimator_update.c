@@ -18,8 +18,50 @@
 #error "heli3dof_estimator_update: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* No contraction to fused multiply-add in this file: each statement rounds once, as in
+   the Python module and in both paths of every function, so that the fast and the
+   general path agree bit for bit and the status (an overflow) does not depend on where a
+   compiler fused (GCC: the optimize attribute of each function). GCC's GNU modes (-std=gnu11, the default) and Clang contract by
+   default. Clang ignores the pragma under an explicit -ffp-contract=fast (use
+   fast-honor-pragmas). */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
+/* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
+   without the library's isfinite (newlib's fallback macro promotes a float to double
+   under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
+   union read is the one type pun of this file. */
+typedef union {
+  double value;
+  uint64_t bits;
+} bits_;
+
+/* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
+   Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
+   library macro); other compilers: the bits (not +-0). */
+static int nonzero_(double v)
+{
+#if defined(__GNUC__)
+  return __builtin_isnan(v);
+#else
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+#endif
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
 
 int heli3dof_estimator_update(const double s[6], const double y[3], const double u[2], const double p[9], const double q[5], double s_next[6], double xhat[6])
 {
@@ -37,10 +79,27 @@ int heli3dof_estimator_update(const double s[6], const double y[3], const double
     }
     return HELI3DOF_E_NULL;
   }
+  w1 = q[0];
+  w5 = 0.5;
+  w21 = q[1];
+  w59 = q[2];
+  w89 = q[3];
+  w119 = (w1 < w89 ? w1 : w89);
+  w120 = (w119 < w21 ? w119 : w21);
+  w121 = (w120 < w59 ? w120 : w59);
+  w122 = 0.0;
+  b123 = (w121<=w122);
+  w124 = (w1*w89);
+  w125 = (w1*w21);
+  w126 = (w124 > w125 ? w124 : w125);
+  w127 = (w1*w59);
+  w128 = (w126 > w127 ? w126 : w127);
+  b129 = (w5<w128);
+  b130 = (!!b123 | !!b129);
+  if (b130) goto param;   /* outputs 0: skip the work (and its divisions) */
   w9 = s[4];
   w10 = cos(w9);
   w13 = sin(w9);
-  w1 = q[0];
   w2 = s[1];
   w3 = (w1*w2);
   w0 = s[0];
@@ -54,11 +113,9 @@ int heli3dof_estimator_update(const double s[6], const double y[3], const double
   w15 = (w11-w14);
   w16 = (w1*w1);
   w17 = (w15*w16);
-  w5 = 0.5;
   w18 = (w5*w17);
   w19 = (w4+w18);
   w20 = 6.283185307179586;
-  w21 = q[1];
   w22 = (w20*w21);
   w23 = (w1*w22);
   w24 = (w23+w23);
@@ -97,7 +154,6 @@ int heli3dof_estimator_update(const double s[6], const double y[3], const double
   w56 = (w55*w16);
   w57 = (w5*w56);
   w58 = (w50+w57);
-  w59 = q[2];
   w60 = (w20*w59);
   w61 = (w1*w60);
   w62 = (w61+w61);
@@ -128,7 +184,6 @@ int heli3dof_estimator_update(const double s[6], const double y[3], const double
   w86 = (w7*w16);
   w87 = (w5*w86);
   w88 = (w85+w87);
-  w89 = q[3];
   w90 = (w20*w89);
   w91 = (w1*w90);
   w92 = (w91+w91);
@@ -159,26 +214,13 @@ int heli3dof_estimator_update(const double s[6], const double y[3], const double
   res_[9] = w81;
   res_[10] = w103;
   res_[11] = w111;
-  w119 = (w1 < w89 ? w1 : w89);
-  w120 = (w119 < w21 ? w119 : w21);
-  w121 = (w120 < w59 ? w120 : w59);
-  w122 = 0.0;
-  b123 = (w121<=w122);
-  w124 = (w1*w89);
-  w125 = (w1*w21);
-  w126 = (w124 > w125 ? w124 : w125);
-  w127 = (w1*w59);
-  w128 = (w126 > w127 ? w126 : w127);
-  b129 = (w5<w128);
-  b130 = (!!b123 | !!b129);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0;
-  if (probe != probe) goto check;
-  if (b130) goto check;
+  if (nonzero_(probe)) goto check;
   s_next[0] = res_[0];
   s_next[1] = res_[1];
   s_next[2] = res_[2];
@@ -194,20 +236,15 @@ int heli3dof_estimator_update(const double s[6], const double y[3], const double
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b130) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
   for (i = 0; i < 6; ++i) probe += s[i] * 0.0;
   for (i = 0; i < 3; ++i) probe += y[i] * 0.0;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
   for (i = 0; i < 5; ++i) probe += q[i] * 0.0;
-  if (probe != 0.0) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 12; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
@@ -215,6 +252,16 @@ check:
   for (i = 0; i < 6; ++i) s_next[i] = res_[i];
   for (i = 0; i < 6; ++i) xhat[i] = res_[6 + i];
   return status;
+param:
+  probe = 0.0;
+  for (i = 0; i < 6; ++i) probe += s[i] * 0.0;
+  for (i = 0; i < 3; ++i) probe += y[i] * 0.0;
+  for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
+  for (i = 0; i < 5; ++i) probe += q[i] * 0.0;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:

@@ -18,8 +18,50 @@
 #error "heli3dof_f32_estimator_init: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof_f32.h"
+
+/* No contraction to fused multiply-add in this file: each statement rounds once, as in
+   the Python module and in both paths of every function, so that the fast and the
+   general path agree bit for bit and the status (an overflow) does not depend on where a
+   compiler fused (GCC: the optimize attribute of each function). GCC's GNU modes (-std=gnu11, the default) and Clang contract by
+   default. Clang ignores the pragma under an explicit -ffp-contract=fast (use
+   fast-honor-pragmas). */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
+/* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
+   without the library's isfinite (newlib's fallback macro promotes a float to double
+   under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
+   union read is the one type pun of this file. */
+typedef union {
+  float value;
+  uint32_t bits;
+} bits_;
+
+/* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
+   Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
+   library macro); other compilers: the bits (not +-0). */
+static int nonzero_(float v)
+{
+#if defined(__GNUC__)
+  return __builtin_isnan(v);
+#else
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+#endif
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7f800000u) != 0x7f800000u;
+}
 
 int heli3dof_f32_estimator_init(const float y[3], const float p[9], const float q[5], float s[6])
 {
@@ -33,16 +75,7 @@ int heli3dof_f32_estimator_init(const float y[3], const float p[9], const float 
     }
     return HELI3DOF_E_NULL;
   }
-  w0 = y[0];
-  res_[0] = w0;
   w2 = 0.0f;
-  res_[1] = w2;
-  w4 = y[1];
-  res_[2] = w4;
-  res_[3] = w2;
-  w7 = y[2];
-  res_[4] = w7;
-  res_[5] = w2;
   w10 = q[0];
   w11 = q[3];
   w12 = (w10 < w11 ? w10 : w11);
@@ -59,14 +92,23 @@ int heli3dof_f32_estimator_init(const float y[3], const float p[9], const float 
   w18 = 0.5f;
   b24 = (w18<w23);
   b25 = (!!b17 | !!b24);
+  if (b25) goto param;   /* outputs 0: skip the work (and its divisions) */
+  w0 = y[0];
+  res_[0] = w0;
+  res_[1] = w2;
+  w4 = y[1];
+  res_[2] = w4;
+  res_[3] = w2;
+  w7 = y[2];
+  res_[4] = w7;
+  res_[5] = w2;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8] + q[0] + q[1] + q[2] + q[3] + q[4]) * 0.0f;
-  if (probe != probe) goto check;
-  if (b25) goto check;
+  if (nonzero_(probe)) goto check;
   s[0] = res_[0];
   s[1] = res_[1];
   s[2] = res_[2];
@@ -76,24 +118,27 @@ int heli3dof_f32_estimator_init(const float y[3], const float p[9], const float 
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b25) status |= HELI3DOF_E_PARAM;
   probe = 0.0f;
   for (i = 0; i < 3; ++i) probe += y[i] * 0.0f;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
   for (i = 0; i < 5; ++i) probe += q[i] * 0.0f;
-  if (probe != 0.0f) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 6; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 6; ++i) s[i] = res_[i];
   return status;
+param:
+  probe = 0.0f;
+  for (i = 0; i < 3; ++i) probe += y[i] * 0.0f;
+  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
+  for (i = 0; i < 5; ++i) probe += q[i] * 0.0f;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:

@@ -18,8 +18,50 @@
 #error "heli3dof_f32_inputs_from_voltages: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof_f32.h"
+
+/* No contraction to fused multiply-add in this file: each statement rounds once, as in
+   the Python module and in both paths of every function, so that the fast and the
+   general path agree bit for bit and the status (an overflow) does not depend on where a
+   compiler fused (GCC: the optimize attribute of each function). GCC's GNU modes (-std=gnu11, the default) and Clang contract by
+   default. Clang ignores the pragma under an explicit -ffp-contract=fast (use
+   fast-honor-pragmas). */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
+/* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
+   without the library's isfinite (newlib's fallback macro promotes a float to double
+   under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
+   union read is the one type pun of this file. */
+typedef union {
+  float value;
+  uint32_t bits;
+} bits_;
+
+/* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
+   Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
+   library macro); other compilers: the bits (not +-0). */
+static int nonzero_(float v)
+{
+#if defined(__GNUC__)
+  return __builtin_isnan(v);
+#else
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+#endif
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(float v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7f800000u) != 0x7f800000u;
+}
 
 int heli3dof_f32_inputs_from_voltages(const float V[2], const float physical[9], float u[2])
 {
@@ -35,24 +77,10 @@ int heli3dof_f32_inputs_from_voltages(const float V[2], const float physical[9],
     return HELI3DOF_E_NULL;
   }
   w1 = physical[6];
-  w2 = V[0];
-  w3 = (w1*w2);
-  w4 = V[1];
-  w5 = (w1*w4);
-  w6 = (w3+w5);
   w0 = physical[0];
-  w7 = (w0*w6);
   w8 = physical[2];
-  r0 = (1.0f/w8);
-  w9 = (w7*r0);
-  res_[0] = w9;
-  w12 = (w3-w5);
   w11 = physical[1];
-  w13 = (w11*w12);
   w14 = physical[3];
-  r1 = (1.0f/w14);
-  w15 = (w13*r1);
-  res_[1] = w15;
   w17 = (w14 < w8 ? w14 : w8);
   w18 = (w17 < w1 ? w17 : w1);
   w19 = (w18 < w11 ? w18 : w11);
@@ -63,6 +91,21 @@ int heli3dof_f32_inputs_from_voltages(const float V[2], const float physical[9],
   w24 = physical[7];
   b25 = (w23<w24);
   b26 = (!!b22 | !!b25);
+  if (b26) goto param;   /* outputs 0: skip the work (and its divisions) */
+  w2 = V[0];
+  w3 = (w1*w2);
+  w4 = V[1];
+  w5 = (w1*w4);
+  w6 = (w3+w5);
+  w7 = (w0*w6);
+  r0 = (1.0f/w8);
+  w9 = (w7*r0);
+  res_[0] = w9;
+  w12 = (w3-w5);
+  w13 = (w11*w12);
+  r1 = (1.0f/w14);
+  w15 = (w13*r1);
+  res_[1] = w15;
   b28 = (w2<w24);
   b29 = (w4<w24);
   b30 = (!!b28 | !!b29);
@@ -76,31 +119,33 @@ int heli3dof_f32_inputs_from_voltages(const float V[2], const float physical[9],
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + physical[2] + physical[3] + physical[4] + physical[5] + physical[7] + physical[8]) * 0.0f;
-  if (probe != probe) goto check;
-  if (b26 | b34) goto check;
+  if (nonzero_(probe)) goto check;
+  if (b34) goto check;
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b26) status |= HELI3DOF_E_PARAM;
   if (b34) status |= HELI3DOF_E_THRUST_LIMIT;
   probe = 0.0f;
   for (i = 0; i < 2; ++i) probe += V[i] * 0.0f;
   for (i = 0; i < 9; ++i) probe += physical[i] * 0.0f;
-  if (probe != 0.0f) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 2; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 2; ++i) u[i] = res_[i];
   return status;
+param:
+  probe = 0.0f;
+  for (i = 0; i < 2; ++i) probe += V[i] * 0.0f;
+  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0f;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:

@@ -18,8 +18,50 @@
 #error "heli3dof_plant_jacobian_u: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* No contraction to fused multiply-add in this file: each statement rounds once, as in
+   the Python module and in both paths of every function, so that the fast and the
+   general path agree bit for bit and the status (an overflow) does not depend on where a
+   compiler fused (GCC: the optimize attribute of each function). GCC's GNU modes (-std=gnu11, the default) and Clang contract by
+   default. Clang ignores the pragma under an explicit -ffp-contract=fast (use
+   fast-honor-pragmas). */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
+/* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
+   without the library's isfinite (newlib's fallback macro promotes a float to double
+   under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
+   union read is the one type pun of this file. */
+typedef union {
+  double value;
+  uint64_t bits;
+} bits_;
+
+/* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
+   Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
+   library macro); other compilers: the bits (not +-0). */
+static int nonzero_(double v)
+{
+#if defined(__GNUC__)
+  return __builtin_isnan(v);
+#else
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+#endif
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
 
 int heli3dof_plant_jacobian_u(const double x[6], const double u[2], const double p[9], double B[12])
 {
@@ -59,7 +101,7 @@ int heli3dof_plant_jacobian_u(const double x[6], const double u[2], const double
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + x[0] + x[1] + x[2] + x[3] + x[5] + u[0] + u[1] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0;
-  if (probe != probe) goto check;
+  if (nonzero_(probe)) goto check;
   B[0] = res_[0];
   B[1] = res_[1];
   B[2] = res_[2];
@@ -79,13 +121,9 @@ check:
   for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
   for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
-  if (probe != 0.0) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 12; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }

@@ -18,8 +18,50 @@
 #error "heli3dof_reference_update: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
+
+/* No contraction to fused multiply-add in this file: each statement rounds once, as in
+   the Python module and in both paths of every function, so that the fast and the
+   general path agree bit for bit and the status (an overflow) does not depend on where a
+   compiler fused (GCC: the optimize attribute of each function). GCC's GNU modes (-std=gnu11, the default) and Clang contract by
+   default. Clang ignores the pragma under an explicit -ffp-contract=fast (use
+   fast-honor-pragmas). */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
+/* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
+   without the library's isfinite (newlib's fallback macro promotes a float to double
+   under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
+   union read is the one type pun of this file. */
+typedef union {
+  double value;
+  uint64_t bits;
+} bits_;
+
+/* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
+   Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
+   library macro); other compilers: the bits (not +-0). */
+static int nonzero_(double v)
+{
+#if defined(__GNUC__)
+  return __builtin_isnan(v);
+#else
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+#endif
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
 
 int heli3dof_reference_update(const double ref[10], const double setpoint[2], const double q[7], double ref_next[10])
 {
@@ -34,6 +76,27 @@ int heli3dof_reference_update(const double ref[10], const double setpoint[2], co
     return HELI3DOF_E_NULL;
   }
   w2 = q[0];
+  w35 = q[1];
+  w42 = q[3];
+  w229 = q[2];
+  w233 = q[4];
+  w236 = q[5];
+  w240 = q[6];
+  w400 = (w2 < w35 ? w2 : w35);
+  w401 = (w400 < w229 ? w400 : w229);
+  w402 = (w401 < w42 ? w401 : w42);
+  w403 = (w402 < w233 ? w402 : w233);
+  w404 = 0.0;
+  b405 = (w403<=w404);
+  w407 = (w2*w35);
+  w408 = (w2*w229);
+  w409 = (w407 > w408 ? w407 : w408);
+  w406 = 0.05;
+  b410 = (w406<w409);
+  b411 = (!!b405 | !!b410);
+  b412 = (w240<w236);
+  b413 = (!!b411 | !!b412);
+  if (b413) goto param;   /* outputs 0: skip the work (and its divisions) */
   w7 = ref[4];
   w8 = (w2*w7);
   w5 = 0.5;
@@ -68,14 +131,12 @@ int heli3dof_reference_update(const double ref[10], const double setpoint[2], co
   w32 = (w0+w31);
   res_[0] = w32;
   w34 = 31.41592653589793;
-  w35 = q[1];
   w36 = (w34*w35);
   w37 = 12.566370614359172;
   w38 = (w37*w35);
   w39 = 6.283185307179586;
   w40 = (w39*w35);
   w41 = 0.8710042679209129;
-  w42 = q[3];
   w43 = (w41*w42);
   w45 = setpoint[0];
   w46 = (w45-w0);
@@ -238,16 +299,12 @@ int heli3dof_reference_update(const double ref[10], const double setpoint[2], co
   w198 = ref[5];
   w227 = (w198+w226);
   res_[5] = w227;
-  w229 = q[2];
   w230 = (w34*w229);
   w231 = (w37*w229);
   w232 = (w39*w229);
-  w233 = q[4];
   w234 = (w41*w233);
   w235 = setpoint[1];
-  w236 = q[5];
   b237 = (w235<w236);
-  w240 = q[6];
   b241 = (w240<w235);
   w245 = (b241 ? w240 : w235);
   w247 = (b237 ? w236 : w245);
@@ -379,28 +436,13 @@ int heli3dof_reference_update(const double ref[10], const double setpoint[2], co
   w397 = (w1*w396);
   w398 = (w202+w397);
   res_[9] = w398;
-  w400 = (w2 < w35 ? w2 : w35);
-  w401 = (w400 < w229 ? w400 : w229);
-  w402 = (w401 < w42 ? w401 : w42);
-  w403 = (w402 < w233 ? w402 : w233);
-  w404 = 0.0;
-  b405 = (w403<=w404);
-  w407 = (w2*w35);
-  w408 = (w2*w229);
-  w409 = (w407 > w408 ? w407 : w408);
-  w406 = 0.05;
-  b410 = (w406<w409);
-  b411 = (!!b405 | !!b410);
-  b412 = (w240<w236);
-  b413 = (!!b411 | !!b412);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + setpoint[0] + setpoint[1] + q[3] + q[4] + q[5] + q[6]) * 0.0;
-  if (probe != probe) goto check;
-  if (b413) goto check;
+  if (nonzero_(probe)) goto check;
   ref_next[0] = res_[0];
   ref_next[1] = res_[1];
   ref_next[2] = res_[2];
@@ -414,24 +456,27 @@ int heli3dof_reference_update(const double ref[10], const double setpoint[2], co
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b413) status |= HELI3DOF_E_PARAM;
   probe = 0.0;
   for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
   for (i = 0; i < 2; ++i) probe += setpoint[i] * 0.0;
   for (i = 0; i < 7; ++i) probe += q[i] * 0.0;
-  if (probe != 0.0) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 10; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 10; ++i) ref_next[i] = res_[i];
   return status;
+param:
+  probe = 0.0;
+  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
+  for (i = 0; i < 2; ++i) probe += setpoint[i] * 0.0;
+  for (i = 0; i < 7; ++i) probe += q[i] * 0.0;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:

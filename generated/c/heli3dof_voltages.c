@@ -18,34 +18,97 @@
 #error "heli3dof_voltages: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdint.h>
 
 #include "heli3dof.h"
 
-int heli3dof_voltages(const double u[2], const double physical[9], double V[2])
+/* No contraction to fused multiply-add in this file: each statement rounds once, as in
+   the Python module and in both paths of every function, so that the fast and the
+   general path agree bit for bit and the status (an overflow) does not depend on where a
+   compiler fused (GCC: the optimize attribute of each function). GCC's GNU modes (-std=gnu11, the default) and Clang contract by
+   default. Clang ignores the pragma under an explicit -ffp-contract=fast (use
+   fast-honor-pragmas). */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
+/* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
+   without the library's isfinite (newlib's fallback macro promotes a float to double
+   under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
+   union read is the one type pun of this file. */
+typedef union {
+  double value;
+  uint64_t bits;
+} bits_;
+
+/* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
+   Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
+   library macro); other compilers: the bits (not +-0). */
+static int nonzero_(double v)
+{
+#if defined(__GNUC__)
+  return __builtin_isnan(v);
+#else
+  bits_ b;
+  b.value = v;
+  return (b.bits << 1) != 0u;
+#endif
+}
+
+/* v is neither NaN nor +-Inf (its exponent is not all ones). */
+static int finite_(double v)
+{
+  bits_ b;
+  b.value = v;
+  return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
+}
+
+/* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
+   general path (and compare it with the fast path). */
+#if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
+#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#else
+#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#endif
+
+/* The law with its guards and the status of every check: where the fast path in
+   heli3dof_voltages below gives up. Out of line, so that no value of the fast path
+   lives on into it. */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((noinline, optimize("fp-contract=off")))
+#elif defined(__GNUC__)
+__attribute__((noinline))
+#endif
+static int heli3dof_voltages_general_(const double u[2], const double physical[9], double V[2])
 {
   double res_[2], probe;
   double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w21, w26, w28, w30, w31, w39, w41, w43, w44, w45, w46, w47;
   double r0, r1, r2;
   int b18, b22, b32, b35, b48, b49, b50, b52, b53, b54;
   int i, status = HELI3DOF_OK;
-  if (!u || !physical || !V) {
-    if (V) {
-      V[0] = 0.0; V[1] = 0.0;
-    }
-    return HELI3DOF_E_NULL;
-  }
   w0 = physical[3];
   w1 = physical[0];
+  w5 = physical[2];
+  w6 = physical[1];
+  w12 = physical[6];
+  w17 = physical[7];
+  w21 = physical[8];
+  w43 = (w0 < w5 ? w0 : w5);
+  w44 = (w43 < w12 ? w43 : w12);
+  w45 = (w44 < w6 ? w44 : w6);
+  w46 = (w45 < w1 ? w45 : w1);
+  w47 = 0.0;
+  b48 = (w46<=w47);
+  b49 = (w21<w17);
+  b50 = (!!b48 | !!b49);
+  if (b50) goto param;   /* outputs 0: skip the work (and its divisions) */
   w2 = (w0*w1);
   w3 = u[1];
   w4 = (w2*w3);
-  w5 = physical[2];
-  w6 = physical[1];
   w7 = (w5*w6);
   w8 = u[0];
   w9 = (w7*w8);
   w10 = (w4+w9);
-  w12 = physical[6];
   r0 = (1.0/w12);
   w11 = 0.5;
   w13 = (w11*r0);
@@ -54,9 +117,7 @@ int heli3dof_voltages(const double u[2], const double physical[9], double V[2])
   r2 = (1.0/w1);
   w15 = (w14*r2);
   w16 = (w10*w15);
-  w17 = physical[7];
   b18 = (w16<w17);
-  w21 = physical[8];
   b22 = (w21<w16);
   w26 = (b22 ? w21 : w16);
   w28 = (b18 ? w17 : w26);
@@ -68,51 +129,107 @@ int heli3dof_voltages(const double u[2], const double physical[9], double V[2])
   w39 = (b35 ? w21 : w31);
   w41 = (b32 ? w17 : w39);
   res_[1] = w41;
-  w43 = (w0 < w5 ? w0 : w5);
-  w44 = (w43 < w12 ? w43 : w12);
-  w45 = (w44 < w6 ? w44 : w6);
-  w46 = (w45 < w1 ? w45 : w1);
-  w47 = 0.0;
-  b48 = (w46<=w47);
-  b49 = (w21<w17);
-  b50 = (!!b48 | !!b49);
   b52 = (!!b18 | !!b32);
   b53 = (!!b52 | !!b22);
   b54 = (!!b53 | !!b35);
-  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
-     overflows: then the check below finds nothing wrong); s - s would be the same, but
-     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
-     makes a result non-finite, except in the entries added here, whose NaN/Inf the
-     algorithm can absorb (a denominator, a compared value, an unused entry). */
-  probe = (res_[0] + res_[1] + physical[4] + physical[5] + physical[6] + physical[7] + physical[8]) * 0.0;
-  if (probe != probe) goto check;
-  if (b50 | b54) goto check;
-  V[0] = res_[0];
-  V[1] = res_[1];
-  return HELI3DOF_OK;
-check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b50) status |= HELI3DOF_E_PARAM;
   if (b54) status |= HELI3DOF_E_THRUST_LIMIT;
   probe = 0.0;
   for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
   for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
-  if (probe != 0.0) goto nonfinite;
-  if (status & HELI3DOF_E_PARAM) {
-    status = HELI3DOF_E_PARAM;
-    goto zero;
-  }
+  if (nonzero_(probe)) goto nonfinite;
   for (i = 0; i < 2; ++i) {
-    if (!isfinite(res_[i])) {
+    if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
   for (i = 0; i < 2; ++i) V[i] = res_[i];
   return status;
+param:
+  probe = 0.0;
+  for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
+  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
+  if (nonzero_(probe)) goto nonfinite;
+  status = HELI3DOF_E_PARAM;
+  goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
   for (i = 0; i < 2; ++i) V[i] = 0.0;
   return status;
+}
+
+/* GCC's basic-block (SLP) vectorizer pairs the law's two last reciprocals and
+   multiply-adds and pays more in shuffles than it saves (x86-64 -O2: 11 instructions a
+   call); the same operations one by one give the same results bit for bit. */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-slp-vectorize", "fp-contract=off")))
+#endif
+int heli3dof_voltages(const double u[2], const double physical[9], double V[2])
+{
+  double res_[2], probe;
+  double fw0, fw1, fw2, fw3, fw4, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw21, fw30, fw31, fw43, fw44, fw45, fw46, fw47;
+  double fr0, fr1, fr2;
+  int fb18, fb22, fb32, fb35, fb48, fb49, fb52, fb53;
+  if (!u || !physical || !V) {
+    if (V) {
+      V[0] = 0.0; V[1] = 0.0;
+    }
+    return HELI3DOF_E_NULL;
+  }
+  /* Fast path: the law with every status condition false (no guard on the way), the
+     general path's statements without its selects. The conditions are tested first
+     (before any division by a guarded value); a condition or a non-finite result hands
+     the call to heli3dof_voltages_general_, with the sine and cosine already computed. */
+  fw0 = physical[3];
+  fw1 = physical[0];
+  fw2 = (fw0*fw1);
+  fw3 = u[1];
+  fw4 = (fw2*fw3);
+  fw5 = physical[2];
+  fw6 = physical[1];
+  fw7 = (fw5*fw6);
+  fw8 = u[0];
+  fw9 = (fw7*fw8);
+  fw10 = (fw4+fw9);
+  fw12 = physical[6];
+  fr0 = (1.0/fw12);
+  fw11 = 0.5;
+  fw13 = (fw11*fr0);
+  fr1 = (1.0/fw6);
+  fw14 = (fw13*fr1);
+  fr2 = (1.0/fw1);
+  fw15 = (fw14*fr2);
+  fw16 = (fw10*fw15);
+  fw17 = physical[7];
+  fb18 = (fw16<fw17);
+  fw21 = physical[8];
+  fb22 = (fw21<fw16);
+  fw30 = (fw9-fw4);
+  fw31 = (fw30*fw15);
+  fb32 = (fw31<fw17);
+  fb35 = (fw21<fw31);
+  fw43 = (fw0 < fw5 ? fw0 : fw5);
+  fw44 = (fw43 < fw12 ? fw43 : fw12);
+  fw45 = (fw44 < fw6 ? fw44 : fw6);
+  fw46 = (fw45 < fw1 ? fw45 : fw1);
+  fw47 = 0.0;
+  fb48 = (fw46<=fw47);
+  fb49 = (fw21<fw17);
+  fb52 = (!!fb18 | !!fb32);
+  fb53 = (!!fb52 | !!fb22);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (!!fb48 | !!fb49) || (!!fb53 | !!fb35)) return heli3dof_voltages_general_(u, physical, V);
+  res_[0] = fw16;
+  res_[1] = fw31;
+  /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
+     overflows: then the check below finds nothing wrong); s - s would be the same, but
+     Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
+     makes a result non-finite, except in the entries added here, whose NaN/Inf the
+     algorithm can absorb (a denominator, a compared value, an unused entry). */
+  probe = (res_[0] + res_[1] + physical[4] + physical[5] + physical[6] + physical[7] + physical[8]) * 0.0;
+  if (nonzero_(probe)) return heli3dof_voltages_general_(u, physical, V);
+  V[0] = res_[0];
+  V[1] = res_[1];
+  return HELI3DOF_OK;
 }
