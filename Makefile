@@ -97,3 +97,4 @@ help:
 	      { more = 0 }' $(MAKEFILE_LIST)
 
 -include firmware/firmware.mk
+-include firmware/rig.mk
