@@ -39,4 +39,4 @@ firmware-rig-pil: firmware-rig
 	$(FW_PY) $(FW_DIR)/rig_compare.py $(RIG_BUILD)/double.txt $(RIG_BUILD)/arm.txt
 
 firmware-rig-bench:
-	$(FW_PY) -m firmware.rig_bench --out $(FW_DIR)/rig-bench.results.json
+	$(FW_PY) $(FW_DIR)/rig_bench.py --out $(FW_DIR)/rig-bench.results.json

@@ -1,0 +1,108 @@
+"""Cycles per tick, flash and stack of the rig loop on the Cortex-M4F (estimated under QEMU).
+
+Usage: python firmware/rig_bench.py [--out FILE.json] [--ticks N]
+
+Builds firmware/rig_pil.c for the mps2-an386 with N ticks (default 40), runs it
+under QEMU with one instruction per translation block, every executed block logged
+(``-singlestep -d exec,nochain``), and gives each instruction executed between the
+two ``rig_mark`` calls around ``rig_tick`` (estimator, command generator,
+controller, voltages, libm) its cycles under studies/bench/m4count.py's Cortex-M4
+model (zero wait states): an estimate, not silicon. Flash is the Berkeley ``text +
+data`` of rig_loop.o and the eight generated float objects it calls; the stack is
+the run's ``STACK`` line (painted below the SysTick handler, deepest word the tick
+wrote; the 104 B exception frame with FPU context comes on top). Prints one line
+and writes the figures as JSON.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+from studies.bench import m4count  # noqa: E402
+
+GEN = REPO / "generated" / "c"
+FW = REPO / "firmware"
+LOOP_FUNCS = ("estimator_init", "estimator_update", "reference_update", "controller",
+              "voltages", "inputs_from_voltages", "flat_outputs", "params_check")
+BUDGET = 168_000_000 // 1000 // 20   # 5 % of a 168 MHz core at 1 kHz: 8400 cycles
+
+
+def build(out: Path, ticks: int) -> tuple[Path, list[Path]]:
+    """The ARM ELF of the PIL scenario with ``ticks`` ticks, and the loop's objects."""
+    srcs = [FW / f for f in ("rig_loop.c", "rig_pil.c", "rig_timer_arm.c", "rig_startup.c")]
+    srcs += [GEN / f"heli3dof_f32_{f}.c" for f in LOOP_FUNCS]
+    srcs += [GEN / "heli3dof_plant.c", GEN / "heli3dof_inputs_from_voltages.c"]
+    objs = []
+    for src in srcs:
+        obj = out / (src.stem + ".o")
+        m4count._run(["arm-none-eabi-gcc", *m4count.MCU, "-std=c11", "-O2", "-ffunction-sections",
+                      "-fdata-sections", f"-DRIG_TICKS={ticks}", f"-I{FW}", f"-I{GEN}",
+                      "-c", str(src), "-o", str(obj)])
+        objs.append(obj)
+    elf = out / "rig_trace.elf"
+    m4count._run(["arm-none-eabi-gcc", *m4count.MCU, "-T", str(FW / "mps2_an386.ld"),
+                  "--specs=rdimon.specs", "-nostartfiles", "-Wl,--gc-sections",
+                  *map(str, objs), "-lm", "-o", str(elf)])
+    loop_objs = [o for o in objs if o.stem == "rig_loop" or o.stem.startswith("heli3dof_f32_")]
+    return elf, loop_objs
+
+
+def tick_cycles(log: Path, insns: dict) -> list[tuple[int, int]]:
+    """(instructions, cycles) of each tick: between consecutive rig_mark calls."""
+    trace = [(int(m.group(1), 16), m.group(2)) for m in map(m4count._TRACE.match,
+             log.read_text().splitlines()) if m]
+    marks = [i for i, (_, sym) in enumerate(trace) if sym == "rig_mark"
+             and trace[i - 1][1] != "rig_mark"]
+    out = []
+    for lo, hi in zip(marks[0::2], marks[1::2]):
+        ins = cyc = 0
+        for i in range(lo, hi):
+            pc, sym = trace[i]
+            if sym == "rig_mark":
+                continue
+            mnem, ops, size = insns[pc]
+            ins += 1
+            cyc += m4count._cycles(mnem, ops, trace[i + 1][0] != pc + size)
+        out.append((ins, cyc))
+    return out
+
+
+def main(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(description="Cycles, flash and stack of the rig tick.")
+    ap.add_argument("--out", type=Path)
+    ap.add_argument("--ticks", type=int, default=40)
+    args = ap.parse_args(argv)
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp)
+        elf, loop_objs = build(out, args.ticks)
+        log = out / "trace.log"
+        run = subprocess.run(["timeout", "300", "qemu-system-arm", "-M", "mps2-an386",
+                              "-nographic", "-semihosting", "-icount", "shift=0,sleep=off",
+                              "-kernel", str(elf), "-singlestep", "-d", "exec,nochain",
+                              "-D", str(log)], capture_output=True, text=True, check=False)
+        stack = int(next(l.split()[1] for l in run.stdout.splitlines() if l.startswith("STACK")))
+        ticks = tick_cycles(log, m4count.disassembly(elf, "arm-none-eabi-objdump"))
+        size = subprocess.run(["arm-none-eabi-size", *map(str, loop_objs)], capture_output=True,
+                              text=True, check=True).stdout.splitlines()[1:]
+    flash = sum(int(r.split()[0]) + int(r.split()[1]) for r in size)
+    cyc = [c for _, c in ticks[1:]]            # the first tick starts from rest
+    res = {"ticks_counted": len(cyc), "instructions_mean": sum(i for i, _ in ticks[1:]) / len(cyc),
+           "cycles_mean": sum(cyc) / len(cyc), "cycles_max": max(cyc), "budget_cycles": BUDGET,
+           "share_168MHz_1kHz": max(cyc) / 168_000, "flash_bytes": flash, "stack_bytes": stack,
+           "command": "python firmware/rig_bench.py --out firmware/rig-bench.results.json"}
+    print(f"rig-bench: {res['cycles_mean']:.0f} cycles a tick (max {res['cycles_max']}, budget "
+          f"{BUDGET}: {100 * res['share_168MHz_1kHz']:.2f} % of 168 MHz at 1 kHz), "
+          f"{res['instructions_mean']:.0f} instructions, flash {flash} B, stack {stack} B")
+    if args.out:
+        args.out.write_text(json.dumps(res, indent=1) + "\n")
+    return 0 if res["cycles_max"] <= BUDGET else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
