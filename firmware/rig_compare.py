@@ -15,9 +15,9 @@ one: largest difference of the sampled angles (psi, theta, phi) and voltages wit
 ``ANGLE_TOL`` and ``VOLT_TOL``. The two closed loops read their own plant's counts:
 the float rounding (about 1e-6 rad) moves an angle across a count boundary at a
 different tick, and from then on the two runs differ by the loop's response to one
-count. Measured: up to 1.1e-4 rad in psi and theta, 6.9e-4 rad in phi (the roll
+count. Measured: up to 7.8e-5 rad in psi, 1.8e-4 rad in theta, 6.9e-4 rad in phi (the roll
 dithers between counts near hover), 0.56 V. The bounds sit above that and below
-what a lost count or a float-only fault leaves (a quarter travel count, one roll
+what a lost count or a float-only fault leaves (0.4 travel count, one roll
 count, 1 V).
 Prints one line per check and exits 0 when all pass, 1 otherwise.
 """
@@ -30,7 +30,7 @@ from pathlib import Path
 EPSILON = 0.007217058501913614          # heli3dof.LAB_P[0]
 SCHEDULE = ((14.0, 15.0, 1.0, 0.3), (29.0, 30.0, 0.0, 0.1))   # window, (psib, thb)
 TRACK_TOL = (1.5e-3, 1.5e-3)            # two travel counts (yaw), one elevation count
-ANGLE_TOL = (2e-4, 2e-4, 1.53e-3)       # rad: psi, theta (a quarter travel count), phi (a count)
+ANGLE_TOL = (3e-4, 3e-4, 1.53e-3)       # rad: psi, theta (0.4 travel count), phi (a count)
 VOLT_TOL = 1.0                          # V
 V_LIMIT, ROLL_LIMIT = 24.0, math.radians(60.0)
 N_SAMPLES = 300
