@@ -27,7 +27,6 @@ from derive.emit.emitter import emit_all
 from derive.emit.files import diff_files
 from derive.emit.render import IN_CHECKOUT, ROOT
 from derive.model import paper_plant, quanser_rig_plant, roll_stiffness_plant
-from derive.calculus import simplification
 from derive.neglect import DEFAULT_ORDER, MAX_ORDER
 from derive.pipeline import run_derivation
 from heli3dof.cli import Parser, program_name
@@ -107,8 +106,7 @@ def main(argv: list[str] | None = None) -> int:
     d = run_derivation(PLANTS[args.plant](), log=print, order=args.order)
     print(f"emit: {args.out}/ (prefix '{args.prefix}'"
           + ("" if floors == DEFAULT_FLOORS else f", guard floor {args.guard_floor:g}") + ")")
-    with simplification(d.plant.light):
-        files = emit_all(d, args.prefix, log=print, floors=floors)
+    files = emit_all(d, args.prefix, log=print, floors=floors)
     if args.check:
         diff = diff_files({**files, MANIFEST: manifest_text(TOOL, files)}, args.out)
         if diff:

@@ -105,7 +105,7 @@ def _params_check(fname, p, size, ranges):
 
 
 def params_check(p):
-    """The range rule of p (9,) or (N, 9) for controller, baseline, printed_controller, controller_jacobian_x, estimator_init, estimator_update, differentiator_init, differentiator_update.
+    """The range rule of p (9,) or (N, 9) for controller, baseline, printed_controller, controller_jacobian_x.
 
     Returns:
         OK or E_PARAM (int, or an int array per row), as the C function of this name.
@@ -1750,29 +1750,28 @@ def _estimator_init_chunk(y, p, q, out, flags, W, B, R):
     w1 = y[2]
     out[:, 4] = w1
     out[:, 5] = w0
-    w1 = q[0]
-    w2 = q[3]
-    w3 = np.fmin(w1, w2, out=W[3])
-    w4 = q[1]
-    w3 = np.fmin(w3, w4, out=W[3])
-    w5 = q[2]
-    w3 = np.fmin(w3, w5, out=W[3])
-    b3 = np.less_equal(w3, w0, out=B[3])
-    w6 = 0.5
-    w2 = np.multiply(w1, w2, out=W[2])
-    w4 = np.multiply(w1, w4, out=W[4])
-    w2 = np.fmax(w2, w4, out=W[2])
-    w1 = np.multiply(w1, w5, out=W[1])
-    w2 = np.fmax(w2, w1, out=W[2])
-    b6 = np.less(w6, w2, out=B[6])
-    b3 = np.logical_or(b3, b6, out=B[3])
-    np.bitwise_or(flags, 8, out=flags, where=b3)
-    w3 = 10.0
-    w6 = q[4]
-    b3 = np.less(w3, w6, out=B[3])
-    b6 = np.less_equal(w6, w0, out=B[6])
-    b3 = np.logical_or(b3, b6, out=B[3])
-    np.bitwise_or(flags, 256, out=flags, where=b3)
+    w1 = 10.0
+    w2 = q[4]
+    b1 = np.less(w1, w2, out=B[1])
+    w3 = q[0]
+    w4 = q[3]
+    w5 = np.fmin(w3, w4, out=W[5])
+    w6 = q[1]
+    w5 = np.fmin(w5, w6, out=W[5])
+    w7 = q[2]
+    w5 = np.fmin(w5, w7, out=W[5])
+    w5 = np.fmin(w5, w2, out=W[5])
+    b5 = np.less_equal(w5, w0, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    w5 = 0.5
+    w4 = np.multiply(w3, w4, out=W[4])
+    w6 = np.multiply(w3, w6, out=W[6])
+    w4 = np.fmax(w4, w6, out=W[4])
+    w3 = np.multiply(w3, w7, out=W[3])
+    w4 = np.fmax(w4, w3, out=W[4])
+    b5 = np.less(w5, w4, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    np.bitwise_or(flags, 8, out=flags, where=b1)
 
 
 def _estimator_init_scalar(y, p, q):
@@ -1786,26 +1785,26 @@ def _estimator_init_scalar(y, p, q):
     o3 = w2
     o4 = y[2]
     o5 = w2
-    w10 = q[0]
-    w11 = q[3]
-    w12 = (w10 if w10 < w11 else w11)
-    w13 = q[1]
-    w14 = (w12 if w12 < w13 else w13)
-    w15 = q[2]
-    w19 = (w10*w11)
-    w20 = (w10*w13)
-    w21 = (w19 if w19 > w20 else w20)
-    w22 = (w10*w15)
-    if (((w14 if w14 < w15 else w15)<=w2) or (0.5<(w21 if w21 > w22 else w22))): flags |= 8
-    w28 = q[4]
-    if ((10.0<w28) or (w28<=w2)): flags |= 256
+    w11 = q[4]
+    w13 = q[0]
+    w14 = q[3]
+    w15 = (w13 if w13 < w14 else w14)
+    w16 = q[1]
+    w17 = (w15 if w15 < w16 else w16)
+    w18 = q[2]
+    w19 = (w17 if w17 < w18 else w18)
+    w24 = (w13*w14)
+    w25 = (w13*w16)
+    w26 = (w24 if w24 > w25 else w25)
+    w27 = (w13*w18)
+    if (((10.0<w11) or ((w19 if w19 < w11 else w11)<=w2)) or (0.5<(w26 if w26 > w27 else w27))): flags |= 8
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5)):
         return None
     return [o0, o1, o2, o3, o4, o5]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_ESTIMATOR_INIT = (_estimator_init_chunk, 6, (7, 7, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)])
+_ESTIMATOR_INIT = (_estimator_init_chunk, 6, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)])
 
 
 def estimator_init(y, p, q):
@@ -1956,11 +1955,15 @@ def _estimator_update_chunk(s, y, u, p, q, out, flags, W, B, R):
     out[:, 9] = w14
     out[:, 10] = w6
     out[:, 11] = w8
-    w8 = np.fmin(w1, w11, out=W[8])
-    w8 = np.fmin(w8, w13, out=W[8])
-    w8 = np.fmin(w8, w4, out=W[8])
-    w6 = 0.0
-    b8 = np.less_equal(w8, w6, out=B[8])
+    w8 = 10.0
+    b8 = np.less(w8, w20, out=B[8])
+    w6 = np.fmin(w1, w11, out=W[6])
+    w6 = np.fmin(w6, w13, out=W[6])
+    w6 = np.fmin(w6, w4, out=W[6])
+    w6 = np.fmin(w6, w20, out=W[6])
+    w20 = 0.0
+    b6 = np.less_equal(w6, w20, out=B[6])
+    b8 = np.logical_or(b8, b6, out=B[8])
     w11 = np.multiply(w1, w11, out=W[11])
     w13 = np.multiply(w1, w13, out=W[13])
     w11 = np.fmax(w11, w13, out=W[11])
@@ -1969,11 +1972,6 @@ def _estimator_update_chunk(s, y, u, p, q, out, flags, W, B, R):
     b3 = np.less(w3, w11, out=B[3])
     b8 = np.logical_or(b8, b3, out=B[8])
     np.bitwise_or(flags, 8, out=flags, where=b8)
-    w8 = 10.0
-    b8 = np.less(w8, w20, out=B[8])
-    b20 = np.less_equal(w20, w6, out=B[20])
-    b8 = np.logical_or(b8, b20, out=B[8])
-    np.bitwise_or(flags, 256, out=flags, where=b8)
 
 
 def _estimator_update_scalar(s, y, u, p, q):
@@ -2036,22 +2034,21 @@ def _estimator_update_scalar(s, y, u, p, q):
     o9 = w81
     o10 = w103
     o11 = w111
-    w119 = (w1 if w1 < w89 else w89)
-    w120 = (w119 if w119 < w21 else w21)
-    w122 = 0.0
-    w124 = (w1*w89)
-    w125 = (w1*w21)
-    w126 = (w124 if w124 > w125 else w125)
-    w127 = (w1*w59)
-    if (((w120 if w120 < w59 else w59)<=w122) or (w5<(w126 if w126 > w127 else w127))): flags |= 8
-    if ((10.0<w32) or (w32<=w122)): flags |= 256
+    w121 = (w1 if w1 < w89 else w89)
+    w122 = (w121 if w121 < w21 else w21)
+    w123 = (w122 if w122 < w59 else w59)
+    w128 = (w1*w89)
+    w129 = (w1*w21)
+    w130 = (w128 if w128 > w129 else w129)
+    w131 = (w1*w59)
+    if (((10.0<w32) or ((w123 if w123 < w32 else w32)<=0.0)) or (w5<(w130 if w130 > w131 else w131))): flags |= 8
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9) and _m.isfinite(o10) and _m.isfinite(o11)):
         return None
     return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_ESTIMATOR_UPDATE = (_estimator_update_chunk, 12, (21, 21, 3), [(), (), (), (2, 3, 4, 5, 6, 7, 8), ()])
+_ESTIMATOR_UPDATE = (_estimator_update_chunk, 12, (21, 9, 3), [(), (), (), (2, 3, 4, 5, 6, 7, 8), ()])
 
 
 def estimator_update(s, y, u, p, q):
@@ -2096,29 +2093,28 @@ def _differentiator_init_chunk(y, p, q, out, flags, W, B, R):
     w1 = y[2]
     out[:, 4] = w1
     out[:, 5] = w0
-    w1 = q[0]
-    w2 = q[3]
-    w3 = np.fmin(w1, w2, out=W[3])
-    w4 = q[1]
-    w3 = np.fmin(w3, w4, out=W[3])
-    w5 = q[2]
-    w3 = np.fmin(w3, w5, out=W[3])
-    b3 = np.less_equal(w3, w0, out=B[3])
-    w6 = 0.5
-    w2 = np.multiply(w1, w2, out=W[2])
-    w4 = np.multiply(w1, w4, out=W[4])
-    w2 = np.fmax(w2, w4, out=W[2])
-    w1 = np.multiply(w1, w5, out=W[1])
-    w2 = np.fmax(w2, w1, out=W[2])
-    b6 = np.less(w6, w2, out=B[6])
-    b3 = np.logical_or(b3, b6, out=B[3])
-    np.bitwise_or(flags, 8, out=flags, where=b3)
-    w3 = 10.0
-    w6 = q[4]
-    b3 = np.less(w3, w6, out=B[3])
-    b6 = np.less_equal(w6, w0, out=B[6])
-    b3 = np.logical_or(b3, b6, out=B[3])
-    np.bitwise_or(flags, 256, out=flags, where=b3)
+    w1 = 10.0
+    w2 = q[4]
+    b1 = np.less(w1, w2, out=B[1])
+    w3 = q[0]
+    w4 = q[3]
+    w5 = np.fmin(w3, w4, out=W[5])
+    w6 = q[1]
+    w5 = np.fmin(w5, w6, out=W[5])
+    w7 = q[2]
+    w5 = np.fmin(w5, w7, out=W[5])
+    w5 = np.fmin(w5, w2, out=W[5])
+    b5 = np.less_equal(w5, w0, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    w5 = 0.5
+    w4 = np.multiply(w3, w4, out=W[4])
+    w6 = np.multiply(w3, w6, out=W[6])
+    w4 = np.fmax(w4, w6, out=W[4])
+    w3 = np.multiply(w3, w7, out=W[3])
+    w4 = np.fmax(w4, w3, out=W[4])
+    b5 = np.less(w5, w4, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    np.bitwise_or(flags, 8, out=flags, where=b1)
 
 
 def _differentiator_init_scalar(y, p, q):
@@ -2132,26 +2128,26 @@ def _differentiator_init_scalar(y, p, q):
     o3 = w2
     o4 = y[2]
     o5 = w2
-    w10 = q[0]
-    w11 = q[3]
-    w12 = (w10 if w10 < w11 else w11)
-    w13 = q[1]
-    w14 = (w12 if w12 < w13 else w13)
-    w15 = q[2]
-    w19 = (w10*w11)
-    w20 = (w10*w13)
-    w21 = (w19 if w19 > w20 else w20)
-    w22 = (w10*w15)
-    if (((w14 if w14 < w15 else w15)<=w2) or (0.5<(w21 if w21 > w22 else w22))): flags |= 8
-    w28 = q[4]
-    if ((10.0<w28) or (w28<=w2)): flags |= 256
+    w11 = q[4]
+    w13 = q[0]
+    w14 = q[3]
+    w15 = (w13 if w13 < w14 else w14)
+    w16 = q[1]
+    w17 = (w15 if w15 < w16 else w16)
+    w18 = q[2]
+    w19 = (w17 if w17 < w18 else w18)
+    w24 = (w13*w14)
+    w25 = (w13*w16)
+    w26 = (w24 if w24 > w25 else w25)
+    w27 = (w13*w18)
+    if (((10.0<w11) or ((w19 if w19 < w11 else w11)<=w2)) or (0.5<(w26 if w26 > w27 else w27))): flags |= 8
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5)):
         return None
     return [o0, o1, o2, o3, o4, o5]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_DIFFERENTIATOR_INIT = (_differentiator_init_chunk, 6, (7, 7, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)])
+_DIFFERENTIATOR_INIT = (_differentiator_init_chunk, 6, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)])
 
 
 def differentiator_init(y, p, q):
@@ -2293,11 +2289,15 @@ def _differentiator_update_chunk(s, y, u, p, q, out, flags, W, B, R):
     out[:, 9] = w15
     out[:, 10] = w9
     out[:, 11] = w8
-    w8 = np.fmin(w1, w17, out=W[8])
-    w8 = np.fmin(w8, w4, out=W[8])
-    w8 = np.fmin(w8, w13, out=W[8])
-    w9 = 0.0
-    b8 = np.less_equal(w8, w9, out=B[8])
+    w8 = 10.0
+    b8 = np.less(w8, w7, out=B[8])
+    w9 = np.fmin(w1, w17, out=W[9])
+    w9 = np.fmin(w9, w4, out=W[9])
+    w9 = np.fmin(w9, w13, out=W[9])
+    w9 = np.fmin(w9, w7, out=W[9])
+    w7 = 0.0
+    b9 = np.less_equal(w9, w7, out=B[9])
+    b8 = np.logical_or(b8, b9, out=B[8])
     w17 = np.multiply(w1, w17, out=W[17])
     w4 = np.multiply(w1, w4, out=W[4])
     w17 = np.fmax(w17, w4, out=W[17])
@@ -2306,11 +2306,6 @@ def _differentiator_update_chunk(s, y, u, p, q, out, flags, W, B, R):
     b11 = np.less(w11, w17, out=B[11])
     b8 = np.logical_or(b8, b11, out=B[8])
     np.bitwise_or(flags, 8, out=flags, where=b8)
-    w8 = 10.0
-    b8 = np.less(w8, w7, out=B[8])
-    b7 = np.less_equal(w7, w9, out=B[7])
-    b8 = np.logical_or(b8, b7, out=B[8])
-    np.bitwise_or(flags, 256, out=flags, where=b8)
 
 
 def _differentiator_update_scalar(s, y, u, p, q):
@@ -2364,15 +2359,14 @@ def _differentiator_update_scalar(s, y, u, p, q):
     o9 = w70
     o10 = w84
     o11 = w102
-    w110 = (w1 if w1 < w73 else w73)
-    w111 = (w110 if w110 < w4 else w4)
-    w113 = 0.0
-    w115 = (w1*w73)
-    w116 = (w1*w4)
-    w117 = (w115 if w115 > w116 else w116)
-    w118 = (w1*w41)
-    if (((w111 if w111 < w41 else w41)<=w113) or (w18<(w117 if w117 > w118 else w118))): flags |= 8
-    if ((10.0<w7) or (w7<=w113)): flags |= 256
+    w112 = (w1 if w1 < w73 else w73)
+    w113 = (w112 if w112 < w4 else w4)
+    w114 = (w113 if w113 < w41 else w41)
+    w119 = (w1*w73)
+    w120 = (w1*w4)
+    w121 = (w119 if w119 > w120 else w120)
+    w122 = (w1*w41)
+    if (((10.0<w7) or ((w114 if w114 < w7 else w7)<=0.0)) or (w18<(w121 if w121 > w122 else w122))): flags |= 8
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9) and _m.isfinite(o10) and _m.isfinite(o11)):
         return None
     return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]

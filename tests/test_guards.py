@@ -35,7 +35,7 @@ def unclamped(tmp_path_factory):
 
     out = tmp_path_factory.mktemp("unclamped") / "law"
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(derive_cli, "run_derivation", lambda plant, log=None: derived(plant.name))
+        mp.setattr(derive_cli, "run_derivation", lambda plant, log=None, order=None: derived(plant.name))
         assert derive_cli.main(["--guard-floor", str(FLOOR), "--out", str(out)]) == 0
     return out
 

@@ -105,7 +105,7 @@ def cli(monkeypatch):
     """``python -m derive`` whose derivation and emission are fakes (V1, then whatever
     ``cli.files`` is set to)."""
     state = {"files": V1}
-    monkeypatch.setattr(derive_cli, "run_derivation", lambda plant, log=None: object())
+    monkeypatch.setattr(derive_cli, "run_derivation", lambda plant, log=None, order=None: object())
     monkeypatch.setattr(derive_cli, "emit_all", lambda d, prefix, log=None, floors=None: state["files"])
 
     def run(*args):

@@ -55,7 +55,7 @@ def rs_dir(tmp_path_factory) -> Path:
     users call it), with the session's derivation of that plant instead of a second one."""
     out = tmp_path_factory.mktemp("rs")
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr("derive.__main__.run_derivation", lambda plant, log=None: derived(plant.name))
+        mp.setattr("derive.__main__.run_derivation", lambda plant, log=None, order=None: derived(plant.name))
         assert derive_main(["--plant", "roll_stiffness", "--prefix", "rs", "--out", str(out)]) == 0
     return out
 

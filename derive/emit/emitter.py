@@ -5,7 +5,7 @@ from dataclasses import replace
 
 import sympy as sp
 
-from derive.calculus import is_zero
+from derive.calculus import is_zero, simplification
 from derive.emit.algorithm import walk
 from derive.emit.antiwindup_spec import integral_antiwindup_spec
 from derive.lab_sizes import sizes
@@ -126,6 +126,11 @@ def emit_all(d: Derivation, prefix: str = DEFAULT_PREFIX, log=None,
         log: Receives one line per timed step.
         floors: The guards' floors (``--guard-floor``); the contract's by default.
     """
+    with simplification(d.plant.light):          # as the derivation of that plant did
+        return _emit_all(d, prefix, log, floors)
+
+
+def _emit_all(d: Derivation, prefix: str, log, floors: Floors) -> Files:
     ctl = d.controller
     specs = specs_for(d, floors)
     constants = emit_constants(ctl.divisor_name, floors)

@@ -53,9 +53,23 @@ def _kept(spec: FunctionSpec, ranges: tuple[ParamRange, ...]) -> tuple[sp.Symbol
     return spec.bounded + tuple(spec.inputs[r.arg][1][j] for r in ranges for j in r.entries)
 
 
+def split_p(spec: FunctionSpec) -> tuple[FunctionSpec, tuple[ParamRange, ...]]:
+    """:func:`split_ranges` for the parameter vector ``p`` only: the ranges of other inputs
+    (the settings ``q`` of the estimator and the command generator) stay per call."""
+    rest, ranges = split_ranges(spec)
+    p_at = spec.arg_names.index("p") if "p" in spec.arg_names else None
+    kept = tuple(r for r in ranges if r.arg == p_at)
+    if len(kept) == len(ranges):
+        return rest, kept
+    others = {spec.inputs[r.arg][1][j] for r in ranges if r.arg != p_at for j in r.entries}
+    back = tuple((b, c) for b, c in spec.flags if b == STATUS["E_PARAM"]
+                 and (b, c) not in rest.flags and c.free_symbols & others)
+    return replace(rest, flags=rest.flags + back), kept
+
+
 def c_kernel_spec(spec: FunctionSpec) -> tuple[FunctionSpec, tuple[ParamRange, ...]]:
     """What the C functions evaluate: ``spec`` with the per-call tests instead of its rule."""
-    rest, ranges = split_ranges(spec)
+    rest, ranges = split_p(spec)
     if not ranges:
         return spec, ranges
     return replace(rest, flags=rest.flags + _per_call(spec, ranges),
@@ -64,7 +78,7 @@ def c_kernel_spec(spec: FunctionSpec) -> tuple[FunctionSpec, tuple[ParamRange, .
 
 def python_kernel_spec(spec: FunctionSpec) -> FunctionSpec:
     """What the NumPy kernels evaluate: the C flags, and :data:`RANGE_BIT` where the rule fails."""
-    rest, ranges = split_ranges(spec)
+    rest, ranges = split_p(spec)
     if not ranges:
         return spec
     rule = tuple((RANGE_BIT, c) for b, c in spec.flags if b == STATUS["E_PARAM"]
@@ -83,7 +97,7 @@ def families(specs: list[FunctionSpec]) -> list[Family]:
     found: dict[tuple, dict] = {}
     for spec in specs:
         args = dict(spec.inputs)
-        _, ranges = split_ranges(spec)
+        _, ranges = split_p(spec)
         if "p" not in args or not ranges:
             continue
         p_at = spec.arg_names.index("p")

@@ -66,9 +66,9 @@ static int finite_(double v)
 int heli3dof_differentiator_update(const double s[6], const double y[3], const double u[2], const double p[9], const double q[5], double s_next[6], double xhat[6])
 {
   double res_[12], probe;
-  double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w110, w111, w112, w113, w115, w116, w117, w118, w119;
+  double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w110, w112, w113, w114, w115, w116, w119, w120, w121, w122, w123;
   double r0, r1, r2;
-  int b114, b120, b121;
+  int b111, b117, b118, b124, b125;
   int i, status = HELI3DOF_OK;
   if (!s || !y || !u || !p || !q || !s_next || !xhat) {
     if (s_next) {
@@ -81,26 +81,30 @@ int heli3dof_differentiator_update(const double s[6], const double y[3], const d
   }
   w4 = q[1];
   w1 = q[0];
+  w7 = q[4];
   w18 = 0.5;
   w41 = q[2];
   w73 = q[3];
-  w110 = (w1 < w73 ? w1 : w73);
-  w111 = (w110 < w4 ? w110 : w4);
-  w112 = (w111 < w41 ? w111 : w41);
-  w113 = 0.0;
-  b114 = (w112<=w113);
-  w115 = (w1*w73);
-  w116 = (w1*w4);
-  w117 = (w115 > w116 ? w115 : w116);
-  w118 = (w1*w41);
-  w119 = (w117 > w118 ? w117 : w118);
-  b120 = (w18<w119);
-  b121 = (!!b114 | !!b120);
-  if (b121) goto param;   /* outputs 0: skip the work (and its divisions) */
+  w110 = 10.0;
+  b111 = (w110<w7);
+  w112 = (w1 < w73 ? w1 : w73);
+  w113 = (w112 < w4 ? w112 : w4);
+  w114 = (w113 < w41 ? w113 : w41);
+  w115 = (w114 < w7 ? w114 : w7);
+  w116 = 0.0;
+  b117 = (w115<=w116);
+  b118 = (!!b111 | !!b117);
+  w119 = (w1*w73);
+  w120 = (w1*w4);
+  w121 = (w119 > w120 ? w119 : w120);
+  w122 = (w1*w41);
+  w123 = (w121 > w122 ? w121 : w122);
+  b124 = (w18<w123);
+  b125 = (!!b118 | !!b124);
+  if (b125) goto param;   /* outputs 0: skip the work (and its divisions) */
   w3 = 6.283185307179586;
   w5 = (w3*w4);
   w6 = (w1*w5);
-  w7 = q[4];
   w8 = (w6*w7);
   w2 = 1.0;
   w9 = (w2+w8);

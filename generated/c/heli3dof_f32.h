@@ -100,7 +100,7 @@ typedef unsigned int HELI3DOF_status_t;
  */
 
 /**
- * The range rule of p[9] for heli3dof_f32_controller, heli3dof_f32_baseline, heli3dof_f32_printed_controller, heli3dof_f32_controller_jacobian_x, heli3dof_f32_estimator_init, heli3dof_f32_estimator_update, heli3dof_f32_differentiator_init, heli3dof_f32_differentiator_update: every entry
+ * The range rule of p[9] for heli3dof_f32_controller, heli3dof_f32_baseline, heli3dof_f32_printed_controller, heli3dof_f32_controller_jacobian_x: every entry
  * finite, and each entry with a range inside it (see the limits above).
  * @param p [9] the parameter vector of those functions
  * @return HELI3DOF_OK, HELI3DOF_E_PARAM (the rule fails) or HELI3DOF_E_NULL.

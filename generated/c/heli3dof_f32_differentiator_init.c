@@ -66,8 +66,8 @@ static int finite_(float v)
 int heli3dof_f32_differentiator_init(const float y[3], const float p[9], const float q[5], float s[6])
 {
   float res_[6], probe;
-  float w0, w2, w4, w7, w10, w11, w12, w13, w14, w15, w16, w18, w19, w20, w21, w22, w23;
-  int b17, b24, b25;
+  float w0, w2, w4, w7, w10, w11, w13, w14, w15, w16, w17, w18, w19, w20, w23, w24, w25, w26, w27, w28;
+  int b12, b21, b22, b29, b30;
   int i, status = HELI3DOF_OK;
   if (!y || !p || !q || !s) {
     if (s) {
@@ -76,23 +76,28 @@ int heli3dof_f32_differentiator_init(const float y[3], const float p[9], const f
     return HELI3DOF_E_NULL;
   }
   w2 = 0.0f;
-  w10 = q[0];
-  w11 = q[3];
-  w12 = (w10 < w11 ? w10 : w11);
-  w13 = q[1];
-  w14 = (w12 < w13 ? w12 : w13);
-  w15 = q[2];
-  w16 = (w14 < w15 ? w14 : w15);
-  b17 = (w16<=w2);
-  w19 = (w10*w11);
-  w20 = (w10*w13);
-  w21 = (w19 > w20 ? w19 : w20);
-  w22 = (w10*w15);
-  w23 = (w21 > w22 ? w21 : w22);
-  w18 = 0.5f;
-  b24 = (w18<w23);
-  b25 = (!!b17 | !!b24);
-  if (b25) goto param;   /* outputs 0: skip the work (and its divisions) */
+  w10 = 1e+01f;
+  w11 = q[4];
+  b12 = (w10<w11);
+  w13 = q[0];
+  w14 = q[3];
+  w15 = (w13 < w14 ? w13 : w14);
+  w16 = q[1];
+  w17 = (w15 < w16 ? w15 : w16);
+  w18 = q[2];
+  w19 = (w17 < w18 ? w17 : w18);
+  w20 = (w19 < w11 ? w19 : w11);
+  b21 = (w20<=w2);
+  b22 = (!!b12 | !!b21);
+  w24 = (w13*w14);
+  w25 = (w13*w16);
+  w26 = (w24 > w25 ? w24 : w25);
+  w27 = (w13*w18);
+  w28 = (w26 > w27 ? w26 : w27);
+  w23 = 0.5f;
+  b29 = (w23<w28);
+  b30 = (!!b22 | !!b29);
+  if (b30) goto param;   /* outputs 0: skip the work (and its divisions) */
   w0 = y[0];
   res_[0] = w0;
   res_[1] = w2;

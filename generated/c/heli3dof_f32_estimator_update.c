@@ -66,9 +66,9 @@ static int finite_(float v)
 int heli3dof_f32_estimator_update(const float s[6], const float y[3], const float u[2], const float p[9], const float q[5], float s_next[6], float xhat[6])
 {
   float res_[12], probe;
-  float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w39, w40, w41, w42, w43, w44, w45, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w75, w76, w77, w78, w79, w80, w81, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w105, w106, w107, w108, w109, w110, w111, w119, w120, w121, w122, w124, w125, w126, w127, w128;
+  float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w39, w40, w41, w42, w43, w44, w45, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w75, w76, w77, w78, w79, w80, w81, w83, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w105, w106, w107, w108, w109, w110, w111, w119, w121, w122, w123, w124, w125, w128, w129, w130, w131, w132;
   float r0, r1, r2;
-  int b123, b129, b130;
+  int b120, b126, b127, b133, b134;
   int i, status = HELI3DOF_OK;
   if (!s || !y || !u || !p || !q || !s_next || !xhat) {
     if (s_next) {
@@ -82,21 +82,26 @@ int heli3dof_f32_estimator_update(const float s[6], const float y[3], const floa
   w1 = q[0];
   w5 = 0.5f;
   w21 = q[1];
+  w32 = q[4];
   w59 = q[2];
   w89 = q[3];
-  w119 = (w1 < w89 ? w1 : w89);
-  w120 = (w119 < w21 ? w119 : w21);
-  w121 = (w120 < w59 ? w120 : w59);
-  w122 = 0.0f;
-  b123 = (w121<=w122);
-  w124 = (w1*w89);
-  w125 = (w1*w21);
-  w126 = (w124 > w125 ? w124 : w125);
-  w127 = (w1*w59);
-  w128 = (w126 > w127 ? w126 : w127);
-  b129 = (w5<w128);
-  b130 = (!!b123 | !!b129);
-  if (b130) goto param;   /* outputs 0: skip the work (and its divisions) */
+  w119 = 1e+01f;
+  b120 = (w119<w32);
+  w121 = (w1 < w89 ? w1 : w89);
+  w122 = (w121 < w21 ? w121 : w21);
+  w123 = (w122 < w59 ? w122 : w59);
+  w124 = (w123 < w32 ? w123 : w32);
+  w125 = 0.0f;
+  b126 = (w124<=w125);
+  b127 = (!!b120 | !!b126);
+  w128 = (w1*w89);
+  w129 = (w1*w21);
+  w130 = (w128 > w129 ? w128 : w129);
+  w131 = (w1*w59);
+  w132 = (w130 > w131 ? w130 : w131);
+  b133 = (w5<w132);
+  b134 = (!!b127 | !!b133);
+  if (b134) goto param;   /* outputs 0: skip the work (and its divisions) */
   w9 = s[4];
   w10 = cosf(w9);
   w13 = sinf(w9);
@@ -126,7 +131,6 @@ int heli3dof_f32_estimator_update(const float s[6], const float y[3], const floa
   w30 = (w29*w29);
   w28 = 1.0f;
   w31 = (w28+w30);
-  w32 = q[4];
   w33 = (w23*w32);
   w34 = (w31+w33);
   r0 = (1.0f/w34);

@@ -47,7 +47,7 @@ static int control(const SimRun *m, long long r, const double *x, const double *
   const double *p = m->p_law + m->n_p * r;
   int st = sim_law(m, x, s, c, p, u, sd);
   if (m->rig != NULL) {
-    const double *rig = m->rig + 6 * r;
+    const double *rig = m->rig + 9 * r;   /* physical: 9 entries (l1 .. V_max) */
     double f[2], ua[2];
     int ts = heli3dof_thrusts(u, rig, f);
     if (sim_bad(ts)) f[0] = f[1] = NAN;

@@ -20,7 +20,7 @@ typedef struct {
   const double *commands;  /* (2 n + 1, n_cmd): the command at the half steps */
   const double *p_law;     /* (r, n_p) */
   const double *p_plant;   /* (r, 9) */
-  const double *rig;       /* (r, 6) physical rows with each run's F_min, F_max; NULL: no limits */
+  const double *rig;       /* (r, 9) physical rows with each run's F_min, F_max; NULL: no limits */
   const double *thrust_a;  /* (2, 2) F = A u for the thrust peaks; NULL: none */
   const long long *delay;  /* (r,) samples */
   /* the state of the runs */
