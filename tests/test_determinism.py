@@ -108,7 +108,7 @@ def test_diff_files_reports_a_hand_edit(emitted, tmp_path):
 def session_cli(emitted, monkeypatch):
     """``python -m derive`` in-process on the session's derivation and its emission."""
     monkeypatch.setattr("derive.__main__.run_derivation",
-                        lambda plant, log=None: derived(plant.name))
+                        lambda plant, log=None, order=None: derived(plant.name))
     monkeypatch.setattr("derive.__main__.emit_all", lambda d, prefix, log=None, floors=None: (
         emitted if d is derived("paper") and prefix == "heli3dof" and floors == DEFAULT_FLOORS
         else emit_all(d, prefix, log, floors)))

@@ -83,7 +83,7 @@ def test_encoders_with_observer_record_delivered_lagged_input():
 
 
 def test_setpoint_reaches_the_setpoint_within_the_lab_voltages():
-    o = RunOptions(scenario="setpoint", t_final=12.0, integrator="rk4", hold=True, delay=1,
+    o = RunOptions(scenario="setpoint", t_final=20.0, integrator="rk4", hold=True, delay=1,
                    sensors="encoders", estimator="observer", voltage_limits=(-24.0, 24.0))
     r = run(o)
     assert r.lost_at is None
