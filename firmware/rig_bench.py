@@ -101,7 +101,33 @@ def main(argv: list[str]) -> int:
           f"{res['instructions_mean']:.0f} instructions, flash {flash} B, stack {stack} B")
     if args.out:
         args.out.write_text(json.dumps(res, indent=1) + "\n")
+        if args.out.resolve() == (README.parent / "rig-bench.results.json").resolve():
+            write_readme(res)
     return 0 if res["cycles_max"] <= BUDGET else 1
+
+
+README = Path(__file__).resolve().parent / "README.md"
+BLOCK = "rig-bench"
+
+
+def table(res: dict) -> str:
+    """The README's cost table, from a results file of :func:`main`."""
+    rows = [("estimated cycles a tick (mean / max)", f"{res['cycles_mean']:.0f} / {res['cycles_max']}"),
+            ("instructions a tick", f"{res['instructions_mean']:.0f}"),
+            (f"share of a 168 MHz Cortex-M4F at 1 kHz (budget 5 %: {res['budget_cycles']} cycles, "
+             "at the largest tick)", f"{100 * res['share_168MHz_1kHz']:.2f} %"),
+            ("flash: `rig_loop.o` and the 8 float functions it calls (text + data, without libm)",
+             f"{res['flash_bytes']} B"),
+            ("stack of a tick, below the SysTick handler (plus the 104 B FPU exception frame)",
+             f"{res['stack_bytes']} B")]
+    return "\n".join(["| figure | value |", "|---|---:|"] + [f"| {a} | {b} |" for a, b in rows])
+
+
+def write_readme(res: dict, readme: Path = README) -> None:
+    """Fill the README's ``rig-bench`` block from ``res``."""
+    from studies.results import fill
+
+    readme.write_text(fill(readme.read_text(), {BLOCK: table(res)}))
 
 
 if __name__ == "__main__":

@@ -67,3 +67,17 @@ def test_rig_compare_rejects_an_offset_and_a_lost_hold(rig_runs):
     assert any("tracking" in m for m in rig_compare.check_run("offset", off))
     hold = dict(good["tags"], HOLD=good["tags"]["HOLD"][:2] + ["0", "0"] + good["tags"]["HOLD"][4:])
     assert any("not held" in m for m in rig_compare.check_run("hold", {"S": good["S"], "tags": hold}))
+
+
+def test_readme_cost_table_is_the_results_file():
+    """firmware/README.md's cost table is rendered from firmware/rig-bench.results.json."""
+    import json
+    import sys
+
+    from studies.results import blocks
+
+    sys.path.insert(0, str(REPO / "firmware"))
+    import rig_bench
+
+    res = json.loads((REPO / "firmware" / "rig-bench.results.json").read_text())
+    assert blocks((REPO / "firmware" / "README.md").read_text())["rig-bench"] == rig_bench.table(res)
