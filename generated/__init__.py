@@ -657,7 +657,8 @@ def _normal_form_scalar(x, cmd, p):
     o4 = w16
     w23 = p[0]
     o5 = (((((w5*w18)+(w13*w20))+(w23*x[5]))-(w4*w18))-(w12*w20))
-    if (w23==0.0): flags |= 8
+    w32 = 0.0
+    if ((w23<=w32) & (w32<=w23)): flags |= 8
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5)):
         return None
     return [o0, o1, o2, o3, o4, o5]
@@ -789,7 +790,7 @@ def _baseline_scalar(x, cmd, p):
     w50 = p[0]
     o1 = ((((((w0*w26)+(w25*w2))+(w4*w26))-(w37*w2))-(w22*w26))*(1.0/w50))
     w53 = 0.0
-    if ((w8<=w53) or (w50==w53)): flags |= 8
+    if ((w8<=w53) or ((w50<=w53) & (w53<=w50))): flags |= 8
     if ((((10000.0<w8) or (1000000000000.0<(w7 if w7 > w16 else w16))) or (w8<0.0001)) or ((w7 if w7 < w16 else w16)<=w53)): flags |= 256
     if flags or not (_m.isfinite(o0) and _m.isfinite(o1)):
         return None

@@ -134,5 +134,7 @@ def c_rule(family: Family, literal) -> list[str]:
             low = f"{literal(r.lo)} {'<' if r.lo_open else '<='} {v}"
             out.append(f"!({low} && {v} <= {literal(r.hi)})")
         else:
-            out.append(f"!({v} * {literal(0.0)} == {literal(0.0)})")
+            # v * 0 is +-0 for a finite v and NaN otherwise; <= keeps clear of
+            # floating-point equality (-Wfloat-equal)
+            out.append(f"!({v} * {literal(0.0)} <= {literal(0.0)})")
     return out

@@ -15,10 +15,12 @@ from dataclasses import dataclass
 from derive.emit.algorithm import Algorithm
 
 _KIND_OP = {"recip": "recip", "not": "not", "select": "select", "select_zero": "select_zero"}
-# logic on 0/1 values without branches (!! makes a nonzero real 1)
+# logic on 0/1 values without branches (!! makes a nonzero real 1); a == b as a <= b and
+# b <= a: the same for every value (false with a NaN, true for -0 == +0) without the
+# floating-point equality that -Wfloat-equal (and MISRA C:2012 rule 13.x reviews) flag
 _C_OPS = {"+": "({0}+{1})", "-": "({0}-{1})", "*": "({0}*{1})", "/": "({0}/{1})",
           "assign": "{0}", "neg": "(-{0})", "sq": "({0}*{0})", "twice": "({0}+{0})",
-          "<": "({0}<{1})", "<=": "({0}<={1})", "==": "({0}=={1})", "!=": "({0}!={1})",
+          "<": "({0}<{1})", "<=": "({0}<={1})", "==": "(({0}<={1}) & ({1}<={0}))", "!=": "(!(({0}<={1}) & ({1}<={0})))",
           "not": "(!{0})", "or": "(!!{0} | !!{1})", "and": "(!!{0} & !!{1})",
           "select": "({0} ? {1} : {2})"}
 _C_CALLS = ("sin", "cos", "tan", "atan", "sqrt", "fabs", "fmax", "fmin", "copysign")

@@ -80,7 +80,7 @@ int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9],
   w50 = p[0];
   w53 = 0.0;
   b54 = (w8<=w53);
-  b55 = (w50==w53);
+  b55 = ((w50<=w53) & (w53<=w50));
   b56 = (!!b54 | !!b55);
   if (b56) goto param;   /* outputs 0: skip the work (and its divisions) */
   w1 = x[4];

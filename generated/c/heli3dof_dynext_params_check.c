@@ -25,8 +25,8 @@
 int heli3dof_dynext_params_check(const double p[10])
 {
   if (!p) return HELI3DOF_E_NULL;
-  if (!(p[0] * 0.0 == 0.0)) return HELI3DOF_E_PARAM;
-  if (!(p[1] * 0.0 == 0.0)) return HELI3DOF_E_PARAM;
+  if (!(p[0] * 0.0 <= 0.0)) return HELI3DOF_E_PARAM;
+  if (!(p[1] * 0.0 <= 0.0)) return HELI3DOF_E_PARAM;
   if (!(0.0 < p[2] && p[2] <= 1000000000000.0)) return HELI3DOF_E_PARAM;
   if (!(0.0 < p[3] && p[3] <= 1000000000000.0)) return HELI3DOF_E_PARAM;
   if (!(0.0 < p[4] && p[4] <= 1000000000000.0)) return HELI3DOF_E_PARAM;

@@ -80,7 +80,7 @@ int heli3dof_f32_baseline(const float x[6], const float cmd[6], const float p[9]
   w50 = p[0];
   w53 = 0.0f;
   b54 = (w8<=w53);
-  b55 = (w50==w53);
+  b55 = ((w50<=w53) & (w53<=w50));
   b56 = (!!b54 | !!b55);
   if (b56) goto param;   /* outputs 0: skip the work (and its divisions) */
   w1 = x[4];

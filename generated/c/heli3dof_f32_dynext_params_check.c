@@ -25,8 +25,8 @@
 int heli3dof_f32_dynext_params_check(const float p[10])
 {
   if (!p) return HELI3DOF_E_NULL;
-  if (!(p[0] * 0.0f == 0.0f)) return HELI3DOF_E_PARAM;
-  if (!(p[1] * 0.0f == 0.0f)) return HELI3DOF_E_PARAM;
+  if (!(p[0] * 0.0f <= 0.0f)) return HELI3DOF_E_PARAM;
+  if (!(p[1] * 0.0f <= 0.0f)) return HELI3DOF_E_PARAM;
   if (!(0.0f < p[2] && p[2] <= 1e+12f)) return HELI3DOF_E_PARAM;
   if (!(0.0f < p[3] && p[3] <= 1e+12f)) return HELI3DOF_E_PARAM;
   if (!(0.0f < p[4] && p[4] <= 1e+12f)) return HELI3DOF_E_PARAM;

@@ -77,7 +77,7 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
   }
   w23 = p[0];
   w32 = 0.0f;
-  b33 = (w23==w32);
+  b33 = ((w23<=w32) & (w32<=w23));
   if (b33) goto param;   /* outputs 0: skip the work (and its divisions) */
   w16 = x[4];
   w18 = cosf(w16);

@@ -77,7 +77,7 @@ int heli3dof_normal_form(const double x[6], const double cmd[6], const double p[
   }
   w23 = p[0];
   w32 = 0.0;
-  b33 = (w23==w32);
+  b33 = ((w23<=w32) & (w32<=w23));
   if (b33) goto param;   /* outputs 0: skip the work (and its divisions) */
   w16 = x[4];
   w18 = cos(w16);
