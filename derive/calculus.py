@@ -163,14 +163,31 @@ def at_angle(expr: sp.Expr, angle: sp.Symbol, tan_value: sp.Expr) -> sp.Expr:
         return sp.S.Zero
     (num, n), (den, m) = (_homogenize(f, it, p, q) for f in (num, den))
     num, den = num * q**max(m - n, 0), den * q**max(n - m, 0)
-    for f, k in den.factor_list()[1]:
-        for _ in range(k):
-            try:
-                quotient = num.exquo(f)
-            except ExactQuotientFailed:
-                break
-            num, den = quotient, den.exquo(f)
-    return sp.factor(num.as_expr() / den.as_expr())
+    with _fixed_random():
+        for f, k in den.factor_list()[1]:
+            for _ in range(k):
+                try:
+                    quotient = num.exquo(f)
+                except ExactQuotientFailed:
+                    break
+                num, den = quotient, den.exquo(f)
+        return sp.factor(num.as_expr() / den.as_expr())
+
+
+@contextlib.contextmanager
+def _fixed_random() -> Iterator[None]:
+    """SymPy's random generator seeded for the block, its state restored after: the
+    multivariate factorization (Wang's algorithm) draws evaluation points from it, and
+    an unlucky draw, which depends on what ran before in the process, can take minutes
+    where the usual one takes a second. The factors themselves do not depend on it."""
+    from sympy.core import random as sympy_random
+
+    state = sympy_random.rng.getstate()
+    sympy_random.rng.seed(0)
+    try:
+        yield
+    finally:
+        sympy_random.rng.setstate(state)
 
 
 def _reduce_square(f, ir, one_t2):
