@@ -96,6 +96,18 @@ def derive_lie_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChai
         return _derive_lie_chain(plant, fo, tt)
 
 
+def _error_law(lf: list[sp.Expr]) -> tuple[tuple[sp.Expr, ...], sp.Expr, sp.Expr]:
+    """The slow errors (Eqs. 32-35), the law ``v2`` in them (Eq. 30) and its characteristic
+    polynomial (Eq. 31), from the chain ``lf`` of either form of the slow model."""
+    k3, k4, k5, k6 = K[2:]
+    e3, e4, e5, e6 = EBAR[2:]
+    errors = tuple(lf[k] - PSIB_C[k] for k in range(4))                          # Eqs. 32-35
+    v2_law = PSIB_C[4] - k6 * e6 - k5 * e5 - k4 * e4 - k3 * e3                   # Eq. 30
+    companion = sp.Matrix([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [-k3, -k4, -k5, -k6]])
+    char_poly = (S_VAR * sp.eye(4) - companion).det().expand()                    # Eq. 31
+    return errors, v2_law, char_poly
+
+
 def _general_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChain:
     """The chain on ``psib'' = F(psib', phi, commands[, phi_ff'])`` as it is (not expanded).
 
@@ -119,12 +131,7 @@ def _general_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieChain:
     lglf3 = -GAIN[0] / sp.cos(phi)**2
     psib_4 = lf[4] + lglf3 * u_d                                                  # Eq. 28
     u_d_law = (V2 - lf[4]) / lglf3                                                # Eq. 29
-    k3, k4, k5, k6 = K[2:]
-    e3, e4, e5, e6 = EBAR[2:]
-    errors = tuple(lf[k] - PSIB_C[k] for k in range(4))                          # Eqs. 32-35
-    v2_law = PSIB_C[4] - k6 * e6 - k5 * e5 - k4 * e4 - k3 * e3                   # Eq. 30
-    companion = sp.Matrix([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [-k3, -k4, -k5, -k6]])
-    char_poly = (S_VAR * sp.eye(4) - companion).det().expand()                    # Eq. 31
+    errors, v2_law, char_poly = _error_law(lf)
     return LieChain((PSIB, PSIB_D, phi, phi_d), drift, g, lf, lglf[:3] + [lglf3], 4,
                     psib_4, u_d_law, errors, v2_law, substitute(v2_law, dict(zip(EBAR[2:], errors))),
                     char_poly, ((GAIN[0], in_x),) + tt.feedforward, True)
@@ -147,12 +154,7 @@ def _derive_lie_chain(plant: Plant, fo: FlatOutputs, tt: TwoTimescale) -> LieCha
                          f"{rel or '> 4'} ({term}); Eq. 29 needs 4")
     psib_4 = lf[4] + lglf[3] * u_d                                               # Eq. 28
     u_d_law = simplify((V2 - lf[4]) / lglf[3])                                   # Eq. 29
-    k3, k4, k5, k6 = K[2:]
-    e3, e4, e5, e6 = EBAR[2:]
-    errors = tuple(lf[k] - PSIB_C[k] for k in range(4))                         # Eqs. 32-35
-    v2_law = PSIB_C[4] - k6 * e6 - k5 * e5 - k4 * e4 - k3 * e3                  # Eq. 30
-    companion = sp.Matrix([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1], [-k3, -k4, -k5, -k6]])
-    char_poly = (S_VAR * sp.eye(4) - companion).det().expand()                   # Eq. 31
+    errors, v2_law, char_poly = _error_law(lf)
     return LieChain((PSIB, PSIB_D, phi, phi_d), drift, g, lf, lglf, rel,
                     psib_4, u_d_law, errors, v2_law, v2_law.subs(dict(zip(EBAR[2:], errors))),
                     char_poly, gain)
