@@ -75,16 +75,20 @@ class ThrustLimits:
         rig[:, 4], rig[:, 5] = f_min, np.minimum(f_max, _UNLIMITED)
         return cls(rig)
 
+    #: The generated pair that clamps and maps back (the amplifier's: sim.model.voltage).
+    CLAMP, DELIVERED = "thrusts", "inputs_from_thrusts"
+
     def saturated(self, u: np.ndarray) -> np.ndarray:
-        """Rows (R,) of u (R, 2) where a rotor thrust is outside the limits (status bit
-        E_THRUST_LIMIT of ``thrusts``): there :meth:`apply` changes the input."""
-        bits = np.atleast_1d(generated.thrusts_status(u, self.rig))
+        """Rows (R,) of u (R, 2) where the clamp acts (status bit E_THRUST_LIMIT of
+        :attr:`CLAMP`): there :meth:`apply` changes the input."""
+        bits = np.atleast_1d(getattr(generated, self.CLAMP + "_status")(u, self.rig))
         return (bits & generated.E_THRUST_LIMIT) != 0
 
     def apply(self, u: np.ndarray) -> np.ndarray:
-        """The inputs the rotors deliver when u (R, 2) is commanded (thrusts clamped)."""
+        """The inputs the rotors deliver when u (R, 2) is commanded (clamped)."""
         from sim.model.laws import guarded  # rows that blew up come back as NaN, as in the laws
 
-        f = guarded(generated.thrusts, generated.thrusts_status, u, self.rig)
-        return guarded(generated.inputs_from_thrusts, generated.inputs_from_thrusts_status,
-                       f, self.rig)
+        clamped = guarded(getattr(generated, self.CLAMP),
+                          getattr(generated, self.CLAMP + "_status"), u, self.rig)
+        return guarded(getattr(generated, self.DELIVERED),
+                       getattr(generated, self.DELIVERED + "_status"), clamped, self.rig)

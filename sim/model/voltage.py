@@ -5,7 +5,8 @@ The amplifier clamps each motor voltage to ``[V_min, V_max]``; the rotor pushes
 clamped voltages of an input (status bit ``E_THRUST_LIMIT`` when it clamped) and
 ``inputs_from_voltages`` the input they deliver, with ``physical = (l1, d, I_thth,
 I_phph, F_min, F_max, K_f, V_min, V_max)``. :class:`VoltageLimits` has the interface
-of :class:`sim.model.thrust.ThrustLimits`, so the engine applies either.
+of :class:`sim.model.thrust.ThrustLimits` (it is one, with the amplifier's clamp), so
+the engine applies either.
 """
 from __future__ import annotations
 
@@ -13,15 +14,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from heli3dof import generated
-from sim.model.thrust import physical_rig
+from sim.model.thrust import ThrustLimits, physical_rig
 
 
 @dataclass(frozen=True)
-class VoltageLimits:
+class VoltageLimits(ThrustLimits):
     """Per-motor voltage limits, one ``physical`` row (R, 9) per run."""
 
-    rig: np.ndarray
+    CLAMP, DELIVERED = "voltages", "inputs_from_voltages"
 
     @classmethod
     def of(cls, rig: str | tuple | np.ndarray | None, v_min: float, v_max: float,
@@ -45,16 +45,3 @@ class VoltageLimits:
         """``(K_f V_min, K_f V_max)`` in N, the rotor thrusts the limits allow."""
         k_f, v_min, v_max = self.rig[0, 6:9]
         return float(k_f * v_min), float(k_f * v_max)
-
-    def saturated(self, u: np.ndarray) -> np.ndarray:
-        """Rows (R,) of u (R, 2) whose voltages the amplifier clamps."""
-        bits = np.atleast_1d(generated.voltages_status(u, self.rig))
-        return (bits & generated.E_THRUST_LIMIT) != 0
-
-    def apply(self, u: np.ndarray) -> np.ndarray:
-        """The input the clamped voltages deliver when u (R, 2) is commanded."""
-        from sim.model.laws import guarded
-
-        v = guarded(generated.voltages, generated.voltages_status, u, self.rig)
-        return guarded(generated.inputs_from_voltages, generated.inputs_from_voltages_status,
-                       v, self.rig)
