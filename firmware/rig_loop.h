@@ -26,8 +26,7 @@ typedef float rig_real;
 /* Statuses that leave no usable command (the controller's u is 0 then): the tick
  * holds the previous voltages and counts a fault. E_COS_PHI and E_THRUST leave a
  * degraded but usable command; E_THRUST_LIMIT (128) is the voltage clamp. */
-#define RIG_NO_COMMAND (HELI3DOF_E_NONFINITE | HELI3DOF_E_PARAM | HELI3DOF_E_OVERFLOW | \
-                        HELI3DOF_E_NULL)
+#define RIG_NO_COMMAND HELI3DOF_NO_COMMAND   /* the generated header's mask */
 
 /* Counts per revolution of travel (psi), elevation (theta), pitch/roll (phi). */
 #define RIG_COUNTS_PSI 8192
