@@ -85,6 +85,49 @@ def disassembly(elf: Path, tool: str) -> dict[int, tuple[str, str, int]]:
     return table
 
 
+def tools() -> tuple[str, str]:
+    """Paths of arm-none-eabi-gcc and qemu-system-arm.
+
+    Raises:
+        M4Missing: Without the ARM toolchain or QEMU.
+    """
+    gcc, qemu = shutil.which("arm-none-eabi-gcc"), shutil.which("qemu-system-arm")
+    if not gcc or not qemu:
+        raise M4Missing("arm-none-eabi-gcc and qemu-system-arm are needed for the Cortex-M4F "
+                        "count (apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi "
+                        "qemu-system-arm)")
+    return gcc, qemu
+
+
+def build_elf(out_dir: Path, sources: list[Path], includes: list[Path]) -> Path:
+    """``out_dir/m4.elf``: ``sources`` and firmware/startup.c built with :data:`MCU` and
+    cbuild.CFLAGS, one translation unit each, linked against newlib's libm."""
+    gcc, _ = tools()
+    objs = []
+    for src in [*sources, STARTUP]:
+        obj = out_dir / (src.stem + ".arm.o")
+        _run([gcc, *MCU, *cbuild.CFLAGS, "-ffunction-sections", "-fdata-sections",
+              *(f"-I{d}" for d in includes), f"-I{STARTUP.parent}", "-c", str(src), "-o", str(obj)])
+        objs.append(str(obj))
+    elf = out_dir / "m4.elf"
+    _run([gcc, *MCU, "-T", str(LD), "--specs=rdimon.specs", "-nostartfiles",
+          "-Wl,--gc-sections", *objs, "-lm", "-o", str(elf)])
+    return elf
+
+
+def trace(elf: Path, log: Path, timeout: float = 120.0) -> str:
+    """Runs ``elf`` under QEMU, one instruction per block, every executed block logged to
+    ``log``; returns what the program printed."""
+    _, qemu = tools()
+    res = subprocess.run(["timeout", str(timeout), qemu, "-M", "mps2-an386", "-nographic",
+                          "-semihosting", "-kernel", str(elf), "-singlestep", "-d", "exec,nochain",
+                          "-D", str(log)], capture_output=True, text=True, check=False)
+    if res.returncode != 0:
+        raise RuntimeError(f"qemu-system-arm {elf.name} failed ({res.returncode}):\n"
+                           f"{res.stderr[-2000:]}")
+    return res.stdout
+
+
 def build_and_count(out_dir: Path, timeout: float = 120.0) -> list[M4Count]:
     """Builds the driver with the generated, the lean-with-checks and the lean float
     controllers and counts each.
@@ -93,55 +136,72 @@ def build_and_count(out_dir: Path, timeout: float = 120.0) -> list[M4Count]:
         M4Missing: Without the ARM toolchain or QEMU.
         RuntimeError: If a build or the QEMU run fails.
     """
-    gcc, qemu = shutil.which("arm-none-eabi-gcc"), shutil.which("qemu-system-arm")
-    if not gcc or not qemu:
-        raise M4Missing("arm-none-eabi-gcc and qemu-system-arm are needed for the Cortex-M4F "
-                        "count (apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi "
-                        "qemu-system-arm)")
+    gcc, _ = tools()
     out_dir = Path(out_dir)
     cbuild.write_tables(out_dir / "bench_tables.h")
-    objs = []
-    for src in (DRIVER, STARTUP, cbuild.GEN_C / "heli3dof_f32_controller.c", cbuild.LEAN_C,
-                cbuild.LEAN_CHECKED_C):
-        obj = out_dir / (src.stem + ".arm.o")
-        _run([gcc, *MCU, *cbuild.CFLAGS, "-ffunction-sections", "-fdata-sections",
-              f"-I{out_dir}", f"-I{cbuild.GEN_C}", f"-I{DRIVER.parent}", f"-I{STARTUP.parent}",
-              "-c", str(src), "-o", str(obj)])
-        objs.append(str(obj))
-    elf = out_dir / "m4.elf"
-    _run([gcc, *MCU, "-T", str(LD), "--specs=rdimon.specs", "-nostartfiles",
-          "-Wl,--gc-sections", *objs, "-lm", "-o", str(elf)])
+    elf = build_elf(out_dir, [DRIVER, cbuild.GEN_C / "heli3dof_f32_controller.c", cbuild.LEAN_C,
+                              cbuild.LEAN_CHECKED_C], [out_dir, cbuild.GEN_C, DRIVER.parent])
     log = out_dir / "trace.log"
-    _run(["timeout", str(timeout), qemu, "-M", "mps2-an386", "-nographic", "-semihosting",
-          "-kernel", str(elf), "-singlestep", "-d", "exec,nochain", "-D", str(log)])
+    trace(elf, log, timeout)
     return count(log, disassembly(elf, gcc.replace("gcc", "objdump")))
+
+
+@dataclass(frozen=True)
+class Interval:
+    """What one stretch of a trace between two marks executed.
+
+    Attributes:
+        instructions: Executed instructions.
+        cycles: Their estimated cycles (the model of :data:`CYCLES`).
+        libm: The instructions executed in functions other than ``own``.
+        libm_cycles: Their estimated cycles.
+    """
+
+    instructions: int
+    cycles: int
+    libm: int
+    libm_cycles: int
+
+
+def intervals(log: Path, insns: dict[int, tuple[str, str, int]], mark: str,
+              skip: frozenset[str] | set[str], own) -> list[Interval]:
+    """Counts between consecutive calls of ``mark`` in a trace: the instructions of every
+    symbol but ``skip`` (the mark and the driver's own code); those outside ``own`` (a
+    predicate or a collection of symbol names) count as libm."""
+    is_own = own if callable(own) else set(own).__contains__
+    trace = [(int(m.group(1), 16), m.group(2)) for m in map(_TRACE.match,
+             Path(log).read_text().splitlines()) if m]
+    marks = [i for i, (_, sym) in enumerate(trace) if sym == mark
+             and (i == 0 or trace[i - 1][1] != mark)]
+    out = []
+    for lo, hi in zip(marks, marks[1:]):
+        ins = cyc = libm = libm_cyc = 0
+        for i in range(lo, hi):
+            pc, sym = trace[i]
+            if sym in skip:
+                continue
+            mnem, ops, size = insns[pc]
+            c = _cycles(mnem, ops, trace[i + 1][0] != pc + size)
+            ins += 1
+            cyc += c
+            if not is_own(sym):
+                libm += 1
+                libm_cyc += c
+        out.append(Interval(ins, cyc, libm, libm_cyc))
+    return out
 
 
 def count(log: Path, insns: dict[int, tuple[str, str, int]],
           phases: tuple[str, ...] = PHASES) -> list[M4Count]:
     """Per-call counts of each phase of a trace (studies/bench/m4_driver.c's bench_mark splits them;
     ``phases`` names the function called in each, in order)."""
-    trace = [(int(m.group(1), 16), m.group(2)) for m in map(_TRACE.match,
-             Path(log).read_text().splitlines()) if m]
-    marks = [i for i, (_, sym) in enumerate(trace) if sym == "bench_mark"
-             and (i == 0 or trace[i - 1][1] != "bench_mark")]
-    if len(marks) != len(phases) + 1:
-        raise RuntimeError(f"expected {len(phases) + 1} phase marks in {log}, found {len(marks)}")
-    results = []
-    for name, lo, hi in zip(phases, marks, marks[1:]):
-        ins = cyc = libm = 0
-        for i in range(lo, hi):
-            pc, sym = trace[i]
-            if sym in ("bench_mark", "bench_run"):
-                continue
-            mnem, ops, size = insns[pc]
-            taken = trace[i + 1][0] != pc + size
-            ins += 1
-            cyc += _cycles(mnem, ops, taken)
-            libm += sym not in phases
-        rows = cbuild.TABLE_ROWS
-        results.append(M4Count(name, ins / rows, cyc / rows, libm / rows))
-    return results
+    parts = intervals(log, insns, "bench_mark", {"bench_mark", "bench_run"}, phases)
+    if len(parts) != len(phases):
+        raise RuntimeError(f"expected {len(phases) + 1} phase marks in {log}, "
+                           f"found {len(parts) + 1}")
+    rows = cbuild.TABLE_ROWS
+    return [M4Count(name, n.instructions / rows, n.cycles / rows, n.libm / rows)
+            for name, n in zip(phases, parts)]
 
 
 def _run(cmd: list[str]) -> None:
