@@ -3,7 +3,9 @@
 # the plant in double beside it (firmware/rig_pil.c). Included by the top-level Makefile.
 #
 #   make firmware-rig        build build/firmware/rig/rig.elf and the host double build
-#   make firmware-rig-pil    run both, compare (firmware/rig_compare.py)
+#   make firmware-rig-pil    run both, compare (firmware/rig_compare.py); RIG_DOUBLE_TXT=file
+#                            compares the target with that host run instead (another
+#                            build's, e.g. FW_STD=gnu11 against the ISO build's double run)
 #   make firmware-rig-bench  cycles per tick, flash and stack (firmware/rig_bench.py,
 #                            writes firmware/rig-bench.results.json)
 
@@ -15,6 +17,7 @@ RIG_DBL   := $(RIG_LOOP:%=$(FW_GEN)/heli3dof_%.c) $(FW_GEN)/heli3dof_plant.c
 RIG_PLANT := $(FW_GEN)/heli3dof_plant.c $(FW_GEN)/heli3dof_inputs_from_voltages.c
 RIG_HDR   := $(FW_DIR)/rig_loop.h $(FW_DIR)/rig_timer.h
 RIG_ICOUNT := -icount shift=0,sleep=off
+RIG_DOUBLE_TXT ?= $(RIG_BUILD)/double.txt
 
 .PHONY: firmware-rig firmware-rig-pil firmware-rig-bench
 
@@ -32,11 +35,13 @@ $(RIG_BUILD)/rig_double: $(FW_DIR)/rig_loop.c $(FW_DIR)/rig_pil.c $(FW_DIR)/rig_
 	$(FW_HOSTCC) -std=c11 -O2 -Wall -Wextra -DRIG_DOUBLE -I$(FW_DIR) -I$(FW_GEN) \
 	    $(sort $(filter %.c,$^)) -lm -o $@
 
-firmware-rig-pil: firmware-rig
-	$(RIG_BUILD)/rig_double > $(RIG_BUILD)/double.txt
+$(RIG_BUILD)/double.txt: $(RIG_BUILD)/rig_double
+	$(RIG_BUILD)/rig_double > $@.part && mv $@.part $@
+
+firmware-rig-pil: $(RIG_BUILD)/rig.elf $(RIG_DOUBLE_TXT)
 	timeout $(FW_TIMEOUT) $(FW_QEMU) -M mps2-an386 -nographic -semihosting $(RIG_ICOUNT) \
 	    -kernel $(RIG_BUILD)/rig.elf < /dev/null > $(RIG_BUILD)/arm.txt 2>&1 || true
-	$(FW_PY) $(FW_DIR)/rig_compare.py $(RIG_BUILD)/double.txt $(RIG_BUILD)/arm.txt
+	$(FW_PY) $(FW_DIR)/rig_compare.py $(RIG_DOUBLE_TXT) $(RIG_BUILD)/arm.txt
 
 firmware-rig-bench:
 	$(FW_PY) $(FW_DIR)/rig_bench.py --out $(FW_DIR)/rig-bench.results.json

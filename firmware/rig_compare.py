@@ -4,7 +4,9 @@ double build, and each against the set-point schedule.
 Usage: rig_compare.py DOUBLE.txt TARGET.txt
 
 Checks, each run: its output is complete (DONE, every sample, no overrun, exactly the
-one planted fault, held: the voltages at the fault tick equal the previous tick's),
+two planted faults, each held: the voltages at the fault tick equal the previous tick's;
+the NaN set-point with a non-finite status, the roll-encoder glitch as the one implausible
+tick, status RIG_E_IMPLAUSIBLE = 256),
 the eps1 = 0 vector was refused (status 8) and the lab one accepted, no voltage
 outside [-24, 24] V, roll below 60 deg (no loss of control), and the flat outputs
 ``psib = psi - epsilon sin phi``, ``thb = theta + epsilon cos phi`` of the sampled
@@ -32,6 +34,7 @@ SCHEDULE = ((14.0, 15.0, 1.0, 0.3), (29.0, 30.0, 0.0, 0.1))   # window, (psib, t
 TRACK_TOL = (1.5e-3, 1.5e-3)            # two travel counts (yaw), one elevation count
 ANGLE_TOL = (3e-4, 3e-4, 1.53e-3)       # rad: psi, theta (0.4 travel count), phi (a count)
 VOLT_TOL = 1.0                          # V
+IMPLAUSIBLE = 256                       # RIG_E_IMPLAUSIBLE (firmware/rig_loop.h)
 V_LIMIT, ROLL_LIMIT = 24.0, math.radians(60.0)
 N_SAMPLES = 300
 
@@ -43,7 +46,7 @@ def parse(path: Path) -> dict:
         head, *rest = line.split()
         if head == "S":
             run["S"].append([float(v) for v in rest])
-        elif head in ("REFUSED", "START", "HOLD", "STACK", "FINAL", "DONE"):
+        elif head in ("REFUSED", "START", "HOLD", "GLITCH", "STACK", "FINAL", "DONE"):
             run["tags"][head] = rest
     return run
 
@@ -64,12 +67,19 @@ def check_run(name: str, run: dict) -> list[str]:
     if "DONE" not in tags or len(s) != N_SAMPLES:
         return [f"{name}: incomplete output ({len(s)} samples, DONE {'DONE' in tags})"]
     bad = []
-    ticks, faults, sats, overruns, status = (int(v) for v in tags["FINAL"])
-    if overruns or faults != 1 or status & 0x3B:
-        bad.append(f"{name}: overruns {overruns}, faults {faults}, status {status}")
-    hold = [float(v) for v in tags["HOLD"][2:]]
-    if hold[:2] != hold[2:]:
-        bad.append(f"{name}: voltages not held at the fault tick: {hold}")
+    ticks, faults, sats, overruns, status, implausible = (int(v) for v in tags["FINAL"])
+    if overruns or faults != 2 or implausible != 1 or status & (0x3B | IMPLAUSIBLE):
+        bad.append(f"{name}: overruns {overruns}, faults {faults}, implausible {implausible}, "
+                   f"status {status}")
+    for tag, bit in (("HOLD", 1), ("GLITCH", IMPLAUSIBLE)):
+        if tag not in tags:
+            bad.append(f"{name}: no {tag} line")
+            continue
+        held = [float(v) for v in tags[tag][2:]]
+        if held[:2] != held[2:]:
+            bad.append(f"{name}: voltages not held at the {tag} tick: {held}")
+        if not int(tags[tag][1]) & bit:
+            bad.append(f"{name}: status {tags[tag][1]} at the {tag} tick lacks bit {bit}")
     if tags["REFUSED"] != ["8"] or tags["START"] != ["0"]:
         bad.append(f"{name}: params_check at start: refused {tags['REFUSED']}, start {tags['START']}")
     if max(abs(v) for r in s for v in r[4:6]) > V_LIMIT or max(abs(r[3]) for r in s) > ROLL_LIMIT:

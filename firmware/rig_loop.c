@@ -1,5 +1,7 @@
-/* The rig's 1 kHz tick (rig_loop.h). Straight-line calls of the emitted functions;
- * the state is only the rig_loop struct, so the tick may run in a timer interrupt. */
+/* The rig's 1 kHz tick (rig_loop.h): calls of the emitted functions and a plausibility
+ * check of the estimate; the state is only the rig_loop struct, so the tick may run in a
+ * timer interrupt. */
+#include <math.h>
 #include "rig_loop.h"
 
 #ifdef RIG_DOUBLE
@@ -15,6 +17,25 @@ static const rig_real STEP[3] = {TWO_PI / (rig_real)RIG_COUNTS_PSI,
                                  TWO_PI / (rig_real)RIG_COUNTS_THETA,
                                  TWO_PI / (rig_real)RIG_COUNTS_PHI};   /* rad a count */
 
+#define ANGLE_MAX ((rig_real)RIG_ANGLE_MAX)
+
+/* The estimate the controller gets (elevation, roll) and the roll the estimator keeps,
+ * each within [-RIG_ANGLE_MAX, RIG_ANGLE_MAX] (false for NaN): three comparisons. */
+static int plausible(const rig_real xhat[6], const rig_real s_next[RIG_NS])
+{
+    return R(fabs)(xhat[2]) <= ANGLE_MAX && R(fabs)(xhat[4]) <= ANGLE_MAX
+           && R(fabs)(s_next[4]) <= ANGLE_MAX;
+}
+
+/* No command this tick: the previous voltages again, the state kept, a fault counted. */
+static int hold(rig_loop *loop, rig_real V[2], int st)
+{
+    loop->faults++;
+    V[0] = loop->V[0];
+    V[1] = loop->V[1];
+    return st;
+}
+
 static void angles(const int32_t counts[3], rig_real y[3])
 {
     for (int i = 0; i < 3; ++i)
@@ -26,7 +47,7 @@ int rig_start(rig_loop *loop, const rig_real p[9], const rig_real phys[9],
 {
     rig_real y[3], x0[6] = {0}, fo[4], u[2];
     int st = F(params_check)(p);
-    loop->ticks = loop->faults = loop->saturations = 0;
+    loop->ticks = loop->faults = loop->saturations = loop->implausible = 0;
     loop->V[0] = loop->V[1] = loop->u_written[0] = loop->u_written[1] = R(0.0);
     loop->p[2] = R(0.0);                 /* eps1 = 0: rig_tick refuses until a good start */
     if (st != HELI3DOF_OK)
@@ -64,14 +85,14 @@ int rig_tick(rig_loop *loop, const int32_t counts[3], const rig_real setpoint[2]
     loop->ticks++;
     angles(counts, y);
     st = F(estimator_update)(loop->s, y, loop->u_written, loop->p, loop->qe, s_next, xhat);
+    if (!plausible(xhat, s_next)) {      /* before the controller's sinf/cosf */
+        loop->implausible++;
+        return hold(loop, V, st | RIG_E_IMPLAUSIBLE);
+    }
     st |= F(reference_update)(loop->ref, setpoint, loop->qr, ref_next);
     st |= F(controller)(xhat, ref_next, loop->p, u);
-    if (st & RIG_NO_COMMAND) {           /* no command: hold, keep the state */
-        loop->faults++;
-        V[0] = loop->V[0];
-        V[1] = loop->V[1];
-        return st;
-    }
+    if (st & RIG_NO_COMMAND)             /* no command: hold, keep the state */
+        return hold(loop, V, st);
     for (int i = 0; i < RIG_NS; ++i)
         loop->s[i] = s_next[i];
     for (int i = 0; i < 10; ++i)

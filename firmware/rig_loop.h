@@ -28,6 +28,16 @@ typedef float rig_real;
  * degraded but usable command; E_THRUST_LIMIT (128) is the voltage clamp. */
 #define RIG_NO_COMMAND HELI3DOF_NO_COMMAND   /* the generated header's mask */
 
+/* Plausibility of the estimate: an estimated elevation or roll beyond RIG_ANGLE_MAX rad
+ * (half a turn; the rig's stops are well inside it), or not a number, is a sensor or
+ * estimator fault, not a state: the tick holds the previous voltages before the
+ * controller, keeps the estimator's and command generator's state, counts a fault and an
+ * implausible tick and returns RIG_E_IMPLAUSIBLE (a bit above the generated statuses).
+ * It also keeps sinf/cosf in their cheap argument range (below about 201 rad) in the
+ * controller and in the next tick's estimator. */
+#define RIG_ANGLE_MAX 3.14159265358979
+#define RIG_E_IMPLAUSIBLE 256
+
 /* Counts per revolution of travel (psi), elevation (theta), pitch/roll (phi). */
 #define RIG_COUNTS_PSI 8192
 #define RIG_COUNTS_THETA 4096
@@ -44,6 +54,7 @@ typedef struct {
     rig_real u_written[2];     /* the inputs the motors were given over the last tick */
     rig_real V[2];             /* the voltages written last (held on a fault) */
     uint32_t ticks, faults, saturations;
+    uint32_t implausible;      /* the faults that were an implausible estimate */
 } rig_loop;
 
 /* Checks p (params_check, its family's range rule), starts the estimator on the
@@ -55,8 +66,8 @@ int rig_start(rig_loop *loop, const rig_real p[9], const rig_real phys[9],
 
 /* One tick (every qe[0] s, from the timer interrupt): the counts read now and the
  * set-point (psib, thb) in rad; writes the voltages to apply until the next tick.
- * Returns the OR of the statuses (RIG_NO_COMMAND bits: V holds the previous
- * voltages and the estimator and command keep their state). */
+ * Returns the OR of the statuses (RIG_NO_COMMAND bits or RIG_E_IMPLAUSIBLE: V holds
+ * the previous voltages and the estimator and command keep their state). */
 int rig_tick(rig_loop *loop, const int32_t counts[3], const rig_real setpoint[2],
              rig_real V[2]);
 

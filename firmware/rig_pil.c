@@ -10,12 +10,15 @@
  * (tests/test_firmware_loop.py checks these constants against the package).
  * Set-point schedule from rest at x = 0: (psib, thb) = (1.0, 0.3) rad for t < 15 s,
  * then (0.0, 0.1) rad to 30 s. At tick RIG_FAULT_TICK the set-point is NaN for one
- * tick (a corrupted command): the loop must hold its voltages and count one fault.
+ * tick (a corrupted command): the loop must hold its voltages and count one fault. At
+ * tick RIG_GLITCH_TICK the roll encoder reads RIG_GLITCH_COUNTS for one tick (a corrupted
+ * register, -3.3e6 rad): the estimate is implausible, the loop must hold and count it.
  * Output: "REFUSED status" (a p with eps1 = 0, which rig_start must refuse), "START
  * status", every 100 ticks "S t psi theta phi V1 V2 psib_c thb_c", "HOLD k status
- * V1 V2 V1_prev V2_prev" at the fault tick, "STACK bytes" (deepest stack of a tick,
- * from inside the interrupt), "FINAL ticks faults saturations overruns status"
- * (status: the OR over every other tick), then "DONE". */
+ * V1 V2 V1_prev V2_prev" at the fault tick, "GLITCH k status V1 V2 V1_prev V2_prev" at
+ * the glitch tick, "STACK bytes" (deepest stack of a tick, from inside the interrupt),
+ * "FINAL ticks faults saturations overruns status implausible" (status: the OR over
+ * every other tick), then "DONE". */
 #include <math.h>
 #include <stdio.h>
 #include "heli3dof.h"
@@ -26,6 +29,8 @@
 #define RIG_TICKS 30000
 #endif
 #define RIG_FAULT_TICK 20000L
+#define RIG_GLITCH_TICK 25000L
+#define RIG_GLITCH_COUNTS (-2147483647L)
 #define SAMPLE_EVERY 100
 #define PAINT 0xA5A5A5A5u
 #define PROBE_WORDS 1024
@@ -140,9 +145,12 @@ int rig_pil_run(void)
         if (tick_index == RIG_FAULT_TICK)
             setpoint[0] = (rig_real)NAN;
         read_encoders(x);
+        if (tick_index == RIG_GLITCH_TICK)
+            enc[2] = (int32_t)RIG_GLITCH_COUNTS;
         rig_timer_wait();                /* the tick runs from the timer interrupt */
-        if (tick_index == RIG_FAULT_TICK)
-            printf("HOLD %ld %d %.9e %.9e %.9e %.9e\n", tick_index, tick_status,
+        if (tick_index == RIG_FAULT_TICK || tick_index == RIG_GLITCH_TICK)
+            printf("%s %ld %d %.9e %.9e %.9e %.9e\n",
+                   tick_index == RIG_FAULT_TICK ? "HOLD" : "GLITCH", tick_index, tick_status,
                    (double)v_out[0], (double)v_out[1], (double)prev[0], (double)prev[1]);
         else
             status |= tick_status;
@@ -156,9 +164,10 @@ int rig_pil_run(void)
     }
     rig_timer_stop();
     printf("STACK %u\n", stack_max);
-    printf("FINAL %lu %lu %lu %lu %d\n", (unsigned long)loop.ticks, (unsigned long)loop.faults,
-           (unsigned long)loop.saturations, (unsigned long)rig_timer_overruns(), status);
+    printf("FINAL %lu %lu %lu %lu %d %lu\n", (unsigned long)loop.ticks,
+           (unsigned long)loop.faults, (unsigned long)loop.saturations,
+           (unsigned long)rig_timer_overruns(), status, (unsigned long)loop.implausible);
     printf("DONE\n");
     fflush(stdout);
-    return rig_timer_overruns() == 0 && loop.faults == 1 ? 0 : 1;
+    return rig_timer_overruns() == 0 && loop.faults == 2 && loop.implausible == 1 ? 0 : 1;
 }
