@@ -11,7 +11,9 @@
 #                        with its start function, integral law) with the plant
 #
 # FW_GEN selects the directory of the generated C (heli3dof.h, heli3dof_f32.h
-# and one source file per function).
+# and one source file per function). FW_STD is the C dialect of the ARM builds (c11;
+# gnu11 is GCC's GNU mode, where it contracts a * b + c to one FMA by default:
+# tests/test_firmware.py and tests/test_firmware_loop.py run both).
 
 FW_GEN     ?= generated/c
 FW_BUILD   ?= build/firmware
@@ -19,11 +21,12 @@ FW_TIMEOUT ?= 120
 FW_ARM     ?= arm-none-eabi-
 FW_QEMU    ?= qemu-system-arm
 FW_HOSTCC  ?= gcc
+FW_STD     ?= c11
 FW_PY      ?= $(if $(wildcard $(PY)),$(PY),python3)
 
 FW_DIR    := firmware
 FW_MCU    := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
-FW_CFLAGS := -std=c11 -O2 -g -Wall -Wextra -Wdouble-promotion \
+FW_CFLAGS := -std=$(FW_STD) -O2 -g -Wall -Wextra -Wdouble-promotion \
              -ffunction-sections -fdata-sections -fstack-usage -I$(FW_DIR) -I$(FW_GEN)
 FW_LDFLAGS := -T $(FW_DIR)/mps2_an386.ld --specs=rdimon.specs -nostartfiles \
               -Wl,--gc-sections -Wl,-Map=$(FW_BUILD)/app.map

@@ -54,9 +54,10 @@ def need(*tools):
         unavailable(f"firmware: no generated C in {GEN} (run make derive)")
 
 
-def make(target):
-    """Runs `make target`; returns (exit code, its summary line "target: ...", full output)."""
-    r = subprocess.run(["make", "--no-print-directory", target], cwd=ROOT,
+def make(target, *variables):
+    """Runs `make target [VAR=value ...]`; returns (exit code, its summary line "target: ...",
+    full output)."""
+    r = subprocess.run(["make", "--no-print-directory", target, *variables], cwd=ROOT,
                        capture_output=True, text=True, timeout=600)
     out = r.stdout + r.stderr
     lines = [ln for ln in out.splitlines() if ln.startswith(target + ": ")]
@@ -210,9 +211,15 @@ def test_pil_qemu_matches_host_double_and_hand_written_reference(reference_run):
     check_comparison_laws(out, "firmware-pil", BUILD / "pil_arm.txt")
 
 
-def test_size_no_heap_no_double():
+#: the C dialects of the ARM build (FW_STD): ISO C, and GNU C where GCC contracts to FMA
+STDS = {"c11": BUILD, "gnu11": BUILD.with_name(BUILD.name + "-gnu11")}
+
+
+@pytest.mark.parametrize("std", STDS)
+def test_size_no_heap_no_double(std):
     need("arm-none-eabi-gcc", "arm-none-eabi-nm")
-    rc, line, out = make("firmware-size")
+    build = STDS[std]
+    rc, line, out = make("firmware-size", f"FW_STD={std}", f"FW_BUILD={build}")
     assert rc == 0 and line, out
     assert " PASS " in line, line
     assert figure(line, "flash") < FLASH_BUDGET, line
@@ -223,10 +230,14 @@ def test_size_no_heap_no_double():
         assert " PASS " in cmp_line and "heap=none" in cmp_line and "double=none" in cmp_line
         assert figure(cmp_line, "flash") < FLASH_BUDGET and figure(cmp_line, "bss") == 0, cmp_line
     # Independently of the report: what the objects leave undefined.
-    objs = [BUILD / "arm" / f"heli3dof_f32_{f}.o" for f in ("controller", "plant")]
+    objs = [build / "arm" / f"heli3dof_f32_{f}.o" for f in ("controller", "plant")]
     undefined = subprocess.run(["arm-none-eabi-nm", "-u", *objs], check=True,
                                capture_output=True, text=True).stdout.split()
     assert not [s for s in undefined if FORBIDDEN.match(s)], undefined
+    # FW_STD reached the compiler: only GNU C fuses multiply-adds (in the one-path plant)
+    dis = subprocess.run(["arm-none-eabi-objdump", "-d", *objs], check=True,
+                         capture_output=True, text=True).stdout
+    assert (len(re.findall(r"\svf[mn]+[as]\.f32\s", dis)) > 0) == (std == "gnu11"), std
 
 
 def test_size_report_catches_heap_and_double(tmp_path):
