@@ -6,6 +6,9 @@
 #   make firmware-pil    run it under QEMU, compare with the host double loop (the
 #                        two-timescale law, then the dynamic extension and the integral law)
 #   make firmware-san    the same float loop on the host under ASan + UBSan
+#   make firmware-worst  nominal and worst-case cycles per call of the per-tick float
+#                        functions under QEMU (studies/bench/m4worst.py, writes
+#                        firmware/worst-case.results.json and the README tables)
 #   make firmware-size   flash/RAM/stack of controller + plant, no heap, no double;
 #                        the same for each comparison controller (dynamic extension
 #                        with its start function, integral law) with the plant
@@ -56,7 +59,7 @@ FW_SAN_SRC := $(FW_LAW_SRC) $(FW_CMP:%=$(FW_GEN)/%.c) $(FW_CHECK:%=$(FW_GEN)/%.c
               $(FW_GEN)/heli3dof_f32_flat_outputs.c
 FW_LOOP    := $(FW_DIR)/loop.c $(FW_DIR)/loop.h
 
-.PHONY: firmware firmware-pil firmware-san firmware-size firmware-clean
+.PHONY: firmware firmware-pil firmware-san firmware-size firmware-worst firmware-clean
 
 firmware: $(FW_BUILD)/app.elf
 
@@ -115,6 +118,9 @@ firmware-size: $(FW_LAW_OBJ) $(FW_DYNEXT_OBJ) $(FW_INTEGRAL_OBJ)
 	$(FW_PY) $(FW_DIR)/size_report.py --tool-prefix $(FW_ARM) $(FW_LAW_OBJ)
 	$(FW_PY) $(FW_DIR)/size_report.py --tool-prefix $(FW_ARM) --label firmware-size-dynext $(FW_DYNEXT_OBJ)
 	$(FW_PY) $(FW_DIR)/size_report.py --tool-prefix $(FW_ARM) --label firmware-size-integral $(FW_INTEGRAL_OBJ)
+
+firmware-worst:
+	$(FW_PY) -m studies.bench.m4worst --out $(FW_DIR)/worst-case.results.json
 
 firmware-clean:
 	rm -rf $(FW_BUILD)

@@ -54,23 +54,9 @@ def build(out: Path, ticks: int) -> tuple[Path, list[Path]]:
 
 
 def tick_cycles(log: Path, insns: dict) -> list[tuple[int, int]]:
-    """(instructions, cycles) of each tick: between consecutive rig_mark calls."""
-    trace = [(int(m.group(1), 16), m.group(2)) for m in map(m4count._TRACE.match,
-             log.read_text().splitlines()) if m]
-    marks = [i for i, (_, sym) in enumerate(trace) if sym == "rig_mark"
-             and trace[i - 1][1] != "rig_mark"]
-    out = []
-    for lo, hi in zip(marks[0::2], marks[1::2]):
-        ins = cyc = 0
-        for i in range(lo, hi):
-            pc, sym = trace[i]
-            if sym == "rig_mark":
-                continue
-            mnem, ops, size = insns[pc]
-            ins += 1
-            cyc += m4count._cycles(mnem, ops, trace[i + 1][0] != pc + size)
-        out.append((ins, cyc))
-    return out
+    """(instructions, cycles) of each tick: between the two rig_mark calls around it."""
+    ticks = m4count.intervals(log, insns, "rig_mark", {"rig_mark"}, lambda sym: True)[0::2]
+    return [(n.instructions, n.cycles) for n in ticks]
 
 
 def main(argv: list[str]) -> int:
