@@ -6,12 +6,17 @@
 #   make firmware-pil    run it under QEMU, compare with the host double loop (the
 #                        two-timescale law, then the dynamic extension and the integral law)
 #   make firmware-san    the same float loop on the host under ASan + UBSan
+#   make firmware-worst  nominal and worst-case cycles per call of the per-tick float
+#                        functions under QEMU (studies/bench/m4worst.py, writes
+#                        firmware/worst-case.results.json and the README tables)
 #   make firmware-size   flash/RAM/stack of controller + plant, no heap, no double;
 #                        the same for each comparison controller (dynamic extension
 #                        with its start function, integral law) with the plant
 #
 # FW_GEN selects the directory of the generated C (heli3dof.h, heli3dof_f32.h
-# and one source file per function).
+# and one source file per function). FW_STD is the C dialect of the ARM builds (c11;
+# gnu11 is GCC's GNU mode, where it contracts a * b + c to one FMA by default:
+# tests/test_firmware.py and tests/test_firmware_loop.py run both).
 
 FW_GEN     ?= generated/c
 FW_BUILD   ?= build/firmware
@@ -19,11 +24,12 @@ FW_TIMEOUT ?= 120
 FW_ARM     ?= arm-none-eabi-
 FW_QEMU    ?= qemu-system-arm
 FW_HOSTCC  ?= gcc
+FW_STD     ?= c11
 FW_PY      ?= $(if $(wildcard $(PY)),$(PY),python3)
 
 FW_DIR    := firmware
 FW_MCU    := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
-FW_CFLAGS := -std=c11 -O2 -g -Wall -Wextra -Wdouble-promotion \
+FW_CFLAGS := -std=$(FW_STD) -O2 -g -Wall -Wextra -Wdouble-promotion \
              -ffunction-sections -fdata-sections -fstack-usage -I$(FW_DIR) -I$(FW_GEN)
 FW_LDFLAGS := -T $(FW_DIR)/mps2_an386.ld --specs=rdimon.specs -nostartfiles \
               -Wl,--gc-sections -Wl,-Map=$(FW_BUILD)/app.map
@@ -53,7 +59,7 @@ FW_SAN_SRC := $(FW_LAW_SRC) $(FW_CMP:%=$(FW_GEN)/%.c) $(FW_CHECK:%=$(FW_GEN)/%.c
               $(FW_GEN)/heli3dof_f32_flat_outputs.c
 FW_LOOP    := $(FW_DIR)/loop.c $(FW_DIR)/loop.h
 
-.PHONY: firmware firmware-pil firmware-san firmware-size firmware-clean
+.PHONY: firmware firmware-pil firmware-san firmware-size firmware-worst firmware-clean
 
 firmware: $(FW_BUILD)/app.elf
 
@@ -112,6 +118,9 @@ firmware-size: $(FW_LAW_OBJ) $(FW_DYNEXT_OBJ) $(FW_INTEGRAL_OBJ)
 	$(FW_PY) $(FW_DIR)/size_report.py --tool-prefix $(FW_ARM) $(FW_LAW_OBJ)
 	$(FW_PY) $(FW_DIR)/size_report.py --tool-prefix $(FW_ARM) --label firmware-size-dynext $(FW_DYNEXT_OBJ)
 	$(FW_PY) $(FW_DIR)/size_report.py --tool-prefix $(FW_ARM) --label firmware-size-integral $(FW_INTEGRAL_OBJ)
+
+firmware-worst:
+	$(FW_PY) -m studies.bench.m4worst --out $(FW_DIR)/worst-case.results.json
 
 firmware-clean:
 	rm -rf $(FW_BUILD)
