@@ -88,7 +88,8 @@ P_NAMES = ("epsilon", "Omega2", "eps1", "k1", "k2", "k3", "k4", "k5", "k6", )
 P_UNITS = { "epsilon": "1", "Omega2": "rad/s^2", "eps1": "s", "k1": "1", "k2": "1", "k3": "s^-4", "k4": "s^-3", "k5": "s^-2", "k6": "s^-1" }
 
 
-#: Set by the kernels where the full range rule fails (no C function returns it).
+#: Set by the plain-float kernels where the full range rule fails (no C function returns
+#: it): the call then takes the NumPy path, whose chunked kernels leave the rule to _obeys.
 _RANGE = 256
 
 
@@ -156,31 +157,61 @@ def _prepare(fname, args):
     return arrays, rows, batched
 
 
-#: Rows per pass of the batched kernels: one pass's work buffers stay in cache.
-CHUNK = 4096
+#: Rows per pass of the batched kernels: a pass's inputs and work buffers stay in cache.
+CHUNK = 8192
+
+
+def _obeys(t, rule):
+    """Whether every column of ``t`` (an argument's entries by rows, a pass's (k, n)
+    block) obeys ``rule``, one (rows of ``t``, lo, lo open, hi) per range: one min and
+    one max per range. False where an entry of the rule is NaN."""
+    for rows, lo, lo_open, hi in rule:
+        v = t[rows]
+        low = v.min()
+        if not ((low > lo) if lo_open else (low >= lo)) or not v.max() <= hi:
+            return False
+    return True
 
 
 def _run(kernel, arrays, rows):
     """``kernel``'s chunk function over every row.
 
+    Each pass copies its rows of every batched argument, transposed, into a (k, n)
+    buffer (entry j of an argument is then a contiguous row; a broadcast single row is
+    used as it is), and the kernel writes each step into a row of a preallocated buffer.
+
     Returns:
-        out (rows, m), int flags (rows,), and whether every result is finite, no flag
-        is set and every absorbed entry is finite (checked chunk by chunk, in cache).
+        out (rows, m), int flags (rows,), whether every result is finite, no flag is set,
+        every absorbed entry is finite and every row obeys the range rule (checked pass
+        by pass, in cache), and whether every row obeys the range rule (True where the
+        kernel has none).
     """
-    chunk, n_out, (n_w, n_b, n_r), absorbed = kernel
-    out, flags = np.empty((rows, n_out)), np.zeros(rows, dtype=np.intp)
+    chunk, n_out, (n_w, n_b, n_r), absorbed, rule = kernel
+    out, flags = np.empty((rows, n_out)), np.zeros(rows, dtype=np.uint16)
     n = min(rows, CHUNK)
     work = np.empty((n_w, n)), np.empty((n_b, n), dtype=bool), np.empty((n_r, n))
-    clean = True
+    staged = [np.empty((a.shape[1], n)) if a.shape[0] > 1 else None for a in arrays]
+    slots = {}
+    clean = obeyed = True
     for lo in range(0, rows, CHUNK):
         hi = min(rows, lo + CHUNK)
-        # entry j of an argument is row j of its transposed chunk (a strided view, not
-        # a copy); a broadcast single row is used as it is
-        ins = [(a[lo:hi] if a.shape[0] > 1 else a).T for a in arrays]
-        chunk(*ins, out[lo:hi], flags[lo:hi], *[w[:, :hi - lo] for w in work])
-        clean = clean and not flags[lo:hi].any() and bool(np.isfinite(out[lo:hi]).all()) \
+        m = hi - lo
+        if m not in slots:
+            slots[m] = [list(w[:, :m]) for w in work]
+        ins = []
+        for a, s in zip(arrays, staged):
+            if s is None:
+                ins.append(a.T)
+            else:
+                np.copyto(s[:, :m], a[lo:hi].T)
+                ins.append(s[:, :m])
+        chunk(*ins, out[lo:hi], flags[lo:hi], *slots[m])
+        if rule is not None and obeyed:
+            obeyed = _obeys(ins[rule[0]], rule[1])
+        clean = clean and obeyed and not flags[lo:hi].any() \
+            and bool(np.isfinite(out[lo:hi]).all()) \
             and all(np.isfinite(a[j]).all() for a, cols in zip(ins, absorbed) for j in cols)
-    return out, flags, clean
+    return out, flags, clean, obeyed
 
 
 def _scalar(kernel, args):
@@ -217,7 +248,7 @@ def _evaluate(kernel, fname, args, param_rule):
     names = [name for name, _, _ in args]
     arrays, rows, batched = _prepare(fname, args)
     with np.errstate(all="ignore"):     # invalid parameters and overflow are reported below
-        out, flags, clean = _run(kernel, arrays, rows)
+        out, flags, clean, obeyed = _run(kernel, arrays, rows)
     if not clean:
         finite = np.isfinite(out).all()
         suspect = np.flatnonzero((flags != 0) | ~np.all(np.isfinite(out), axis=1))
@@ -225,7 +256,7 @@ def _evaluate(kernel, fname, args, param_rule):
         if not absorbed_ok or not all(np.isfinite(a[suspect] if a.shape[0] > 1 else a).all()
                                       for a in arrays):
             _nonfinite_error(fname, names, arrays)
-        if param_rule and np.any(flags & (E_PARAM | _RANGE)):
+        if param_rule and (not obeyed or np.any(flags & E_PARAM)):
             raise ValueError(f"{fname}: invalid parameter: {param_rule}")
         if not finite:
             raise ValueError(f"{fname}: result overflowed (inputs too large) at rows "
@@ -240,8 +271,8 @@ def _status(kernel, fname, args):
     for a in arrays:
         finite &= np.all(np.isfinite(a), axis=1)
     with np.errstate(all="ignore"):
-        out, flags, _ = _run(kernel, [np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
-    status = flags.astype(int) & ~_RANGE       # the C laws leave the rule to params_check
+        out, flags, _, _ = _run(kernel, [np.where(np.isfinite(a), a, 1.0) for a in arrays], rows)
+    status = flags.astype(int)       # (no range rule: as in C, it is params_check's)
     status = np.where(status & E_PARAM, E_PARAM, status)
     overflow = ~np.all(np.isfinite(out), axis=1) & (status != E_PARAM)
     status = np.where(overflow, status | E_OVERFLOW, status)
@@ -256,121 +287,100 @@ def _controller_chunk(x, ref, p, out, flags, W, B, R):
     w3 = p[2]
     r0 = np.divide(1.0, w3, out=R[0])
     w4 = np.multiply(r0, r0, out=W[4])
-    w4 = np.multiply(w2, w4, out=W[4])
-    w5 = x[2]
-    w6 = ref[5]
-    w5 = np.subtract(w5, w6, out=W[5])
-    w6 = p[0]
-    w7 = x[4]
-    w8 = np.cos(w7, out=W[8])
-    w9 = np.multiply(w6, w8, out=W[9])
-    w5 = np.add(w5, w9, out=W[5])
-    w4 = np.multiply(w4, w5, out=W[4])
-    w4 = np.subtract(w1, w4, out=W[4])
-    w5 = p[4]
-    w9 = np.multiply(w5, r0, out=W[9])
-    w10 = x[3]
-    w11 = ref[6]
-    w10 = np.subtract(w10, w11, out=W[10])
-    w11 = x[5]
-    w12 = np.multiply(w6, w11, out=W[12])
-    w7 = np.sin(w7, out=W[7])
-    w13 = np.multiply(w12, w7, out=W[13])
-    w10 = np.subtract(w10, w13, out=W[10])
-    w9 = np.multiply(w9, w10, out=W[9])
-    w4 = np.subtract(w4, w9, out=W[4])
-    w4 = np.add(w0, w4, out=W[4])
-    w9 = np.absolute(w8, out=W[9])
-    w10 = 0.01
-    b9 = np.less(w9, w10, out=B[9])
-    w13 = np.copysign(w10, w8, out=W[13])
-    w13 = np.where(b9, w13, w8)
-    r1 = np.divide(1.0, w13, out=R[1])
-    w4 = np.multiply(w4, r1, out=W[4])
-    w14 = np.multiply(w11, w11, out=W[14])
-    w15 = np.multiply(w6, w14, out=W[15])
-    w4 = np.add(w4, w15, out=W[4])
-    out[:, 0] = w4
-    w4 = -2.0
-    w15 = ref[8]
-    w16 = np.multiply(w4, w15, out=W[16])
-    w16 = np.multiply(w16, w11, out=W[16])
-    w17 = ref[4]
-    w18 = x[0]
-    w6 = np.multiply(w6, w7, out=W[6])
-    w18 = np.subtract(w18, w6, out=W[18])
-    w6 = ref[0]
-    w18 = np.subtract(w18, w6, out=W[18])
-    w6 = p[5]
-    w18 = np.multiply(w18, w6, out=W[18])
-    w17 = np.subtract(w17, w18, out=W[17])
-    w18 = x[1]
-    w12 = np.multiply(w12, w8, out=W[12])
-    w18 = np.subtract(w18, w12, out=W[18])
-    w12 = ref[1]
-    w18 = np.subtract(w18, w12, out=W[18])
-    w12 = p[6]
-    w18 = np.multiply(w18, w12, out=W[18])
-    w17 = np.subtract(w17, w18, out=W[17])
-    w18 = ref[2]
-    w0 = np.add(w0, w1, out=W[0])
-    b1 = np.less(w0, w10, out=B[1])
-    w10 = np.where(b1, w10, w0)
-    w8 = np.multiply(w7, r1, out=W[8])
-    w0 = np.multiply(w10, w8, out=W[0])
-    w18 = np.add(w18, w0, out=W[18])
-    w0 = p[7]
-    w18 = np.multiply(w18, w0, out=W[18])
-    w17 = np.add(w17, w18, out=W[17])
-    w18 = ref[3]
-    w15 = np.multiply(w15, w8, out=W[15])
-    w18 = np.add(w18, w15, out=W[18])
-    w11 = np.multiply(w10, w11, out=W[11])
-    w15 = np.multiply(r1, r1, out=W[15])
-    w11 = np.multiply(w11, w15, out=W[11])
-    w18 = np.add(w18, w11, out=W[18])
-    w11 = p[8]
-    w18 = np.multiply(w18, w11, out=W[18])
-    w17 = np.add(w17, w18, out=W[17])
-    w18 = np.multiply(w13, w13, out=W[18])
-    w17 = np.multiply(w17, w18, out=W[17])
-    w16 = np.subtract(w16, w17, out=W[16])
-    w17 = ref[9]
-    w17 = np.multiply(w17, w13, out=W[17])
-    w17 = np.multiply(w17, w7, out=W[17])
-    w16 = np.subtract(w16, w17, out=W[16])
-    r2 = np.divide(1.0, w10, out=R[2])
-    w16 = np.multiply(w16, r2, out=W[16])
-    w4 = np.multiply(w4, w14, out=W[4])
+    w2 = np.multiply(w2, w4, out=W[2])
+    w4 = x[2]
+    w5 = ref[5]
+    w4 = np.subtract(w4, w5, out=W[4])
+    w5 = p[0]
+    w6 = x[4]
+    w7 = np.cos(w6, out=W[7])
+    w8 = np.multiply(w5, w7, out=W[8])
+    w4 = np.add(w4, w8, out=W[4])
+    w2 = np.multiply(w2, w4, out=W[2])
+    w2 = np.subtract(w1, w2, out=W[2])
+    w4 = p[4]
+    w4 = np.multiply(w4, r0, out=W[4])
+    w8 = x[3]
+    w9 = ref[6]
+    w8 = np.subtract(w8, w9, out=W[8])
+    w9 = x[5]
+    w10 = np.multiply(w5, w9, out=W[10])
+    w6 = np.sin(w6, out=W[6])
+    w11 = np.multiply(w10, w6, out=W[11])
+    w8 = np.subtract(w8, w11, out=W[8])
     w4 = np.multiply(w4, w8, out=W[4])
-    w16 = np.add(w16, w4, out=W[16])
-    out[:, 1] = w16
-    np.bitwise_or(flags, 2, out=flags, where=b9)
+    w2 = np.subtract(w2, w4, out=W[2])
+    w2 = np.add(w0, w2, out=W[2])
+    w4 = np.absolute(w7, out=W[4])
+    w8 = 0.01
+    b4 = np.less(w4, w8, out=B[4])
+    w11 = np.copysign(w8, w7, out=W[11])
+    w11 = np.where(b4, w11, w7)
+    r1 = np.divide(1.0, w11, out=R[1])
+    w2 = np.multiply(w2, r1, out=W[2])
+    w12 = np.multiply(w9, w9, out=W[12])
+    w13 = np.multiply(w5, w12, out=W[13])
+    w2 = np.add(w2, w13, out=W[2])
+    out[:, 0] = w2
+    w2 = -2.0
+    w13 = ref[8]
+    w14 = np.multiply(w2, w13, out=W[14])
+    w14 = np.multiply(w14, w9, out=W[14])
+    w15 = ref[4]
+    w16 = x[0]
+    w5 = np.multiply(w5, w6, out=W[5])
+    w16 = np.subtract(w16, w5, out=W[16])
+    w5 = ref[0]
+    w16 = np.subtract(w16, w5, out=W[16])
+    w5 = p[5]
+    w16 = np.multiply(w16, w5, out=W[16])
+    w15 = np.subtract(w15, w16, out=W[15])
+    w16 = x[1]
+    w10 = np.multiply(w10, w7, out=W[10])
+    w16 = np.subtract(w16, w10, out=W[16])
+    w10 = ref[1]
+    w16 = np.subtract(w16, w10, out=W[16])
+    w10 = p[6]
+    w16 = np.multiply(w16, w10, out=W[16])
+    w15 = np.subtract(w15, w16, out=W[15])
+    w16 = ref[2]
+    w0 = np.add(w0, w1, out=W[0])
+    b1 = np.less(w0, w8, out=B[1])
+    w8 = np.where(b1, w8, w0)
+    w10 = np.multiply(w6, r1, out=W[10])
+    w0 = np.multiply(w8, w10, out=W[0])
+    w16 = np.add(w16, w0, out=W[16])
+    w0 = p[7]
+    w16 = np.multiply(w16, w0, out=W[16])
+    w15 = np.add(w15, w16, out=W[15])
+    w16 = ref[3]
+    w13 = np.multiply(w13, w10, out=W[13])
+    w16 = np.add(w16, w13, out=W[16])
+    w9 = np.multiply(w8, w9, out=W[9])
+    w13 = np.multiply(r1, r1, out=W[13])
+    w9 = np.multiply(w9, w13, out=W[9])
+    w16 = np.add(w16, w9, out=W[16])
+    w9 = p[8]
+    w16 = np.multiply(w16, w9, out=W[16])
+    w15 = np.add(w15, w16, out=W[15])
+    w16 = np.multiply(w11, w11, out=W[16])
+    w15 = np.multiply(w15, w16, out=W[15])
+    w14 = np.subtract(w14, w15, out=W[14])
+    w15 = ref[9]
+    w15 = np.multiply(w15, w11, out=W[15])
+    w15 = np.multiply(w15, w6, out=W[15])
+    w14 = np.subtract(w14, w15, out=W[14])
+    r2 = np.divide(1.0, w8, out=R[2])
+    w14 = np.multiply(w14, r2, out=W[14])
+    w2 = np.multiply(w2, w12, out=W[2])
+    w2 = np.multiply(w2, w10, out=W[2])
+    w14 = np.add(w14, w2, out=W[14])
+    out[:, 1] = w14
+    np.bitwise_or(flags, 2, out=flags, where=b4)
     np.bitwise_or(flags, 4, out=flags, where=b1)
     w1 = 0.0
-    b9 = np.less_equal(w3, w1, out=B[9])
-    np.bitwise_or(flags, 8, out=flags, where=b9)
-    w9 = 10000.0
-    b9 = np.less(w9, w3, out=B[9])
-    w16 = 1000000000000.0
-    w4 = np.fmax(w2, w5, out=W[4])
-    w4 = np.fmax(w4, w6, out=W[4])
-    w4 = np.fmax(w4, w12, out=W[4])
-    w4 = np.fmax(w4, w0, out=W[4])
-    w4 = np.fmax(w4, w11, out=W[4])
-    b16 = np.less(w16, w4, out=B[16])
-    b9 = np.logical_or(b9, b16, out=B[9])
-    w16 = 0.0001
-    b3 = np.less(w3, w16, out=B[3])
-    b9 = np.logical_or(b9, b3, out=B[9])
-    w2 = np.fmin(w2, w5, out=W[2])
-    w2 = np.fmin(w2, w6, out=W[2])
-    w2 = np.fmin(w2, w12, out=W[2])
-    w2 = np.fmin(w2, w0, out=W[2])
-    w2 = np.fmin(w2, w11, out=W[2])
-    b2 = np.less_equal(w2, w1, out=B[2])
-    b9 = np.logical_or(b9, b2, out=B[9])
-    np.bitwise_or(flags, 256, out=flags, where=b9)
+    b3 = np.less_equal(w3, w1, out=B[3])
+    np.bitwise_or(flags, 8, out=flags, where=b3)
 
 
 def _controller_scalar(x, ref, p):
@@ -424,8 +434,9 @@ def _controller_scalar(x, ref, p):
     return [o0, o1]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_CONTROLLER = (_controller_chunk, 2, (19, 17, 3), [(), (), (2,)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_CONTROLLER = (_controller_chunk, 2, (17, 5, 3), [(), (), (2,)], (2, ((slice(2, 3), 0.0001, False, 10000.0), (slice(3, 9), 0.0, True, 1000000000000.0),)))
 
 
 def controller(x, ref, p):
@@ -501,8 +512,9 @@ def _plant_scalar(x, u, p):
     return [o0, o1, o2, o3, o4, o5]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_PLANT = (_plant_chunk, 6, (7, 0, 0), [(0, 2), (), (2, 3, 4, 5, 6, 7, 8)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_PLANT = (_plant_chunk, 6, (7, 0, 0), [(0, 2), (), (2, 3, 4, 5, 6, 7, 8)], None)
 
 
 def plant(x, u, p):
@@ -573,8 +585,9 @@ def _flat_outputs_scalar(x, p):
     return [o0, o1, o2, o3]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_FLAT_OUTPUTS = (_flat_outputs_chunk, 4, (6, 0, 0), [(), (1, 2, 3, 4, 5, 6, 7, 8)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_FLAT_OUTPUTS = (_flat_outputs_chunk, 4, (6, 0, 0), [(), (1, 2, 3, 4, 5, 6, 7, 8)], None)
 
 
 def flat_outputs(x, p):
@@ -664,8 +677,9 @@ def _normal_form_scalar(x, cmd, p):
     return [o0, o1, o2, o3, o4, o5]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_NORMAL_FORM = (_normal_form_chunk, 6, (7, 4, 0), [(), (2, 5), (1, 2, 3, 4, 5, 6, 7, 8)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_NORMAL_FORM = (_normal_form_chunk, 6, (7, 4, 0), [(), (2, 5), (1, 2, 3, 4, 5, 6, 7, 8)], None)
 
 
 def normal_form(x, cmd, p):
@@ -705,67 +719,54 @@ def _baseline_chunk(x, cmd, p, out, flags, W, B, R):
     w6 = p[2]
     r0 = np.divide(1.0, w6, out=R[0])
     w7 = np.multiply(r0, r0, out=W[7])
+    w5 = np.multiply(w5, w7, out=W[5])
+    w7 = x[2]
+    w8 = cmd[3]
+    w7 = np.subtract(w7, w8, out=W[7])
     w7 = np.multiply(w5, w7, out=W[7])
-    w8 = x[2]
-    w9 = cmd[3]
-    w8 = np.subtract(w8, w9, out=W[8])
-    w8 = np.multiply(w7, w8, out=W[8])
-    w9 = p[4]
-    w10 = np.multiply(w9, r0, out=W[10])
-    w11 = x[3]
-    w12 = cmd[4]
-    w11 = np.subtract(w11, w12, out=W[11])
-    w11 = np.multiply(w10, w11, out=W[11])
-    w8 = np.add(w8, w11, out=W[8])
-    w11 = np.multiply(w8, w2, out=W[11])
-    w3 = np.subtract(w3, w11, out=W[3])
-    w11 = cmd[2]
+    w8 = p[4]
+    w8 = np.multiply(w8, r0, out=W[8])
+    w9 = x[3]
+    w10 = cmd[4]
+    w9 = np.subtract(w9, w10, out=W[9])
+    w9 = np.multiply(w8, w9, out=W[9])
+    w7 = np.add(w7, w9, out=W[7])
+    w9 = np.multiply(w7, w2, out=W[9])
+    w3 = np.subtract(w3, w9, out=W[3])
+    w9 = cmd[2]
     w1 = np.sin(w1, out=W[1])
-    w12 = np.multiply(w11, w1, out=W[12])
-    w3 = np.subtract(w3, w12, out=W[3])
-    w12 = x[0]
-    w13 = cmd[0]
-    w12 = np.subtract(w12, w13, out=W[12])
-    w7 = np.multiply(w7, w12, out=W[7])
-    w12 = x[1]
-    w13 = cmd[1]
-    w12 = np.subtract(w12, w13, out=W[12])
-    w10 = np.multiply(w10, w12, out=W[10])
-    w7 = np.add(w7, w10, out=W[7])
-    w10 = np.multiply(w7, w1, out=W[10])
-    w3 = np.add(w3, w10, out=W[3])
+    w10 = np.multiply(w9, w1, out=W[10])
+    w3 = np.subtract(w3, w10, out=W[3])
+    w10 = x[0]
+    w11 = cmd[0]
+    w10 = np.subtract(w10, w11, out=W[10])
+    w5 = np.multiply(w5, w10, out=W[5])
+    w10 = x[1]
+    w11 = cmd[1]
+    w10 = np.subtract(w10, w11, out=W[10])
+    w8 = np.multiply(w8, w10, out=W[8])
+    w5 = np.add(w5, w8, out=W[5])
+    w8 = np.multiply(w5, w1, out=W[8])
+    w3 = np.add(w3, w8, out=W[3])
     out[:, 0] = w3
     w0 = np.multiply(w0, w1, out=W[0])
-    w11 = np.multiply(w11, w2, out=W[11])
-    w0 = np.add(w0, w11, out=W[0])
+    w9 = np.multiply(w9, w2, out=W[9])
+    w0 = np.add(w0, w9, out=W[0])
     w4 = np.multiply(w4, w1, out=W[4])
     w0 = np.add(w0, w4, out=W[0])
-    w7 = np.multiply(w7, w2, out=W[7])
+    w5 = np.multiply(w5, w2, out=W[5])
+    w0 = np.subtract(w0, w5, out=W[0])
+    w7 = np.multiply(w7, w1, out=W[7])
     w0 = np.subtract(w0, w7, out=W[0])
-    w8 = np.multiply(w8, w1, out=W[8])
-    w0 = np.subtract(w0, w8, out=W[0])
-    w8 = p[0]
-    r1 = np.divide(1.0, w8, out=R[1])
+    w7 = p[0]
+    r1 = np.divide(1.0, w7, out=R[1])
     w0 = np.multiply(w0, r1, out=W[0])
     out[:, 1] = w0
     w0 = 0.0
-    b1 = np.less_equal(w6, w0, out=B[1])
-    b8 = np.equal(w8, w0, out=B[8])
-    b1 = np.logical_or(b1, b8, out=B[1])
-    np.bitwise_or(flags, 8, out=flags, where=b1)
-    w1 = 10000.0
-    b1 = np.less(w1, w6, out=B[1])
-    w8 = 1000000000000.0
-    w7 = np.fmax(w5, w9, out=W[7])
-    b8 = np.less(w8, w7, out=B[8])
-    b1 = np.logical_or(b1, b8, out=B[1])
-    w8 = 0.0001
-    b6 = np.less(w6, w8, out=B[6])
-    b1 = np.logical_or(b1, b6, out=B[1])
-    w5 = np.fmin(w5, w9, out=W[5])
-    b5 = np.less_equal(w5, w0, out=B[5])
-    b1 = np.logical_or(b1, b5, out=B[1])
-    np.bitwise_or(flags, 256, out=flags, where=b1)
+    b6 = np.less_equal(w6, w0, out=B[6])
+    b7 = np.equal(w7, w0, out=B[7])
+    b6 = np.logical_or(b6, b7, out=B[6])
+    np.bitwise_or(flags, 8, out=flags, where=b6)
 
 
 def _baseline_scalar(x, cmd, p):
@@ -797,8 +798,9 @@ def _baseline_scalar(x, cmd, p):
     return [o0, o1]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_BASELINE = (_baseline_chunk, 2, (14, 9, 2), [(5,), (), (0, 2, 5, 6, 7, 8)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_BASELINE = (_baseline_chunk, 2, (12, 8, 2), [(5,), (), (0, 2, 5, 6, 7, 8)], (2, ((slice(2, 3), 0.0001, False, 10000.0), (slice(3, 5), 0.0, True, 1000000000000.0),)))
 
 
 def baseline(x, cmd, p):
@@ -833,121 +835,100 @@ def _printed_controller_chunk(x, ref, p, out, flags, W, B, R):
     w3 = p[2]
     r0 = np.divide(1.0, w3, out=R[0])
     w4 = np.multiply(r0, r0, out=W[4])
-    w4 = np.multiply(w2, w4, out=W[4])
-    w5 = x[2]
-    w6 = ref[5]
-    w5 = np.subtract(w5, w6, out=W[5])
-    w6 = p[0]
-    w7 = x[4]
-    w8 = np.cos(w7, out=W[8])
-    w9 = np.multiply(w6, w8, out=W[9])
-    w5 = np.add(w5, w9, out=W[5])
-    w4 = np.multiply(w4, w5, out=W[4])
-    w4 = np.subtract(w1, w4, out=W[4])
-    w5 = p[4]
-    w9 = np.multiply(w5, r0, out=W[9])
-    w10 = x[3]
-    w11 = ref[6]
-    w10 = np.subtract(w10, w11, out=W[10])
-    w11 = x[5]
-    w12 = np.multiply(w6, w11, out=W[12])
-    w7 = np.sin(w7, out=W[7])
-    w13 = np.multiply(w12, w7, out=W[13])
-    w10 = np.subtract(w10, w13, out=W[10])
-    w9 = np.multiply(w9, w10, out=W[9])
-    w4 = np.subtract(w4, w9, out=W[4])
-    w4 = np.add(w0, w4, out=W[4])
-    w9 = np.absolute(w8, out=W[9])
-    w10 = 0.01
-    b9 = np.less(w9, w10, out=B[9])
-    w13 = np.copysign(w10, w8, out=W[13])
-    w13 = np.where(b9, w13, w8)
-    r1 = np.divide(1.0, w13, out=R[1])
-    w4 = np.multiply(w4, r1, out=W[4])
-    w14 = np.multiply(w11, w11, out=W[14])
-    w15 = np.multiply(w6, w14, out=W[15])
-    w4 = np.add(w4, w15, out=W[4])
-    out[:, 0] = w4
-    w4 = -2.0
-    w15 = ref[8]
-    w4 = np.multiply(w4, w15, out=W[4])
-    w4 = np.multiply(w4, w11, out=W[4])
-    w16 = ref[4]
-    w17 = x[0]
-    w6 = np.multiply(w6, w7, out=W[6])
-    w17 = np.subtract(w17, w6, out=W[17])
-    w6 = ref[0]
-    w17 = np.subtract(w17, w6, out=W[17])
-    w6 = p[5]
-    w17 = np.multiply(w17, w6, out=W[17])
-    w16 = np.subtract(w16, w17, out=W[16])
-    w17 = x[1]
-    w12 = np.multiply(w12, w8, out=W[12])
-    w17 = np.subtract(w17, w12, out=W[17])
-    w12 = ref[1]
-    w17 = np.subtract(w17, w12, out=W[17])
-    w12 = p[6]
-    w17 = np.multiply(w17, w12, out=W[17])
-    w16 = np.subtract(w16, w17, out=W[16])
-    w17 = ref[2]
+    w2 = np.multiply(w2, w4, out=W[2])
+    w4 = x[2]
+    w5 = ref[5]
+    w4 = np.subtract(w4, w5, out=W[4])
+    w5 = p[0]
+    w6 = x[4]
+    w7 = np.cos(w6, out=W[7])
+    w8 = np.multiply(w5, w7, out=W[8])
+    w4 = np.add(w4, w8, out=W[4])
+    w2 = np.multiply(w2, w4, out=W[2])
+    w2 = np.subtract(w1, w2, out=W[2])
+    w4 = p[4]
+    w4 = np.multiply(w4, r0, out=W[4])
+    w8 = x[3]
+    w9 = ref[6]
+    w8 = np.subtract(w8, w9, out=W[8])
+    w9 = x[5]
+    w10 = np.multiply(w5, w9, out=W[10])
+    w6 = np.sin(w6, out=W[6])
+    w11 = np.multiply(w10, w6, out=W[11])
+    w8 = np.subtract(w8, w11, out=W[8])
+    w4 = np.multiply(w4, w8, out=W[4])
+    w2 = np.subtract(w2, w4, out=W[2])
+    w2 = np.add(w0, w2, out=W[2])
+    w4 = np.absolute(w7, out=W[4])
+    w8 = 0.01
+    b4 = np.less(w4, w8, out=B[4])
+    w11 = np.copysign(w8, w7, out=W[11])
+    w11 = np.where(b4, w11, w7)
+    r1 = np.divide(1.0, w11, out=R[1])
+    w2 = np.multiply(w2, r1, out=W[2])
+    w12 = np.multiply(w9, w9, out=W[12])
+    w13 = np.multiply(w5, w12, out=W[13])
+    w2 = np.add(w2, w13, out=W[2])
+    out[:, 0] = w2
+    w2 = -2.0
+    w13 = ref[8]
+    w2 = np.multiply(w2, w13, out=W[2])
+    w2 = np.multiply(w2, w9, out=W[2])
+    w14 = ref[4]
+    w15 = x[0]
+    w5 = np.multiply(w5, w6, out=W[5])
+    w15 = np.subtract(w15, w5, out=W[15])
+    w5 = ref[0]
+    w15 = np.subtract(w15, w5, out=W[15])
+    w5 = p[5]
+    w15 = np.multiply(w15, w5, out=W[15])
+    w14 = np.subtract(w14, w15, out=W[14])
+    w15 = x[1]
+    w10 = np.multiply(w10, w7, out=W[10])
+    w15 = np.subtract(w15, w10, out=W[15])
+    w10 = ref[1]
+    w15 = np.subtract(w15, w10, out=W[15])
+    w10 = p[6]
+    w15 = np.multiply(w15, w10, out=W[15])
+    w14 = np.subtract(w14, w15, out=W[14])
+    w15 = ref[2]
     w0 = np.add(w0, w1, out=W[0])
-    b1 = np.less(w0, w10, out=B[1])
-    w10 = np.where(b1, w10, w0)
-    w8 = np.multiply(w7, r1, out=W[8])
-    w0 = np.multiply(w10, w8, out=W[0])
-    w17 = np.add(w17, w0, out=W[17])
+    b1 = np.less(w0, w8, out=B[1])
+    w8 = np.where(b1, w8, w0)
+    w10 = np.multiply(w6, r1, out=W[10])
+    w0 = np.multiply(w8, w10, out=W[0])
+    w15 = np.add(w15, w0, out=W[15])
     w0 = p[7]
-    w17 = np.multiply(w17, w0, out=W[17])
-    w16 = np.add(w16, w17, out=W[16])
-    w17 = ref[3]
-    w15 = np.multiply(w15, w8, out=W[15])
-    w17 = np.add(w17, w15, out=W[17])
-    w11 = np.multiply(w10, w11, out=W[11])
-    w15 = np.multiply(r1, r1, out=W[15])
-    w11 = np.multiply(w11, w15, out=W[11])
-    w17 = np.add(w17, w11, out=W[17])
-    w11 = p[8]
-    w17 = np.multiply(w17, w11, out=W[17])
-    w16 = np.add(w16, w17, out=W[16])
-    w17 = np.multiply(w13, w13, out=W[17])
-    w16 = np.multiply(w16, w17, out=W[16])
-    w4 = np.subtract(w4, w16, out=W[4])
-    w16 = ref[9]
-    w16 = np.multiply(w16, w13, out=W[16])
-    w16 = np.multiply(w16, w7, out=W[16])
-    w4 = np.subtract(w4, w16, out=W[4])
-    r2 = np.divide(1.0, w10, out=R[2])
-    w4 = np.multiply(w4, r2, out=W[4])
-    w14 = np.add(w14, w14, out=W[14])
-    w14 = np.multiply(w14, w8, out=W[14])
-    w4 = np.add(w4, w14, out=W[4])
-    out[:, 1] = w4
-    np.bitwise_or(flags, 2, out=flags, where=b9)
+    w15 = np.multiply(w15, w0, out=W[15])
+    w14 = np.add(w14, w15, out=W[14])
+    w15 = ref[3]
+    w13 = np.multiply(w13, w10, out=W[13])
+    w15 = np.add(w15, w13, out=W[15])
+    w9 = np.multiply(w8, w9, out=W[9])
+    w13 = np.multiply(r1, r1, out=W[13])
+    w9 = np.multiply(w9, w13, out=W[9])
+    w15 = np.add(w15, w9, out=W[15])
+    w9 = p[8]
+    w15 = np.multiply(w15, w9, out=W[15])
+    w14 = np.add(w14, w15, out=W[14])
+    w15 = np.multiply(w11, w11, out=W[15])
+    w14 = np.multiply(w14, w15, out=W[14])
+    w2 = np.subtract(w2, w14, out=W[2])
+    w14 = ref[9]
+    w14 = np.multiply(w14, w11, out=W[14])
+    w14 = np.multiply(w14, w6, out=W[14])
+    w2 = np.subtract(w2, w14, out=W[2])
+    r2 = np.divide(1.0, w8, out=R[2])
+    w2 = np.multiply(w2, r2, out=W[2])
+    w12 = np.add(w12, w12, out=W[12])
+    w12 = np.multiply(w12, w10, out=W[12])
+    w2 = np.add(w2, w12, out=W[2])
+    out[:, 1] = w2
+    np.bitwise_or(flags, 2, out=flags, where=b4)
     np.bitwise_or(flags, 4, out=flags, where=b1)
     w1 = 0.0
-    b9 = np.less_equal(w3, w1, out=B[9])
-    np.bitwise_or(flags, 8, out=flags, where=b9)
-    w9 = 10000.0
-    b9 = np.less(w9, w3, out=B[9])
-    w4 = 1000000000000.0
-    w14 = np.fmax(w2, w5, out=W[14])
-    w14 = np.fmax(w14, w6, out=W[14])
-    w14 = np.fmax(w14, w12, out=W[14])
-    w14 = np.fmax(w14, w0, out=W[14])
-    w14 = np.fmax(w14, w11, out=W[14])
-    b4 = np.less(w4, w14, out=B[4])
-    b9 = np.logical_or(b9, b4, out=B[9])
-    w4 = 0.0001
-    b3 = np.less(w3, w4, out=B[3])
-    b9 = np.logical_or(b9, b3, out=B[9])
-    w2 = np.fmin(w2, w5, out=W[2])
-    w2 = np.fmin(w2, w6, out=W[2])
-    w2 = np.fmin(w2, w12, out=W[2])
-    w2 = np.fmin(w2, w0, out=W[2])
-    w2 = np.fmin(w2, w11, out=W[2])
-    b2 = np.less_equal(w2, w1, out=B[2])
-    b9 = np.logical_or(b9, b2, out=B[9])
-    np.bitwise_or(flags, 256, out=flags, where=b9)
+    b3 = np.less_equal(w3, w1, out=B[3])
+    np.bitwise_or(flags, 8, out=flags, where=b3)
 
 
 def _printed_controller_scalar(x, ref, p):
@@ -1000,8 +981,9 @@ def _printed_controller_scalar(x, ref, p):
     return [o0, o1]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_PRINTED_CONTROLLER = (_printed_controller_chunk, 2, (18, 10, 3), [(), (), (2,)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_PRINTED_CONTROLLER = (_printed_controller_chunk, 2, (16, 5, 3), [(), (), (2,)], (2, ((slice(2, 3), 0.0001, False, 10000.0), (slice(3, 9), 0.0, True, 1000000000000.0),)))
 
 
 def printed_controller(x, ref, p):
@@ -1136,8 +1118,9 @@ def _plant_jacobian_x_scalar(x, u, p):
     return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11, o12, o13, o14, o15, o16, o17, o18, o19, o20, o21, o22, o23, o24, o25, o26, o27, o28, o29, o30, o31, o32, o33, o34, o35]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_PLANT_JACOBIAN_X = (_plant_jacobian_x_chunk, 36, (8, 0, 0), [(0, 1, 2, 3, 5), (), (1, 2, 3, 4, 5, 6, 7, 8)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_PLANT_JACOBIAN_X = (_plant_jacobian_x_chunk, 36, (8, 0, 0), [(0, 1, 2, 3, 5), (), (1, 2, 3, 4, 5, 6, 7, 8)], None)
 
 
 def plant_jacobian_x(x, u, p):
@@ -1215,8 +1198,9 @@ def _plant_jacobian_u_scalar(x, u, p):
     return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_PLANT_JACOBIAN_U = (_plant_jacobian_u_chunk, 12, (5, 0, 0), [(0, 1, 2, 3, 5), (0, 1), (1, 2, 3, 4, 5, 6, 7, 8)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_PLANT_JACOBIAN_U = (_plant_jacobian_u_chunk, 12, (5, 0, 0), [(0, 1, 2, 3, 5), (0, 1), (1, 2, 3, 4, 5, 6, 7, 8)], None)
 
 
 def plant_jacobian_u(x, u, p):
@@ -1252,198 +1236,177 @@ def _controller_jacobian_x_chunk(x, ref, p, out, flags, W, B, R):
     w2 = p[2]
     r0 = np.divide(1.0, w2, out=R[0])
     w3 = np.multiply(r0, r0, out=W[3])
-    w3 = np.multiply(w1, w3, out=W[3])
-    w4 = x[4]
-    w5 = np.cos(w4, out=W[5])
-    w6 = np.absolute(w5, out=W[6])
-    w7 = 0.01
-    b6 = np.less(w6, w7, out=B[6])
-    w8 = np.copysign(w7, w5, out=W[8])
-    b9 = np.logical_not(b6, out=B[9])
-    w8 = np.where(b6, w8, w5)
-    r1 = np.divide(1.0, w8, out=R[1])
-    w10 = np.multiply(w3, r1, out=W[10])
+    w1 = np.multiply(w1, w3, out=W[1])
+    w3 = x[4]
+    w4 = np.cos(w3, out=W[4])
+    w5 = np.absolute(w4, out=W[5])
+    w6 = 0.01
+    b5 = np.less(w5, w6, out=B[5])
+    w7 = np.copysign(w6, w4, out=W[7])
+    b8 = np.logical_not(b5, out=B[8])
+    w7 = np.where(b5, w7, w4)
+    r1 = np.divide(1.0, w7, out=R[1])
+    w9 = np.multiply(w1, r1, out=W[9])
+    w9 = np.negative(w9, out=W[9])
+    out[:, 2] = w9
+    w9 = p[4]
+    w9 = np.multiply(w9, r0, out=W[9])
+    w10 = np.multiply(w9, r1, out=W[10])
     w10 = np.negative(w10, out=W[10])
-    out[:, 2] = w10
-    w10 = p[4]
-    w11 = np.multiply(w10, r0, out=W[11])
-    w12 = np.multiply(w11, r1, out=W[12])
-    w12 = np.negative(w12, out=W[12])
-    out[:, 3] = w12
-    w12 = p[0]
-    w13 = np.multiply(w3, w12, out=W[13])
-    w4 = np.sin(w4, out=W[4])
-    w13 = np.multiply(w13, w4, out=W[13])
-    w14 = np.multiply(w11, w12, out=W[14])
-    w15 = x[5]
-    w16 = np.multiply(w14, w15, out=W[16])
-    w16 = np.multiply(w16, w5, out=W[16])
-    w13 = np.add(w13, w16, out=W[13])
-    w13 = np.multiply(w13, r1, out=W[13])
-    w16 = p[1]
-    w17 = ref[7]
-    w18 = x[2]
-    w19 = ref[5]
-    w18 = np.subtract(w18, w19, out=W[18])
-    w19 = np.multiply(w12, w5, out=W[19])
-    w18 = np.add(w18, w19, out=W[18])
-    w3 = np.multiply(w3, w18, out=W[3])
-    w3 = np.subtract(w17, w3, out=W[3])
-    w18 = x[3]
-    w20 = ref[6]
-    w18 = np.subtract(w18, w20, out=W[18])
-    w20 = np.multiply(w12, w15, out=W[20])
-    w21 = np.multiply(w20, w4, out=W[21])
-    w18 = np.subtract(w18, w21, out=W[18])
-    w11 = np.multiply(w11, w18, out=W[11])
-    w3 = np.subtract(w3, w11, out=W[3])
-    w3 = np.add(w16, w3, out=W[3])
-    w3 = np.multiply(w4, w3, out=W[3])
-    w11 = np.multiply(r1, r1, out=W[11])
-    w3 = np.multiply(w3, w11, out=W[3])
-    w3 = np.where(b9, w3, 0.0)
-    w13 = np.add(w13, w3, out=W[13])
-    out[:, 4] = w13
-    w13 = np.multiply(w4, r1, out=W[13])
-    w14 = np.multiply(w14, w13, out=W[14])
-    w3 = np.add(w12, w12, out=W[3])
-    w3 = np.multiply(w3, w15, out=W[3])
-    w14 = np.add(w14, w3, out=W[14])
-    out[:, 5] = w14
-    w14 = p[5]
-    w3 = np.multiply(w8, w8, out=W[3])
-    w18 = np.multiply(w14, w3, out=W[18])
+    out[:, 3] = w10
+    w10 = p[0]
+    w11 = np.multiply(w1, w10, out=W[11])
+    w3 = np.sin(w3, out=W[3])
+    w11 = np.multiply(w11, w3, out=W[11])
+    w12 = np.multiply(w9, w10, out=W[12])
+    w13 = x[5]
+    w14 = np.multiply(w12, w13, out=W[14])
+    w14 = np.multiply(w14, w4, out=W[14])
+    w11 = np.add(w11, w14, out=W[11])
+    w11 = np.multiply(w11, r1, out=W[11])
+    w14 = p[1]
+    w15 = ref[7]
+    w16 = x[2]
+    w17 = ref[5]
+    w16 = np.subtract(w16, w17, out=W[16])
+    w17 = np.multiply(w10, w4, out=W[17])
     w16 = np.add(w16, w17, out=W[16])
-    b17 = np.less(w16, w7, out=B[17])
-    w7 = np.where(b17, w7, w16)
-    r2 = np.divide(1.0, w7, out=R[2])
-    w18 = np.multiply(w18, r2, out=W[18])
-    out[:, 6] = w18
-    w18 = p[6]
-    w22 = np.multiply(w18, w3, out=W[22])
-    w22 = np.multiply(w22, r2, out=W[22])
-    out[:, 7] = w22
+    w1 = np.multiply(w1, w16, out=W[1])
+    w1 = np.subtract(w15, w1, out=W[1])
+    w16 = x[3]
+    w18 = ref[6]
+    w16 = np.subtract(w16, w18, out=W[16])
+    w18 = np.multiply(w10, w13, out=W[18])
+    w19 = np.multiply(w18, w3, out=W[19])
+    w16 = np.subtract(w16, w19, out=W[16])
+    w9 = np.multiply(w9, w16, out=W[9])
+    w1 = np.subtract(w1, w9, out=W[1])
+    w1 = np.add(w14, w1, out=W[1])
+    w1 = np.multiply(w3, w1, out=W[1])
+    w9 = np.multiply(r1, r1, out=W[9])
+    w1 = np.multiply(w1, w9, out=W[1])
+    w1 = np.where(b8, w1, 0.0)
+    w11 = np.add(w11, w1, out=W[11])
+    out[:, 4] = w11
+    w11 = np.multiply(w3, r1, out=W[11])
+    w12 = np.multiply(w12, w11, out=W[12])
+    w1 = np.add(w10, w10, out=W[1])
+    w1 = np.multiply(w1, w13, out=W[1])
+    w12 = np.add(w12, w1, out=W[12])
+    out[:, 5] = w12
+    w12 = p[5]
+    w1 = np.multiply(w7, w7, out=W[1])
+    w16 = np.multiply(w12, w1, out=W[16])
+    w14 = np.add(w14, w15, out=W[14])
+    b15 = np.less(w14, w6, out=B[15])
+    w6 = np.where(b15, w6, w14)
+    r2 = np.divide(1.0, w6, out=R[2])
+    w16 = np.multiply(w16, r2, out=W[16])
+    out[:, 6] = w16
+    w16 = p[6]
+    w20 = np.multiply(w16, w1, out=W[20])
+    w20 = np.multiply(w20, r2, out=W[20])
+    out[:, 7] = w20
     out[:, 8] = w0
     out[:, 9] = w0
-    w22 = -2.0
-    w16 = np.multiply(w22, w8, out=W[16])
-    w23 = ref[4]
-    w24 = x[0]
-    w12 = np.multiply(w12, w4, out=W[12])
-    w24 = np.subtract(w24, w12, out=W[24])
-    w12 = ref[0]
-    w24 = np.subtract(w24, w12, out=W[24])
-    w24 = np.multiply(w24, w14, out=W[24])
-    w23 = np.subtract(w23, w24, out=W[23])
-    w24 = x[1]
-    w20 = np.multiply(w20, w5, out=W[20])
-    w24 = np.subtract(w24, w20, out=W[24])
-    w20 = ref[1]
-    w24 = np.subtract(w24, w20, out=W[24])
-    w24 = np.multiply(w24, w18, out=W[24])
-    w23 = np.subtract(w23, w24, out=W[23])
-    w24 = ref[2]
-    w20 = np.multiply(w7, w13, out=W[20])
-    w24 = np.add(w24, w20, out=W[24])
-    w20 = p[7]
-    w24 = np.multiply(w24, w20, out=W[24])
-    w23 = np.add(w23, w24, out=W[23])
-    w24 = ref[3]
-    w12 = ref[8]
-    w25 = np.multiply(w12, w13, out=W[25])
-    w24 = np.add(w24, w25, out=W[24])
-    w25 = np.multiply(w7, w15, out=W[25])
-    w25 = np.multiply(w25, w11, out=W[25])
-    w24 = np.add(w24, w25, out=W[24])
-    w25 = p[8]
-    w24 = np.multiply(w24, w25, out=W[24])
-    w23 = np.add(w23, w24, out=W[23])
-    w16 = np.multiply(w16, w23, out=W[16])
-    w23 = ref[9]
-    w24 = np.multiply(w23, w4, out=W[24])
-    w16 = np.subtract(w16, w24, out=W[16])
-    w16 = np.multiply(w16, r2, out=W[16])
-    w24 = np.multiply(w15, w15, out=W[24])
-    w26 = np.add(w24, w24, out=W[26])
-    w27 = np.multiply(w4, w11, out=W[27])
-    w26 = np.multiply(w26, w27, out=W[26])
-    w16 = np.add(w16, w26, out=W[16])
-    w16 = np.multiply(w4, w16, out=W[16])
-    w16 = np.negative(w16, out=W[16])
-    w16 = np.where(b9, w16, 0.0)
-    w26 = np.multiply(w19, w14, out=W[26])
-    w21 = np.multiply(w21, w18, out=W[21])
-    w26 = np.subtract(w26, w21, out=W[26])
-    w21 = np.multiply(w7, w4, out=W[21])
-    w21 = np.multiply(w21, w27, out=W[21])
-    w21 = np.negative(w21, out=W[21])
-    w21 = np.where(b9, w21, 0.0)
-    w28 = np.multiply(w5, r1, out=W[28])
-    w29 = np.multiply(w7, w28, out=W[29])
-    w21 = np.subtract(w21, w29, out=W[21])
-    w21 = np.multiply(w21, w20, out=W[21])
-    w26 = np.subtract(w26, w21, out=W[26])
-    w27 = np.multiply(w12, w27, out=W[27])
-    w21 = np.add(w7, w7, out=W[21])
-    w21 = np.multiply(w21, w15, out=W[21])
-    w29 = np.multiply(w11, r1, out=W[29])
-    w21 = np.multiply(w21, w29, out=W[21])
-    w27 = np.add(w27, w21, out=W[27])
-    w4 = np.multiply(w4, w27, out=W[4])
-    w4 = np.negative(w4, out=W[4])
-    w9 = np.where(b9, w4, 0.0)
-    w4 = np.multiply(w12, w28, out=W[4])
-    w9 = np.subtract(w9, w4, out=W[9])
-    w9 = np.multiply(w9, w25, out=W[9])
-    w26 = np.subtract(w26, w9, out=W[26])
-    w26 = np.multiply(w26, w3, out=W[26])
-    w23 = np.multiply(w23, w8, out=W[23])
-    w23 = np.multiply(w23, w5, out=W[23])
-    w26 = np.add(w26, w23, out=W[26])
-    w26 = np.multiply(w26, r2, out=W[26])
-    w16 = np.subtract(w16, w26, out=W[16])
-    w24 = np.multiply(w22, w24, out=W[24])
-    w24 = np.multiply(w24, w28, out=W[24])
-    w16 = np.add(w16, w24, out=W[16])
-    out[:, 10] = w16
+    w20 = -2.0
+    w14 = np.multiply(w20, w7, out=W[14])
+    w21 = ref[4]
+    w22 = x[0]
+    w10 = np.multiply(w10, w3, out=W[10])
+    w22 = np.subtract(w22, w10, out=W[22])
+    w10 = ref[0]
+    w22 = np.subtract(w22, w10, out=W[22])
     w22 = np.multiply(w22, w12, out=W[22])
+    w21 = np.subtract(w21, w22, out=W[21])
+    w22 = x[1]
+    w18 = np.multiply(w18, w4, out=W[18])
+    w22 = np.subtract(w22, w18, out=W[22])
+    w18 = ref[1]
+    w22 = np.subtract(w22, w18, out=W[22])
+    w22 = np.multiply(w22, w16, out=W[22])
+    w21 = np.subtract(w21, w22, out=W[21])
+    w22 = ref[2]
+    w18 = np.multiply(w6, w11, out=W[18])
+    w22 = np.add(w22, w18, out=W[22])
+    w18 = p[7]
+    w22 = np.multiply(w22, w18, out=W[22])
+    w21 = np.add(w21, w22, out=W[21])
+    w22 = ref[3]
+    w10 = ref[8]
+    w23 = np.multiply(w10, w11, out=W[23])
+    w22 = np.add(w22, w23, out=W[22])
+    w23 = np.multiply(w6, w13, out=W[23])
+    w23 = np.multiply(w23, w9, out=W[23])
+    w22 = np.add(w22, w23, out=W[22])
+    w23 = p[8]
+    w22 = np.multiply(w22, w23, out=W[22])
+    w21 = np.add(w21, w22, out=W[21])
+    w14 = np.multiply(w14, w21, out=W[14])
+    w21 = ref[9]
+    w22 = np.multiply(w21, w3, out=W[22])
+    w14 = np.subtract(w14, w22, out=W[14])
+    w14 = np.multiply(w14, r2, out=W[14])
+    w22 = np.multiply(w13, w13, out=W[22])
+    w24 = np.add(w22, w22, out=W[24])
+    w25 = np.multiply(w3, w9, out=W[25])
+    w24 = np.multiply(w24, w25, out=W[24])
+    w14 = np.add(w14, w24, out=W[14])
+    w14 = np.multiply(w3, w14, out=W[14])
+    w14 = np.negative(w14, out=W[14])
+    w14 = np.where(b8, w14, 0.0)
+    w12 = np.multiply(w17, w12, out=W[12])
+    w19 = np.multiply(w19, w16, out=W[19])
+    w12 = np.subtract(w12, w19, out=W[12])
+    w19 = np.multiply(w6, w3, out=W[19])
+    w19 = np.multiply(w19, w25, out=W[19])
+    w19 = np.negative(w19, out=W[19])
+    w19 = np.where(b8, w19, 0.0)
+    w24 = np.multiply(w4, r1, out=W[24])
+    w26 = np.multiply(w6, w24, out=W[26])
+    w19 = np.subtract(w19, w26, out=W[19])
     w19 = np.multiply(w19, w18, out=W[19])
-    w11 = np.multiply(w7, w11, out=W[11])
-    w11 = np.multiply(w11, w25, out=W[11])
-    w19 = np.add(w19, w11, out=W[19])
-    w19 = np.multiply(w19, w3, out=W[19])
-    w22 = np.subtract(w22, w19, out=W[22])
-    w22 = np.multiply(w22, r2, out=W[22])
-    w7 = -4.0
-    w7 = np.multiply(w7, w15, out=W[7])
-    w7 = np.multiply(w7, w13, out=W[7])
-    w22 = np.add(w22, w7, out=W[22])
-    out[:, 11] = w22
-    np.bitwise_or(flags, 2, out=flags, where=b6)
-    np.bitwise_or(flags, 4, out=flags, where=b17)
-    b17 = np.less_equal(w2, w0, out=B[17])
-    np.bitwise_or(flags, 8, out=flags, where=b17)
-    w17 = 10000.0
-    b17 = np.less(w17, w2, out=B[17])
-    w6 = 1000000000000.0
-    w22 = np.fmax(w1, w10, out=W[22])
-    w22 = np.fmax(w22, w14, out=W[22])
-    w22 = np.fmax(w22, w18, out=W[22])
-    w22 = np.fmax(w22, w20, out=W[22])
-    w22 = np.fmax(w22, w25, out=W[22])
-    b6 = np.less(w6, w22, out=B[6])
-    b17 = np.logical_or(b17, b6, out=B[17])
-    w6 = 0.0001
-    b2 = np.less(w2, w6, out=B[2])
-    b17 = np.logical_or(b17, b2, out=B[17])
-    w1 = np.fmin(w1, w10, out=W[1])
-    w1 = np.fmin(w1, w14, out=W[1])
-    w1 = np.fmin(w1, w18, out=W[1])
-    w1 = np.fmin(w1, w20, out=W[1])
-    w1 = np.fmin(w1, w25, out=W[1])
-    b1 = np.less_equal(w1, w0, out=B[1])
-    b17 = np.logical_or(b17, b1, out=B[17])
-    np.bitwise_or(flags, 256, out=flags, where=b17)
+    w12 = np.subtract(w12, w19, out=W[12])
+    w25 = np.multiply(w10, w25, out=W[25])
+    w19 = np.add(w6, w6, out=W[19])
+    w19 = np.multiply(w19, w13, out=W[19])
+    w18 = np.multiply(w9, r1, out=W[18])
+    w19 = np.multiply(w19, w18, out=W[19])
+    w25 = np.add(w25, w19, out=W[25])
+    w3 = np.multiply(w3, w25, out=W[3])
+    w3 = np.negative(w3, out=W[3])
+    w8 = np.where(b8, w3, 0.0)
+    w3 = np.multiply(w10, w24, out=W[3])
+    w8 = np.subtract(w8, w3, out=W[8])
+    w8 = np.multiply(w8, w23, out=W[8])
+    w12 = np.subtract(w12, w8, out=W[12])
+    w12 = np.multiply(w12, w1, out=W[12])
+    w21 = np.multiply(w21, w7, out=W[21])
+    w21 = np.multiply(w21, w4, out=W[21])
+    w12 = np.add(w12, w21, out=W[12])
+    w12 = np.multiply(w12, r2, out=W[12])
+    w14 = np.subtract(w14, w12, out=W[14])
+    w22 = np.multiply(w20, w22, out=W[22])
+    w22 = np.multiply(w22, w24, out=W[22])
+    w14 = np.add(w14, w22, out=W[14])
+    out[:, 10] = w14
+    w20 = np.multiply(w20, w10, out=W[20])
+    w17 = np.multiply(w17, w16, out=W[17])
+    w9 = np.multiply(w6, w9, out=W[9])
+    w9 = np.multiply(w9, w23, out=W[9])
+    w17 = np.add(w17, w9, out=W[17])
+    w17 = np.multiply(w17, w1, out=W[17])
+    w20 = np.subtract(w20, w17, out=W[20])
+    w20 = np.multiply(w20, r2, out=W[20])
+    w6 = -4.0
+    w6 = np.multiply(w6, w13, out=W[6])
+    w6 = np.multiply(w6, w11, out=W[6])
+    w20 = np.add(w20, w6, out=W[20])
+    out[:, 11] = w20
+    np.bitwise_or(flags, 2, out=flags, where=b5)
+    np.bitwise_or(flags, 4, out=flags, where=b15)
+    b2 = np.less_equal(w2, w0, out=B[2])
+    np.bitwise_or(flags, 8, out=flags, where=b2)
 
 
 def _controller_jacobian_x_scalar(x, ref, p):
@@ -1519,8 +1482,9 @@ def _controller_jacobian_x_scalar(x, ref, p):
     return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_CONTROLLER_JACOBIAN_X = (_controller_jacobian_x_chunk, 12, (30, 18, 3), [(), (), (2,)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_CONTROLLER_JACOBIAN_X = (_controller_jacobian_x_chunk, 12, (27, 16, 3), [(), (), (2,)], (2, ((slice(2, 3), 0.0001, False, 10000.0), (slice(3, 9), 0.0, True, 1000000000000.0),)))
 
 
 def controller_jacobian_x(x, ref, p):
@@ -1624,8 +1588,9 @@ def _thrusts_scalar(u, physical):
     return [o0, o1]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_THRUSTS = (_thrusts_chunk, 2, (15, 14, 2), [(), (4, 5, 6, 7, 8)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_THRUSTS = (_thrusts_chunk, 2, (15, 14, 2), [(), (4, 5, 6, 7, 8)], None)
 
 
 def thrusts(u, physical):
@@ -1712,8 +1677,9 @@ def _inputs_from_thrusts_scalar(F, physical):
     return [o0, o1]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_INPUTS_FROM_THRUSTS = (_inputs_from_thrusts_chunk, 2, (7, 7, 2), [(), (2, 3, 4, 5, 6, 7, 8)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_INPUTS_FROM_THRUSTS = (_inputs_from_thrusts_chunk, 2, (7, 7, 2), [(), (2, 3, 4, 5, 6, 7, 8)], None)
 
 
 def inputs_from_thrusts(F, physical):
@@ -1804,8 +1770,9 @@ def _estimator_init_scalar(y, p, q):
     return [o0, o1, o2, o3, o4, o5]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_ESTIMATOR_INIT = (_estimator_init_chunk, 6, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_ESTIMATOR_INIT = (_estimator_init_chunk, 6, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)], None)
 
 
 def estimator_init(y, p, q):
@@ -2048,8 +2015,9 @@ def _estimator_update_scalar(s, y, u, p, q):
     return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_ESTIMATOR_UPDATE = (_estimator_update_chunk, 12, (21, 9, 3), [(), (), (), (2, 3, 4, 5, 6, 7, 8), ()])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_ESTIMATOR_UPDATE = (_estimator_update_chunk, 12, (21, 9, 3), [(), (), (), (2, 3, 4, 5, 6, 7, 8), ()], None)
 
 
 def estimator_update(s, y, u, p, q):
@@ -2147,8 +2115,9 @@ def _differentiator_init_scalar(y, p, q):
     return [o0, o1, o2, o3, o4, o5]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_DIFFERENTIATOR_INIT = (_differentiator_init_chunk, 6, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_DIFFERENTIATOR_INIT = (_differentiator_init_chunk, 6, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)], None)
 
 
 def differentiator_init(y, p, q):
@@ -2373,8 +2342,9 @@ def _differentiator_update_scalar(s, y, u, p, q):
     return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_DIFFERENTIATOR_UPDATE = (_differentiator_update_chunk, 12, (19, 12, 3), [(), (), (0, 1), (0, 1, 2, 3, 4, 5, 6, 7, 8), ()])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_DIFFERENTIATOR_UPDATE = (_differentiator_update_chunk, 12, (19, 12, 3), [(), (), (0, 1), (0, 1, 2, 3, 4, 5, 6, 7, 8), ()], None)
 
 
 def differentiator_update(s, y, u, p, q):
@@ -2871,8 +2841,9 @@ def _reference_update_scalar(ref, setpoint, q):
     return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_REFERENCE_UPDATE = (_reference_update_chunk, 10, (35, 35, 0), [(), (0, 1), (3, 4, 5, 6)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_REFERENCE_UPDATE = (_reference_update_chunk, 10, (35, 35, 0), [(), (0, 1), (3, 4, 5, 6)], None)
 
 
 def reference_update(ref, setpoint, q):
@@ -2984,8 +2955,9 @@ def _voltages_scalar(u, physical):
     return [o0, o1]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_VOLTAGES = (_voltages_chunk, 2, (16, 15, 3), [(), (4, 5, 6, 7, 8)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_VOLTAGES = (_voltages_chunk, 2, (16, 15, 3), [(), (4, 5, 6, 7, 8)], None)
 
 
 def voltages(u, physical):
@@ -3080,8 +3052,9 @@ def _inputs_from_voltages_scalar(V, physical):
     return [o0, o1]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_INPUTS_FROM_VOLTAGES = (_inputs_from_voltages_chunk, 2, (8, 7, 2), [(), (2, 3, 4, 5, 7, 8)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_INPUTS_FROM_VOLTAGES = (_inputs_from_voltages_chunk, 2, (8, 7, 2), [(), (2, 3, 4, 5, 7, 8)], None)
 
 
 def inputs_from_voltages(V, physical):
@@ -3129,106 +3102,86 @@ def _dynext_controller_chunk(x, xi, ref, p, out, flags, W, B, R):
     w10 = np.sin(w9, out=W[10])
     w11 = np.multiply(w1, w10, out=W[11])
     w8 = np.subtract(w8, w11, out=W[8])
-    w8 = np.multiply(w7, w8, out=W[8])
-    w6 = np.subtract(w6, w8, out=W[6])
-    w8 = p[3]
-    w11 = x[1]
-    w12 = ref[1]
-    w11 = np.subtract(w11, w12, out=W[11])
-    w12 = np.multiply(w1, w2, out=W[12])
+    w7 = np.multiply(w7, w8, out=W[7])
+    w6 = np.subtract(w6, w7, out=W[6])
+    w7 = p[3]
+    w8 = x[1]
+    w11 = ref[1]
+    w8 = np.subtract(w8, w11, out=W[8])
+    w11 = np.multiply(w1, w2, out=W[11])
     w9 = np.cos(w9, out=W[9])
-    w13 = np.multiply(w12, w9, out=W[13])
-    w11 = np.subtract(w11, w13, out=W[11])
-    w11 = np.multiply(w8, w11, out=W[11])
-    w6 = np.subtract(w6, w11, out=W[6])
-    w11 = p[4]
-    w13 = ref[2]
-    w14 = np.multiply(w0, w10, out=W[14])
-    w13 = np.add(w13, w14, out=W[13])
-    w13 = np.multiply(w11, w13, out=W[13])
-    w6 = np.add(w6, w13, out=W[6])
-    w13 = p[5]
-    w14 = ref[3]
-    w15 = np.multiply(w5, w10, out=W[15])
+    w12 = np.multiply(w11, w9, out=W[12])
+    w8 = np.subtract(w8, w12, out=W[8])
+    w7 = np.multiply(w7, w8, out=W[7])
+    w6 = np.subtract(w6, w7, out=W[6])
+    w7 = p[4]
+    w8 = ref[2]
+    w12 = np.multiply(w0, w10, out=W[12])
+    w8 = np.add(w8, w12, out=W[8])
+    w7 = np.multiply(w7, w8, out=W[7])
+    w6 = np.add(w6, w7, out=W[6])
+    w7 = p[5]
+    w8 = ref[3]
+    w12 = np.multiply(w5, w10, out=W[12])
     w2 = np.multiply(w2, w0, out=W[2])
-    w16 = np.multiply(w2, w9, out=W[16])
-    w15 = np.add(w15, w16, out=W[15])
-    w14 = np.add(w14, w15, out=W[14])
-    w14 = np.multiply(w13, w14, out=W[14])
-    w6 = np.add(w6, w14, out=W[6])
-    w14 = np.multiply(w6, w9, out=W[14])
-    w15 = ref[9]
-    w16 = p[6]
-    w17 = x[2]
-    w18 = ref[5]
-    w17 = np.subtract(w17, w18, out=W[17])
+    w13 = np.multiply(w2, w9, out=W[13])
+    w12 = np.add(w12, w13, out=W[12])
+    w8 = np.add(w8, w12, out=W[8])
+    w7 = np.multiply(w7, w8, out=W[7])
+    w6 = np.add(w6, w7, out=W[6])
+    w7 = np.multiply(w6, w9, out=W[7])
+    w8 = ref[9]
+    w12 = p[6]
+    w13 = x[2]
+    w14 = ref[5]
+    w13 = np.subtract(w13, w14, out=W[13])
     w1 = np.multiply(w1, w9, out=W[1])
-    w17 = np.add(w17, w1, out=W[17])
-    w17 = np.multiply(w16, w17, out=W[17])
-    w15 = np.subtract(w15, w17, out=W[15])
-    w17 = p[7]
-    w1 = x[3]
-    w18 = ref[6]
-    w1 = np.subtract(w1, w18, out=W[1])
-    w12 = np.multiply(w12, w10, out=W[12])
-    w1 = np.subtract(w1, w12, out=W[1])
-    w1 = np.multiply(w17, w1, out=W[1])
-    w15 = np.subtract(w15, w1, out=W[15])
-    w1 = p[8]
-    w12 = np.multiply(w0, w9, out=W[12])
-    w18 = p[1]
-    w19 = ref[7]
-    w18 = np.add(w18, w19, out=W[18])
-    w12 = np.subtract(w12, w18, out=W[12])
-    w12 = np.multiply(w1, w12, out=W[12])
-    w15 = np.subtract(w15, w12, out=W[15])
+    w13 = np.add(w13, w1, out=W[13])
+    w12 = np.multiply(w12, w13, out=W[12])
+    w8 = np.subtract(w8, w12, out=W[8])
+    w12 = p[7]
+    w13 = x[3]
+    w1 = ref[6]
+    w13 = np.subtract(w13, w1, out=W[13])
+    w11 = np.multiply(w11, w10, out=W[11])
+    w13 = np.subtract(w13, w11, out=W[13])
+    w12 = np.multiply(w12, w13, out=W[12])
+    w8 = np.subtract(w8, w12, out=W[8])
+    w12 = p[8]
+    w13 = np.multiply(w0, w9, out=W[13])
+    w11 = p[1]
+    w1 = ref[7]
+    w11 = np.add(w11, w1, out=W[11])
+    w13 = np.subtract(w13, w11, out=W[13])
+    w12 = np.multiply(w12, w13, out=W[12])
+    w8 = np.subtract(w8, w12, out=W[8])
     w12 = p[9]
-    w18 = np.multiply(w5, w9, out=W[18])
-    w19 = ref[8]
-    w18 = np.subtract(w18, w19, out=W[18])
+    w13 = np.multiply(w5, w9, out=W[13])
+    w11 = ref[8]
+    w13 = np.subtract(w13, w11, out=W[13])
     w2 = np.multiply(w2, w10, out=W[2])
-    w18 = np.subtract(w18, w2, out=W[18])
-    w18 = np.multiply(w12, w18, out=W[18])
-    w15 = np.subtract(w15, w18, out=W[15])
-    w18 = np.multiply(w15, w10, out=W[18])
-    w14 = np.add(w14, w18, out=W[14])
-    w4 = np.subtract(w4, w14, out=W[4])
-    w14 = np.absolute(w0, out=W[14])
-    w18 = 0.01
-    b14 = np.less(w14, w18, out=B[14])
-    w18 = np.copysign(w18, w0, out=W[18])
-    w18 = np.where(b14, w18, w0)
-    r0 = np.divide(1.0, w18, out=R[0])
+    w13 = np.subtract(w13, w2, out=W[13])
+    w12 = np.multiply(w12, w13, out=W[12])
+    w8 = np.subtract(w8, w12, out=W[8])
+    w12 = np.multiply(w8, w10, out=W[12])
+    w7 = np.add(w7, w12, out=W[7])
+    w4 = np.subtract(w4, w7, out=W[4])
+    w7 = np.absolute(w0, out=W[7])
+    w12 = 0.01
+    b7 = np.less(w7, w12, out=B[7])
+    w12 = np.copysign(w12, w0, out=W[12])
+    w12 = np.where(b7, w12, w0)
+    r0 = np.divide(1.0, w12, out=R[0])
     w4 = np.multiply(w4, r0, out=W[4])
     out[:, 1] = w4
     out[:, 2] = w5
-    w15 = np.multiply(w15, w9, out=W[15])
+    w8 = np.multiply(w8, w9, out=W[8])
     w0 = np.multiply(w0, w3, out=W[0])
-    w15 = np.add(w15, w0, out=W[15])
+    w8 = np.add(w8, w0, out=W[8])
     w6 = np.multiply(w6, w10, out=W[6])
-    w15 = np.subtract(w15, w6, out=W[15])
-    out[:, 3] = w15
-    np.bitwise_or(flags, 64, out=flags, where=b14)
-    w14 = 1000000000000.0
-    w15 = np.fmax(w7, w8, out=W[15])
-    w15 = np.fmax(w15, w11, out=W[15])
-    w15 = np.fmax(w15, w13, out=W[15])
-    w15 = np.fmax(w15, w16, out=W[15])
-    w15 = np.fmax(w15, w17, out=W[15])
-    w15 = np.fmax(w15, w1, out=W[15])
-    w15 = np.fmax(w15, w12, out=W[15])
-    b14 = np.less(w14, w15, out=B[14])
-    w7 = np.fmin(w7, w8, out=W[7])
-    w7 = np.fmin(w7, w11, out=W[7])
-    w7 = np.fmin(w7, w13, out=W[7])
-    w7 = np.fmin(w7, w16, out=W[7])
-    w7 = np.fmin(w7, w17, out=W[7])
-    w7 = np.fmin(w7, w1, out=W[7])
-    w7 = np.fmin(w7, w12, out=W[7])
-    w12 = 0.0
-    b7 = np.less_equal(w7, w12, out=B[7])
-    b14 = np.logical_or(b14, b7, out=B[14])
-    np.bitwise_or(flags, 256, out=flags, where=b14)
+    w8 = np.subtract(w8, w6, out=W[8])
+    out[:, 3] = w8
+    np.bitwise_or(flags, 64, out=flags, where=b7)
 
 
 def _dynext_controller_scalar(x, xi, ref, p):
@@ -3278,8 +3231,9 @@ def _dynext_controller_scalar(x, xi, ref, p):
     return [o0, o1, o2, o3]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_DYNEXT_CONTROLLER = (_dynext_controller_chunk, 4, (20, 15, 1), [(), (), (), ()])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_DYNEXT_CONTROLLER = (_dynext_controller_chunk, 4, (15, 8, 1), [(), (), (), ()], (3, ((slice(2, 10), 0.0, True, 1000000000000.0),)))
 
 
 def dynext_controller(x, xi, ref, p):
@@ -3354,8 +3308,9 @@ def _dynext_init_scalar(x, ref, p):
     return [o0, o1]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_DYNEXT_INIT = (_dynext_init_chunk, 2, (4, 1, 0), [(0, 1, 2, 3, 5), (0, 1, 4, 5, 6, 9), (0, 2, 3, 4, 5, 6, 7, 8, 9)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_DYNEXT_INIT = (_dynext_init_chunk, 2, (4, 1, 0), [(0, 1, 2, 3, 5), (0, 1, 4, 5, 6, 9), (0, 2, 3, 4, 5, 6, 7, 8, 9)], None)
 
 
 def dynext_init(x, ref, p):
@@ -3390,139 +3345,114 @@ def _integral_controller_chunk(x, z, ref, p, out, flags, W, B, R):
     w3 = p[2]
     r0 = np.divide(1.0, w3, out=R[0])
     w4 = np.multiply(r0, r0, out=W[4])
-    w5 = np.multiply(w2, w4, out=W[5])
-    w6 = x[2]
-    w7 = ref[5]
-    w6 = np.subtract(w6, w7, out=W[6])
-    w7 = p[0]
-    w8 = x[4]
-    w9 = np.cos(w8, out=W[9])
-    w10 = np.multiply(w7, w9, out=W[10])
-    w6 = np.add(w6, w10, out=W[6])
-    w5 = np.multiply(w5, w6, out=W[5])
-    w5 = np.subtract(w1, w5, out=W[5])
-    w10 = p[4]
-    w11 = np.multiply(w10, r0, out=W[11])
-    w12 = x[3]
-    w13 = ref[6]
-    w12 = np.subtract(w12, w13, out=W[12])
-    w13 = x[5]
-    w14 = np.multiply(w7, w13, out=W[14])
-    w8 = np.sin(w8, out=W[8])
-    w15 = np.multiply(w14, w8, out=W[15])
-    w12 = np.subtract(w12, w15, out=W[12])
-    w11 = np.multiply(w11, w12, out=W[11])
-    w5 = np.subtract(w5, w11, out=W[5])
-    w11 = p[10]
+    w2 = np.multiply(w2, w4, out=W[2])
+    w5 = x[2]
+    w6 = ref[5]
+    w5 = np.subtract(w5, w6, out=W[5])
+    w6 = p[0]
+    w7 = x[4]
+    w8 = np.cos(w7, out=W[8])
+    w9 = np.multiply(w6, w8, out=W[9])
+    w5 = np.add(w5, w9, out=W[5])
+    w2 = np.multiply(w2, w5, out=W[2])
+    w2 = np.subtract(w1, w2, out=W[2])
+    w9 = p[4]
+    w9 = np.multiply(w9, r0, out=W[9])
+    w10 = x[3]
+    w11 = ref[6]
+    w10 = np.subtract(w10, w11, out=W[10])
+    w11 = x[5]
+    w12 = np.multiply(w6, w11, out=W[12])
+    w7 = np.sin(w7, out=W[7])
+    w13 = np.multiply(w12, w7, out=W[13])
+    w10 = np.subtract(w10, w13, out=W[10])
+    w9 = np.multiply(w9, w10, out=W[9])
+    w2 = np.subtract(w2, w9, out=W[2])
+    w9 = p[10]
     w4 = np.multiply(w4, r0, out=W[4])
-    w4 = np.multiply(w11, w4, out=W[4])
-    w12 = z[1]
-    w4 = np.multiply(w4, w12, out=W[4])
-    w5 = np.subtract(w5, w4, out=W[5])
-    w5 = np.add(w0, w5, out=W[5])
-    w4 = np.absolute(w9, out=W[4])
-    w12 = 0.01
-    b4 = np.less(w4, w12, out=B[4])
-    w15 = np.copysign(w12, w9, out=W[15])
-    w15 = np.where(b4, w15, w9)
-    r1 = np.divide(1.0, w15, out=R[1])
-    w5 = np.multiply(w5, r1, out=W[5])
-    w16 = np.multiply(w13, w13, out=W[16])
-    w17 = np.multiply(w7, w16, out=W[17])
-    w5 = np.add(w5, w17, out=W[5])
-    out[:, 0] = w5
-    w5 = -2.0
-    w17 = ref[8]
-    w18 = np.multiply(w5, w17, out=W[18])
-    w18 = np.multiply(w18, w13, out=W[18])
-    w19 = ref[4]
-    w20 = x[0]
-    w7 = np.multiply(w7, w8, out=W[7])
-    w21 = np.subtract(w20, w7, out=W[21])
-    w22 = ref[0]
-    w21 = np.subtract(w21, w22, out=W[21])
-    w23 = p[5]
-    w21 = np.multiply(w21, w23, out=W[21])
-    w19 = np.subtract(w19, w21, out=W[19])
-    w21 = x[1]
-    w14 = np.multiply(w14, w9, out=W[14])
-    w21 = np.subtract(w21, w14, out=W[21])
-    w14 = ref[1]
-    w21 = np.subtract(w21, w14, out=W[21])
-    w14 = p[6]
-    w21 = np.multiply(w21, w14, out=W[21])
-    w19 = np.subtract(w19, w21, out=W[19])
-    w21 = ref[2]
+    w9 = np.multiply(w9, w4, out=W[9])
+    w4 = z[1]
+    w9 = np.multiply(w9, w4, out=W[9])
+    w2 = np.subtract(w2, w9, out=W[2])
+    w2 = np.add(w0, w2, out=W[2])
+    w9 = np.absolute(w8, out=W[9])
+    w4 = 0.01
+    b9 = np.less(w9, w4, out=B[9])
+    w10 = np.copysign(w4, w8, out=W[10])
+    w10 = np.where(b9, w10, w8)
+    r1 = np.divide(1.0, w10, out=R[1])
+    w2 = np.multiply(w2, r1, out=W[2])
+    w13 = np.multiply(w11, w11, out=W[13])
+    w14 = np.multiply(w6, w13, out=W[14])
+    w2 = np.add(w2, w14, out=W[2])
+    out[:, 0] = w2
+    w2 = -2.0
+    w14 = ref[8]
+    w15 = np.multiply(w2, w14, out=W[15])
+    w15 = np.multiply(w15, w11, out=W[15])
+    w16 = ref[4]
+    w17 = x[0]
+    w6 = np.multiply(w6, w7, out=W[6])
+    w18 = np.subtract(w17, w6, out=W[18])
+    w19 = ref[0]
+    w18 = np.subtract(w18, w19, out=W[18])
+    w20 = p[5]
+    w18 = np.multiply(w18, w20, out=W[18])
+    w16 = np.subtract(w16, w18, out=W[16])
+    w18 = x[1]
+    w12 = np.multiply(w12, w8, out=W[12])
+    w18 = np.subtract(w18, w12, out=W[18])
+    w12 = ref[1]
+    w18 = np.subtract(w18, w12, out=W[18])
+    w12 = p[6]
+    w18 = np.multiply(w18, w12, out=W[18])
+    w16 = np.subtract(w16, w18, out=W[16])
+    w18 = ref[2]
     w0 = np.add(w0, w1, out=W[0])
-    b1 = np.less(w0, w12, out=B[1])
-    w12 = np.where(b1, w12, w0)
-    w9 = np.multiply(w8, r1, out=W[9])
-    w0 = np.multiply(w12, w9, out=W[0])
-    w21 = np.add(w21, w0, out=W[21])
+    b1 = np.less(w0, w4, out=B[1])
+    w4 = np.where(b1, w4, w0)
+    w12 = np.multiply(w7, r1, out=W[12])
+    w0 = np.multiply(w4, w12, out=W[0])
+    w18 = np.add(w18, w0, out=W[18])
     w0 = p[7]
-    w21 = np.multiply(w21, w0, out=W[21])
-    w19 = np.add(w19, w21, out=W[19])
-    w21 = ref[3]
-    w17 = np.multiply(w17, w9, out=W[17])
-    w21 = np.add(w21, w17, out=W[21])
-    w13 = np.multiply(w12, w13, out=W[13])
-    w17 = np.multiply(r1, r1, out=W[17])
-    w13 = np.multiply(w13, w17, out=W[13])
-    w21 = np.add(w21, w13, out=W[21])
-    w13 = p[8]
-    w21 = np.multiply(w21, w13, out=W[21])
-    w19 = np.add(w19, w21, out=W[19])
-    w21 = p[9]
-    w17 = z[0]
-    w17 = np.multiply(w21, w17, out=W[17])
-    w19 = np.subtract(w19, w17, out=W[19])
-    w17 = np.multiply(w15, w15, out=W[17])
-    w19 = np.multiply(w19, w17, out=W[19])
-    w18 = np.subtract(w18, w19, out=W[18])
-    w19 = ref[9]
-    w19 = np.multiply(w19, w15, out=W[19])
-    w19 = np.multiply(w19, w8, out=W[19])
-    w18 = np.subtract(w18, w19, out=W[18])
-    r2 = np.divide(1.0, w12, out=R[2])
-    w18 = np.multiply(w18, r2, out=W[18])
-    w5 = np.multiply(w5, w16, out=W[5])
-    w5 = np.multiply(w5, w9, out=W[5])
-    w18 = np.add(w18, w5, out=W[18])
-    out[:, 1] = w18
-    w20 = np.subtract(w20, w22, out=W[20])
-    w20 = np.subtract(w20, w7, out=W[20])
-    out[:, 2] = w20
-    out[:, 3] = w6
-    np.bitwise_or(flags, 2, out=flags, where=b4)
+    w18 = np.multiply(w18, w0, out=W[18])
+    w16 = np.add(w16, w18, out=W[16])
+    w18 = ref[3]
+    w14 = np.multiply(w14, w12, out=W[14])
+    w18 = np.add(w18, w14, out=W[18])
+    w11 = np.multiply(w4, w11, out=W[11])
+    w14 = np.multiply(r1, r1, out=W[14])
+    w11 = np.multiply(w11, w14, out=W[11])
+    w18 = np.add(w18, w11, out=W[18])
+    w11 = p[8]
+    w18 = np.multiply(w18, w11, out=W[18])
+    w16 = np.add(w16, w18, out=W[16])
+    w18 = p[9]
+    w11 = z[0]
+    w18 = np.multiply(w18, w11, out=W[18])
+    w16 = np.subtract(w16, w18, out=W[16])
+    w18 = np.multiply(w10, w10, out=W[18])
+    w16 = np.multiply(w16, w18, out=W[16])
+    w15 = np.subtract(w15, w16, out=W[15])
+    w16 = ref[9]
+    w16 = np.multiply(w16, w10, out=W[16])
+    w16 = np.multiply(w16, w7, out=W[16])
+    w15 = np.subtract(w15, w16, out=W[15])
+    r2 = np.divide(1.0, w4, out=R[2])
+    w15 = np.multiply(w15, r2, out=W[15])
+    w2 = np.multiply(w2, w13, out=W[2])
+    w2 = np.multiply(w2, w12, out=W[2])
+    w15 = np.add(w15, w2, out=W[15])
+    out[:, 1] = w15
+    w17 = np.subtract(w17, w19, out=W[17])
+    w17 = np.subtract(w17, w6, out=W[17])
+    out[:, 2] = w17
+    out[:, 3] = w5
+    np.bitwise_or(flags, 2, out=flags, where=b9)
     np.bitwise_or(flags, 4, out=flags, where=b1)
     w1 = 0.0
-    b4 = np.less_equal(w3, w1, out=B[4])
-    np.bitwise_or(flags, 8, out=flags, where=b4)
-    w4 = 10000.0
-    b4 = np.less(w4, w3, out=B[4])
-    w6 = 1000000000000.0
-    w20 = np.fmax(w2, w10, out=W[20])
-    w20 = np.fmax(w20, w23, out=W[20])
-    w20 = np.fmax(w20, w14, out=W[20])
-    w20 = np.fmax(w20, w0, out=W[20])
-    w20 = np.fmax(w20, w13, out=W[20])
-    w20 = np.fmax(w20, w21, out=W[20])
-    w20 = np.fmax(w20, w11, out=W[20])
-    b6 = np.less(w6, w20, out=B[6])
-    b4 = np.logical_or(b4, b6, out=B[4])
-    w6 = 0.0001
-    b3 = np.less(w3, w6, out=B[3])
-    b4 = np.logical_or(b4, b3, out=B[4])
-    w2 = np.fmin(w2, w10, out=W[2])
-    w2 = np.fmin(w2, w23, out=W[2])
-    w2 = np.fmin(w2, w14, out=W[2])
-    w2 = np.fmin(w2, w0, out=W[2])
-    w2 = np.fmin(w2, w13, out=W[2])
-    w2 = np.fmin(w2, w21, out=W[2])
-    w2 = np.fmin(w2, w11, out=W[2])
-    b2 = np.less_equal(w2, w1, out=B[2])
-    b4 = np.logical_or(b4, b2, out=B[4])
-    np.bitwise_or(flags, 256, out=flags, where=b4)
+    b3 = np.less_equal(w3, w1, out=B[3])
+    np.bitwise_or(flags, 8, out=flags, where=b3)
 
 
 def _integral_controller_scalar(x, z, ref, p):
@@ -3589,8 +3519,9 @@ def _integral_controller_scalar(x, z, ref, p):
     return [o0, o1, o2, o3]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_INTEGRAL_CONTROLLER = (_integral_controller_chunk, 4, (24, 7, 3), [(), (), (), (2,)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_INTEGRAL_CONTROLLER = (_integral_controller_chunk, 4, (21, 10, 3), [(), (), (), (2,)], (3, ((slice(2, 3), 0.0001, False, 10000.0), (slice(3, 11), 0.0, True, 1000000000000.0),)))
 
 
 def integral_controller(x, z, ref, p):
@@ -3660,35 +3591,35 @@ def _integral_antiwindup_chunk(x, z, ref, p, u_applied, out, flags, W, B, R):
     w20 = np.multiply(w20, w22, out=W[20])
     w16 = np.subtract(w16, w20, out=W[16])
     w20 = x[1]
-    w23 = np.multiply(w18, w15, out=W[23])
-    w24 = np.multiply(w23, w3, out=W[24])
-    w20 = np.subtract(w20, w24, out=W[20])
-    w24 = ref[1]
-    w20 = np.subtract(w20, w24, out=W[20])
-    w24 = p[6]
-    w20 = np.multiply(w20, w24, out=W[20])
+    w22 = np.multiply(w18, w15, out=W[22])
+    w23 = np.multiply(w22, w3, out=W[23])
+    w20 = np.subtract(w20, w23, out=W[20])
+    w23 = ref[1]
+    w20 = np.subtract(w20, w23, out=W[20])
+    w23 = p[6]
+    w20 = np.multiply(w20, w23, out=W[20])
     w16 = np.subtract(w16, w20, out=W[16])
     w20 = ref[2]
     r1 = np.divide(1.0, w6, out=R[1])
-    w25 = np.multiply(w2, r1, out=W[25])
-    w26 = np.multiply(w5, w25, out=W[26])
-    w20 = np.add(w20, w26, out=W[20])
-    w26 = p[7]
-    w20 = np.multiply(w20, w26, out=W[20])
+    w23 = np.multiply(w2, r1, out=W[23])
+    w24 = np.multiply(w5, w23, out=W[24])
+    w20 = np.add(w20, w24, out=W[20])
+    w24 = p[7]
+    w20 = np.multiply(w20, w24, out=W[20])
     w16 = np.add(w16, w20, out=W[16])
     w20 = ref[3]
-    w11 = np.multiply(w11, w25, out=W[11])
+    w11 = np.multiply(w11, w23, out=W[11])
     w20 = np.add(w20, w11, out=W[20])
     w11 = np.multiply(w5, w15, out=W[11])
-    w27 = np.multiply(r1, r1, out=W[27])
-    w11 = np.multiply(w11, w27, out=W[11])
+    w24 = np.multiply(r1, r1, out=W[24])
+    w11 = np.multiply(w11, w24, out=W[11])
     w20 = np.add(w20, w11, out=W[20])
     w11 = p[8]
     w20 = np.multiply(w20, w11, out=W[20])
     w16 = np.add(w16, w20, out=W[16])
     w20 = z[0]
-    w20 = np.multiply(w1, w20, out=W[20])
-    w16 = np.subtract(w16, w20, out=W[16])
+    w1 = np.multiply(w1, w20, out=W[1])
+    w16 = np.subtract(w16, w1, out=W[16])
     w16 = np.multiply(w16, w7, out=W[16])
     w14 = np.subtract(w14, w16, out=W[14])
     w16 = ref[9]
@@ -3698,7 +3629,7 @@ def _integral_antiwindup_chunk(x, z, ref, p, u_applied, out, flags, W, B, R):
     w14 = np.multiply(w14, r0, out=W[14])
     w15 = np.multiply(w15, w15, out=W[15])
     w13 = np.multiply(w13, w15, out=W[13])
-    w13 = np.multiply(w13, w25, out=W[13])
+    w13 = np.multiply(w13, w23, out=W[13])
     w14 = np.add(w14, w13, out=W[14])
     w13 = u_applied[1]
     w14 = np.subtract(w14, w13, out=W[14])
@@ -3715,71 +3646,46 @@ def _integral_antiwindup_chunk(x, z, ref, p, u_applied, out, flags, W, B, R):
     r2 = np.divide(1.0, w17, out=R[2])
     w19 = np.multiply(r2, r2, out=W[19])
     w21 = np.multiply(w19, r2, out=W[21])
-    w21 = np.multiply(w8, w21, out=W[21])
-    w14 = np.multiply(w21, r1, out=W[14])
-    w13 = p[3]
-    w19 = np.multiply(w13, w19, out=W[19])
-    w25 = x[2]
-    w5 = ref[5]
-    w25 = np.subtract(w25, w5, out=W[25])
+    w8 = np.multiply(w8, w21, out=W[8])
+    w21 = np.multiply(w8, r1, out=W[21])
+    w14 = p[3]
+    w14 = np.multiply(w14, w19, out=W[14])
+    w19 = x[2]
+    w13 = ref[5]
+    w19 = np.subtract(w19, w13, out=W[19])
     w3 = np.multiply(w18, w3, out=W[3])
-    w25 = np.add(w25, w3, out=W[25])
-    w19 = np.multiply(w19, w25, out=W[19])
-    w10 = np.subtract(w10, w19, out=W[10])
-    w19 = p[4]
-    w3 = np.multiply(w19, r2, out=W[3])
-    w5 = x[3]
-    w16 = ref[6]
-    w5 = np.subtract(w5, w16, out=W[5])
-    w23 = np.multiply(w23, w2, out=W[23])
-    w5 = np.subtract(w5, w23, out=W[5])
-    w3 = np.multiply(w3, w5, out=W[3])
-    w10 = np.subtract(w10, w3, out=W[10])
-    w3 = z[1]
-    w21 = np.multiply(w21, w3, out=W[21])
-    w10 = np.subtract(w10, w21, out=W[10])
+    w19 = np.add(w19, w3, out=W[19])
+    w14 = np.multiply(w14, w19, out=W[14])
+    w10 = np.subtract(w10, w14, out=W[10])
+    w14 = p[4]
+    w14 = np.multiply(w14, r2, out=W[14])
+    w3 = x[3]
+    w13 = ref[6]
+    w3 = np.subtract(w3, w13, out=W[3])
+    w22 = np.multiply(w22, w2, out=W[22])
+    w3 = np.subtract(w3, w22, out=W[3])
+    w14 = np.multiply(w14, w3, out=W[14])
+    w10 = np.subtract(w10, w14, out=W[10])
+    w14 = z[1]
+    w8 = np.multiply(w8, w14, out=W[8])
+    w10 = np.subtract(w10, w8, out=W[10])
     w9 = np.add(w9, w10, out=W[9])
     w9 = np.multiply(w9, r1, out=W[9])
     w18 = np.multiply(w18, w15, out=W[18])
     w9 = np.add(w9, w18, out=W[9])
     w18 = u_applied[0]
     w9 = np.subtract(w9, w18, out=W[9])
-    w14 = np.multiply(w14, w9, out=W[14])
-    w14 = np.multiply(w14, w25, out=W[14])
-    w14 = np.negative(w14, out=W[14])
-    b14 = np.less(w0, w14, out=B[14])
-    b14 = np.logical_not(b14, out=B[14])
-    w14 = np.where(b14, w25, 0.0)
-    out[:, 1] = w14
+    w21 = np.multiply(w21, w9, out=W[21])
+    w21 = np.multiply(w21, w19, out=W[21])
+    w21 = np.negative(w21, out=W[21])
+    b21 = np.less(w0, w21, out=B[21])
+    b21 = np.logical_not(b21, out=B[21])
+    w21 = np.where(b21, w19, 0.0)
+    out[:, 1] = w21
     np.bitwise_or(flags, 2, out=flags, where=b4)
     np.bitwise_or(flags, 4, out=flags, where=b12)
-    b12 = np.less_equal(w17, w0, out=B[12])
-    np.bitwise_or(flags, 8, out=flags, where=b12)
-    w12 = 10000.0
-    b12 = np.less(w12, w17, out=B[12])
-    w4 = 1000000000000.0
-    w14 = np.fmax(w13, w19, out=W[14])
-    w14 = np.fmax(w14, w22, out=W[14])
-    w14 = np.fmax(w14, w24, out=W[14])
-    w14 = np.fmax(w14, w26, out=W[14])
-    w14 = np.fmax(w14, w11, out=W[14])
-    w14 = np.fmax(w14, w1, out=W[14])
-    w14 = np.fmax(w14, w8, out=W[14])
-    b4 = np.less(w4, w14, out=B[4])
-    b12 = np.logical_or(b12, b4, out=B[12])
-    w4 = 0.0001
-    b17 = np.less(w17, w4, out=B[17])
-    b12 = np.logical_or(b12, b17, out=B[12])
-    w13 = np.fmin(w13, w19, out=W[13])
-    w13 = np.fmin(w13, w22, out=W[13])
-    w13 = np.fmin(w13, w24, out=W[13])
-    w13 = np.fmin(w13, w26, out=W[13])
-    w13 = np.fmin(w13, w11, out=W[13])
-    w13 = np.fmin(w13, w1, out=W[13])
-    w13 = np.fmin(w13, w8, out=W[13])
-    b13 = np.less_equal(w13, w0, out=B[13])
-    b12 = np.logical_or(b12, b13, out=B[12])
-    np.bitwise_or(flags, 256, out=flags, where=b12)
+    b17 = np.less_equal(w17, w0, out=B[17])
+    np.bitwise_or(flags, 8, out=flags, where=b17)
 
 
 def _integral_antiwindup_scalar(x, z, ref, p, u_applied):
@@ -3848,8 +3754,9 @@ def _integral_antiwindup_scalar(x, z, ref, p, u_applied):
     return [o0, o1]
 
 
-#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per argument
-_INTEGRAL_ANTIWINDUP = (_integral_antiwindup_chunk, 2, (28, 18, 3), [(0, 1, 2, 3, 4, 5), (0, 1), (0, 1, 2, 3, 4, 5, 6, 7, 8, 9), (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10), (0, 1)])
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_INTEGRAL_ANTIWINDUP = (_integral_antiwindup_chunk, 2, (25, 22, 3), [(0, 1, 2, 3, 4, 5), (0, 1), (0, 1, 2, 3, 4, 5, 6, 7, 8, 9), (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10), (0, 1)], (3, ((slice(2, 3), 0.0001, False, 10000.0), (slice(3, 11), 0.0, True, 1000000000000.0),)))
 
 
 def integral_antiwindup(x, z, ref, p, u_applied):

@@ -9,7 +9,10 @@ comparison; the law divides by it). A parameter vector that passes that test but
 the rule gives finite outputs at whatever status the per-call checks give.
 
 The NumPy functions still apply the whole rule on every call (they raise): their
-kernel sets :data:`RANGE_BIT`, a bit no C function returns, where the rule fails.
+plain-float kernel (one state) sets :data:`RANGE_BIT`, a bit no C function returns,
+where the rule fails; their chunked kernels (batches) are the C kernels, and the rule
+is tested on each chunk's block of ``p`` with one min and one max per range
+(derive/emit/python_backend.py).
 """
 from __future__ import annotations
 
@@ -77,7 +80,8 @@ def c_kernel_spec(spec: FunctionSpec) -> tuple[FunctionSpec, tuple[ParamRange, .
 
 
 def python_kernel_spec(spec: FunctionSpec) -> FunctionSpec:
-    """What the NumPy kernels evaluate: the C flags, and :data:`RANGE_BIT` where the rule fails."""
+    """What the plain-float NumPy-module kernels evaluate: the C flags, and :data:`RANGE_BIT`
+    where the rule fails."""
     rest, ranges = split_p(spec)
     if not ranges:
         return spec

@@ -13,27 +13,55 @@ import casadi as ca
 
 from derive.emit.algorithm import Algorithm, walk
 from derive.emit.config import EmitConstants
-from derive.emit.param_check import RANGE_BIT, families, python_kernel_spec
+from derive.emit.param_check import RANGE_BIT, c_kernel_spec, families, python_kernel_spec
+from derive.emit.param_ranges import ParamRange
 from derive.emit.printers import numpy_printer, python_scalar_printer, render
 from derive.emit.render import render_template
 from derive.emit.spec import FunctionSpec
 from derive.units import unit_or_unknown
 
 
+def _rule(ranges: tuple[ParamRange, ...]) -> str | None:
+    """The range rule of a chunked kernel as the template's ``_obeys`` reads it: the
+    argument, then (rows of its transposed block, lo, lo open, hi) per range."""
+    if not ranges:
+        return None
+    parts = []
+    for r in ranges:
+        e = r.entries
+        rows = f"slice({e[0]}, {e[-1] + 1})" if e == tuple(range(e[0], e[-1] + 1)) else repr(list(e))
+        parts.append(f"({rows}, {float(r.lo)!r}, {bool(r.lo_open)!r}, {float(r.hi)!r})")
+    return f"({ranges[0].arg}, ({', '.join(parts)},))"
+
+
 def _kernels(spec: FunctionSpec, alg: Algorithm) -> dict:
-    """Both renderings of one algorithm and the buffer counts of the chunked one; where
-    ``spec`` has a range rule, of its NumPy kernel (derive/emit/param_check.py)."""
+    """Both renderings of ``spec`` and the buffer counts of the chunked one.
+
+    Where ``spec`` has a range rule (derive/emit/param_check.py), the plain-float kernel
+    sets RANGE_BIT where it fails; the chunked one is the C kernel (the per-call tests
+    only) and the rule is tested on each pass's block of ``p``, one min and one max per
+    range (:func:`_rule`), not row by row.
+    """
     kernel_spec = python_kernel_spec(spec)
+    scalar_alg = chunk_alg = alg
+    rule = None
     if kernel_spec is not spec:
-        alg = walk(kernel_spec.kernel(), kernel_spec.status_bits)
+        scalar_alg = walk(kernel_spec.kernel(), kernel_spec.status_bits)
+        c_spec, ranges = c_kernel_spec(spec)
+        chunk_alg = walk(c_spec.kernel(), c_spec.status_bits)
+        if len({r.arg for r in ranges}) != 1:
+            raise ValueError(f"{spec.name}: a range rule over more than one argument")
+        rule = _rule(ranges)
     names = spec.arg_names
-    count = {s: 1 + max((i for sp, i in alg.names if sp == s), default=-1) for s in "wbr"}
-    return {"lines": render(alg, numpy_printer(names)),
-            "scalar": render(alg.single_assignment(), python_scalar_printer(names), inline=True),
+    count = {s: 1 + max((i for sp, i in chunk_alg.names if sp == s), default=-1) for s in "wbr"}
+    return {"lines": render(chunk_alg, numpy_printer(names)),
+            "scalar": render(scalar_alg.single_assignment(), python_scalar_printer(names),
+                             inline=True),
             "buffers": (count["w"], count["b"], count["r"]),
-            "absorbed": [f"{names[i]}[{j}]" for i, j in alg.absorbed],
-            "absorbed_columns": [tuple(j for i2, j in alg.absorbed if i2 == i)
-                                 for i in range(len(names))]}
+            "absorbed": [f"{names[i]}[{j}]" for i, j in scalar_alg.absorbed],
+            "absorbed_columns": [tuple(j for i2, j in chunk_alg.absorbed if i2 == i)
+                                 for i in range(len(names))],
+            "rule": rule}
 
 
 def emit_python(specs: list[FunctionSpec], algorithms: list[Algorithm], constants: EmitConstants,
