@@ -88,11 +88,6 @@ P_NAMES = ("epsilon", "Omega2", "eps1", "k1", "k2", "k3", "k4", "k5", "k6", )
 P_UNITS = { "epsilon": "1", "Omega2": "rad/s^2", "eps1": "s", "k1": "1", "k2": "1", "k3": "s^-4", "k4": "s^-3", "k5": "s^-2", "k6": "s^-1" }
 
 
-#: Set by the plain-float kernels where the full range rule fails (no C function returns
-#: it): the call then takes the NumPy path, whose chunked kernels leave the rule to _obeys.
-_RANGE = 256
-
-
 def _params_check(fname, p, size, ranges):
     """0 or E_PARAM per row of ``p``: every entry finite, each ranged entry inside its range."""
     (a,), _, batched = _prepare(fname, (("p", p, size),))
@@ -162,9 +157,9 @@ CHUNK = 8192
 
 
 def _obeys(t, rule):
-    """Whether every column of ``t`` (an argument's entries by rows, a pass's (k, n)
-    block) obeys ``rule``, one (rows of ``t``, lo, lo open, hi) per range: one min and
-    one max per range. False where an entry of the rule is NaN."""
+    """Whether every state of a pass obeys ``rule``, one (rows of ``t``, lo, lo open, hi)
+    per range, ``t`` being the pass's (k, n) block of the argument (one column a state):
+    one min and one max per range. False where an entry of the rule is NaN."""
     for rows, lo, lo_open, hi in rule:
         v = t[rows]
         low = v.min()
@@ -216,7 +211,9 @@ def _run(kernel, arrays, rows):
 
 def _scalar(kernel, args):
     """One state through the plain-float kernel, or None where the NumPy path must decide
-    (not three plain vectors, a status bit, a non-finite entry or result, ``1/0``)."""
+    (not three plain vectors, a status bit, a non-finite entry or result, ``1/0``; the
+    plain-float kernels also set bit 256, which no C function returns, where the
+    range rule of ``p`` fails, a rule the chunked kernels leave to ``_obeys``)."""
     vectors = []
     for value, size in args:
         a = np.asarray(value, dtype=float)

@@ -23,7 +23,8 @@ from derive.units import unit_or_unknown
 
 def _rule(ranges: tuple[ParamRange, ...]) -> str | None:
     """The range rule of a chunked kernel as the template's ``_obeys`` reads it: the
-    argument, then (rows of its transposed block, lo, lo open, hi) per range."""
+    argument (``p``: split_p keeps no other), then (rows of its transposed block, lo,
+    lo open, hi) per range."""
     if not ranges:
         return None
     parts = []
@@ -49,8 +50,6 @@ def _kernels(spec: FunctionSpec, alg: Algorithm) -> dict:
         scalar_alg = walk(kernel_spec.kernel(), kernel_spec.status_bits)
         c_spec, ranges = c_kernel_spec(spec)
         chunk_alg = walk(c_spec.kernel(), c_spec.status_bits)
-        if len({r.arg for r in ranges}) != 1:
-            raise ValueError(f"{spec.name}: a range rule over more than one argument")
         rule = _rule(ranges)
     names = spec.arg_names
     count = {s: 1 + max((i for sp, i in chunk_alg.names if sp == s), default=-1) for s in "wbr"}
