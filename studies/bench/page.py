@@ -21,6 +21,7 @@ Every measured figure of the page is in a ``<!-- results NAME: ... -->`` block.
 from __future__ import annotations
 
 from studies.bench import report
+from studies.bench.goals import goal_lines
 from studies.footer import footer_lines
 from studies.results import block
 
@@ -105,6 +106,7 @@ def sections(data: dict) -> dict[str, list[str]]:
     if data["sweep"] is not None:
         py += [""] + sweep_lines(data["sweep"])
     return {"settings": [f"Settings: {settings_line(data['settings'])}"],
+            "goals": goal_lines(data),
             "c-counts": report.c_table(data["counts"], data["diffs"]) + ["", verdict(data)[1]],
             "c-times": report.ctime_table(data["c_times"]),
             "m4": part("m4", report.m4_table), "python": py,
@@ -119,6 +121,8 @@ def document(data: dict) -> str:
         "rendered from bench-results.results.json (studies/bench/page.py). Do not edit; see "
         "docs/benchmarks.md for the method. -->",
         "# Benchmark results", "", b["settings"], "",
+        "## Goals: each a ratio against the leanest correct hand-written code of this run", "",
+        b["goals"], "",
         "## C: instructions per call (callgrind, gcc -std=c99 -O2)", "", b["c-counts"], "",
         "## C: wall time per call, interleaved with the lean controller", "", b["c-times"], "",
         "## Cortex-M4F (QEMU mps2-an386, arm-none-eabi-gcc -O2): per call", "", b["m4"], "",

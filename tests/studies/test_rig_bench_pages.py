@@ -16,6 +16,7 @@ import pytest
 import studies.rig_docs as rd
 from studies.bench import __main__ as bench
 from studies.bench import page as bench_page
+from studies.bench.goals import goal_lines
 from studies.bench.report import CHECKED, LEAN, PAIRS
 from studies.results import blocks, fill, load, results_path
 from studies.rig_render import MECHANICS, RENDERED, TABLE, render_blocks
@@ -49,7 +50,7 @@ def test_bench_page_is_its_results_rendered():
     assert BENCH.read_text() == bench_page.document(data)
     names = {n for _, g, r in PAIRS for n in (g, r)} | set(LEAN.values()) | set(CHECKED.values())
     assert names <= set(data["counts"]) and data["run"]["command"] == "make bench"
-    assert set(blocks(BENCH.read_text())) == {"settings", "c-counts", "c-times", "m4", "python",
+    assert set(blocks(BENCH.read_text())) == {"settings", "goals", "c-counts", "c-times", "m4", "python",
                                                "run"}
 
 
@@ -118,3 +119,30 @@ def test_render_without_its_results_is_refused_in_one_line(tmp_path, capsys, pag
     assert status == 2 and out.read_text() == before
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "run without --render" in err[0]
+
+
+def _goal(data: dict, name: str) -> str:
+    """The goals row named ``name`` as the page renders it from ``data``."""
+    rows = [r for r in goal_lines(data) if r.startswith(f"| {name} |")]
+    assert len(rows) == 1, name
+    return rows[0]
+
+
+def test_goals_compare_each_ratio_with_its_limit_and_reference():
+    data = copy.deepcopy(load(results_path(BENCH)))
+    lean = data["counts"]["lean_f32_controller"]["per_call"]
+    data["counts"]["heli3dof_f32_controller"]["per_call"] = 1.149 * lean
+    data["counts"]["lean_checked_f32_controller"]["per_call"] = 1.2 * lean
+    assert _goal(data, "x86 instructions, float controller") == \
+        "| x86 instructions, float controller | 1.15 | **1.149** | PASS | 1.200 |"
+    data["counts"]["heli3dof_f32_controller"]["per_call"] = 1.151 * lean
+    assert "| **1.151** | FAIL |" in _goal(data, "x86 instructions, float controller")
+    batch = data["python"][1]
+    batch["generated"] = 0.31 * batch["reference"]
+    assert "| 0.3 | **0.310** | FAIL | - |" in _goal(data, "Python, batch of 10^6 rows")
+    for r in data["m4"]:
+        r["cycles"] = {"heli3dof_f32_controller": 109.0, "lean_f32_controller": 100.0}.get(
+            r["name"], r["cycles"])
+    assert "| 1.1 | **1.090** | PASS |" in _goal(data, "Cortex-M4F estimated cycles, float controller")
+    data["m4"] = {"skipped": "no QEMU"}
+    assert "| - | (skipped) |" in _goal(data, "Cortex-M4F estimated cycles, float controller")
