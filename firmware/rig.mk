@@ -24,7 +24,7 @@ RIG_DOUBLE_TXT ?= $(RIG_BUILD)/double.txt
 firmware-rig: $(RIG_BUILD)/rig.elf $(RIG_BUILD)/rig_double
 
 $(RIG_BUILD)/rig.elf: $(FW_DIR)/rig_loop.c $(FW_DIR)/rig_pil.c $(FW_DIR)/rig_timer_arm.c \
-                      $(FW_DIR)/rig_startup.c $(RIG_F32) $(RIG_PLANT) $(RIG_HDR)
+                      $(FW_DIR)/startup.c $(RIG_F32) $(RIG_PLANT) $(RIG_HDR)
 	@mkdir -p $(@D)
 	$(FW_ARM)gcc $(FW_MCU) $(FW_CFLAGS) -Wl,--gc-sections -T $(FW_DIR)/mps2_an386.ld \
 	    --specs=rdimon.specs -nostartfiles $(filter %.c,$^) -lm -o $@

@@ -35,7 +35,7 @@ BUDGET = 168_000_000 // 1000 // 20   # 5 % of a 168 MHz core at 1 kHz: 8400 cycl
 
 def build(out: Path, ticks: int) -> tuple[Path, list[Path]]:
     """The ARM ELF of the PIL scenario with ``ticks`` ticks, and the loop's objects."""
-    srcs = [FW / f for f in ("rig_loop.c", "rig_pil.c", "rig_timer_arm.c", "rig_startup.c")]
+    srcs = [FW / f for f in ("rig_loop.c", "rig_pil.c", "rig_timer_arm.c", "startup.c")]
     srcs += [GEN / f"heli3dof_f32_{f}.c" for f in LOOP_FUNCS]
     srcs += [GEN / "heli3dof_plant.c", GEN / "heli3dof_inputs_from_voltages.c"]
     objs = []

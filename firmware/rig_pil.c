@@ -128,7 +128,7 @@ static int start(const double x[6])
     return st;
 }
 
-int rig_pil_run(void)
+int pil_run(void)
 {
     double x[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0}, u[2], V[2];
     int status = 0;

@@ -1,5 +1,5 @@
 /* SysTick at 1 kHz on the mps2-an386 (core clock 25 MHz) drives the rig tick. The
- * SysTick handler is entry 15 of rig_startup.c's vector table. */
+ * SysTick handler is entry 15 of startup.c's vector table. */
 #include "rig_timer.h"
 
 #define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
