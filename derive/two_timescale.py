@@ -20,10 +20,11 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derive.calculus import ddt, is_zero, lie, merge, simplification, simplify
+from derive.calculus import ddt, is_light, is_zero, lie, merge, simplification, simplify
 from derive.flat_outputs import PSIB_D, UBAR_S, FlatOutputs
 from derive.model import Plant
 from derive.neglect import DEFAULT_ORDER, Neglected, neglect
+from derive.rational import trig_rational
 from derive.symbols import EBAR, EPS, EPS1, K, PSIB_C, THB_C, V1, exosystem
 
 EB1, EB2 = EBAR[:2]
@@ -152,22 +153,23 @@ def slow_series(slow: sp.Expr, plant: Plant, to_ebar: dict[sp.Symbol, sp.Expr],
     beta = simplify(f0.subs(phi, sp.pi / 4) - alpha)
     affine = is_zero(f0 - alpha - beta * sp.tan(phi))
     u_d = plant.u[1]
-    ff, dropped, kept = (), [], f0
+    ff, dropped = (), []
     if affine and any(c.has(phi_d) or c.has(u_d) for c in coeff[1:order + 1]):
-        tan_ff = ((PSIB_C[2] - alpha) / beta).subs(PSIB_D, PSIB_C[1])
+        tan_ff = compact((PSIB_C[2] - alpha) / beta, plant, roll=False).subs(PSIB_D, PSIB_C[1])
         w1 = ddt(tan_ff, _EXO) / (1 + tan_ff**2)
         w2 = ddt(w1, _EXO)
         ff = ((PHI_FF[0], w1), (PHI_FF[1], w2), (PHI_FF[2], ddt(w2, _EXO)))
+    kept = compact(f0, plant)
     for k in range(1, order + 1):
         # The part in phi' and u_d (which would lower the relative degree): often zero
         # though not simplified to 0 (u_d, cancelled by the flat-output correction).
         rate_free = simplify(coeff[k].subs({phi_d: 0, u_d: 0}))
         rates = simplify(coeff[k] - rate_free)
-        kept = kept + EPS**k * rate_free
+        kept = kept + EPS**k * compact(rate_free, plant)
         if is_zero(rates):
             continue
         if ff:
-            kept = kept + EPS**k * rates.subs({phi_d: PHI_FF[0], u_d: PHI_FF[1]})
+            kept = kept + EPS**k * compact(rates.subs({phi_d: PHI_FF[0], u_d: PHI_FF[1]}), plant)
             how = "evaluated at the command's feed-forward roll rate phi_ff'"
         else:
             how = "dropped (lowers the relative degree to 3)"
@@ -180,6 +182,17 @@ def slow_series(slow: sp.Expr, plant: Plant, to_ebar: dict[sp.Symbol, sp.Expr],
         dropped.append(Neglected(STEP, f"order-epsilon^{order + 1} and higher terms of psib''",
                                  rest, order + 1, leading))
     return kept, tuple(dropped), ff, True
+
+
+def compact(expr: sp.Expr, plant: Plant, roll: bool = True) -> sp.Expr:
+    """Under light simplification, ``expr`` as one quotient of trigonometric polynomials
+    (:func:`derive.rational.trig_rational`), its numerator in Horner form in the slow state
+    first and the plant's parameters last (and, with ``roll``, reduced to first powers of
+    ``sin(phi)``); as it is otherwise (the plants whose steps simplify fully)."""
+    if not is_light():
+        return expr
+    first = (PSIB_D, plant.roll, plant.f[plant.roll], PHI_FF[0], PHI_FF[1]) + THB_C[:5][::-1]
+    return trig_rational(expr, (plant.roll,) if roll else (), first, plant.params)
 
 
 def derive_two_timescale(plant: Plant, fo: FlatOutputs, order: int = DEFAULT_ORDER) -> TwoTimescale:

@@ -59,11 +59,11 @@ def _body(spec: FunctionSpec, kernels: tuple, cfg: CConfig, status: dict[str, in
                                          also=tuple(("f" + r[0], r[1]) for r in passed))
         lines, conds = _conditions_inline(render(falg, pr), [c for _, c in flags(falg)])
         n_front -= sum(1 for c in conds if not re.fullmatch(r"\w+", c))   # inlined ones
+        used = set(re.findall(r"\w+", "\n".join(lines)))     # the words the lines name
         fast_body = {"front": lines[:n_front], "lines": lines[n_front:], "flags": conds,
                      "passed": [name(("f" + r[0], r[1])) for r in passed],
                      "decl": {space: [name(r) for r in falg.names if r[0] == "f" + space
-                                      and any(
-                                          re.search(rf"\b{name(r)}\b", ln) for ln in lines)]
+                                      and name(r) in used]
                               for space in "wrb"}}
         alg = without(alg, passed)
     param = macros.get(8)

@@ -6,6 +6,7 @@ integer powers become products, so CasADi's ``pow`` is never called.
 """
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable, Mapping
 
 import casadi as ca
@@ -88,7 +89,7 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
         factors = sp.Mul.make_args(num)
         scale = []
         if bounded:
-            is_gain = lambda a: a.free_symbols and a.free_symbols <= bounded  # noqa: E731
+            is_gain = lambda a: _symbols(a) and _symbols(a) <= bounded  # noqa: E731
             gains = [a for a in factors if is_gain(a)]
             below = [a for a in sp.Mul.make_args(den) if is_gain(a)]
             if gains and below:
@@ -133,6 +134,15 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
         raise NotImplementedError(f"no CasADi translation for {expr.func}: {expr}")
     memo[expr] = out
     return out
+
+
+@functools.lru_cache(maxsize=1 << 16)
+def _symbols(expr: sp.Basic) -> frozenset:
+    """``expr.free_symbols``, each distinct subexpression's set computed once (a large law
+    shares its subexpressions; SymPy's own property walks the expression as a tree)."""
+    if expr.is_Symbol:
+        return frozenset((expr,))
+    return frozenset().union(*(_symbols(a) for a in expr.args))
 
 
 def _bound_tests(expr: sp.Or, tr: Callable[[sp.Basic], ca.SX]) -> list[ca.SX]:
