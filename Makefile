@@ -57,14 +57,12 @@ comparison: unclamped
 	$(PY) -m studies.comparison --out docs/comparison.md --cost build/comparison_cost.json \
 	  --unclamped $(UNCLAMPED)
 
-## make rig-docs: emit the lab-rig laws into build/quanser_rig and build/quanser_full (when derive
-## emits that plant), measure them and the paper's law on the quanser_full rig model
+## make rig-docs: emit the lab-rig laws into build/quanser_rig and build/quanser_full, measure
+## them and the paper's law on the quanser_full rig model
 ## (docs/quanser_rig.md, its marked blocks, from docs/quanser_rig.results.json)
 rig-docs: $(STAMP)
 	$(PY) -m derive --plant quanser_rig --prefix rig --out build/quanser_rig
-	if $(PY) -c "import sys, derive.__main__ as m; sys.exit('quanser_full' not in m.PLANTS)"; then \
-	  $(PY) -m derive --plant quanser_full --prefix full --out build/quanser_full; \
-	else echo "rig-docs: derive does not emit quanser_full yet; its column is skipped"; fi
+	$(PY) -m derive --plant quanser_full --prefix full --out build/quanser_full
 	$(PY) -m studies.rig_docs --rig-law build/quanser_rig --full-law build/quanser_full --out docs/quanser_rig.md
 
 ## make sim-docs: the closed-loop figures quoted by the hand-written docs/simulation.md (its marked

@@ -26,18 +26,16 @@ from derive.emit.contract import DEFAULT_FLOORS, Floors
 from derive.emit.emitter import emit_all
 from derive.emit.files import diff_files
 from derive.emit.render import IN_CHECKOUT, ROOT
-from derive.model import paper_plant, quanser_rig_plant, roll_stiffness_plant
+from derive.model import paper_plant, quanser_full_plant, quanser_rig_plant, roll_stiffness_plant
 from derive.neglect import DEFAULT_ORDER, MAX_ORDER
 from derive.pipeline import run_derivation
 from heli3dof.cli import Parser, program_name
 from heli3dof.outdir import MANIFEST, OutputDir, OutputError, manifest_text
 
 GENERATED = ROOT / "generated"
-#: The plants ``--plant`` emits. ``quanser_full`` (derive.model.quanser_full_plant) derives
-#: through the Lie chain, but its law is not emitted yet: unsimplified, its controller has
-#: about 25 000 operations after CSE (docs/quanser_rig.md).
+#: The plants ``--plant`` emits.
 PLANTS = {"paper": paper_plant, "roll_stiffness": roll_stiffness_plant,
-          "quanser_rig": quanser_rig_plant}
+          "quanser_rig": quanser_rig_plant, "quanser_full": quanser_full_plant}
 #: The tool named in the output folder's manifest.
 TOOL = "derive"
 

@@ -15,6 +15,9 @@ from collections.abc import Sequence
 
 import sympy as sp
 
+from derive import graph
+from derive.calculus import is_light
+
 Steps = tuple[tuple[sp.Symbol, sp.Expr], ...]
 
 
@@ -39,12 +42,16 @@ def chain_jacobian(steps: Steps, outputs: Sequence[sp.Symbol],
     """
     total: dict[sp.Symbol, list[sp.Expr]] = {}
     out_steps: list[tuple[sp.Symbol, sp.Expr]] = []
+    # A light plant's steps are large trees over few distinct subexpressions: differentiated
+    # on the graph (derive.graph.ddt along the unit field of one symbol) instead of as trees.
+    diff = (lambda e, v: graph.ddt(e, {v: 1})) if is_light() else sp.diff  # noqa: E731
     for sym, expr in steps:
         out_steps.append((sym, expr))
-        used = [s for s in total if expr.has(s)]
+        symbols = graph.free_symbols(expr) if is_light() else None
+        used = [s for s in total if (s in symbols if is_light() else expr.has(s))]
         row: list[sp.Expr] = []
         for j, w in enumerate(wrt):
-            d = sp.diff(expr, w) + sum((sp.diff(expr, s) * total[s][j] for s in used), sp.S.Zero)
+            d = diff(expr, w) + sum((diff(expr, s) * total[s][j] for s in used), sp.S.Zero)
             if d == 0:
                 row.append(sp.S.Zero)
                 continue

@@ -43,10 +43,7 @@ def _load(folder: Path | None, plant: str) -> tuple[ModuleType | None, str | Non
     try:
         return load_law(folder), None
     except FileNotFoundError:
-        from derive.__main__ import PLANTS
-
-        hint = (f"python -m derive --plant {plant} --out {folder}" if plant in PLANTS
-                else "derive does not emit it yet, see above")
+        hint = f"python -m derive --plant {plant} --out {folder}"
         return None, f"the {plant} law ({folder} holds no emitted package: {hint})"
 
 

@@ -83,7 +83,7 @@ DERIVATION_FILES = {"test_derive.py", "test_derive_comparison.py", "test_prefix.
 #: Test files that share simulations (``simulated``): one worker, so each runs once.
 SIMULATION_FILES = {"test_sim.py", "test_readme.py"}
 #: The longest groups, dispatched first (longest first packs two workers best).
-LONGEST_FIRST = ["derivations", "simulations", "test_derive_rig.py", "test_sim_cli.py",
+LONGEST_FIRST = ["derivations", "test_derive_full.py", "simulations", "test_derive_rig.py", "test_sim_cli.py",
                  "test_sim_comparison.py"]
 
 
