@@ -13,7 +13,9 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+
 from derive.calculus import at_angle, is_zero, simplify
+from derive.graph import tree_size
 from derive.normal_form import E_SYMS, ETA_SYMS
 from derive.pipeline import Derivation
 from derive.printed import PRINTED, Printed
@@ -141,7 +143,21 @@ def compare(p: Printed, d: Derivation) -> Entry:
                                                                  if note else "")
     elif res is not None:
         residual = latex(simplify(res))
-    return Entry(p.eq, lhs, latex(derived), p.latex, verdict, residual, note)
+    return Entry(p.eq, lhs, _shown(derived), p.latex, verdict, residual, note)
+
+
+#: Derived results larger than this (tree nodes) are not printed in the report.
+MAX_PRINTED = 20000
+
+
+def _shown(derived: sp.Basic) -> str:
+    """LaTeX of ``derived``, or a note of its size where it is too large to print (the Lie
+    chain of a light plant: a graph of few distinct subexpressions, a huge tree)."""
+    parts = derived if isinstance(derived, sp.MatrixBase) else [derived]
+    size = sum(tree_size(sp.sympify(e)) for e in parts)
+    if size <= MAX_PRINTED:
+        return latex(derived)
+    return rf"\text{{(large: {size:.2g} nodes as a tree; see the emitted code)}}"
 
 
 def build_report(d: Derivation) -> list[Entry]:
