@@ -70,6 +70,7 @@ def test_pages_follow_the_results_not_constants():
     rig = copy.deepcopy(load(results_path(RIG)))
     rig["rows"][0]["yaw"][0] = 1.234
     rig["rows"][0]["roll"][1] = None
+    rig["laws"][2]["measured"] = False               # a law not measured: n/a, not a number
     body = render_blocks(rig)[TABLE]
     assert "| sine | 0 | 0, 0 | 1.2 / " in body and " / non-finite / n/a deg |" in body
     data = copy.deepcopy(load(results_path(BENCH)))
