@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-
 from derive.calculus import at_angle, is_zero, simplify
 from derive.graph import tree_size
 from derive.normal_form import E_SYMS, ETA_SYMS

@@ -47,6 +47,15 @@ def _load(folder: Path | None, plant: str) -> tuple[ModuleType | None, str | Non
         return None, f"the {plant} law ({folder} holds no emitted package: {hint})"
 
 
+def _instructions(folder: Path | None) -> int | None:
+    """Instructions after CSE of the controller emitted into ``folder`` (its CasADi file),
+    or None where there is none."""
+    import casadi as ca
+
+    path = None if folder is None else Path(folder) / "casadi" / "controller.casadi"
+    return ca.Function.load(str(path)).n_instructions() if path and path.is_file() else None
+
+
 def _num(v: float | None) -> float | None:
     return None if v is None or not math.isfinite(v) else float(v)
 
@@ -76,8 +85,10 @@ def measure(rig_dir: Path | None, full_dir: Path | None = None, log=None) -> dic
                 if log is not None:
                     log(f"studies.rig_docs: {name}, nu = {nu:g}, c = ({c_theta:g}, {c_psi:g}): "
                         f"{time.perf_counter() - start:.1f} s")
+    folders = {"paper": PAGE.parents[1] / "generated", "rig": rig_dir, "full": full_dir}
     return {"t_final": T_FINAL,
-            "laws": [{"name": label, "measured": have[law]} for law, label in LAWS],
+            "laws": [{"name": label, "measured": have[law],
+                      "instructions": _instructions(folders[law])} for law, label in LAWS],
             "rows": rows, "notes": [n for n in (rig_note, full_note) if n]}
 
 

@@ -3,7 +3,8 @@
 ``docs/quanser_rig.results.json`` (written by :mod:`studies.rig_docs`) holds::
 
     {"t_final": 40.0,
-     "laws": [{"name": "paper", "measured": true}, ...],   # the table's column order
+     "laws": [{"name": "paper", "measured": true,          # the table's column order
+               "instructions": 97}, ...],   # the emitted controller's, after CSE (or null)
      "rows": [{"command": "sine", "nu": 0.0, "c_theta": 0.0, "c_psi": 0.0,
                "yaw": [...], "pitch": [...], "roll": [...]}, ...],   # deg, one per law
      "notes": ["the quanser_full law (no folder given)", ...],       # laws not measured
@@ -40,6 +41,11 @@ def render_table(data: dict) -> str:
                      f"| {_cell(r['yaw'], measured, '.2g')} deg "
                      f"| {_cell(r['pitch'], measured, '.2g')} deg "
                      f"| {_cell(r['roll'], measured, '.1f')} deg |")
+    sizes = [f"{law['name']} {law['instructions']}" for law in data["laws"]
+             if law.get("instructions") is not None]
+    if sizes:
+        lines += ["", "The emitted controllers, CasADi instructions after CSE: "
+                  + ", ".join(sizes) + "."]
     if data["notes"]:
         lines += [""] + [f"Not measured: {n}." for n in data["notes"]]
     return "\n".join(lines + footer_lines(data["run"])).rstrip()

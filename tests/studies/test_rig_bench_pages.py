@@ -45,6 +45,16 @@ def test_rig_page_blocks_are_its_results_rendered():
     assert len(data["rows"]) == 8 and all(len(r["yaw"]) == len(data["laws"]) for r in data["rows"])
 
 
+def test_rig_page_law_sizes_are_the_emitted_ones():
+    """The paper's size on the page is the committed controller's (a stale page fails);
+    every law measured has its size, the full law the largest."""
+    data = _strict(results_path(RIG))
+    sizes = {law["name"]: law["instructions"] for law in data["laws"]}
+    assert sizes["paper"] == rd._instructions(DOCS.parent / "generated")
+    assert None not in sizes.values() and sizes["paper"] < sizes["quanser_rig"] < sizes["quanser_full"]
+    assert f"paper {sizes['paper']}, quanser_rig {sizes['quanser_rig']}" in RIG.read_text()
+
+
 def test_bench_page_is_its_results_rendered():
     data = _strict(results_path(BENCH))
     assert BENCH.read_text() == bench_page.document(data)
