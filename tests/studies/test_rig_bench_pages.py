@@ -45,6 +45,17 @@ def test_rig_page_blocks_are_its_results_rendered():
     assert len(data["rows"]) == 8 and all(len(r["yaw"]) == len(data["laws"]) for r in data["rows"])
 
 
+def test_full_law_is_the_most_accurate_on_every_row():
+    """What the page says of the table: the quanser_full law's yaw and pitch errors are the
+    smallest of the three on every row (equal, to 5 %, to quanser_rig's on its own model)."""
+    data = _strict(results_path(RIG))
+    full = [law["name"] for law in data["laws"]].index("quanser_full")
+    for r in data["rows"]:
+        for key in ("yaw", "pitch"):
+            others = [v for i, v in enumerate(r[key]) if i != full]
+            assert r[key][full] <= 1.05 * min(others), (r, key)
+
+
 def test_rig_page_law_sizes_are_the_emitted_ones():
     """The paper's size on the page is the committed controller's (a stale page fails);
     every law measured has its size, the full law the largest."""
