@@ -25,6 +25,8 @@ def test_readme_worst_case_tables_are_the_results_file():
     page = blocks((REPO / "firmware" / "README.md").read_text())
     assert page["worst-case"] == m4page.worst_table(res)
     assert page["roll-sweep"] == m4page.sweep_table(res)
+    assert page["controller-worst"] == m4page.controller_lines(res)
+    assert "times the nominal mean call" in page["controller-worst"]
     assert m4worst.mislabelled(res["cases"]) == []
     assert {r["function"] for r in res["cases"]} == set(m4cases.FUNCTIONS)
 

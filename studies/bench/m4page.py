@@ -56,9 +56,43 @@ def sweep_table(res: dict) -> str:
                              f"| {r['libm_cycles']} | {r['status']} |" for r in rows])
 
 
+def controller_lines(res: dict) -> str:
+    """What the tables say of the controller, as ratios: a guarded call, its own part
+    (without ``sinf``/``cosf``) and a NaN against the nominal mean; the library's pair
+    beyond its cheap reduction against below pi/4 and up to 200 rad; the worst call."""
+    rows = [r for r in res["cases"] if r["function"] == "controller"]
+    nominal = [r for r in rows if r["class"] == "nominal"]
+    mean = sum(r["cycles"] for r in nominal) / len(nominal)
+    own = sum(r["cycles"] - r["libm_cycles"] for r in nominal) / len(nominal)
+    guards = [r for r in rows if r["class"].startswith("guard")]
+    at_nominal_roll = [r["cycles"] for r in guards if r["class"] != "guard cos phi"]
+    nan = max(r["cycles"] for r in rows if r["class"] == "non-finite")
+    sweep = {float(r["class"].split("=", 1)[1]): r["libm_cycles"] for r in rows
+             if r["class"].startswith("sweep")}
+    far = [c for phi, c in sweep.items() if abs(phi) > 201]
+    near = [c for phi, c in sweep.items() if 3 <= abs(phi) <= 200]
+    small = [c for phi, c in sweep.items() if abs(phi) < 0.8]
+    s = summary(res, "controller")
+    return "\n".join([
+        f"- a fired guard: up to {max(r['cycles'] for r in guards) / mean:.1f} times the "
+        f"nominal mean call; the guards at a nominal roll (thrust, `eps1`) up to "
+        f"{max(at_nominal_roll) / mean:.1f} times; the law's own part of a guarded call "
+        f"(without `sinf`/`cosf`) up to "
+        f"{max(r['cycles'] - r['libm_cycles'] for r in guards) / own:.1f} times its nominal part;",
+        f"- a NaN input: {nan / mean:.1f} times the nominal mean call;",
+        f"- the `sinf`/`cosf` pair beyond 201 rad: {min(far)} to {max(far)} cycles, "
+        f"{min(far) / max(small):.0f} to {max(far) / min(small):.0f} times its cost below "
+        f"pi/4 and {min(far) / max(near):.0f} to {max(far) / min(near):.0f} times its cost "
+        f"from 3 to 200 rad;",
+        f"- the largest call: {s['worst']} cycles ({s['worst_class']}), "
+        f"{s['worst'] / MHZ:.1f} us at 168 MHz, {s['worst'] / (MHZ * 10):.1f} % of a 1 ms tick."])
+
+
 def write_readme(res: dict, readme: Path = README) -> None:
-    """Fill the README's ``worst-case`` and ``roll-sweep`` blocks from ``res``."""
+    """Fill the README's ``worst-case``, ``controller-worst`` and ``roll-sweep`` blocks
+    from ``res``."""
     from studies.results import fill
 
     readme.write_text(fill(readme.read_text(), {"worst-case": worst_table(res),
+                                                "controller-worst": controller_lines(res),
                                                 "roll-sweep": sweep_table(res)}))
