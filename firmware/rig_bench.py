@@ -35,21 +35,12 @@ BUDGET = 168_000_000 // 1000 // 20   # 5 % of a 168 MHz core at 1 kHz: 8400 cycl
 
 def build(out: Path, ticks: int) -> tuple[Path, list[Path]]:
     """The ARM ELF of the PIL scenario with ``ticks`` ticks, and the loop's objects."""
-    srcs = [FW / f for f in ("rig_loop.c", "rig_pil.c", "rig_timer_arm.c", "startup.c")]
+    srcs = [FW / f for f in ("rig_loop.c", "rig_pil.c", "rig_timer_arm.c")]
     srcs += [GEN / f"heli3dof_f32_{f}.c" for f in LOOP_FUNCS]
     srcs += [GEN / "heli3dof_plant.c", GEN / "heli3dof_inputs_from_voltages.c"]
-    objs = []
-    for src in srcs:
-        obj = out / (src.stem + ".o")
-        m4count._run(["arm-none-eabi-gcc", *m4count.MCU, "-std=c11", "-O2", "-ffunction-sections",
-                      "-fdata-sections", f"-DRIG_TICKS={ticks}", f"-I{FW}", f"-I{GEN}",
-                      "-c", str(src), "-o", str(obj)])
-        objs.append(obj)
-    elf = out / "rig_trace.elf"
-    m4count._run(["arm-none-eabi-gcc", *m4count.MCU, "-T", str(FW / "mps2_an386.ld"),
-                  "--specs=rdimon.specs", "-nostartfiles", "-Wl,--gc-sections",
-                  *map(str, objs), "-lm", "-o", str(elf)])
-    loop_objs = [o for o in objs if o.stem == "rig_loop" or o.stem.startswith("heli3dof_f32_")]
+    elf = m4count.build_elf(out, srcs, [FW, GEN], ("-std=c11", "-O2", f"-DRIG_TICKS={ticks}"))
+    loop_objs = [m4count.arm_object(out, s) for s in srcs
+                 if s.stem == "rig_loop" or s.stem.startswith("heli3dof_f32_")]
     return elf, loop_objs
 
 
@@ -68,11 +59,9 @@ def main(argv: list[str]) -> int:
         out = Path(tmp)
         elf, loop_objs = build(out, args.ticks)
         log = out / "trace.log"
-        run = subprocess.run(["timeout", "300", "qemu-system-arm", "-M", "mps2-an386",
-                              "-nographic", "-semihosting", "-icount", "shift=0,sleep=off",
-                              "-kernel", str(elf), "-singlestep", "-d", "exec,nochain",
-                              "-D", str(log)], capture_output=True, text=True, check=False)
-        stack = int(next(l.split()[1] for l in run.stdout.splitlines() if l.startswith("STACK")))
+        # a run of a few ticks cannot pass the PIL's end-of-run checks: its exit is not ours
+        printed = m4count.trace(elf, log, 300.0, ("-icount", "shift=0,sleep=off"), check=False)
+        stack = int(next(l.split()[1] for l in printed.splitlines() if l.startswith("STACK")))
         ticks = tick_cycles(log, m4count.disassembly(elf, "arm-none-eabi-objdump"))
         size = subprocess.run(["arm-none-eabi-size", *map(str, loop_objs)], capture_output=True,
                               text=True, check=True).stdout.splitlines()[1:]

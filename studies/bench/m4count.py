@@ -99,14 +99,21 @@ def tools() -> tuple[str, str]:
     return gcc, qemu
 
 
-def build_elf(out_dir: Path, sources: list[Path], includes: list[Path]) -> Path:
+def arm_object(out_dir: Path, src: Path) -> Path:
+    """Where :func:`build_elf` puts the object of ``src``."""
+    return out_dir / (src.stem + ".arm.o")
+
+
+def build_elf(out_dir: Path, sources: list[Path], includes: list[Path],
+              flags: tuple[str, ...] = cbuild.CFLAGS) -> Path:
     """``out_dir/m4.elf``: ``sources`` and firmware/startup.c built with :data:`MCU` and
-    cbuild.CFLAGS, one translation unit each, linked against newlib's libm."""
+    ``flags`` (default cbuild.CFLAGS), one translation unit each (objects at
+    :func:`arm_object`), linked against newlib's libm."""
     gcc, _ = tools()
     objs = []
     for src in [*sources, STARTUP]:
-        obj = out_dir / (src.stem + ".arm.o")
-        _run([gcc, *MCU, *cbuild.CFLAGS, "-ffunction-sections", "-fdata-sections",
+        obj = arm_object(out_dir, src)
+        _run([gcc, *MCU, *flags, "-ffunction-sections", "-fdata-sections",
               *(f"-I{d}" for d in includes), f"-I{STARTUP.parent}", "-c", str(src), "-o", str(obj)])
         objs.append(str(obj))
     elf = out_dir / "m4.elf"
@@ -115,14 +122,17 @@ def build_elf(out_dir: Path, sources: list[Path], includes: list[Path]) -> Path:
     return elf
 
 
-def trace(elf: Path, log: Path, timeout: float = 120.0) -> str:
-    """Runs ``elf`` under QEMU, one instruction per block, every executed block logged to
-    ``log``; returns what the program printed."""
+def trace(elf: Path, log: Path, timeout: float = 120.0, qemu_args: tuple[str, ...] = (),
+          check: bool = True) -> str:
+    """Runs ``elf`` under QEMU (with ``qemu_args``, e.g. ``-icount`` for a timer-driven
+    program), one instruction per block, every executed block logged to ``log``; returns
+    what the program printed. ``check``: a non-zero exit is an error (RuntimeError)."""
     _, qemu = tools()
     res = subprocess.run(["timeout", str(timeout), qemu, "-M", "mps2-an386", "-nographic",
-                          "-semihosting", "-kernel", str(elf), "-singlestep", "-d", "exec,nochain",
-                          "-D", str(log)], capture_output=True, text=True, check=False)
-    if res.returncode != 0:
+                          "-semihosting", *qemu_args, "-kernel", str(elf), "-singlestep", "-d",
+                          "exec,nochain", "-D", str(log)], capture_output=True, text=True,
+                         check=False)
+    if check and res.returncode != 0:
         raise RuntimeError(f"qemu-system-arm {elf.name} failed ({res.returncode}):\n"
                            f"{res.stderr[-2000:]}")
     return res.stdout
