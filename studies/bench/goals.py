@@ -10,6 +10,8 @@ leanest hand-written ones.
 """
 from __future__ import annotations
 
+from studies.bench import report
+
 #: (goal, limit, where in the results file: ("counts", generated, lean) instructions,
 #: ("times", generated, lean, mode) wall time, ("m4", generated, lean) estimated cycles,
 #: ("python", case index) wall time).
@@ -26,8 +28,7 @@ GOALS = (
 )
 
 #: The hand-written lean law with every per-call check of the contract, per lean law.
-CHECKED = {"lean_controller": "lean_checked_controller",
-           "lean_f32_controller": "lean_checked_f32_controller"}
+CHECKED = {report.LEAN[g]: c for g, c in report.CHECKED.items()}
 
 
 def _ratio(data: dict, where: tuple, gen: str | None = None) -> float | None:

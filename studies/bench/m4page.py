@@ -61,8 +61,9 @@ def controller_lines(res: dict) -> str:
     (without ``sinf``/``cosf``) and a NaN against the nominal mean; the library's pair
     beyond its cheap reduction against below pi/4 and up to 200 rad; the worst call."""
     rows = [r for r in res["cases"] if r["function"] == "controller"]
+    s = summary(res, "controller")
+    mean = s["mean"]
     nominal = [r for r in rows if r["class"] == "nominal"]
-    mean = sum(r["cycles"] for r in nominal) / len(nominal)
     own = sum(r["cycles"] - r["libm_cycles"] for r in nominal) / len(nominal)
     guards = [r for r in rows if r["class"].startswith("guard")]
     at_nominal_roll = [r["cycles"] for r in guards if r["class"] != "guard cos phi"]
@@ -72,7 +73,6 @@ def controller_lines(res: dict) -> str:
     far = [c for phi, c in sweep.items() if abs(phi) > 201]
     near = [c for phi, c in sweep.items() if 3 <= abs(phi) <= 200]
     small = [c for phi, c in sweep.items() if abs(phi) < 0.8]
-    s = summary(res, "controller")
     return "\n".join([
         f"- a fired guard: up to {max(r['cycles'] for r in guards) / mean:.1f} times the "
         f"nominal mean call; the guards at a nominal roll (thrust, `eps1`) up to "
