@@ -56,6 +56,7 @@ class Case:
 def nominal_rows(rows: int, t_final: float) -> dict[str, np.ndarray]:
     """``rows`` samples of the closed loop on the sine command from 2 s (after the start from rest) to ``t_final``:
     x, ref, u (as applied) and every other argument of :data:`ARGS`, one row each."""
+    from sim.model.law_gains import dynext_gains
     from sim.model.scenarios import get_scenario
     from sim.run.integrate import simulate
 
@@ -63,8 +64,7 @@ def nominal_rows(rows: int, t_final: float) -> dict[str, np.ndarray]:
                  dt_out=0.1)
     pick = np.linspace(np.searchsorted(r.t, 2.0), len(r.t) - 1, rows).round().astype(int)
     x, ref, u, p = r.x[pick], r.ref[pick], r.u[pick], np.broadcast_to(r.p, (rows, 9))
-    p10 = np.column_stack([p[:, :2], np.tile([1.0, 4.0, 6.0, 4.0, 100.0, 220.0, 141.0, 22.0],
-                                             (rows, 1))])
+    p10 = np.column_stack([p[:, :2], np.tile(dynext_gains(), (rows, 1))])
     p11 = np.column_stack([p, np.tile([0.5, 0.5], (rows, 1))])
     y = x[:, 0::2] + 1e-4                 # a measurement a little off the estimate
     return {"x": x, "ref": ref, "u": u, "p": p, "p10": p10, "p11": p11,
