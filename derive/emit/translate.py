@@ -6,11 +6,12 @@ integer powers become products, so CasADi's ``pow`` is never called.
 """
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable, Mapping
 
 import casadi as ca
 import sympy as sp
+
+from derive.graph import free_symbols
 
 
 class CopySign(sp.Function):
@@ -89,7 +90,9 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
         factors = sp.Mul.make_args(num)
         scale = []
         if bounded:
-            is_gain = lambda a: _symbols(a) and _symbols(a) <= bounded  # noqa: E731
+            def is_gain(a: sp.Basic) -> bool:   # a product of bounded parameters only
+                syms = free_symbols(a)         # on the graph: a large law shares its terms
+                return bool(syms) and syms <= bounded
             gains = [a for a in factors if is_gain(a)]
             below = [a for a in sp.Mul.make_args(den) if is_gain(a)]
             if gains and below:
@@ -134,15 +137,6 @@ def to_casadi(expr: sp.Basic, env: Mapping[sp.Symbol, ca.SX],
         raise NotImplementedError(f"no CasADi translation for {expr.func}: {expr}")
     memo[expr] = out
     return out
-
-
-@functools.lru_cache(maxsize=1 << 16)
-def _symbols(expr: sp.Basic) -> frozenset:
-    """``expr.free_symbols``, each distinct subexpression's set computed once (a large law
-    shares its subexpressions; SymPy's own property walks the expression as a tree)."""
-    if expr.is_Symbol:
-        return frozenset((expr,))
-    return frozenset().union(*(_symbols(a) for a in expr.args))
 
 
 def _bound_tests(expr: sp.Or, tr: Callable[[sp.Basic], ca.SX]) -> list[ca.SX]:
