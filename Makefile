@@ -76,9 +76,9 @@ rig-owner: $(STAMP)
 	$(PY) -m studies.rig_owner --out docs/rig-owner.md
 
 ## make docs: regenerate every measured page: figures, robustness, comparison, rig-docs, sim-docs,
-## rig-owner, bench, and firmware/README.md's cost tables (firmware-rig-bench, firmware-worst:
+## rig-owner, bench, and firmware/README.md's tables (firmware-rig-bench, firmware-rig-faults, firmware-worst:
 ## they need gcc-arm-none-eabi and qemu-system-arm)
-docs: figures robustness comparison rig-docs sim-docs rig-owner bench firmware-rig-bench firmware-worst
+docs: figures robustness comparison rig-docs sim-docs rig-owner bench firmware-rig-bench firmware-rig-faults firmware-worst
 
 ## make firmware-pil: the float controller and plant on an emulated Cortex-M4F against the host
 ## (firmware/firmware.mk; needs gcc-arm-none-eabi and qemu-system-arm)

@@ -8,7 +8,7 @@ under QEMU with one instruction per translation block, every executed block logg
 two ``rig_mark`` calls around ``rig_tick`` (estimator, command generator,
 controller, voltages, libm) its cycles under studies/bench/m4count.py's Cortex-M4
 model (zero wait states): an estimate, not silicon. Flash is the Berkeley ``text +
-data`` of rig_loop.o and the eight generated float objects it calls; the stack is
+data`` of rig_loop.o, rig_encoder.o and the eight generated float objects it calls; the stack is
 the run's ``STACK`` line (painted below the SysTick handler, deepest word the tick
 wrote; the 104 B exception frame with FPU context comes on top). Prints one line
 and writes the figures as JSON.
@@ -24,6 +24,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 from studies.bench import m4count  # noqa: E402
 
 GEN = REPO / "generated" / "c"
@@ -35,12 +36,15 @@ BUDGET = 168_000_000 // 1000 // 20   # 5 % of a 168 MHz core at 1 kHz: 8400 cycl
 
 def build(out: Path, ticks: int) -> tuple[Path, list[Path]]:
     """The ARM ELF of the PIL scenario with ``ticks`` ticks, and the loop's objects."""
-    srcs = [FW / f for f in ("rig_loop.c", "rig_pil.c", "rig_timer_arm.c")]
+    import rig_params
+
+    (out / "rig_params.h").write_text(rig_params.header(1000.0))
+    srcs = [FW / f for f in ("rig_loop.c", "rig_encoder.c", "rig_pil.c", "rig_timer_arm.c")]
     srcs += [GEN / f"heli3dof_f32_{f}.c" for f in LOOP_FUNCS]
     srcs += [GEN / "heli3dof_plant.c", GEN / "heli3dof_inputs_from_voltages.c"]
-    elf = m4count.build_elf(out, srcs, [FW, GEN], ("-std=c11", "-O2", f"-DRIG_TICKS={ticks}"))
+    elf = m4count.build_elf(out, srcs, [FW, GEN, out], ("-std=c11", "-O2", f"-DRIG_TICKS={ticks}"))
     loop_objs = [m4count.arm_object(out, s) for s in srcs
-                 if s.stem == "rig_loop" or s.stem.startswith("heli3dof_f32_")]
+                 if s.stem in ("rig_loop", "rig_encoder") or s.stem.startswith("heli3dof_f32_")]
     return elf, loop_objs
 
 
@@ -91,7 +95,7 @@ def table(res: dict) -> str:
             ("instructions a tick", f"{res['instructions_mean']:.0f}"),
             (f"share of a 168 MHz Cortex-M4F at 1 kHz (budget 5 %: {res['budget_cycles']} cycles, "
              "at the largest tick)", f"{100 * res['share_168MHz_1kHz']:.2f} %"),
-            ("flash: `rig_loop.o` and the 8 float functions it calls (text + data, without libm)",
+            ("flash: `rig_loop.o`, `rig_encoder.o` and the 8 float functions it calls (text + data, without libm)",
              f"{res['flash_bytes']} B"),
             ("stack of a tick, below the SysTick handler (plus the 104 B FPU exception frame)",
              f"{res['stack_bytes']} B")]

@@ -1,74 +1,118 @@
-/* The rig's 1 kHz loop: encoder counts -> estimator -> command generator -> controller
- * -> motor voltages. This file and rig_loop.c are the part a firmware team copies.
+/* The rig's loop: one tick per period from a timer interrupt. Raw encoder counters ->
+ * extended counts -> angles -> measurement check -> estimator -> command generator ->
+ * controller -> voltages -> fault state. This file, rig_loop.c, rig_encoder.[ch] and
+ * rig_config.h are the part a firmware team copies.
  *
- * Float (heli3dof_f32_*, the target) by default; -DRIG_DOUBLE selects the double
- * functions (heli3dof_*), the host reference the PIL test compares the target with.
- */
+ * Float (PFX_f32_*, the target) by default; -DRIG_DOUBLE selects the double functions,
+ * for a host reference. RIG_LAW is the emitted law's prefix (default heli3dof), RIG_LAW_UP
+ * the same in capitals, RIG_LAW_HEADER its header and RIG_NP the size of its p (the
+ * emitted module's P_NAMES), for a law emitted with `heli3dof-derive --prefix PFX`.
+ *
+ * States (rig_state):
+ *   RIG_RUN      fresh measurement and command;
+ *   RIG_HOLD     this tick ran without a valid measurement on at least one axis (on the
+ *                estimator's prediction there), or without a usable command (the
+ *                previous voltages again);
+ *   RIG_RAMP     a hold lasted over RIG_HOLD_MAX_TICKS, or RIG_OVERRUN_MAX periods in a
+ *                row overran: the voltages go linearly to 0 V over RIG_RAMP_TICKS;
+ *   RIG_TRIPPED  V = 0 until rig_rearm; also the state after a refused start.
+ * An invalid set-point keeps the last valid one (RIG_E_SETPOINT), not a hold. |V| never
+ * exceeds the physical set's voltage range; a counter wrap is not a fault. */
 #ifndef RIG_LOOP_H
 #define RIG_LOOP_H
 
 #include <stdint.h>
+#include "rig_config.h"
+#include "rig_encoder.h"
 
-#ifdef RIG_DOUBLE
-#include "heli3dof.h"
-typedef double rig_real;
-#define RIG_NS HELI3DOF_ESTIMATOR_NS
-#define RIG_NQE HELI3DOF_ESTIMATOR_NQ
-#define RIG_NQR HELI3DOF_REFERENCE_NQ
-#else
-#include "heli3dof_f32.h"
-typedef float rig_real;
-#define RIG_NS HELI3DOF_F32_ESTIMATOR_NS
-#define RIG_NQE HELI3DOF_F32_ESTIMATOR_NQ
-#define RIG_NQR HELI3DOF_F32_REFERENCE_NQ
+#define RIG_CAT_(a, b) a##b
+#define RIG_CAT(a, b) RIG_CAT_(a, b)
+#ifndef RIG_LAW
+#define RIG_LAW heli3dof
+#define RIG_LAW_UP HELI3DOF
+#endif
+#ifndef RIG_NP
+#define RIG_NP 9
 #endif
 
-/* Statuses that leave no usable command (the controller's u is 0 then): the tick
- * holds the previous voltages and counts a fault. E_COS_PHI and E_THRUST leave a
- * degraded but usable command; E_THRUST_LIMIT (128) is the voltage clamp. */
-#define RIG_NO_COMMAND HELI3DOF_NO_COMMAND   /* the generated header's mask */
+#ifdef RIG_DOUBLE
+#ifndef RIG_LAW_HEADER
+#define RIG_LAW_HEADER "heli3dof.h"
+#endif
+typedef double rig_real;
+#define RIG_F(name) RIG_CAT(RIG_CAT(RIG_LAW, _), name)
+#define RIG_C(name) RIG_CAT(RIG_CAT(RIG_LAW_UP, _), name)
+#else
+#ifndef RIG_LAW_HEADER
+#define RIG_LAW_HEADER "heli3dof_f32.h"
+#endif
+typedef float rig_real;
+#define RIG_F(name) RIG_CAT(RIG_CAT(RIG_LAW, _f32_), name)
+#define RIG_C(name) RIG_CAT(RIG_CAT(RIG_LAW_UP, _F32_), name)
+#endif
+#include RIG_LAW_HEADER
 
-/* Plausibility of the estimate: an estimated elevation or roll beyond RIG_ANGLE_MAX rad
- * (half a turn; the rig's stops are well inside it), or not a number, is a sensor or
- * estimator fault, not a state: the tick holds the previous voltages before the
- * controller, keeps the estimator's and command generator's state, counts a fault and an
- * implausible tick and returns RIG_E_IMPLAUSIBLE (a bit above the generated statuses).
- * It also keeps sinf/cosf in their cheap argument range (below about 201 rad) in the
- * controller and in the next tick's estimator. */
-#define RIG_ANGLE_MAX 3.14159265358979
-#define RIG_E_IMPLAUSIBLE 256
+#define RIG_NS RIG_C(ESTIMATOR_NS)
+#define RIG_NQE RIG_C(ESTIMATOR_NQ)
+#define RIG_NQR RIG_C(REFERENCE_NQ)
+/* The generated statuses (the same bits for every prefix) and the loop's own, above them. */
+#define RIG_NO_COMMAND ((uint32_t)RIG_CAT(RIG_LAW_UP, _NO_COMMAND))
+#define RIG_THRUST_LIMIT ((uint32_t)RIG_CAT(RIG_LAW_UP, _E_THRUST_LIMIT))
+#define RIG_E_IMPLAUSIBLE 256u    /* the estimate is implausible (a held tick) */
+#define RIG_E_MEASUREMENT 512u    /* a reading rejected: out of range or jumped */
+#define RIG_E_SETPOINT 1024u      /* the set-point is invalid: the last valid one kept */
+#define RIG_E_OVERRUN 2048u       /* a tick overran its period (rig_overrun) */
+#define RIG_E_START 4096u         /* a start refused: a raw value outside its width */
+#define RIG_E_TRIPPED 8192u       /* the loop is TRIPPED (V = 0) */
 
-/* Counts per revolution of travel (psi), elevation (theta), pitch/roll (phi). */
-#define RIG_COUNTS_PSI 8192
-#define RIG_COUNTS_THETA 4096
-#define RIG_COUNTS_PHI 4096
+typedef enum { RIG_RUN = 0, RIG_HOLD = 1, RIG_RAMP = 2, RIG_TRIPPED = 3 } rig_state;
 
 /* Everything the loop keeps between ticks (no other mutable state). */
 typedef struct {
-    rig_real p[9];             /* the law's parameters (checked by rig_start) */
+    rig_real p[RIG_NP];        /* the law's parameters (checked by rig_start) */
     rig_real phys[9];          /* l1, d, I_thetatheta, I_phiphi, F_min, F_max, K_f, V_min, V_max */
     rig_real qe[RIG_NQE];      /* estimator settings (dt, f_psi, f_theta, f_phi, zeta) */
-    rig_real qr[RIG_NQR];      /* command generator settings */
+    rig_real qr[RIG_NQR];      /* command generator settings (thb_min, thb_max last) */
     rig_real s[RIG_NS];        /* estimator state */
     rig_real ref[10];          /* command: psib_c and 4 derivatives, thb_c and 4 derivatives */
+    rig_real setpoint[2];      /* the last valid set-point */
     rig_real u_written[2];     /* the inputs the motors were given over the last tick */
-    rig_real V[2];             /* the voltages written last (held on a fault) */
-    uint32_t ticks, faults, saturations;
-    uint32_t implausible;      /* the faults that were an implausible estimate */
+    rig_real V[2];             /* the voltages written last (law order: front, rear) */
+    rig_real V_ramp[2];        /* the voltages the ramp started from */
+    rig_encoder enc;           /* the last accepted raw readings */
+    uint32_t since[3];         /* ticks since each axis's last accepted reading */
+    rig_state state;
+    uint32_t hold_run;         /* held ticks in a row */
+    uint32_t ramp_tick;        /* ticks into the ramp */
+    uint32_t overrun_run;      /* overrun periods in a row */
+    uint32_t ticks, holds, rejected, implausible, bad_setpoints, saturations, overruns;
+    uint32_t longest_hold;     /* the longest run of held ticks */
 } rig_loop;
 
-/* Checks p (params_check, its family's range rule), starts the estimator on the
- * counts and the command at rest on the measured flat outputs, and sets the
- * voltages to hover (u = (Omega2, 0)). Returns 0, or the failing status: then the
- * loop must not run (rig_tick refuses with HELI3DOF_E_PARAM). */
-int rig_start(rig_loop *loop, const rig_real p[9], const rig_real phys[9],
-              const rig_real qe[RIG_NQE], const rig_real qr[RIG_NQR], const int32_t counts[3]);
+/* Checks p (its family's params_check) and the raw values (each within its counter's
+ * width), zeroes the counts on them (elevation RIG_THETA_REST), starts the estimator
+ * there and the command at rest on the measured flat outputs, and sets the voltages to
+ * hover. Returns 0 (state RUN), or the failing status (state TRIPPED, V = 0). The
+ * settings are kept for rig_rearm either way. */
+uint32_t rig_start(rig_loop *loop, const rig_real p[RIG_NP], const rig_real phys[9],
+                   const rig_real qe[RIG_NQE], const rig_real qr[RIG_NQR],
+                   const uint32_t raw[3]);
 
-/* One tick (every qe[0] s, from the timer interrupt): the counts read now and the
- * set-point (psib, thb) in rad; writes the voltages to apply until the next tick.
- * Returns the OR of the statuses (RIG_NO_COMMAND bits or RIG_E_IMPLAUSIBLE: V holds
- * the previous voltages and the estimator and command keep their state). */
-int rig_tick(rig_loop *loop, const int32_t counts[3], const rig_real setpoint[2],
-             rig_real V[2]);
+/* Re-arms a TRIPPED loop on the raw values read now (rig_start with the kept settings);
+ * a loop in another state is left alone (returns RIG_E_START). */
+uint32_t rig_rearm(rig_loop *loop, const uint32_t raw[3]);
+
+/* One tick: the raw counter registers read now and the set-point (psib, thb) in rad;
+ * writes the voltages to apply until the next tick, in output channel order (the front
+ * rotor on channel RIG_MOTOR_FRONT). Returns the OR of this tick's statuses. */
+uint32_t rig_tick(rig_loop *loop, const uint32_t raw[3], const rig_real setpoint[2],
+                  rig_real V[2]);
+
+/* Called by the timer interrupt once per period, after the tick: overran != 0 when the
+ * period ended before the tick did. RIG_OVERRUN_MAX overruns in a row start the ramp. */
+void rig_overrun(rig_loop *loop, int overran);
+
+/* "RUN", "HOLD", "RAMP" or "TRIPPED". */
+const char *rig_state_name(rig_state state);
 
 #endif

@@ -1,8 +1,9 @@
-/* The 1 kHz timer that drives rig_tick: SysTick on the target (rig_timer_arm.c),
- * a direct call on the host (rig_timer_host.c). The plant simulation of rig_pil.c
- * runs between ticks, in lockstep: the timer runs the tick function only once the
- * simulation waits for it (rig_timer_wait); a tick period that ends while the
- * simulation still runs is counted as an overrun and skipped. */
+/* The 1 kHz timer that drives the rig tick on the emulated target: the free-running
+ * SysTick of rig_timer_arm.c (rig_pil.c, its plant simulated between ticks: a tick
+ * period that ends while the simulation still runs is counted as an overrun and
+ * skipped), or one tick per line of the line protocol (rig_timer_lockstep_arm.c,
+ * rig_uart.c). rig_timer_wait returns once the tick function has run once more. A
+ * board drives the tick from its own timer (firmware/README.md). */
 #ifndef RIG_TIMER_H
 #define RIG_TIMER_H
 

@@ -1,8 +1,11 @@
-"""The rig loop's firmware (firmware/rig_loop.c): PIL on the emulated Cortex-M4F against the
-host double build, judged against the set-point schedule (firmware/rig_compare.py), in ISO C
-(-std=c11) and in GNU C (-std=gnu11, where GCC contracts to FMA), one host double run for both."""
+"""The rig loop's firmware (firmware/rig_loop.c) through its line protocol: the host program
+and the target under QEMU flown by the simulator's plant through the fault scenarios
+(firmware/lockstep.py), each judged (firmware/judge.py); the fault state's unit checks
+(firmware/rig_unit.c); the protocol's bad lines; the settings against the package's."""
 from __future__ import annotations
 
+import json
+import math
 import re
 import shutil
 import subprocess
@@ -17,46 +20,145 @@ from heli3dof import generated
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "firmware"))
-import rig_compare  # noqa: E402
+import judge  # noqa: E402
+import lockstep  # noqa: E402
+import scenarios  # noqa: E402
 
-TOOLS = shutil.which("arm-none-eabi-gcc") and shutil.which("qemu-system-arm") and shutil.which("make")
-needs_arm = pytest.mark.skipif(not TOOLS, reason="needs arm-none-eabi-gcc, qemu-system-arm, make")
-
-
-def _array(name: str) -> np.ndarray:
-    src = (REPO / "firmware" / "rig_pil.c").read_text()
-    body = re.search(rf"{name}\[\d+\] = \{{([^}}]*)\}}", src).group(1)
-    return np.array([float(v) for v in body.replace("\n", " ").split(",")])
+ARM = bool(shutil.which("arm-none-eabi-gcc") and shutil.which("qemu-system-arm"))
+needs_arm = pytest.mark.skipif(not ARM, reason="needs arm-none-eabi-gcc and qemu-system-arm")
+#: The scenarios the target flies too (one of each kind of fault; nominal comes with them).
+TARGET = {"wrap", "glitch", "garbage", "setpoint-nan", "bad-start"}
 
 
-def test_rig_constants_are_the_packages_lab_set():
-    np.testing.assert_array_equal(_array("P_LAB"), heli3dof.LAB_P)
-    np.testing.assert_array_equal(_array("QE"), heli3dof.estimator_settings(dt=0.001))
-    np.testing.assert_array_equal(_array("QR"), heli3dof.reference_settings(dt=0.001))
-    assert rig_compare.EPSILON == heli3dof.LAB_P[0]
-    assert "HELI3DOF_LAB_PHYSICAL" in (REPO / "firmware" / "rig_pil.c").read_text()
-    assert generated.LAB_PHYSICAL[7:] == (-24.0, 24.0)
+def _make(build: Path, *targets: str, **var: str) -> None:
+    extra = [f"{k}={v}" for k, v in var.items()]
+    subprocess.run(["make", "-s", "-C", str(REPO / "firmware"), f"BUILD={build}",
+                    f"PY={sys.executable}", *extra, *targets], check=True)
 
 
 @pytest.fixture(scope="module")
-def rig_runs(tmp_path_factory):
-    if not TOOLS:
-        pytest.skip("needs arm-none-eabi-gcc, qemu-system-arm, make")
-    build = tmp_path_factory.mktemp("rig")
-    res = subprocess.run(["make", "-s", "firmware-rig-pil", f"FW_BUILD={build}",
-                          f"FW_PY={sys.executable}"], cwd=REPO, capture_output=True, text=True)
-    return res, build / "rig"
+def build(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("rig")
+    _make(out, "rig-replay", "rig-replay-double", "rig-unit", *(["rig-uart"] if ARM else []))
+    return out
 
 
 @pytest.fixture(scope="module")
-def gnu_run(rig_runs, tmp_path_factory):
-    """The target built with -std=gnu11, compared with the ISO build's host double run."""
-    _, iso = rig_runs
-    build = tmp_path_factory.mktemp("rig_gnu")
-    res = subprocess.run(["make", "-s", "firmware-rig-pil", f"FW_BUILD={build}", "FW_STD=gnu11",
-                          f"RIG_DOUBLE_TXT={iso / 'double.txt'}", f"FW_PY={sys.executable}"],
-                         cwd=REPO, capture_output=True, text=True)
-    return res, build / "rig"
+def host_run(build):
+    return lockstep.run_all(build, set())
+
+
+def test_settings_header_is_the_packages_lab_set(build):
+    text = (build / "rig_params.h").read_text()
+
+    def values(name):
+        body = re.search(rf"#define {name} \{{(.*)\}}", text).group(1)
+        return [float(v) for v in re.findall(r"RIG_REAL\(([^)]*)\)", body)]
+    assert values("RIG_P_INIT") == list(heli3dof.LAB_P)
+    assert values("RIG_PHYS_INIT") == list(generated.LAB_PHYSICAL)
+    assert values("RIG_QE_INIT") == list(heli3dof.estimator_settings(dt=0.001))
+    assert values("RIG_QR_INIT") == list(heli3dof.reference_settings(dt=0.001))
+
+
+def test_print_config_names_the_lab_rig(build):
+    cfg = lockstep.config(build)
+    assert {"rate_hz": 1000, "counts_psi": 8192, "counts_theta": 4096, "counts_phi": 4096,
+            "width_psi": 16, "width_theta": 16, "width_phi": 16, "dir_psi": 1, "dir_theta": 1,
+            "dir_phi": 1, "theta_rest": 0.0, "hold_max_ticks": 50, "ramp_ticks": 1000,
+            "precision": "float"}.items() <= cfg.items()
+    assert (cfg["v_min"], cfg["v_max"]) == tuple(generated.LAB_PHYSICAL[7:])
+    # a rig of another configuration prints its own
+    other = build / "other"
+    _make(other, "rig-replay", RIG_CFLAGS="-DRIG_COUNTS_PSI=4096 -DRIG_DIR_PHI=-1 -DRIG_WIDTH_THETA=32")
+    cfg = lockstep.config(other)
+    assert (cfg["counts_psi"], cfg["dir_phi"], cfg["width_theta"]) == (4096, -1, 32)
+
+
+def test_make_C_firmware_rig_replay_builds_into_firmware_build():
+    dry = subprocess.run(["make", "-n", "-C", str(REPO / "firmware"), "rig-replay"],
+                         capture_output=True, text=True, check=True).stdout
+    assert "-o build/rig_replay" in dry
+
+
+def test_rig_unit_checks_pass(build):
+    res = subprocess.run([str(build / "rig_unit")], capture_output=True, text=True)
+    assert res.returncode == 0 and res.stdout.strip() == "rig-unit: ok", res.stdout
+
+
+def test_host_flies_every_scenario_as_it_must(host_run):
+    results, bad = host_run
+    assert bad == []
+    figs = {name: r["host"] for name, r in results["scenarios"].items()}
+    for name in ("garbage", "stuck"):        # landed: hold, ramp, V = 0 at a known tick
+        assert figs[name]["longest_hold_ticks"] == 50
+    assert figs["garbage"]["time_to_zero_s"] == pytest.approx(1.049, abs=1e-9)
+    assert figs["stuck"]["time_to_zero_s"] == pytest.approx(3.049, abs=1e-9)
+    for name in ("glitch", "jump"):          # one tick on the prediction, no landing
+        assert figs[name]["longest_hold_ticks"] == 1 and figs[name]["time_to_zero_s"] is None
+    assert figs["setpoint-nan"]["final"][4] == 1000     # every bad set-point counted
+
+
+def test_readme_fault_table_is_a_fresh_host_run(host_run):
+    """firmware/README.md's fault table is the committed results file's, and a run now
+    renders the same table (a stale figure fails)."""
+    from studies.results import blocks
+
+    committed = json.loads(lockstep.RESULTS.read_text())
+    readme = blocks(lockstep.README.read_text())[lockstep.BLOCK]
+    assert readme == judge.table(committed)
+    assert judge.table(host_run[0]) == readme
+
+
+def test_judge_and_agree_catch_wrong_flights(host_run, build):
+    """The oracles fail plausible wrong flights: a nominal flight judged as a landing, a
+    voltage left on after a trip, a ramp that starts late, a target one count off."""
+    cfg = lockstep.config(build)
+    by = {sc.name: sc for sc in scenarios.SCENARIOS}
+    nominal = lockstep.fly([str(build / "rig_replay")], by["nominal"], cfg)
+    assert judge.judge(by["garbage"], nominal, nominal, cfg)       # never landed
+    garbage = lockstep.fly([str(build / "rig_replay")], by["garbage"], cfg)
+    assert judge.judge(by["garbage"], garbage, nominal, cfg) == []
+    on = dict(vars(garbage))
+    on["V"] = garbage.V.copy()
+    on["V"][-1] = (0.5, 0.5)
+    assert any("not 0" in m for m in judge.judge(by["garbage"], judge.Flight(**on), nominal, cfg))
+    late = dict(vars(garbage))
+    late["state"] = np.where(np.arange(len(garbage.t)) == np.flatnonzero(garbage.state == 2)[0],
+                             1, garbage.state)
+    assert judge.judge(by["garbage"], judge.Flight(**late), nominal, cfg)
+    moved = dict(vars(nominal))
+    moved["x"] = nominal.x + np.array([0, 0, 2 * math.pi / 4096 * 3, 0, 0, 0])
+    assert judge.agree(nominal, judge.Flight(**moved))
+    assert judge.agree(nominal, nominal) == []
+
+
+def test_bad_lines_answer_err_and_leave_the_loop_alone(build):
+    lines = ["30000 30000 30000 1.0 0.3", "30000 30000 x 1.0 0.3", "99999999999 0 0 0 0",
+             "30000 30000 30000 1.0", "30000 30000 30000 1.0 0.3 7", "rearm 1 2",
+             "30000 30000 30000 1.0 0.3", "quit"]
+    out = subprocess.run([str(build / "rig_replay")], input="\n".join(lines) + "\n",
+                         capture_output=True, text=True, check=True).stdout.splitlines()
+    assert len(out) == len(lines)
+    assert all(o.startswith("ERR ") for o in out[1:6]), out
+    assert out[6].split()[2] == "RUN" and out[7].split()[1] == "1"     # one tick ran
+    bad = subprocess.run([str(build / "rig_replay"), "--frobnicate"], capture_output=True,
+                         text=True)
+    assert bad.returncode == 2 and len(bad.stderr.splitlines()) == 1
+
+
+def test_double_build_flies_nominal_as_the_float_build(host_run, build):
+    cfg = lockstep.config(build)
+    nominal = next(sc for sc in scenarios.SCENARIOS if sc.name == "nominal")
+    f64 = lockstep.fly([str(build / "rig_replay_double")], nominal, cfg)
+    f32 = lockstep.fly([str(build / "rig_replay")], nominal, cfg)
+    assert judge.judge(nominal, f64, f64, cfg) == []
+    assert judge.agree(f64, f32) == []
+
+
+@needs_arm
+def test_target_flies_the_scenarios_and_agrees_with_the_host(build):
+    _, bad = lockstep.run_all(build, TARGET)
+    assert bad == []
 
 
 def _fma_count(elf: Path) -> int:
@@ -66,54 +168,23 @@ def _fma_count(elf: Path) -> int:
 
 
 @needs_arm
-def test_rig_pil_float_target_tracks_and_matches_double(rig_runs):
-    res, out = rig_runs
-    assert res.returncode == 0, res.stdout + res.stderr
-    assert "rig-pil: ok" in res.stdout
-    for name in ("double.txt", "arm.txt"):
-        run = rig_compare.parse(out / name)
-        final = run["tags"]["FINAL"]
-        assert final[:2] == ["30000", "2"]      # every tick ran, two faults (NaN, glitch)
-        assert int(final[3]) == 0 and final[5] == "1"           # no overrun, one implausible
-        glitch = run["tags"]["GLITCH"]          # the roll-encoder glitch: held, flagged
-        assert glitch[0] == "25000" and int(glitch[1]) == rig_compare.IMPLAUSIBLE
-        assert glitch[2:4] == glitch[4:6]
-
-
-@needs_arm
-def test_rig_pil_gnu_c_build_contracts_and_still_matches_double(rig_runs, gnu_run):
-    res, out = gnu_run
-    assert res.returncode == 0, res.stdout + res.stderr
-    assert "rig-pil: ok" in res.stdout
-    assert rig_compare.parse(out / "arm.txt")["tags"]["FINAL"][:2] == ["30000", "2"]
-    # GNU C is another build: GCC fused multiply-adds where the ISO build has none of its own
-    assert _fma_count(out / "rig.elf") > _fma_count(rig_runs[1] / "rig.elf")
-
-
-@needs_arm
-def test_rig_compare_rejects_an_offset_and_a_lost_hold(rig_runs):
-    _, out = rig_runs
-    good = rig_compare.parse(out / "double.txt")
-    assert rig_compare.check_run("double", good) == []
-    off = {"S": [[r[0], r[1] + 2e-3, *r[2:]] for r in good["S"]], "tags": good["tags"]}
-    assert any("tracking" in m for m in rig_compare.check_run("offset", off))
-    hold = dict(good["tags"], HOLD=good["tags"]["HOLD"][:2] + ["0", "0"] + good["tags"]["HOLD"][4:])
-    assert any("not held" in m for m in rig_compare.check_run("hold", {"S": good["S"], "tags": hold}))
-    g = good["tags"]["GLITCH"]
-    passed = dict(good["tags"], GLITCH=[g[0], "0", "1", "1", *g[4:]],       # glitch let through
-                  FINAL=good["tags"]["FINAL"][:1] + ["1"] + good["tags"]["FINAL"][2:5] + ["0"])
-    bad = rig_compare.check_run("glitch", {"S": good["S"], "tags": passed})
-    assert any("not held at the GLITCH" in m for m in bad) and any("implausible 0" in m for m in bad)
+def test_gnu_c_target_contracts_and_still_agrees(build, tmp_path):
+    """GNU C lets GCC fuse a * b + c where the ISO build has none of its own; the fused
+    target still flies the nominal scenario as the host does."""
+    _make(tmp_path, "rig-uart", STD="gnu11")
+    assert _fma_count(tmp_path / "rig_uart.elf") > _fma_count(build / "rig_uart.elf")
+    cfg = lockstep.config(build)
+    nominal = next(sc for sc in scenarios.SCENARIOS if sc.name == "nominal")
+    host = lockstep.fly([str(build / "rig_replay")], nominal, cfg)
+    target = lockstep.fly([str(REPO / "firmware" / "run-uart"), str(tmp_path / "rig_uart.elf")],
+                          nominal, cfg)
+    assert judge.judge(nominal, target, target, cfg) == [] and judge.agree(host, target) == []
 
 
 def test_readme_cost_table_is_the_results_file():
     """firmware/README.md's cost table is rendered from firmware/rig-bench.results.json."""
-    import json
-    import sys
-
     from studies.results import blocks
 
-    sys.path.insert(0, str(REPO / "firmware"))
     import rig_bench
 
     res = json.loads((REPO / "firmware" / "rig-bench.results.json").read_text())

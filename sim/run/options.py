@@ -96,7 +96,8 @@ class RunOptions:
 
     @property
     def physical(self) -> tuple | None:
-        """``(l1, d, I_thetatheta, I_phiphi, F_min, F_max)`` of the rig, or None."""
+        """``(l1, d, I_thetatheta, I_phiphi, F_min, F_max, K_f, V_min, V_max)`` of the rig,
+        or None."""
         return self.rig_obj.physical
 
     def replace(self, **changes) -> "RunOptions":

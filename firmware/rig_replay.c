@@ -1,0 +1,37 @@
+/* The rig loop on the host, speaking the line protocol (rig_protocol.h) on standard input
+ * and output, one flushed line out per line in: a plant simulated outside drives the
+ * loop tick by tick, or a logged run is replayed.
+ *
+ * Usage: rig_replay            the loop
+ *        rig_replay --print-config
+ * Exit status: 0 at "quit" or the end of the input, 2 for a bad argument. */
+#include <stdio.h>
+#include <string.h>
+#include "rig_protocol.h"
+
+static void direct(rig_app *app) { rig_app_tick(app); }
+
+int main(int argc, char **argv)
+{
+    static rig_app app;
+    static char line[512], out[1024];
+    if ((argc == 2) && (strcmp(argv[1], "--print-config") == 0)) {
+        rig_app_config(out, sizeof out);
+        fputs(out, stdout);
+        return 0;
+    }
+    if (argc != 1) {
+        fprintf(stderr, "rig_replay: unknown argument %s (usage: rig_replay [--print-config])\n",
+                argv[1]);
+        return 2;
+    }
+    while (fgets(line, sizeof line, stdin) != NULL) {
+        const rig_line_kind k = rig_app_line(&app, line, out, sizeof out, direct);
+        puts(out);
+        fflush(stdout);
+        if (k == RIG_LINE_QUIT) {
+            break;
+        }
+    }
+    return 0;
+}
