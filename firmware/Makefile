@@ -28,12 +28,14 @@ HDR    := rig_protocol.h rig_loop.h rig_encoder.h rig_config.h $(BUILD)/rig_para
 WARN   := -Wall -Wextra -Wconversion -Wdouble-promotion -Werror
 MCU    := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 
-.PHONY: rig-replay rig-replay-double rig-uart rig-unit rig-board-check
+.PHONY: rig-replay rig-replay-double rig-uart rig-unit rig-board-check board-check-host rig-board-arm
 rig-replay: $(BUILD)/rig_replay
 rig-replay-double: $(BUILD)/rig_replay_double
 rig-uart: $(BUILD)/rig_uart.elf
 rig-unit: $(BUILD)/rig_unit
-rig-board-check: $(BUILD)/board_check $(BUILD)/rig_board_arm.o
+rig-board-check: board-check-host rig-board-arm
+board-check-host: $(BUILD)/board_check
+rig-board-arm: $(BUILD)/rig_board_arm.o
 
 $(BUILD)/rig_params.h: rig_params.py
 	@mkdir -p $(@D)

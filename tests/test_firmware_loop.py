@@ -39,7 +39,8 @@ def _make(build: Path, *targets: str, **var: str) -> None:
 @pytest.fixture(scope="module")
 def build(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("rig")
-    _make(out, "rig-replay", "rig-replay-double", "rig-unit", *(["rig-uart"] if ARM else []))
+    _make(out, "rig-replay", "rig-replay-double", "rig-unit", "board-check-host",
+          *(["rig-uart", "rig-board-arm"] if ARM else []))
     return out
 
 
@@ -83,6 +84,23 @@ def test_make_C_firmware_rig_replay_builds_into_firmware_build():
 def test_rig_unit_checks_pass(build):
     res = subprocess.run([str(build / "rig_unit")], capture_output=True, text=True)
     assert res.returncode == 0 and res.stdout.strip() == "rig-unit: ok", res.stdout
+
+
+def test_board_template_runs_its_tick_off_the_board(build):
+    """firmware/board/rig_board.c against stand-in hooks (board/host/board_check.c): the
+    timer's setup, the order of a tick, the state reports, an overrun run, a re-arm."""
+    res = subprocess.run([str(build / "board_check")], capture_output=True, text=True)
+    assert res.returncode == 0 and res.stdout.strip() == "board-check: ok", res.stdout
+
+
+@needs_arm
+def test_board_template_builds_for_the_cortex_m4f_without_a_float_promotion(build):
+    """Built with -Wconversion -Wdouble-promotion -Werror (firmware/Makefile); no double
+    arithmetic helper in the object."""
+    syms = subprocess.run(["arm-none-eabi-nm", str(build / "rig_board_arm.o")],
+                          capture_output=True, text=True, check=True).stdout
+    assert "TIM6_DAC_IRQHandler" in syms and "SysTick_Handler" not in syms
+    assert not re.search(r"__aeabi_d|__adddf3|__muldf3", syms)
 
 
 def test_host_flies_every_scenario_as_it_must(host_run):
