@@ -161,3 +161,89 @@ def test_handled_singular_cases_raise_no_divide_by_zero_or_invalid(tmp_path, fla
     out = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.split()
     assert out[:16] == ["2"] * 4 + ["4"] * 4 + ["8"] * 8, out      # the statuses of the cases
     assert out[16] == "0", f"flags raised in cases (bit k = case k): {out[16]}"
+
+
+PHYS_DRIVER = r"""
+#include <fenv.h>
+#include <stdio.h>
+#include "heli3dof.h"
+#include "heli3dof_f32.h"
+int main(void) {
+    const double lab[9] = HELI3DOF_LAB_PHYSICAL, u[2] = {1.3, 0.2}, V[2] = {3.0, 3.0};
+    const float uf[2] = {1.3f, 0.2f}, Vf[2] = {3.0f, 3.0f};
+    int bad = 0;
+    for (int k = 0; k < 7; ++k) {                  /* each length, inertia and K_f zero */
+        double ph[9], out[2];
+        float phf[9], outf[2];
+        for (int i = 0; i < 9; ++i) { ph[i] = lab[i]; phf[i] = (float)lab[i]; }
+        if (k == 4 || k == 5) continue;            /* F_min, F_max may be 0 */
+        ph[k] = 0.0; phf[k] = 0.0f;
+        feclearexcept(FE_ALL_EXCEPT);
+        /* the voltage functions read all nine entries, the thrust functions six */
+        int st = heli3dof_voltages(u, ph, out) & heli3dof_inputs_from_voltages(V, ph, out)
+               & heli3dof_f32_voltages(uf, phf, outf) & heli3dof_f32_inputs_from_voltages(Vf, phf, outf);
+        if (k < 6)
+            st &= heli3dof_thrusts(u, ph, out) & heli3dof_inputs_from_thrusts(V, ph, out)
+                & heli3dof_f32_thrusts(uf, phf, outf) & heli3dof_f32_inputs_from_thrusts(Vf, phf, outf);
+        if (fetestexcept(FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW)) bad |= 1 << k;
+        printf("%d ", st & 8);
+    }
+    printf("%d\n", bad);
+    return 0;
+}
+"""
+
+
+def test_a_zero_physical_entry_is_refused_before_any_division(tmp_path):
+    """physical with a zero length, inertia or K_f: E_PARAM from every thrust and voltage
+    function, in both precisions, and no divide-by-zero flag (the fast path tests the
+    parameter condition before its divisions)."""
+    _compiler("gcc")
+    drv = tmp_path / "phys.c"
+    drv.write_text(PHYS_DRIVER)
+    srcs = [str(CDIR / f"heli3dof{p}_{n}.c") for p in ("", "_f32")
+            for n in ("voltages", "inputs_from_voltages", "thrusts", "inputs_from_thrusts")]
+    exe = tmp_path / "phys"
+    subprocess.run(["gcc", "-std=c99", "-O2", "-frounding-math", f"-I{CDIR}", str(drv), *srcs,
+                    "-lm", "-o", str(exe)], check=True, capture_output=True, text=True)
+    out = subprocess.run([str(exe)], check=True, capture_output=True, text=True).stdout.split()
+    assert out[:5] == ["8"] * 5, out               # E_PARAM from every function, every case
+    assert out[5] == "0", f"flags raised (bit k: physical[k] = 0): {out[5]}"
+
+
+SETPOINT_DRIVER = r"""
+#include <fenv.h>
+#include <float.h>
+#include <stdio.h>
+#include "heli3dof.h"
+#include "heli3dof_f32.h"
+int main(void) {
+    const double q[HELI3DOF_REFERENCE_NQ] = {0.001, 0.2, 0.5, 0.5, 0.3, -0.48, 0.48};
+    const float qf[HELI3DOF_F32_REFERENCE_NQ] = {0.001f, 0.2f, 0.5f, 0.5f, 0.3f, -0.48f, 0.48f};
+    double ref[10] = {0}, out[10], sp[2] = {DBL_MAX, -DBL_MAX};
+    float reff[10] = {0}, outf[10], spf[2] = {FLT_MAX, -FLT_MAX};
+    feclearexcept(FE_ALL_EXCEPT);
+    int st = heli3dof_reference_update(ref, sp, q, out);
+    int stf = heli3dof_f32_reference_update(reff, spf, qf, outf);
+    printf("%d %d %d %.17g %.9g\n", st, stf, !!fetestexcept(FE_OVERFLOW | FE_INVALID), out[1],
+           (double)outf[1]);
+    return 0;
+}
+"""
+
+
+def test_the_largest_set_point_overflows_nothing_in_the_command_generator(tmp_path):
+    """A set-point of +-DBL_MAX / FLT_MAX: status 0, no overflow flag, the command's rate
+    moving towards it (the error is clamped before it is scaled)."""
+    _compiler("gcc")
+    drv = tmp_path / "sp.c"
+    drv.write_text(SETPOINT_DRIVER)
+    exe = tmp_path / "sp"
+    subprocess.run(["gcc", "-std=c99", "-O2", "-frounding-math", f"-I{CDIR}", str(drv),
+                    str(CDIR / "heli3dof_reference_update.c"),
+                    str(CDIR / "heli3dof_f32_reference_update.c"), "-lm", "-o", str(exe)],
+                   check=True, capture_output=True, text=True)
+    st, stf, flag, r1, r1f = subprocess.run([str(exe)], check=True, capture_output=True,
+                                            text=True).stdout.split()
+    assert (st, stf, flag) == ("0", "0", "0")
+    assert float(r1) > 0.0 and float(r1f) > 0.0

@@ -57,10 +57,23 @@ def _body(spec: FunctionSpec, kernels: tuple, cfg: CConfig, status: dict[str, in
         passed = shared_calls(falg)
         falg, n_front = conditions_first(_renamed(falg, "f"),
                                          also=tuple(("f" + r[0], r[1]) for r in passed))
+        # where the other conditions need a division, the parameter condition goes
+        # before it (with the libm calls the general path is passed): a zero length,
+        # inertia or gain reaches no division (the front keeps its size: it holds these)
+        n_param = 0
+        if any(_divides(st) for st in falg.stmts[:n_front]):
+            falg, n_param = conditions_first(falg, (8,), also=tuple(
+                ("f" + r[0], r[1]) for r in passed))
+        bits = [b if n_param else 0 for b, _ in flags(falg)]   # 8: tested first
         lines, conds = _conditions_inline(render(falg, pr), [c for _, c in flags(falg)])
-        n_front -= sum(1 for c in conds if not re.fullmatch(r"\w+", c))   # inlined ones
+        inlined = [not re.fullmatch(r"\w+", c) for c in conds]
+        n_front -= sum(inlined)
+        n_param -= sum(i for b, i in zip(bits, inlined) if b == 8)
         used = set(re.findall(r"\w+", "\n".join(lines)))     # the words the lines name
-        fast_body = {"front": lines[:n_front], "lines": lines[n_front:], "flags": conds,
+        fast_body = {"param_front": lines[:n_param], "front": lines[n_param:n_front],
+                     "lines": lines[n_front:],
+                     "param_flags": [c for b, c in zip(bits, conds) if b == 8],
+                     "flags": [c for b, c in zip(bits, conds) if b != 8],
                      "passed": [name(("f" + r[0], r[1])) for r in passed],
                      "decl": {space: [name(r) for r in falg.names if r[0] == "f" + space
                                       and name(r) in used]
@@ -77,6 +90,11 @@ def _body(spec: FunctionSpec, kernels: tuple, cfg: CConfig, status: dict[str, in
             "flags": [f for f in all_flags if not (n_param and f[0] == param)],
             "param": next((c for m, c in all_flags if n_param and m == param), None),
             "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed]}
+
+
+def _divides(st) -> bool:
+    """A statement that divides (a reciprocal, or a quotient)."""
+    return st.kind == "recip" or (st.kind == "binary" and st.op == "/")
 
 
 def _conditions_inline(lines: list[str], conds: list[str]) -> tuple[list[str], list[str]]:

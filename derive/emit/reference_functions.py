@@ -4,13 +4,16 @@ Per channel (``psib``, then ``thb``) the command ``r`` and its four derivatives 
 state of a fifth-order chain (docs/reference.md)::
 
     r^(5) = 5w (-r'''' + 2w (-r''' + w (-r'' + w/2 (-r' + v_d)))),
-    v_d   = clamp(w/5 (clamp(sp, lo, hi) - r), -rate/GAMMA, rate/GAMMA),
+    v_d   = clamp(w/5 (clamp(sp, lo, hi) - r), -rate/GAMMA, rate/GAMMA)
+          = w/5 clamp(clamp(sp, lo, hi) - r, -e, e),  e = 5 rate / (GAMMA w),
 
 ``w = 2 pi f``. Unclamped it is ``(s + w)^5 r = w^5 sp``: five equal real poles, so a
 set-point step gives a monotone command. The rate limit acts on ``v_d``, the input of the
 inner chain ``r' = 5 w^4 / (s^4 + 5 w s^3 + 10 w^2 s^2 + 10 w^3 s + 5 w^4) v_d``, whose
 impulse response has the L1 norm GAMMA (rounded up): ``|r'| <= rate`` whatever ``v_d``
-does. The range (``thb`` only; travel is unlimited) clamps the set-point. The clamps are
+does. The range (``thb`` only; travel is unlimited) clamps the set-point. The error is
+clamped before it is scaled (the second form of ``v_d``, the same value): a set-point
+near the largest float overflows nothing. The clamps are
 continuous functions of the state, so ``r^(5)`` is bounded and ``r''''`` continuous. One
 RK4 step over ``dt`` with the set-point held gives ``ref_next``.
 """
@@ -45,19 +48,20 @@ def _clamp(v: sp.Expr, lo: sp.Expr, hi: sp.Expr) -> sp.Expr:
     return sp.Piecewise((lo, sp.Lt(v, lo)), (sp.Piecewise((hi, sp.Lt(hi, v)), (v, True)), True))
 
 
-def _field(r: tuple, target: sp.Expr, w: sp.Symbol, vmax: sp.Symbol) -> tuple:
+def _field(r: tuple, target: sp.Expr, w: sp.Symbol, vmax: sp.Symbol, emax: sp.Symbol) -> tuple:
     """``(r', r'', r''', r'''', r^(5))`` of the chain at ``r`` for the clamped ``target``."""
-    vd = _clamp(w / 5 * (target - r[0]), -vmax, vmax)
+    vd = w / 5 * _clamp(target - r[0], -emax, emax)     # emax = 5 vmax / w
     r5 = 5 * w * (-r[4] + 2 * w * (-r[3] + w * (-r[2] + w / 2 * (-r[1] + vd))))
     return (r[1], r[2], r[3], r[4], r5)
 
 
-def _rk4(name: str, r: tuple, target: sp.Expr, w: sp.Symbol, vmax: sp.Symbol, dt: sp.Symbol):
+def _rk4(name: str, r: tuple, target: sp.Expr, w: sp.Symbol, vmax: sp.Symbol, emax: sp.Symbol,
+         dt: sp.Symbol):
     """Steps of one RK4 step of a channel; returns them and the new state."""
     steps, stages, base = [], [], r
     for j, frac in enumerate((sp.S.Half, sp.S.Half, sp.S.One, None)):
         k = sp.symbols(f"k{j + 1}_{name}_0:5", real=True)
-        steps += list(zip(k, _field(base, target, w, vmax)))
+        steps += list(zip(k, _field(base, target, w, vmax, emax)))
         stages.append(k)
         if frac is not None:
             base = sp.symbols(f"y{j + 2}_{name}_0:5", real=True)
@@ -73,10 +77,11 @@ def reference_update_spec() -> FunctionSpec:
     steps, result = [], []
     for name, r, sp_, f, v, target in (("psib", REF[:5], SETPOINT[0], f_psi, v_psi, None),
                                        ("thb", REF[5:], SETPOINT[1], f_th, v_th, (lo, hi))):
-        w, vmax, tgt = (sp.Symbol(f"{k}_{name}", real=True) for k in ("w", "vmax", "target"))
-        steps += [(w, TWO_PI * f), (vmax, v / GAMMA),
+        w, vmax, emax, tgt = (sp.Symbol(f"{k}_{name}", real=True)
+                              for k in ("w", "vmax", "emax", "target"))
+        steps += [(w, TWO_PI * f), (vmax, v / GAMMA), (emax, 5 * vmax / w),
                   (tgt, sp_ if target is None else _clamp(sp_, *target))]
-        ch_steps, new = _rk4(name, r, tgt, w, vmax, dt)
+        ch_steps, new = _rk4(name, r, tgt, w, vmax, emax, dt)
         steps += ch_steps
         result += new
     bad = [sp.Le(dt, 0), sp.Le(v_psi, 0), sp.Le(v_th, 0), sp.Lt(hi, lo)]

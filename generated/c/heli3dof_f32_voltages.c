@@ -180,20 +180,31 @@ int heli3dof_f32_voltages(const float u[2], const float physical[9], float V[2])
   }
   /* Fast path: the law with every status condition false (no guard on the way), the
      general path's statements without its selects. The conditions are tested first
-     (before any division by a guarded value); a condition or a non-finite result hands
-     the call to heli3dof_f32_voltages_general_, with the sine and cosine already computed. */
+     (the parameter condition before anything else, the others before any division by a
+     guarded value); a condition or a non-finite result hands the call to
+     heli3dof_f32_voltages_general_, with the sine and cosine already computed. */
   fw0 = physical[3];
   fw1 = physical[0];
+  fw5 = physical[2];
+  fw6 = physical[1];
+  fw12 = physical[6];
+  fw17 = physical[7];
+  fw21 = physical[8];
+  fw43 = (fw0 < fw5 ? fw0 : fw5);
+  fw44 = (fw43 < fw12 ? fw43 : fw12);
+  fw45 = (fw44 < fw6 ? fw44 : fw6);
+  fw46 = (fw45 < fw1 ? fw45 : fw1);
+  fw47 = 0.0f;
+  fb48 = (fw46<=fw47);
+  fb49 = (fw21<fw17);
+  if ((!!fb48 | !!fb49)) return heli3dof_f32_voltages_general_(u, physical, V);
   fw2 = (fw0*fw1);
   fw3 = u[1];
   fw4 = (fw2*fw3);
-  fw5 = physical[2];
-  fw6 = physical[1];
   fw7 = (fw5*fw6);
   fw8 = u[0];
   fw9 = (fw7*fw8);
   fw10 = (fw4+fw9);
-  fw12 = physical[6];
   fr0 = (1.0f/fw12);
   fw11 = 0.5f;
   fw13 = (fw11*fr0);
@@ -202,24 +213,15 @@ int heli3dof_f32_voltages(const float u[2], const float physical[9], float V[2])
   fr2 = (1.0f/fw1);
   fw15 = (fw14*fr2);
   fw16 = (fw10*fw15);
-  fw17 = physical[7];
   fb18 = (fw16<fw17);
-  fw21 = physical[8];
   fb22 = (fw21<fw16);
   fw30 = (fw9-fw4);
   fw31 = (fw30*fw15);
   fb32 = (fw31<fw17);
   fb35 = (fw21<fw31);
-  fw43 = (fw0 < fw5 ? fw0 : fw5);
-  fw44 = (fw43 < fw12 ? fw43 : fw12);
-  fw45 = (fw44 < fw6 ? fw44 : fw6);
-  fw46 = (fw45 < fw1 ? fw45 : fw1);
-  fw47 = 0.0f;
-  fb48 = (fw46<=fw47);
-  fb49 = (fw21<fw17);
   fb52 = (!!fb18 | !!fb32);
   fb53 = (!!fb52 | !!fb22);
-  if (HELI3DOF_TEST_GENERAL_PATH_ || (!!fb48 | !!fb49) || (!!fb53 | !!fb35)) return heli3dof_f32_voltages_general_(u, physical, V);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (!!fb53 | !!fb35)) return heli3dof_f32_voltages_general_(u, physical, V);
   res_[0] = fw16;
   res_[1] = fw31;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that

@@ -176,15 +176,25 @@ int heli3dof_thrusts(const double u[2], const double physical[9], double F[2])
   }
   /* Fast path: the law with every status condition false (no guard on the way), the
      general path's statements without its selects. The conditions are tested first
-     (before any division by a guarded value); a condition or a non-finite result hands
-     the call to heli3dof_thrusts_general_, with the sine and cosine already computed. */
+     (the parameter condition before anything else, the others before any division by a
+     guarded value); a condition or a non-finite result hands the call to
+     heli3dof_thrusts_general_, with the sine and cosine already computed. */
   fw0 = physical[3];
   fw1 = physical[0];
+  fw5 = physical[2];
+  fw6 = physical[1];
+  fw15 = physical[4];
+  fw19 = physical[5];
+  fw41 = (fw0 < fw5 ? fw0 : fw5);
+  fw42 = (fw41 < fw6 ? fw41 : fw6);
+  fw43 = (fw42 < fw1 ? fw42 : fw1);
+  fw44 = 0.0;
+  fb45 = (fw43<=fw44);
+  fb46 = (fw19<fw15);
+  if ((!!fb45 | !!fb46)) return heli3dof_thrusts_general_(u, physical, F);
   fw2 = (fw0*fw1);
   fw3 = u[1];
   fw4 = (fw2*fw3);
-  fw5 = physical[2];
-  fw6 = physical[1];
   fw7 = (fw5*fw6);
   fw8 = u[0];
   fw9 = (fw7*fw8);
@@ -195,23 +205,15 @@ int heli3dof_thrusts(const double u[2], const double physical[9], double F[2])
   fr1 = (1.0/fw1);
   fw13 = (fw12*fr1);
   fw14 = (fw10*fw13);
-  fw15 = physical[4];
   fb16 = (fw14<fw15);
-  fw19 = physical[5];
   fb20 = (fw19<fw14);
   fw28 = (fw9-fw4);
   fw29 = (fw28*fw13);
   fb30 = (fw29<fw15);
   fb33 = (fw19<fw29);
-  fw41 = (fw0 < fw5 ? fw0 : fw5);
-  fw42 = (fw41 < fw6 ? fw41 : fw6);
-  fw43 = (fw42 < fw1 ? fw42 : fw1);
-  fw44 = 0.0;
-  fb45 = (fw43<=fw44);
-  fb46 = (fw19<fw15);
   fb49 = (!!fb16 | !!fb30);
   fb50 = (!!fb49 | !!fb20);
-  if (HELI3DOF_TEST_GENERAL_PATH_ || (!!fb45 | !!fb46) || (!!fb50 | !!fb33)) return heli3dof_thrusts_general_(u, physical, F);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (!!fb50 | !!fb33)) return heli3dof_thrusts_general_(u, physical, F);
   res_[0] = fw14;
   res_[1] = fw29;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
