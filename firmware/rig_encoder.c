@@ -6,7 +6,7 @@ static const uint32_t WIDTH[3] = {RIG_WIDTH_PSI, RIG_WIDTH_THETA, RIG_WIDTH_PHI}
 /* The mask of a width-bit register (width in 1..32). */
 static uint32_t mask(uint32_t width)
 {
-    return (width >= 32u) ? 0xFFFFFFFFu : ((1u << width) - 1u);
+    return 0xFFFFFFFFu >> (32u - width);
 }
 
 /* d (a difference modulo 2^width) as a signed number in [-2^(width-1), 2^(width-1)). */
@@ -19,7 +19,8 @@ static int32_t signed_delta(uint32_t d, uint32_t width)
     if (dm < half) {
         out = (int32_t)dm;
     } else {
-        out = -(int32_t)(m - dm) - 1;   /* dm - 2^width, without overflow */
+        const uint32_t below = m - dm;  /* 2^width - 1 - dm */
+        out = -(int32_t)below - 1;      /* dm - 2^width, without overflow */
     }
     return out;
 }

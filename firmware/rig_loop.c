@@ -2,6 +2,7 @@
  * and the fault state; the state is only the rig_loop struct, so the tick may run in a
  * timer interrupt. */
 #include <math.h>
+#include <stdbool.h>
 #include "rig_loop.h"
 
 #ifdef RIG_DOUBLE
@@ -28,7 +29,7 @@ static const rig_real JUMP[3] = {(rig_real)RIG_RATE_MAX_PSI * DT * (rig_real)RIG
 #define REST ((rig_real)RIG_THETA_REST)
 
 /* x[i] in [lo, hi] (false for NaN). */
-static int within(rig_real x, rig_real lo, rig_real hi)
+static bool within(rig_real x, rig_real lo, rig_real hi)
 {
     return (x >= lo) && (x <= hi);
 }
@@ -121,9 +122,9 @@ static uint32_t take_setpoint(rig_loop *loop, const rig_real sp[2])
 
 /* The estimate the controller gets (every angle within its range, so also not NaN, and
  * the rates finite): the estimator did not diverge. */
-static int plausible(const rig_real xhat[6])
+static bool plausible(const rig_real xhat[6])
 {
-    int ok = 1;
+    bool ok = true;
     for (int i = 0; i < 3; ++i) {
         const rig_real r = R(fabs)(xhat[2 * i + 1]);
         ok = ok && within(xhat[2 * i], LO[i], HI[i]) && (r <= (rig_real)1e6);
@@ -227,11 +228,14 @@ uint32_t rig_tick(rig_loop *loop, const uint32_t raw[3], const rig_real setpoint
         return (loop->state == RIG_TRIPPED) ? RIG_E_TRIPPED : 0u;
     }
     st = take_setpoint(loop, setpoint);
+    if (loop->overrun_run != 0u) {
+        st |= RIG_E_OVERRUN;
+    }
     st |= measure(loop, raw, y);
     est = (uint32_t)RIG_F(estimator_update)(loop->s, y, loop->u_written, loop->p, loop->qe,
                                             s_next, xhat);
     cmd = est & RIG_NO_COMMAND;
-    if ((cmd != 0u) || (plausible(xhat) == 0)) {
+    if ((cmd != 0u) || !plausible(xhat)) {
         st |= RIG_E_IMPLAUSIBLE;          /* the estimate is kept out of the state */
         loop->implausible++;
     } else {

@@ -55,13 +55,14 @@ typedef float rig_real;
 #define RIG_NS RIG_C(ESTIMATOR_NS)
 #define RIG_NQE RIG_C(ESTIMATOR_NQ)
 #define RIG_NQR RIG_C(REFERENCE_NQ)
-/* The generated statuses (the same bits for every prefix) and the loop's own, above them. */
-#define RIG_NO_COMMAND ((uint32_t)RIG_CAT(RIG_LAW_UP, _NO_COMMAND))
-#define RIG_THRUST_LIMIT ((uint32_t)RIG_CAT(RIG_LAW_UP, _E_THRUST_LIMIT))
+/* The generated statuses the loop names (the same bits for every prefix; rig_unit.c checks
+ * them against the law's header) and the loop's own, above them. */
+#define RIG_NO_COMMAND 57u        /* E_NULL | E_NONFINITE | E_PARAM | E_OVERFLOW: u is 0 */
+#define RIG_THRUST_LIMIT 128u     /* E_THRUST_LIMIT: the voltages were clamped */
 #define RIG_E_IMPLAUSIBLE 256u    /* the estimate is implausible (a held tick) */
 #define RIG_E_MEASUREMENT 512u    /* a reading rejected: out of range or jumped */
 #define RIG_E_SETPOINT 1024u      /* the set-point is invalid: the last valid one kept */
-#define RIG_E_OVERRUN 2048u       /* a tick overran its period (rig_overrun) */
+#define RIG_E_OVERRUN 2048u       /* the last period overran (rig_overrun) */
 #define RIG_E_START 4096u         /* a start refused: a raw value outside its width */
 #define RIG_E_TRIPPED 8192u       /* the loop is TRIPPED (V = 0) */
 

@@ -45,10 +45,13 @@ static void overruns(void)
     check(rig_rearm(&loop, raw) == RIG_E_START && loop.state == RIG_RUN,
           "rearm refused while running");
     rig_unit_kicks = 0u;
+    int flagged = 1;
     for (int k = 0; k < 10; ++k) {
-        (void)tick(&loop, V);
+        const uint32_t st = tick(&loop, V);
+        flagged = flagged && (((st & RIG_E_OVERRUN) != 0u) == ((k % 3) == 2));
         rig_overrun(&loop, (k % 3) == 1);        /* single overruns: no ramp */
     }
+    check(flagged, "the tick after an overrun reports RIG_E_OVERRUN, the others not");
     check(loop.state == RIG_RUN && loop.overruns == 3u, "isolated overruns counted, no ramp");
     check(rig_unit_kicks == 10u, "the watchdog kicked once a good tick");
     for (int k = 0; k < RIG_OVERRUN_MAX - 1; ++k) {
@@ -111,6 +114,8 @@ static void extension(void)
 
 int main(void)
 {
+    check(RIG_NO_COMMAND == HELI3DOF_NO_COMMAND && RIG_THRUST_LIMIT == HELI3DOF_E_THRUST_LIMIT,
+          "the loop's names of the generated statuses are the header's");
     overruns();
     bad_start();
     extension();

@@ -13,11 +13,6 @@
  * loop that stops running or that never sees a good tick resets the board. */
 #include "rig_board.h"
 
-#ifndef RIG_BOARD_TIM
-#define RIG_BOARD_TIM TIM6             /* the tick timer: a basic timer of APB1 */
-#define RIG_BOARD_TIM_IRQn TIM6_DAC_IRQn
-#define RIG_BOARD_TIM_IRQHandler TIM6_DAC_IRQHandler
-#endif
 /* The tick timer's input clock (Hz): on an STM32F4 at 168 MHz, APB1 timers run at 84 MHz. */
 #ifndef RIG_BOARD_TIM_CLOCK_HZ
 #define RIG_BOARD_TIM_CLOCK_HZ 84000000u

@@ -7,6 +7,12 @@
 #include "stm32f4xx.h"   /* the CMSIS device header of the STM32Cube project */
 #include "rig_loop.h"
 
+#ifndef RIG_BOARD_TIM
+#define RIG_BOARD_TIM TIM6             /* the tick timer: a basic timer of APB1 */
+#define RIG_BOARD_TIM_IRQn TIM6_DAC_IRQn
+#define RIG_BOARD_TIM_IRQHandler TIM6_DAC_IRQHandler
+#endif
+
 /* Hooks, provided by the board: */
 /* The three encoder counter registers now, e.g. raw[0] = TIM2->CNT (travel), raw[1] =
  * TIM3->CNT (elevation), raw[2] = TIM4->CNT (roll), in encoder mode (rig_config.h's widths). */
@@ -31,5 +37,8 @@ uint32_t rig_board_start(void);
 uint32_t rig_board_rearm(void);
 /* The loop, for its counters and state (read-only). */
 const rig_loop *rig_board_loop(void);
+/* The tick: the tick timer's update interrupt (the vector table's entry; not called by
+ * the board's code). */
+void RIG_BOARD_TIM_IRQHandler(void);
 
 #endif

@@ -5,8 +5,6 @@
 #include <stdio.h>
 #include "rig_board.h"
 
-void TIM6_DAC_IRQHandler(void);       /* rig_board.c's tick (in a real project: the vector table) */
-
 TIM_TypeDef board_tim6;
 int board_irq_enabled;
 static uint32_t counters[3] = {1000u, 2000u, 3000u};
