@@ -10,7 +10,8 @@
 #                            the host; writes $(RIG_BUILD)/lockstep.json
 #   make firmware-rig-faults the scenarios on the host into firmware/lockstep.results.json
 #                            and firmware/README.md's fault table
-#   make firmware-rig-bench  cycles per tick, flash and stack (firmware/rig_bench.py,
+#   make firmware-rig-bench  cycles per tick and function, flash and stack at -O0, -Os and
+#                            -O2 (firmware/rig_bench.py,
 #                            writes firmware/rig-bench.results.json)
 
 RIG_BUILD := $(FW_BUILD)/rig

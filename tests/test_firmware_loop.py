@@ -199,11 +199,19 @@ def test_gnu_c_target_contracts_and_still_agrees(build, tmp_path):
     assert judge.judge(nominal, target, target, cfg) == [] and judge.agree(host, target) == []
 
 
-def test_readme_cost_table_is_the_results_file():
-    """firmware/README.md's cost table is rendered from firmware/rig-bench.results.json."""
+def test_readme_cost_tables_are_the_results_file_within_budget():
+    """firmware/README.md's cost tables are rendered from firmware/rig-bench.results.json,
+    whose builds are -O0, -Os and -O2, each within its budget (at -O0: 10 % of a 1 ms tick
+    at 168 MHz with wait states, 1 KB of stack)."""
     from studies.results import blocks
 
     import rig_bench
+    import rig_bench_table
 
     res = json.loads((REPO / "firmware" / "rig-bench.results.json").read_text())
-    assert blocks((REPO / "firmware" / "README.md").read_text())["rig-bench"] == rig_bench.table(res)
+    readme = blocks((REPO / "firmware" / "README.md").read_text())
+    assert {k: readme[k] for k in rig_bench_table.BLOCKS} == rig_bench_table.tables(res)
+    assert list(res["builds"]) == list(rig_bench.OPTS) and rig_bench.over_budget(res) == []
+    over = json.loads(json.dumps(res))
+    over["builds"]["-O0"]["stack_bytes"] = 1716       # the -O0 stack without the pragma
+    assert rig_bench.over_budget(over)

@@ -22,6 +22,13 @@
 
 #include "heli3dof_f32.h"
 
+/* Unoptimized (-O0, an IDE's Debug build), a compiler gives each of this file's
+   temporaries a stack slot of its own (over 1 KB in the command generator): GCC compiles
+   the file at -O2 then, unless HELI3DOF_ALLOW_O0 is defined. */
+#if defined(__GNUC__) && !defined(__clang__) && !defined(__OPTIMIZE__) && !defined(HELI3DOF_ALLOW_O0)
+#pragma GCC optimize("O2")
+#endif
+
 /* No contraction to fused multiply-add in this file: each statement rounds once, as in
    the Python module and in both paths of every function, so that the fast and the
    general path agree bit for bit and the status (an overflow) does not depend on where a

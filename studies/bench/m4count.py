@@ -201,6 +201,33 @@ def intervals(log: Path, insns: dict[int, tuple[str, str, int]], mark: str,
     return out
 
 
+def profile(log: Path, insns: dict[int, tuple[str, str, int]], mark: str,
+            skip: frozenset[str] | set[str]) -> list[dict[str, tuple[int, int, int]]]:
+    """Per stretch between consecutive calls of ``mark``: ``{symbol: (instructions,
+    cycles, taken branches)}`` of every symbol but ``skip`` (a taken branch: the next
+    executed instruction is not the following one; a flash wait-state model charges
+    each a prefetch refill)."""
+    trace = [(int(m.group(1), 16), m.group(2)) for m in map(_TRACE.match,
+             Path(log).read_text().splitlines()) if m]
+    marks = [i for i, (_, sym) in enumerate(trace) if sym == mark
+             and (i == 0 or trace[i - 1][1] != mark)]
+    out = []
+    for lo, hi in zip(marks, marks[1:]):
+        part: dict[str, list[int]] = {}
+        for i in range(lo, hi):
+            pc, sym = trace[i]
+            if sym in skip:
+                continue
+            mnem, ops, size = insns[pc]
+            taken = trace[i + 1][0] != pc + size
+            row = part.setdefault(sym, [0, 0, 0])
+            row[0] += 1
+            row[1] += _cycles(mnem, ops, taken)
+            row[2] += int(taken)
+        out.append({k: (v[0], v[1], v[2]) for k, v in part.items()})
+    return out
+
+
 def count(log: Path, insns: dict[int, tuple[str, str, int]],
           phases: tuple[str, ...] = PHASES) -> list[M4Count]:
     """Per-call counts of each phase of a trace (studies/bench/m4_driver.c's bench_mark splits them;
