@@ -215,3 +215,22 @@ def test_readme_cost_tables_are_the_results_file_within_budget():
     over = json.loads(json.dumps(res))
     over["builds"]["-O0"]["stack_bytes"] = 1716       # the -O0 stack without the pragma
     assert rig_bench.over_budget(over)
+
+
+@needs_arm
+@pytest.mark.parametrize("opt", ["-O0", "-Os", "-O2"])
+def test_float_objects_need_only_libm_memset_and_memcpy(opt, tmp_path):
+    """What firmware/README.md says the generated float files need from the libraries."""
+    mcu = ["-mcpu=cortex-m4", "-mthumb", "-mfloat-abi=hard", "-mfpu=fpv4-sp-d16"]
+    gen = REPO / "generated" / "c"
+    objs = []
+    for src in sorted(gen.glob("heli3dof_f32_*.c")):
+        obj = tmp_path / (src.stem + ".o")
+        subprocess.run(["arm-none-eabi-gcc", *mcu, "-std=c11", opt, f"-I{gen}", "-c", str(src),
+                        "-o", str(obj)], check=True)
+        objs.append(str(obj))
+    nm = subprocess.run(["arm-none-eabi-nm", "-u", *objs], capture_output=True, text=True,
+                        check=True).stdout
+    undefined = {ln.split()[-1] for ln in nm.splitlines() if ln.strip().startswith("U ")}
+    assert undefined <= {"sinf", "cosf", "memset", "memcpy"}, undefined
+    assert "`memset` and `memcpy`" in (REPO / "firmware" / "README.md").read_text()
