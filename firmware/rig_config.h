@@ -57,6 +57,11 @@
 #ifndef RIG_MOTOR_FRONT
 #define RIG_MOTOR_FRONT 0
 #endif
+#if RIG_MOTOR_FRONT == 0
+#define RIG_MOTOR_REAR 1
+#else
+#define RIG_MOTOR_REAR 0
+#endif
 
 /* Plausible measurements. Range (rad): |psi| <= RIG_PSI_MAX, theta in
  * [RIG_THETA_MIN, RIG_THETA_MAX] (the stops, with a margin), |phi| <= RIG_PHI_MAX. Jump:

@@ -46,7 +46,7 @@ static void output(rig_loop *loop, const rig_real Vn[2], rig_real V[2])
     loop->V[0] = Vn[0];
     loop->V[1] = Vn[1];
     V[RIG_MOTOR_FRONT] = Vn[0];
-    V[1 - RIG_MOTOR_FRONT] = Vn[1];
+    V[RIG_MOTOR_REAR] = Vn[1];
 }
 
 static void trip(rig_loop *loop, rig_real V[2])

@@ -58,7 +58,7 @@ void rig_app_tick(rig_app *app)
 static void voltages_now(rig_app *app)
 {
     app->V[RIG_MOTOR_FRONT] = app->loop.V[0];
-    app->V[1 - RIG_MOTOR_FRONT] = app->loop.V[1];
+    app->V[RIG_MOTOR_REAR] = app->loop.V[1];
 }
 
 static void answer(const rig_app *app, char *out, size_t n)

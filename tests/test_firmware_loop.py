@@ -70,9 +70,15 @@ def test_print_config_names_the_lab_rig(build):
     assert (cfg["v_min"], cfg["v_max"]) == tuple(generated.LAB_PHYSICAL[7:])
     # a rig of another configuration prints its own
     other = build / "other"
-    _make(other, "rig-replay", RIG_CFLAGS="-DRIG_COUNTS_PSI=4096 -DRIG_DIR_PHI=-1 -DRIG_WIDTH_THETA=32")
+    _make(other, "rig-replay", RIG_CFLAGS="-DRIG_COUNTS_PSI=4096 -DRIG_DIR_PHI=-1 "
+          "-DRIG_WIDTH_THETA=32 -DRIG_MOTOR_FRONT=1")
     cfg = lockstep.config(other)
-    assert (cfg["counts_psi"], cfg["dir_phi"], cfg["width_theta"]) == (4096, -1, 32)
+    assert (cfg["counts_psi"], cfg["dir_phi"], cfg["width_theta"], cfg["motor_front"]) == (
+        4096, -1, 32, 1)
+    # and flies it: the plant reads that configuration's registers and channels
+    nominal = next(sc for sc in scenarios.SCENARIOS if sc.name == "nominal")
+    flight = lockstep.fly([str(other / "rig_replay")], nominal, cfg)
+    assert judge.judge(nominal, flight, flight, cfg) == []
 
 
 def test_make_C_firmware_rig_replay_builds_into_firmware_build():

@@ -15,13 +15,15 @@ from dataclasses import dataclass
 from derive.emit.algorithm import Algorithm
 
 _KIND_OP = {"recip": "recip", "not": "not", "select": "select", "select_zero": "select_zero"}
-# logic on 0/1 values without branches (!! makes a nonzero real 1); a == b as a <= b and
-# b <= a: the same for every value (false with a NaN, true for -0 == +0) without the
-# floating-point equality that -Wfloat-equal (and MISRA C:2012 rule 13.x reviews) flag
+# logic on the boolean slots (bool: MISRA C:2012 rules 10.1, 10.3 and 14.4 want essentially
+# Boolean operands; every operand is a comparison or a slot, without side effects, so a
+# compiler need not branch); a == b as a <= b and b <= a: the same for every value (false
+# with a NaN, true for -0 == +0) without the floating-point equality that -Wfloat-equal
+# (and MISRA C:2012 rule 13.x reviews) flag
 _C_OPS = {"+": "({0}+{1})", "-": "({0}-{1})", "*": "({0}*{1})", "/": "({0}/{1})",
           "assign": "{0}", "neg": "(-{0})", "sq": "({0}*{0})", "twice": "({0}+{0})",
-          "<": "({0}<{1})", "<=": "({0}<={1})", "==": "(({0}<={1}) & ({1}<={0}))", "!=": "(!(({0}<={1}) & ({1}<={0})))",
-          "not": "(!{0})", "or": "(!!{0} | !!{1})", "and": "(!!{0} & !!{1})",
+          "<": "({0}<{1})", "<=": "({0}<={1})", "==": "(({0}<={1}) && ({1}<={0}))", "!=": "(!(({0}<={1}) && ({1}<={0})))",
+          "not": "(!{0})", "or": "({0} || {1})", "and": "({0} && {1})",
           "select": "({0} ? {1} : {2})"}
 _C_CALLS = ("sin", "cos", "tan", "atan", "sqrt", "fabs", "fmax", "fmin", "copysign")
 
@@ -130,7 +132,7 @@ def c_printer(arg_names: list[str], literal: Callable[[float], str], suffix: str
 def python_scalar_printer(arg_names: list[str]) -> Printer:
     """Plain Python floats (``math``): one state, no NumPy call (``1/0`` raises: the caller
     then takes the NumPy path)."""
-    ops = {**{k: v.replace("(!", "(not ") for k, v in _C_OPS.items()},
+    ops = {**{k: v.replace("(!", "(not ").replace(" && ", " & ") for k, v in _C_OPS.items()},
            "or": "({0} or {1})", "and": "({0} and {1})",
            **{c: f"_m.{c}({{0}})" for c in ("sin", "cos", "tan", "atan", "sqrt")},
            "fabs": "abs({0})", "copysign": "_m.copysign({0}, {1})",

@@ -45,7 +45,7 @@ uint32_t rig_board_start(void)
     rig_board_read_counters(raw);
     const uint32_t st = rig_start(&loop, P, PHYS, QE, QR, raw);
     V[RIG_MOTOR_FRONT] = loop.V[0];
-    V[1 - RIG_MOTOR_FRONT] = loop.V[1];
+    V[RIG_MOTOR_REAR] = loop.V[1];
     apply(V);
     RIG_BOARD_TIM->PSC = RIG_BOARD_PRESCALER - 1u;
     RIG_BOARD_TIM->ARR = RIG_BOARD_PERIOD - 1u;

@@ -39,6 +39,8 @@
 #ifndef HELI3DOF_H
 #define HELI3DOF_H
 
+#include <stdint.h>
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -60,6 +62,13 @@ typedef unsigned int HELI3DOF_status_t;
  *  input, invalid parameter, overflow. The guard bits leave a finite, clamped command. */
 #define HELI3DOF_NO_COMMAND ((HELI3DOF_status_t)(HELI3DOF_E_NULL | HELI3DOF_E_NONFINITE | HELI3DOF_E_PARAM | HELI3DOF_E_OVERFLOW))
 #endif
+
+/** Internal to the generated files: a value and its bits, for their NaN and finiteness
+ *  tests (the one type pun, MISRA C:2012 rule 19.2; one typedef for every file). */
+typedef union {
+  double value;
+  uint64_t bits;
+} heli3dof_bits_t;
 
 /** Singular-state thresholds of the controller (see HELI3DOF_E_COS_PHI / _E_THRUST). */
 #define HELI3DOF_COS_PHI_MIN 0.01

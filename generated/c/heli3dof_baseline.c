@@ -18,6 +18,8 @@
 #error "heli3dof_baseline: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  double value;
-  uint64_t bits;
-} bits_;
+   union read (heli3dof_bits_t, heli3dof.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(double v)
+static bool nonzero_(double v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(double v)
+static bool finite_(double v)
 {
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
@@ -75,10 +73,10 @@ int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9],
   double res_[2], probe;
   double w0, w1, w2, w3, w4, w5, w6, w7, w8, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w53;
   double r0, r1;
-  int b54, b55, b56;
+  bool b54, b55, b56;
   int i, status = HELI3DOF_OK;
-  if (!x || !cmd || !p || !u) {
-    if (u) {
+  if ((x == NULL) || (cmd == NULL) || (p == NULL) || (u == NULL)) {
+    if (u != NULL) {
       u[0] = 0.0; u[1] = 0.0;
     }
     return HELI3DOF_E_NULL;
@@ -87,9 +85,11 @@ int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9],
   w50 = p[0];
   w53 = 0.0;
   b54 = (w8<=w53);
-  b55 = ((w50<=w53) & (w53<=w50));
-  b56 = (!!b54 | !!b55);
-  if (b56) goto param;   /* outputs 0: skip the work (and its divisions) */
+  b55 = ((w50<=w53) && (w53<=w50));
+  b56 = (b54 || b55);
+  if (b56) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   w1 = x[4];
   w2 = cos(w1);
   w26 = sin(w1);
@@ -148,36 +148,58 @@ int heli3dof_baseline(const double x[6], const double cmd[6], const double p[9],
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + x[5] + p[0] + p[2] + p[5] + p[6] + p[7] + p[8]) * 0.0;
-  if (nonzero_(probe)) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
-  for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0;
+  }
+  for (i = 0; i < 6; ++i) {
+    probe += cmd[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 2; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 2; ++i) u[i] = res_[i];
+  for (i = 0; i < 2; ++i) {
+    u[i] = res_[i];
+  }
   return status;
 param:
   probe = 0.0;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
-  for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0;
+  }
+  for (i = 0; i < 6; ++i) {
+    probe += cmd[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 2; ++i) u[i] = 0.0;
+  for (i = 0; i < 2; ++i) {
+    u[i] = 0.0;
+  }
   return status;
 }

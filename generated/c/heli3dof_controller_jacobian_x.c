@@ -18,6 +18,8 @@
 #error "heli3dof_controller_jacobian_x: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  double value;
-  uint64_t bits;
-} bits_;
+   union read (heli3dof_bits_t, heli3dof.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(double v)
+static bool nonzero_(double v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(double v)
+static bool finite_(double v)
 {
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
@@ -73,9 +71,9 @@ static int finite_(double v)
 /* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
    general path (and compare it with the fast path). */
 #if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
-#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#define HELI3DOF_TEST_GENERAL_PATH_ true
 #else
-#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#define HELI3DOF_TEST_GENERAL_PATH_ false
 #endif
 
 /* The law with its guards and the status of every check: where the fast path in
@@ -91,12 +89,14 @@ static int heli3dof_controller_jacobian_x_general_(const double x[6], const doub
   double res_[12], probe;
   double w0, w3, w4, w6, w7, w10, w11, w13, w17, w18, w19, w21, w22, w23, w24, w26, w27, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w56, w57, w58, w59, w61, w62, w63, w64, w65, w67, w68, w69, w70, w75, w76, w78, w79, w80, w84, w85, w86, w87, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w127, w128, w129, w130, w131, w132, w133, w134, w135, w136, w137, w138, w139, w140, w141, w142, w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155, w156, w157, w158, w159, w160, w161, w162, w163, w165, w166, w167, w168, w169, w170, w171, w172, w173, w174, w175, w176;
   double r0, r1, r2;
-  int b12, b15, b71, b180;
+  bool b12, b15, b71, b180;
   int i, status = HELI3DOF_OK;
   w0 = 0.0;
   w4 = p[2];
   b180 = (w4<=w0);
-  if (b180) goto param;   /* outputs 0: skip the work (and its divisions) */
+  if (b180) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   res_[0] = w0;
   res_[1] = w0;
   r0 = (1.0/w4);
@@ -267,33 +267,57 @@ static int heli3dof_controller_jacobian_x_general_(const double x[6], const doub
   w176 = (w172+w175);
   res_[11] = w176;
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b12) status |= HELI3DOF_E_COS_PHI;
-  if (b71) status |= HELI3DOF_E_THRUST;
+  if (b12) {
+    status |= HELI3DOF_E_COS_PHI;
+  }
+  if (b71) {
+    status |= HELI3DOF_E_THRUST;
+  }
   probe = 0.0;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
-  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0;
+  }
+  for (i = 0; i < 10; ++i) {
+    probe += ref[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 12; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 12; ++i) du_dx[i] = res_[i];
+  for (i = 0; i < 12; ++i) {
+    du_dx[i] = res_[i];
+  }
   return status;
 param:
   probe = 0.0;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
-  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0;
+  }
+  for (i = 0; i < 10; ++i) {
+    probe += ref[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 12; ++i) du_dx[i] = 0.0;
+  for (i = 0; i < 12; ++i) {
+    du_dx[i] = 0.0;
+  }
   return status;
 }
 
@@ -308,8 +332,8 @@ int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], cons
   double res_[12], probe;
   double fw0, fw3, fw4, fw6, fw7, fw8, fw9, fw10, fw11, fw18, fw19, fw21, fw22, fw23, fw24, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw56, fw57, fw59, fw61, fw62, fw63, fw64, fw65, fw67, fw68, fw69, fw70, fw76, fw78, fw79, fw80, fw84, fw85, fw86, fw87, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw114, fw115, fw116, fw117, fw118, fw119, fw120, fw121, fw122, fw123, fw124, fw125, fw126, fw127, fw128, fw130, fw131, fw132, fw133, fw134, fw135, fw137, fw138, fw139, fw140, fw141, fw142, fw143, fw144, fw145, fw146, fw147, fw148, fw149, fw151, fw152, fw153, fw154, fw155, fw156, fw157, fw158, fw159, fw160, fw161, fw162, fw163, fw165, fw166, fw167, fw168, fw169, fw170, fw171, fw172, fw173, fw174, fw175, fw176;
   double fr0, fr1, fr2;
-  if (!x || !ref || !p || !du_dx) {
-    if (du_dx) {
+  if ((x == NULL) || (ref == NULL) || (p == NULL) || (du_dx == NULL)) {
+    if (du_dx != NULL) {
       du_dx[0] = 0.0; du_dx[1] = 0.0; du_dx[2] = 0.0; du_dx[3] = 0.0; du_dx[4] = 0.0; du_dx[5] = 0.0; du_dx[6] = 0.0; du_dx[7] = 0.0; du_dx[8] = 0.0; du_dx[9] = 0.0; du_dx[10] = 0.0; du_dx[11] = 0.0;
     }
     return HELI3DOF_E_NULL;
@@ -328,7 +352,9 @@ int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], cons
   fw37 = ref[7];
   fw36 = p[1];
   fw70 = (fw36+fw37);
-  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw10<fw11) || (fw70<fw11) || (fw4<=fw0)) return heli3dof_controller_jacobian_x_general_(x, ref, p, du_dx, fw9, fw28);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw10<fw11) || (fw70<fw11) || (fw4<=fw0)) {
+    return heli3dof_controller_jacobian_x_general_(x, ref, p, du_dx, fw9, fw28);
+  }
   res_[0] = fw0;
   res_[1] = fw0;
   fr0 = (1.0/fw4);
@@ -489,7 +515,9 @@ int heli3dof_controller_jacobian_x(const double x[6], const double ref[10], cons
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + p[2]) * 0.0;
-  if (nonzero_(probe)) return heli3dof_controller_jacobian_x_general_(x, ref, p, du_dx, fw9, fw28);
+  if (nonzero_(probe)) {
+    return heli3dof_controller_jacobian_x_general_(x, ref, p, du_dx, fw9, fw28);
+  }
   du_dx[0] = res_[0];
   du_dx[1] = res_[1];
   du_dx[2] = res_[2];

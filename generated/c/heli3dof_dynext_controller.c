@@ -18,6 +18,8 @@
 #error "heli3dof_dynext_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  double value;
-  uint64_t bits;
-} bits_;
+   union read (heli3dof_bits_t, heli3dof.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(double v)
+static bool nonzero_(double v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(double v)
+static bool finite_(double v)
 {
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
@@ -73,9 +71,9 @@ static int finite_(double v)
 /* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
    general path (and compare it with the fast path). */
 #if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
-#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#define HELI3DOF_TEST_GENERAL_PATH_ true
 #else
-#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#define HELI3DOF_TEST_GENERAL_PATH_ false
 #endif
 
 /* The law with its guards and the status of every check: where the fast path in
@@ -91,7 +89,7 @@ static int heli3dof_dynext_controller_general_(const double x[6], const double x
   double res_[4], probe;
   double w0, w1, w2, w3, w4, w5, w7, w8, w9, w10, w11, w12, w13, w14, w15, w18, w19, w20, w21, w22, w23, w24, w25, w26, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w87, w91, w92, w95, w96, w97, w98, w99;
   double r0;
-  int b86;
+  bool b86;
   int i, status = HELI3DOF_OK;
   w2 = x[5];
   w3 = (w2*w2);
@@ -190,27 +188,47 @@ static int heli3dof_dynext_controller_general_(const double x[6], const double x
   w99 = (w97-w98);
   res_[3] = w99;
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b86) status |= HELI3DOF_E_UBAR_S;
+  if (b86) {
+    status |= HELI3DOF_E_UBAR_S;
+  }
   probe = 0.0;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
-  for (i = 0; i < 2; ++i) probe += xi[i] * 0.0;
-  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
-  for (i = 0; i < 10; ++i) probe += p[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += xi[i] * 0.0;
+  }
+  for (i = 0; i < 10; ++i) {
+    probe += ref[i] * 0.0;
+  }
+  for (i = 0; i < 10; ++i) {
+    probe += p[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 4; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 2; ++i) u[i] = res_[i];
-  for (i = 0; i < 2; ++i) xi_dot[i] = res_[2 + i];
+  for (i = 0; i < 2; ++i) {
+    u[i] = res_[i];
+  }
+  for (i = 0; i < 2; ++i) {
+    xi_dot[i] = res_[2 + i];
+  }
   return status;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 2; ++i) u[i] = 0.0;
-  for (i = 0; i < 2; ++i) xi_dot[i] = 0.0;
+  for (i = 0; i < 2; ++i) {
+    u[i] = 0.0;
+  }
+  for (i = 0; i < 2; ++i) {
+    xi_dot[i] = 0.0;
+  }
   return status;
 }
 
@@ -225,11 +243,11 @@ int heli3dof_dynext_controller(const double x[6], const double xi[2], const doub
   double res_[4], probe;
   double fw0, fw1, fw2, fw3, fw4, fw5, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw92, fw95, fw96, fw97, fw98, fw99;
   double fr0;
-  if (!x || !xi || !ref || !p || !u || !xi_dot) {
-    if (u) {
+  if ((x == NULL) || (xi == NULL) || (ref == NULL) || (p == NULL) || (u == NULL) || (xi_dot == NULL)) {
+    if (u != NULL) {
       u[0] = 0.0; u[1] = 0.0;
     }
-    if (xi_dot) {
+    if (xi_dot != NULL) {
       xi_dot[0] = 0.0; xi_dot[1] = 0.0;
     }
     return HELI3DOF_E_NULL;
@@ -244,7 +262,9 @@ int heli3dof_dynext_controller(const double x[6], const double xi[2], const doub
   fw0 = xi[0];
   fw84 = fabs(fw0);
   fw85 = 0.01;
-  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw84<fw85)) return heli3dof_dynext_controller_general_(x, xi, ref, p, u, xi_dot, fw17, fw27);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw84<fw85)) {
+    return heli3dof_dynext_controller_general_(x, xi, ref, p, u, xi_dot, fw17, fw27);
+  }
   fw2 = x[5];
   fw3 = (fw2*fw2);
   fw1 = p[0];
@@ -341,7 +361,9 @@ int heli3dof_dynext_controller(const double x[6], const double xi[2], const doub
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3]) * 0.0;
-  if (nonzero_(probe)) return heli3dof_dynext_controller_general_(x, xi, ref, p, u, xi_dot, fw17, fw27);
+  if (nonzero_(probe)) {
+    return heli3dof_dynext_controller_general_(x, xi, ref, p, u, xi_dot, fw17, fw27);
+  }
   u[0] = res_[0];
   u[1] = res_[1];
   xi_dot[0] = res_[2];

@@ -18,6 +18,8 @@
 #error "heli3dof_dynext_init: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  double value;
-  uint64_t bits;
-} bits_;
+   union read (heli3dof_bits_t, heli3dof.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(double v)
+static bool nonzero_(double v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(double v)
+static bool finite_(double v)
 {
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
@@ -74,10 +72,10 @@ int heli3dof_dynext_init(const double x[6], const double ref[10], const double p
 {
   double res_[2], probe;
   double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w12, w13, w14, w15, w16, w18, w19;
-  int b20;
+  bool b20;
   int i, status = HELI3DOF_OK;
-  if (!x || !ref || !p || !xi) {
-    if (xi) {
+  if ((x == NULL) || (ref == NULL) || (p == NULL) || (xi == NULL)) {
+    if (xi != NULL) {
       xi[0] = 0.0; xi[1] = 0.0;
     }
     return HELI3DOF_E_NULL;
@@ -109,30 +107,48 @@ int heli3dof_dynext_init(const double x[6], const double ref[10], const double p
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + x[0] + x[1] + x[2] + x[3] + x[5] + ref[0] + ref[1] + ref[4] + ref[5] + ref[6] + ref[9] + p[0] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8] + p[9]) * 0.0;
-  if (nonzero_(probe)) goto check;
-  if (b20) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
+  if (b20) {
+    goto check;
+  }
   xi[0] = res_[0];
   xi[1] = res_[1];
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b20) status |= HELI3DOF_E_UBAR_S;
+  if (b20) {
+    status |= HELI3DOF_E_UBAR_S;
+  }
   probe = 0.0;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
-  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0;
-  for (i = 0; i < 10; ++i) probe += p[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0;
+  }
+  for (i = 0; i < 10; ++i) {
+    probe += ref[i] * 0.0;
+  }
+  for (i = 0; i < 10; ++i) {
+    probe += p[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 2; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 2; ++i) xi[i] = res_[i];
+  for (i = 0; i < 2; ++i) {
+    xi[i] = res_[i];
+  }
   return status;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 2; ++i) xi[i] = 0.0;
+  for (i = 0; i < 2; ++i) {
+    xi[i] = 0.0;
+  }
   return status;
 }

@@ -18,6 +18,8 @@
 #error "heli3dof_f32_differentiator_init: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof_f32.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  float value;
-  uint32_t bits;
-} bits_;
+   union read (heli3dof_f32_bits_t, heli3dof_f32.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(float v)
+static bool nonzero_(float v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(float v)
+static bool finite_(float v)
 {
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits & 0x7f800000u) != 0x7f800000u;
 }
@@ -74,10 +72,10 @@ int heli3dof_f32_differentiator_init(const float y[3], const float p[9], const f
 {
   float res_[6], probe;
   float w0, w2, w4, w7, w10, w11, w13, w14, w15, w16, w17, w18, w19, w20, w23, w24, w25, w26, w27, w28;
-  int b12, b21, b22, b29, b30;
+  bool b12, b21, b22, b29, b30;
   int i, status = HELI3DOF_OK;
-  if (!y || !p || !q || !s) {
-    if (s) {
+  if ((y == NULL) || (p == NULL) || (q == NULL) || (s == NULL)) {
+    if (s != NULL) {
       s[0] = 0.0f; s[1] = 0.0f; s[2] = 0.0f; s[3] = 0.0f; s[4] = 0.0f; s[5] = 0.0f;
     }
     return HELI3DOF_E_NULL;
@@ -95,7 +93,7 @@ int heli3dof_f32_differentiator_init(const float y[3], const float p[9], const f
   w19 = (w17 < w18 ? w17 : w18);
   w20 = (w19 < w11 ? w19 : w11);
   b21 = (w20<=w2);
-  b22 = (!!b12 | !!b21);
+  b22 = (b12 || b21);
   w24 = (w13*w14);
   w25 = (w13*w16);
   w26 = (w24 > w25 ? w24 : w25);
@@ -103,8 +101,10 @@ int heli3dof_f32_differentiator_init(const float y[3], const float p[9], const f
   w28 = (w26 > w27 ? w26 : w27);
   w23 = 0.5f;
   b29 = (w23<w28);
-  b30 = (!!b22 | !!b29);
-  if (b30) goto param;   /* outputs 0: skip the work (and its divisions) */
+  b30 = (b22 || b29);
+  if (b30) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   w0 = y[0];
   res_[0] = w0;
   res_[1] = w2;
@@ -120,7 +120,9 @@ int heli3dof_f32_differentiator_init(const float y[3], const float p[9], const f
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8] + q[0] + q[1] + q[2] + q[3] + q[4]) * 0.0f;
-  if (nonzero_(probe)) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
   s[0] = res_[0];
   s[1] = res_[1];
   s[2] = res_[2];
@@ -131,29 +133,49 @@ int heli3dof_f32_differentiator_init(const float y[3], const float p[9], const f
 check:
   /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0f;
-  for (i = 0; i < 3; ++i) probe += y[i] * 0.0f;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
-  for (i = 0; i < 5; ++i) probe += q[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 3; ++i) {
+    probe += y[i] * 0.0f;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  for (i = 0; i < 5; ++i) {
+    probe += q[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 6; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 6; ++i) s[i] = res_[i];
+  for (i = 0; i < 6; ++i) {
+    s[i] = res_[i];
+  }
   return status;
 param:
   probe = 0.0f;
-  for (i = 0; i < 3; ++i) probe += y[i] * 0.0f;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
-  for (i = 0; i < 5; ++i) probe += q[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 3; ++i) {
+    probe += y[i] * 0.0f;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  for (i = 0; i < 5; ++i) {
+    probe += q[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 6; ++i) s[i] = 0.0f;
+  for (i = 0; i < 6; ++i) {
+    s[i] = 0.0f;
+  }
   return status;
 }

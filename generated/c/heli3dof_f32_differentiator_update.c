@@ -18,6 +18,8 @@
 #error "heli3dof_f32_differentiator_update: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof_f32.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  float value;
-  uint32_t bits;
-} bits_;
+   union read (heli3dof_f32_bits_t, heli3dof_f32.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(float v)
+static bool nonzero_(float v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(float v)
+static bool finite_(float v)
 {
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits & 0x7f800000u) != 0x7f800000u;
 }
@@ -75,13 +73,13 @@ int heli3dof_f32_differentiator_update(const float s[6], const float y[3], const
   float res_[12], probe;
   float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w110, w112, w113, w114, w115, w116, w119, w120, w121, w122, w123;
   float r0, r1, r2;
-  int b111, b117, b118, b124, b125;
+  bool b111, b117, b118, b124, b125;
   int i, status = HELI3DOF_OK;
-  if (!s || !y || !u || !p || !q || !s_next || !xhat) {
-    if (s_next) {
+  if ((s == NULL) || (y == NULL) || (u == NULL) || (p == NULL) || (q == NULL) || (s_next == NULL) || (xhat == NULL)) {
+    if (s_next != NULL) {
       s_next[0] = 0.0f; s_next[1] = 0.0f; s_next[2] = 0.0f; s_next[3] = 0.0f; s_next[4] = 0.0f; s_next[5] = 0.0f;
     }
-    if (xhat) {
+    if (xhat != NULL) {
       xhat[0] = 0.0f; xhat[1] = 0.0f; xhat[2] = 0.0f; xhat[3] = 0.0f; xhat[4] = 0.0f; xhat[5] = 0.0f;
     }
     return HELI3DOF_E_NULL;
@@ -100,15 +98,17 @@ int heli3dof_f32_differentiator_update(const float s[6], const float y[3], const
   w115 = (w114 < w7 ? w114 : w7);
   w116 = 0.0f;
   b117 = (w115<=w116);
-  b118 = (!!b111 | !!b117);
+  b118 = (b111 || b117);
   w119 = (w1*w73);
   w120 = (w1*w4);
   w121 = (w119 > w120 ? w119 : w120);
   w122 = (w1*w41);
   w123 = (w121 > w122 ? w121 : w122);
   b124 = (w18<w123);
-  b125 = (!!b118 | !!b124);
-  if (b125) goto param;   /* outputs 0: skip the work (and its divisions) */
+  b125 = (b118 || b124);
+  if (b125) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   w3 = 6.2831855f;
   w5 = (w3*w4);
   w6 = (w1*w5);
@@ -222,7 +222,9 @@ int heli3dof_f32_differentiator_update(const float s[6], const float y[3], const
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + u[0] + u[1] + p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
-  if (nonzero_(probe)) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
   s_next[0] = res_[0];
   s_next[1] = res_[1];
   s_next[2] = res_[2];
@@ -239,35 +241,67 @@ int heli3dof_f32_differentiator_update(const float s[6], const float y[3], const
 check:
   /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) probe += s[i] * 0.0f;
-  for (i = 0; i < 3; ++i) probe += y[i] * 0.0f;
-  for (i = 0; i < 2; ++i) probe += u[i] * 0.0f;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
-  for (i = 0; i < 5; ++i) probe += q[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += s[i] * 0.0f;
+  }
+  for (i = 0; i < 3; ++i) {
+    probe += y[i] * 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += u[i] * 0.0f;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  for (i = 0; i < 5; ++i) {
+    probe += q[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 12; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 6; ++i) s_next[i] = res_[i];
-  for (i = 0; i < 6; ++i) xhat[i] = res_[6 + i];
+  for (i = 0; i < 6; ++i) {
+    s_next[i] = res_[i];
+  }
+  for (i = 0; i < 6; ++i) {
+    xhat[i] = res_[6 + i];
+  }
   return status;
 param:
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) probe += s[i] * 0.0f;
-  for (i = 0; i < 3; ++i) probe += y[i] * 0.0f;
-  for (i = 0; i < 2; ++i) probe += u[i] * 0.0f;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
-  for (i = 0; i < 5; ++i) probe += q[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += s[i] * 0.0f;
+  }
+  for (i = 0; i < 3; ++i) {
+    probe += y[i] * 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += u[i] * 0.0f;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  for (i = 0; i < 5; ++i) {
+    probe += q[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 6; ++i) s_next[i] = 0.0f;
-  for (i = 0; i < 6; ++i) xhat[i] = 0.0f;
+  for (i = 0; i < 6; ++i) {
+    s_next[i] = 0.0f;
+  }
+  for (i = 0; i < 6; ++i) {
+    xhat[i] = 0.0f;
+  }
   return status;
 }

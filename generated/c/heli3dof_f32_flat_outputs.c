@@ -18,6 +18,8 @@
 #error "heli3dof_f32_flat_outputs: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof_f32.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  float value;
-  uint32_t bits;
-} bits_;
+   union read (heli3dof_f32_bits_t, heli3dof_f32.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(float v)
+static bool nonzero_(float v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(float v)
+static bool finite_(float v)
 {
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits & 0x7f800000u) != 0x7f800000u;
 }
@@ -75,8 +73,8 @@ int heli3dof_f32_flat_outputs(const float x[6], const float p[9], float y[4])
   float res_[4], probe;
   float w0, w1, w2, w3, w4, w5, w7, w8, w9, w10, w11, w12, w14, w15, w16, w18, w19, w20;
   int i, status = HELI3DOF_OK;
-  if (!x || !p || !y) {
-    if (y) {
+  if ((x == NULL) || (p == NULL) || (y == NULL)) {
+    if (y != NULL) {
       y[0] = 0.0f; y[1] = 0.0f; y[2] = 0.0f; y[3] = 0.0f;
     }
     return HELI3DOF_E_NULL;
@@ -109,7 +107,9 @@ int heli3dof_f32_flat_outputs(const float x[6], const float p[9], float y[4])
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
-  if (nonzero_(probe)) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
   y[0] = res_[0];
   y[1] = res_[1];
   y[2] = res_[2];
@@ -118,20 +118,30 @@ int heli3dof_f32_flat_outputs(const float x[6], const float p[9], float y[4])
 check:
   /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0f;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 4; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 4; ++i) y[i] = res_[i];
+  for (i = 0; i < 4; ++i) {
+    y[i] = res_[i];
+  }
   return status;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 4; ++i) y[i] = 0.0f;
+  for (i = 0; i < 4; ++i) {
+    y[i] = 0.0f;
+  }
   return status;
 }

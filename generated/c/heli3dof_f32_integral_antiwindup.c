@@ -18,6 +18,8 @@
 #error "heli3dof_f32_integral_antiwindup: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof_f32.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  float value;
-  uint32_t bits;
-} bits_;
+   union read (heli3dof_f32_bits_t, heli3dof_f32.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(float v)
+static bool nonzero_(float v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(float v)
+static bool finite_(float v)
 {
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits & 0x7f800000u) != 0x7f800000u;
 }
@@ -73,9 +71,9 @@ static int finite_(float v)
 /* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
    general path (and compare it with the fast path). */
 #if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
-#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#define HELI3DOF_TEST_GENERAL_PATH_ true
 #else
-#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#define HELI3DOF_TEST_GENERAL_PATH_ false
 #endif
 
 /* The law with its guards and the status of every check: where the fast path in
@@ -91,12 +89,14 @@ static int heli3dof_f32_integral_antiwindup_general_(const float x[6], const flo
   float res_[2], probe;
   float w0, w1, w4, w5, w7, w11, w12, w13, w14, w15, w16, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w32, w33, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w88, w90, w91, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w129;
   float r0, r1, r2;
-  int b6, b17, b86, b87, b127, b128, b133;
+  bool b6, b17, b86, b87, b127, b128, b133;
   int i, status = HELI3DOF_OK;
   w0 = 0.0f;
   w91 = p[2];
   b133 = (w91<=w0);
-  if (b133) goto param;   /* outputs 0: skip the work (and its divisions) */
+  if (b133) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   w4 = fabsf(w3);
   w5 = 0.01f;
   b6 = (w4<w5);
@@ -219,37 +219,69 @@ static int heli3dof_f32_integral_antiwindup_general_(const float x[6], const flo
   w129 = (b128 ? w103 : 0.0f);
   res_[1] = w129;
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b6) status |= HELI3DOF_E_COS_PHI;
-  if (b17) status |= HELI3DOF_E_THRUST;
+  if (b6) {
+    status |= HELI3DOF_E_COS_PHI;
+  }
+  if (b17) {
+    status |= HELI3DOF_E_THRUST;
+  }
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
-  for (i = 0; i < 2; ++i) probe += z[i] * 0.0f;
-  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
-  for (i = 0; i < 11; ++i) probe += p[i] * 0.0f;
-  for (i = 0; i < 2; ++i) probe += u_applied[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += z[i] * 0.0f;
+  }
+  for (i = 0; i < 10; ++i) {
+    probe += ref[i] * 0.0f;
+  }
+  for (i = 0; i < 11; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += u_applied[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 2; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 2; ++i) z_dot[i] = res_[i];
+  for (i = 0; i < 2; ++i) {
+    z_dot[i] = res_[i];
+  }
   return status;
 param:
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
-  for (i = 0; i < 2; ++i) probe += z[i] * 0.0f;
-  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
-  for (i = 0; i < 11; ++i) probe += p[i] * 0.0f;
-  for (i = 0; i < 2; ++i) probe += u_applied[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += z[i] * 0.0f;
+  }
+  for (i = 0; i < 10; ++i) {
+    probe += ref[i] * 0.0f;
+  }
+  for (i = 0; i < 11; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += u_applied[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 2; ++i) z_dot[i] = 0.0f;
+  for (i = 0; i < 2; ++i) {
+    z_dot[i] = 0.0f;
+  }
   return status;
 }
 
@@ -264,9 +296,9 @@ int heli3dof_f32_integral_antiwindup(const float x[6], const float z[2], const f
   float res_[2], probe;
   float fw0, fw1, fw2, fw3, fw4, fw5, fw12, fw13, fw14, fw15, fw16, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw38, fw39, fw40, fw41, fw42, fw43, fw44, fw45, fw46, fw47, fw48, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw72, fw73, fw74, fw75, fw76, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw88, fw90, fw91, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw109, fw110, fw111, fw112, fw113, fw114, fw115, fw116, fw117, fw118, fw119, fw120, fw121, fw122, fw123, fw124, fw125, fw126, fw129;
   float fr0, fr1, fr2;
-  int fb86, fb87, fb127, fb128;
-  if (!x || !z || !ref || !p || !u_applied || !z_dot) {
-    if (z_dot) {
+  bool fb86, fb87, fb127, fb128;
+  if ((x == NULL) || (z == NULL) || (ref == NULL) || (p == NULL) || (u_applied == NULL) || (z_dot == NULL)) {
+    if (z_dot != NULL) {
       z_dot[0] = 0.0f; z_dot[1] = 0.0f;
     }
     return HELI3DOF_E_NULL;
@@ -285,7 +317,9 @@ int heli3dof_f32_integral_antiwindup(const float x[6], const float z[2], const f
   fw16 = (fw14+fw15);
   fw0 = 0.0f;
   fw91 = p[2];
-  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw4<fw5) || (fw16<fw5) || (fw91<=fw0)) return heli3dof_f32_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot, fw3, fw31);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw4<fw5) || (fw16<fw5) || (fw91<=fw0)) {
+    return heli3dof_f32_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot, fw3, fw31);
+  }
   fw12 = (fw3*fw3);
   fw1 = p[9];
   fw13 = (fw1*fw12);
@@ -403,7 +437,9 @@ int heli3dof_f32_integral_antiwindup(const float x[6], const float z[2], const f
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + x[0] + x[1] + x[2] + x[3] + x[4] + x[5] + z[0] + z[1] + ref[0] + ref[1] + ref[2] + ref[3] + ref[4] + ref[5] + ref[6] + ref[7] + ref[8] + ref[9] + p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8] + p[9] + p[10] + u_applied[0] + u_applied[1]) * 0.0f;
-  if (nonzero_(probe)) return heli3dof_f32_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot, fw3, fw31);
+  if (nonzero_(probe)) {
+    return heli3dof_f32_integral_antiwindup_general_(x, z, ref, p, u_applied, z_dot, fw3, fw31);
+  }
   z_dot[0] = res_[0];
   z_dot[1] = res_[1];
   return HELI3DOF_OK;

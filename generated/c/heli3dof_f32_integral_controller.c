@@ -18,6 +18,8 @@
 #error "heli3dof_f32_integral_controller: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof_f32.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  float value;
-  uint32_t bits;
-} bits_;
+   union read (heli3dof_f32_bits_t, heli3dof_f32.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(float v)
+static bool nonzero_(float v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(float v)
+static bool finite_(float v)
 {
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits & 0x7f800000u) != 0x7f800000u;
 }
@@ -73,9 +71,9 @@ static int finite_(float v)
 /* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
    general path (and compare it with the fast path). */
 #if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
-#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#define HELI3DOF_TEST_GENERAL_PATH_ true
 #else
-#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#define HELI3DOF_TEST_GENERAL_PATH_ false
 #endif
 
 /* The law with its guards and the status of every check: where the fast path in
@@ -91,12 +89,14 @@ static int heli3dof_f32_integral_controller_general_(const float x[6], const flo
   float res_[4], probe;
   float w0, w1, w2, w3, w5, w6, w7, w8, w9, w10, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w25, w26, w27, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w39, w43, w44, w45, w46, w47, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w88, w89, w90, w91, w92, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w103, w104, w105, w106, w107, w108, w110, w111, w116;
   float r0, r1, r2;
-  int b38, b72, b117;
+  bool b38, b72, b117;
   int i, status = HELI3DOF_OK;
   w3 = p[2];
   w116 = 0.0f;
   b117 = (w3<=w116);
-  if (b117) goto param;   /* outputs 0: skip the work (and its divisions) */
+  if (b117) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   r0 = (1.0f/w3);
   w5 = (r0*r0);
   w2 = p[3];
@@ -203,37 +203,69 @@ static int heli3dof_f32_integral_controller_general_(const float x[6], const flo
   res_[2] = w111;
   res_[3] = w14;
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b38) status |= HELI3DOF_E_COS_PHI;
-  if (b72) status |= HELI3DOF_E_THRUST;
+  if (b38) {
+    status |= HELI3DOF_E_COS_PHI;
+  }
+  if (b72) {
+    status |= HELI3DOF_E_THRUST;
+  }
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
-  for (i = 0; i < 2; ++i) probe += z[i] * 0.0f;
-  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
-  for (i = 0; i < 11; ++i) probe += p[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += z[i] * 0.0f;
+  }
+  for (i = 0; i < 10; ++i) {
+    probe += ref[i] * 0.0f;
+  }
+  for (i = 0; i < 11; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 4; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 2; ++i) u[i] = res_[i];
-  for (i = 0; i < 2; ++i) z_dot[i] = res_[2 + i];
+  for (i = 0; i < 2; ++i) {
+    u[i] = res_[i];
+  }
+  for (i = 0; i < 2; ++i) {
+    z_dot[i] = res_[2 + i];
+  }
   return status;
 param:
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
-  for (i = 0; i < 2; ++i) probe += z[i] * 0.0f;
-  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
-  for (i = 0; i < 11; ++i) probe += p[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += z[i] * 0.0f;
+  }
+  for (i = 0; i < 10; ++i) {
+    probe += ref[i] * 0.0f;
+  }
+  for (i = 0; i < 11; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 2; ++i) u[i] = 0.0f;
-  for (i = 0; i < 2; ++i) z_dot[i] = 0.0f;
+  for (i = 0; i < 2; ++i) {
+    u[i] = 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    z_dot[i] = 0.0f;
+  }
   return status;
 }
 
@@ -248,11 +280,11 @@ int heli3dof_f32_integral_controller(const float x[6], const float z[2], const f
   float res_[4], probe;
   float fw0, fw1, fw2, fw3, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw18, fw19, fw20, fw21, fw22, fw23, fw24, fw25, fw26, fw27, fw28, fw29, fw30, fw31, fw32, fw33, fw34, fw35, fw36, fw37, fw44, fw45, fw46, fw47, fw49, fw50, fw51, fw52, fw53, fw54, fw55, fw56, fw57, fw58, fw59, fw60, fw61, fw62, fw63, fw64, fw65, fw66, fw67, fw68, fw69, fw70, fw71, fw77, fw78, fw79, fw80, fw81, fw82, fw83, fw84, fw85, fw86, fw88, fw89, fw90, fw91, fw92, fw93, fw94, fw95, fw96, fw97, fw98, fw99, fw100, fw101, fw102, fw103, fw104, fw105, fw106, fw107, fw108, fw110, fw111, fw116;
   float fr0, fr1, fr2;
-  if (!x || !z || !ref || !p || !u || !z_dot) {
-    if (u) {
+  if ((x == NULL) || (z == NULL) || (ref == NULL) || (p == NULL) || (u == NULL) || (z_dot == NULL)) {
+    if (u != NULL) {
       u[0] = 0.0f; u[1] = 0.0f;
     }
-    if (z_dot) {
+    if (z_dot != NULL) {
       z_dot[0] = 0.0f; z_dot[1] = 0.0f;
     }
     return HELI3DOF_E_NULL;
@@ -271,7 +303,9 @@ int heli3dof_f32_integral_controller(const float x[6], const float z[2], const f
   fw37 = 0.01f;
   fw71 = (fw0+fw1);
   fw116 = 0.0f;
-  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw36<fw37) || (fw71<fw37) || (fw3<=fw116)) return heli3dof_f32_integral_controller_general_(x, z, ref, p, u, z_dot, fw12, fw24);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fw36<fw37) || (fw71<fw37) || (fw3<=fw116)) {
+    return heli3dof_f32_integral_controller_general_(x, z, ref, p, u, z_dot, fw12, fw24);
+  }
   fr0 = (1.0f/fw3);
   fw5 = (fr0*fr0);
   fw2 = p[3];
@@ -373,7 +407,9 @@ int heli3dof_f32_integral_controller(const float x[6], const float z[2], const f
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + p[2]) * 0.0f;
-  if (nonzero_(probe)) return heli3dof_f32_integral_controller_general_(x, z, ref, p, u, z_dot, fw12, fw24);
+  if (nonzero_(probe)) {
+    return heli3dof_f32_integral_controller_general_(x, z, ref, p, u, z_dot, fw12, fw24);
+  }
   u[0] = res_[0];
   u[1] = res_[1];
   z_dot[0] = res_[2];

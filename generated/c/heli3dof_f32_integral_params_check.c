@@ -20,21 +20,47 @@
 #error "heli3dof_f32_integral_params_check: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 
+#include <stddef.h>
+
 #include "heli3dof_f32.h"
 
 int heli3dof_f32_integral_params_check(const float p[11])
 {
-  if (!p) return HELI3DOF_E_NULL;
-  if (!(p[0] * 0.0f <= 0.0f)) return HELI3DOF_E_PARAM;
-  if (!(p[1] * 0.0f <= 0.0f)) return HELI3DOF_E_PARAM;
-  if (!(0.0001f <= p[2] && p[2] <= 1e+04f)) return HELI3DOF_E_PARAM;
-  if (!(0.0f < p[3] && p[3] <= 1e+12f)) return HELI3DOF_E_PARAM;
-  if (!(0.0f < p[4] && p[4] <= 1e+12f)) return HELI3DOF_E_PARAM;
-  if (!(0.0f < p[5] && p[5] <= 1e+12f)) return HELI3DOF_E_PARAM;
-  if (!(0.0f < p[6] && p[6] <= 1e+12f)) return HELI3DOF_E_PARAM;
-  if (!(0.0f < p[7] && p[7] <= 1e+12f)) return HELI3DOF_E_PARAM;
-  if (!(0.0f < p[8] && p[8] <= 1e+12f)) return HELI3DOF_E_PARAM;
-  if (!(0.0f < p[9] && p[9] <= 1e+12f)) return HELI3DOF_E_PARAM;
-  if (!(0.0f < p[10] && p[10] <= 1e+12f)) return HELI3DOF_E_PARAM;
+  if (p == NULL) {
+    return HELI3DOF_E_NULL;
+  }
+  if (!(p[0] * 0.0f <= 0.0f)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(p[1] * 0.0f <= 0.0f)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0001f <= p[2] && p[2] <= 1e+04f)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0f < p[3] && p[3] <= 1e+12f)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0f < p[4] && p[4] <= 1e+12f)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0f < p[5] && p[5] <= 1e+12f)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0f < p[6] && p[6] <= 1e+12f)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0f < p[7] && p[7] <= 1e+12f)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0f < p[8] && p[8] <= 1e+12f)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0f < p[9] && p[9] <= 1e+12f)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0f < p[10] && p[10] <= 1e+12f)) {
+    return HELI3DOF_E_PARAM;
+  }
   return HELI3DOF_OK;
 }

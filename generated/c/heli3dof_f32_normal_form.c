@@ -18,6 +18,8 @@
 #error "heli3dof_f32_normal_form: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof_f32.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  float value;
-  uint32_t bits;
-} bits_;
+   union read (heli3dof_f32_bits_t, heli3dof_f32.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(float v)
+static bool nonzero_(float v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(float v)
+static bool finite_(float v)
 {
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits & 0x7f800000u) != 0x7f800000u;
 }
@@ -74,18 +72,20 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
 {
   float res_[6], probe;
   float w0, w1, w2, w4, w5, w6, w8, w9, w10, w12, w13, w14, w16, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w32;
-  int b33;
+  bool b33;
   int i, status = HELI3DOF_OK;
-  if (!x || !cmd || !p || !z) {
-    if (z) {
+  if ((x == NULL) || (cmd == NULL) || (p == NULL) || (z == NULL)) {
+    if (z != NULL) {
       z[0] = 0.0f; z[1] = 0.0f; z[2] = 0.0f; z[3] = 0.0f; z[4] = 0.0f; z[5] = 0.0f;
     }
     return HELI3DOF_E_NULL;
   }
   w23 = p[0];
   w32 = 0.0f;
-  b33 = ((w23<=w32) & (w32<=w23));
-  if (b33) goto param;   /* outputs 0: skip the work (and its divisions) */
+  b33 = ((w23<=w32) && (w32<=w23));
+  if (b33) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   w16 = x[4];
   w18 = cosf(w16);
   w20 = sinf(w16);
@@ -123,7 +123,9 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + cmd[2] + cmd[5] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
-  if (nonzero_(probe)) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
   z[0] = res_[0];
   z[1] = res_[1];
   z[2] = res_[2];
@@ -134,29 +136,49 @@ int heli3dof_f32_normal_form(const float x[6], const float cmd[6], const float p
 check:
   /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
-  for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0f;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0f;
+  }
+  for (i = 0; i < 6; ++i) {
+    probe += cmd[i] * 0.0f;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 6; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 6; ++i) z[i] = res_[i];
+  for (i = 0; i < 6; ++i) {
+    z[i] = res_[i];
+  }
   return status;
 param:
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0f;
-  for (i = 0; i < 6; ++i) probe += cmd[i] * 0.0f;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0f;
+  }
+  for (i = 0; i < 6; ++i) {
+    probe += cmd[i] * 0.0f;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 6; ++i) z[i] = 0.0f;
+  for (i = 0; i < 6; ++i) {
+    z[i] = 0.0f;
+  }
   return status;
 }

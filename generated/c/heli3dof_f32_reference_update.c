@@ -18,6 +18,8 @@
 #error "heli3dof_f32_reference_update: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof_f32.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  float value;
-  uint32_t bits;
-} bits_;
+   union read (heli3dof_f32_bits_t, heli3dof_f32.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(float v)
+static bool nonzero_(float v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(float v)
+static bool finite_(float v)
 {
-  bits_ b;
+  heli3dof_f32_bits_t b;
   b.value = v;
   return (b.bits & 0x7f800000u) != 0x7f800000u;
 }
@@ -75,10 +73,10 @@ int heli3dof_f32_reference_update(const float ref[10], const float setpoint[2], 
   float res_[10], probe;
   float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w27, w28, w29, w30, w31, w32, w34, w35, w36, w37, w38, w39, w40, w41, w42, w43, w44, w45, w46, w47, w49, w52, w57, w59, w60, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w71, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w88, w89, w90, w91, w95, w100, w102, w103, w104, w105, w106, w107, w108, w109, w110, w111, w112, w113, w114, w115, w116, w117, w118, w119, w120, w121, w122, w123, w124, w125, w126, w128, w129, w130, w131, w135, w140, w142, w143, w144, w145, w146, w147, w148, w149, w150, w151, w152, w153, w154, w155, w156, w157, w158, w159, w160, w161, w162, w163, w165, w166, w167, w171, w176, w178, w179, w180, w181, w182, w183, w184, w185, w186, w187, w188, w189, w190, w191, w192, w193, w194, w195, w196, w197, w199, w200, w201, w202, w203, w204, w205, w206, w207, w208, w209, w210, w211, w212, w213, w214, w215, w216, w217, w218, w219, w220, w221, w222, w223, w224, w225, w226, w227, w228, w230, w231, w232, w233, w234, w235, w236, w237, w238, w242, w247, w249, w250, w252, w255, w260, w262, w263, w264, w265, w266, w267, w268, w269, w270, w271, w272, w273, w274, w275, w276, w277, w278, w279, w280, w281, w282, w283, w284, w285, w286, w287, w288, w289, w291, w292, w293, w294, w298, w303, w305, w306, w307, w308, w309, w310, w311, w312, w313, w314, w315, w316, w317, w318, w319, w320, w321, w322, w323, w324, w325, w326, w327, w328, w329, w331, w332, w333, w334, w338, w343, w345, w346, w347, w348, w349, w350, w351, w352, w353, w354, w355, w356, w357, w358, w359, w360, w361, w362, w363, w364, w365, w366, w368, w369, w370, w374, w379, w381, w382, w383, w384, w385, w386, w387, w388, w389, w390, w391, w392, w393, w394, w395, w396, w397, w398, w399, w400, w402, w403, w404, w405, w406, w408, w409, w410, w411;
   float r0, r1;
-  int b48, b53, b92, b96, b132, b136, b168, b172, b239, b243, b251, b256, b295, b299, b335, b339, b371, b375, b407, b412, b413, b414, b415;
+  bool b48, b53, b92, b96, b132, b136, b168, b172, b239, b243, b251, b256, b295, b299, b335, b339, b371, b375, b407, b412, b413, b414, b415;
   int i, status = HELI3DOF_OK;
-  if (!ref || !setpoint || !q || !ref_next) {
-    if (ref_next) {
+  if ((ref == NULL) || (setpoint == NULL) || (q == NULL) || (ref_next == NULL)) {
+    if (ref_next != NULL) {
       ref_next[0] = 0.0f; ref_next[1] = 0.0f; ref_next[2] = 0.0f; ref_next[3] = 0.0f; ref_next[4] = 0.0f; ref_next[5] = 0.0f; ref_next[6] = 0.0f; ref_next[7] = 0.0f; ref_next[8] = 0.0f; ref_next[9] = 0.0f;
     }
     return HELI3DOF_E_NULL;
@@ -101,10 +99,12 @@ int heli3dof_f32_reference_update(const float ref[10], const float setpoint[2], 
   w411 = (w409 > w410 ? w409 : w410);
   w408 = 0.05f;
   b412 = (w408<w411);
-  b413 = (!!b407 | !!b412);
+  b413 = (b407 || b412);
   b414 = (w242<w238);
-  b415 = (!!b413 | !!b414);
-  if (b415) goto param;   /* outputs 0: skip the work (and its divisions) */
+  b415 = (b413 || b414);
+  if (b415) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   w7 = ref[4];
   w8 = (w2*w7);
   w5 = 0.5f;
@@ -454,7 +454,9 @@ int heli3dof_f32_reference_update(const float ref[10], const float setpoint[2], 
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + setpoint[0] + setpoint[1] + q[3] + q[4] + q[5] + q[6]) * 0.0f;
-  if (nonzero_(probe)) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
   ref_next[0] = res_[0];
   ref_next[1] = res_[1];
   ref_next[2] = res_[2];
@@ -469,29 +471,49 @@ int heli3dof_f32_reference_update(const float ref[10], const float setpoint[2], 
 check:
   /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0f;
-  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
-  for (i = 0; i < 2; ++i) probe += setpoint[i] * 0.0f;
-  for (i = 0; i < 7; ++i) probe += q[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 10; ++i) {
+    probe += ref[i] * 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += setpoint[i] * 0.0f;
+  }
+  for (i = 0; i < 7; ++i) {
+    probe += q[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 10; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 10; ++i) ref_next[i] = res_[i];
+  for (i = 0; i < 10; ++i) {
+    ref_next[i] = res_[i];
+  }
   return status;
 param:
   probe = 0.0f;
-  for (i = 0; i < 10; ++i) probe += ref[i] * 0.0f;
-  for (i = 0; i < 2; ++i) probe += setpoint[i] * 0.0f;
-  for (i = 0; i < 7; ++i) probe += q[i] * 0.0f;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 10; ++i) {
+    probe += ref[i] * 0.0f;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += setpoint[i] * 0.0f;
+  }
+  for (i = 0; i < 7; ++i) {
+    probe += q[i] * 0.0f;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 10; ++i) ref_next[i] = 0.0f;
+  for (i = 0; i < 10; ++i) {
+    ref_next[i] = 0.0f;
+  }
   return status;
 }

@@ -18,6 +18,8 @@
 #error "heli3dof_inputs_from_thrusts: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  double value;
-  uint64_t bits;
-} bits_;
+   union read (heli3dof_bits_t, heli3dof.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(double v)
+static bool nonzero_(double v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(double v)
+static bool finite_(double v)
 {
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
@@ -75,10 +73,10 @@ int heli3dof_inputs_from_thrusts(const double F[2], const double physical[9], do
   double res_[2], probe;
   double w0, w1, w2, w3, w4, w5, w6, w8, w9, w10, w11, w12, w14, w15, w16, w17, w19, w20;
   double r0, r1;
-  int b18, b21, b22, b24, b25, b26, b27, b28, b29, b30;
+  bool b18, b21, b22, b24, b25, b26, b27, b28, b29, b30;
   int i, status = HELI3DOF_OK;
-  if (!F || !physical || !u) {
-    if (u) {
+  if ((F == NULL) || (physical == NULL) || (u == NULL)) {
+    if (u != NULL) {
       u[0] = 0.0; u[1] = 0.0;
     }
     return HELI3DOF_E_NULL;
@@ -95,8 +93,10 @@ int heli3dof_inputs_from_thrusts(const double F[2], const double physical[9], do
   w19 = physical[5];
   w20 = physical[4];
   b21 = (w19<w20);
-  b22 = (!!b18 | !!b21);
-  if (b22) goto param;   /* outputs 0: skip the work (and its divisions) */
+  b22 = (b18 || b21);
+  if (b22) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   w1 = F[0];
   w2 = F[1];
   w3 = (w1+w2);
@@ -111,47 +111,69 @@ int heli3dof_inputs_from_thrusts(const double F[2], const double physical[9], do
   res_[1] = w12;
   b24 = (w1<w20);
   b25 = (w2<w20);
-  b26 = (!!b24 | !!b25);
+  b26 = (b24 || b25);
   b27 = (w19<w1);
-  b28 = (!!b26 | !!b27);
+  b28 = (b26 || b27);
   b29 = (w19<w2);
-  b30 = (!!b28 | !!b29);
+  b30 = (b28 || b29);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + physical[2] + physical[3] + physical[4] + physical[5] + physical[6] + physical[7] + physical[8]) * 0.0;
-  if (nonzero_(probe)) goto check;
-  if (b30) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
+  if (b30) {
+    goto check;
+  }
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b30) status |= HELI3DOF_E_THRUST_LIMIT;
+  if (b30) {
+    status |= HELI3DOF_E_THRUST_LIMIT;
+  }
   probe = 0.0;
-  for (i = 0; i < 2; ++i) probe += F[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 2; ++i) {
+    probe += F[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += physical[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 2; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 2; ++i) u[i] = res_[i];
+  for (i = 0; i < 2; ++i) {
+    u[i] = res_[i];
+  }
   return status;
 param:
   probe = 0.0;
-  for (i = 0; i < 2; ++i) probe += F[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 2; ++i) {
+    probe += F[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += physical[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 2; ++i) u[i] = 0.0;
+  for (i = 0; i < 2; ++i) {
+    u[i] = 0.0;
+  }
   return status;
 }

@@ -18,6 +18,8 @@
 #error "heli3dof_inputs_from_voltages: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  double value;
-  uint64_t bits;
-} bits_;
+   union read (heli3dof_bits_t, heli3dof.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(double v)
+static bool nonzero_(double v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(double v)
+static bool finite_(double v)
 {
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
@@ -75,10 +73,10 @@ int heli3dof_inputs_from_voltages(const double V[2], const double physical[9], d
   double res_[2], probe;
   double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w11, w12, w13, w14, w15, w17, w18, w19, w20, w21, w23, w24;
   double r0, r1;
-  int b22, b25, b26, b28, b29, b30, b31, b32, b33, b34;
+  bool b22, b25, b26, b28, b29, b30, b31, b32, b33, b34;
   int i, status = HELI3DOF_OK;
-  if (!V || !physical || !u) {
-    if (u) {
+  if ((V == NULL) || (physical == NULL) || (u == NULL)) {
+    if (u != NULL) {
       u[0] = 0.0; u[1] = 0.0;
     }
     return HELI3DOF_E_NULL;
@@ -97,8 +95,10 @@ int heli3dof_inputs_from_voltages(const double V[2], const double physical[9], d
   w23 = physical[8];
   w24 = physical[7];
   b25 = (w23<w24);
-  b26 = (!!b22 | !!b25);
-  if (b26) goto param;   /* outputs 0: skip the work (and its divisions) */
+  b26 = (b22 || b25);
+  if (b26) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   w2 = V[0];
   w3 = (w1*w2);
   w4 = V[1];
@@ -115,47 +115,69 @@ int heli3dof_inputs_from_voltages(const double V[2], const double physical[9], d
   res_[1] = w15;
   b28 = (w2<w24);
   b29 = (w4<w24);
-  b30 = (!!b28 | !!b29);
+  b30 = (b28 || b29);
   b31 = (w23<w2);
-  b32 = (!!b30 | !!b31);
+  b32 = (b30 || b31);
   b33 = (w23<w4);
-  b34 = (!!b32 | !!b33);
+  b34 = (b32 || b33);
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + physical[2] + physical[3] + physical[4] + physical[5] + physical[7] + physical[8]) * 0.0;
-  if (nonzero_(probe)) goto check;
-  if (b34) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
+  if (b34) {
+    goto check;
+  }
   u[0] = res_[0];
   u[1] = res_[1];
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b34) status |= HELI3DOF_E_THRUST_LIMIT;
+  if (b34) {
+    status |= HELI3DOF_E_THRUST_LIMIT;
+  }
   probe = 0.0;
-  for (i = 0; i < 2; ++i) probe += V[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 2; ++i) {
+    probe += V[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += physical[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 2; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 2; ++i) u[i] = res_[i];
+  for (i = 0; i < 2; ++i) {
+    u[i] = res_[i];
+  }
   return status;
 param:
   probe = 0.0;
-  for (i = 0; i < 2; ++i) probe += V[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 2; ++i) {
+    probe += V[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += physical[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 2; ++i) u[i] = 0.0;
+  for (i = 0; i < 2; ++i) {
+    u[i] = 0.0;
+  }
   return status;
 }

@@ -20,21 +20,47 @@
 #error "heli3dof_integral_params_check: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 
+#include <stddef.h>
+
 #include "heli3dof.h"
 
 int heli3dof_integral_params_check(const double p[11])
 {
-  if (!p) return HELI3DOF_E_NULL;
-  if (!(p[0] * 0.0 <= 0.0)) return HELI3DOF_E_PARAM;
-  if (!(p[1] * 0.0 <= 0.0)) return HELI3DOF_E_PARAM;
-  if (!(0.0001 <= p[2] && p[2] <= 10000.0)) return HELI3DOF_E_PARAM;
-  if (!(0.0 < p[3] && p[3] <= 1000000000000.0)) return HELI3DOF_E_PARAM;
-  if (!(0.0 < p[4] && p[4] <= 1000000000000.0)) return HELI3DOF_E_PARAM;
-  if (!(0.0 < p[5] && p[5] <= 1000000000000.0)) return HELI3DOF_E_PARAM;
-  if (!(0.0 < p[6] && p[6] <= 1000000000000.0)) return HELI3DOF_E_PARAM;
-  if (!(0.0 < p[7] && p[7] <= 1000000000000.0)) return HELI3DOF_E_PARAM;
-  if (!(0.0 < p[8] && p[8] <= 1000000000000.0)) return HELI3DOF_E_PARAM;
-  if (!(0.0 < p[9] && p[9] <= 1000000000000.0)) return HELI3DOF_E_PARAM;
-  if (!(0.0 < p[10] && p[10] <= 1000000000000.0)) return HELI3DOF_E_PARAM;
+  if (p == NULL) {
+    return HELI3DOF_E_NULL;
+  }
+  if (!(p[0] * 0.0 <= 0.0)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(p[1] * 0.0 <= 0.0)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0001 <= p[2] && p[2] <= 10000.0)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0 < p[3] && p[3] <= 1000000000000.0)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0 < p[4] && p[4] <= 1000000000000.0)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0 < p[5] && p[5] <= 1000000000000.0)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0 < p[6] && p[6] <= 1000000000000.0)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0 < p[7] && p[7] <= 1000000000000.0)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0 < p[8] && p[8] <= 1000000000000.0)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0 < p[9] && p[9] <= 1000000000000.0)) {
+    return HELI3DOF_E_PARAM;
+  }
+  if (!(0.0 < p[10] && p[10] <= 1000000000000.0)) {
+    return HELI3DOF_E_PARAM;
+  }
   return HELI3DOF_OK;
 }

@@ -18,6 +18,8 @@
 #error "heli3dof_plant_jacobian_u: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  double value;
-  uint64_t bits;
-} bits_;
+   union read (heli3dof_bits_t, heli3dof.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(double v)
+static bool nonzero_(double v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(double v)
+static bool finite_(double v)
 {
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
@@ -75,8 +73,8 @@ int heli3dof_plant_jacobian_u(const double x[6], const double u[2], const double
   double res_[12], probe;
   double w0, w3, w4, w5, w7, w8, w9, w14, w19;
   int i, status = HELI3DOF_OK;
-  if (!x || !u || !p || !B) {
-    if (B) {
+  if ((x == NULL) || (u == NULL) || (p == NULL) || (B == NULL)) {
+    if (B != NULL) {
       B[0] = 0.0; B[1] = 0.0; B[2] = 0.0; B[3] = 0.0; B[4] = 0.0; B[5] = 0.0; B[6] = 0.0; B[7] = 0.0; B[8] = 0.0; B[9] = 0.0; B[10] = 0.0; B[11] = 0.0;
     }
     return HELI3DOF_E_NULL;
@@ -108,7 +106,9 @@ int heli3dof_plant_jacobian_u(const double x[6], const double u[2], const double
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + x[0] + x[1] + x[2] + x[3] + x[5] + u[0] + u[1] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0;
-  if (nonzero_(probe)) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
   B[0] = res_[0];
   B[1] = res_[1];
   B[2] = res_[2];
@@ -125,21 +125,33 @@ int heli3dof_plant_jacobian_u(const double x[6], const double u[2], const double
 check:
   /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
-  for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += u[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 12; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 12; ++i) B[i] = res_[i];
+  for (i = 0; i < 12; ++i) {
+    B[i] = res_[i];
+  }
   return status;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 12; ++i) B[i] = 0.0;
+  for (i = 0; i < 12; ++i) {
+    B[i] = 0.0;
+  }
   return status;
 }

@@ -18,6 +18,8 @@
 #error "heli3dof_plant_jacobian_x: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  double value;
-  uint64_t bits;
-} bits_;
+   union read (heli3dof_bits_t, heli3dof.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(double v)
+static bool nonzero_(double v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(double v)
+static bool finite_(double v)
 {
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
@@ -75,8 +73,8 @@ int heli3dof_plant_jacobian_x(const double x[6], const double u[2], const double
   double res_[36], probe;
   double w0, w2, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w35, w36, w37;
   int i, status = HELI3DOF_OK;
-  if (!x || !u || !p || !A) {
-    if (A) {
+  if ((x == NULL) || (u == NULL) || (p == NULL) || (A == NULL)) {
+    if (A != NULL) {
       A[0] = 0.0; A[1] = 0.0; A[2] = 0.0; A[3] = 0.0; A[4] = 0.0; A[5] = 0.0; A[6] = 0.0; A[7] = 0.0; A[8] = 0.0; A[9] = 0.0; A[10] = 0.0; A[11] = 0.0; A[12] = 0.0; A[13] = 0.0; A[14] = 0.0; A[15] = 0.0; A[16] = 0.0; A[17] = 0.0; A[18] = 0.0; A[19] = 0.0; A[20] = 0.0; A[21] = 0.0; A[22] = 0.0; A[23] = 0.0; A[24] = 0.0; A[25] = 0.0; A[26] = 0.0; A[27] = 0.0; A[28] = 0.0; A[29] = 0.0; A[30] = 0.0; A[31] = 0.0; A[32] = 0.0; A[33] = 0.0; A[34] = 0.0; A[35] = 0.0;
     }
     return HELI3DOF_E_NULL;
@@ -139,7 +137,9 @@ int heli3dof_plant_jacobian_x(const double x[6], const double u[2], const double
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + res_[12] + res_[13] + res_[14] + res_[15] + res_[16] + res_[17] + res_[18] + res_[19] + res_[20] + res_[21] + res_[22] + res_[23] + res_[24] + res_[25] + res_[26] + res_[27] + res_[28] + res_[29] + res_[30] + res_[31] + res_[32] + res_[33] + res_[34] + res_[35] + x[0] + x[1] + x[2] + x[3] + x[5] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0;
-  if (nonzero_(probe)) goto check;
+  if (nonzero_(probe)) {
+    goto check;
+  }
   A[0] = res_[0];
   A[1] = res_[1];
   A[2] = res_[2];
@@ -180,21 +180,33 @@ int heli3dof_plant_jacobian_x(const double x[6], const double u[2], const double
 check:
   /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0;
-  for (i = 0; i < 6; ++i) probe += x[i] * 0.0;
-  for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += p[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 6; ++i) {
+    probe += x[i] * 0.0;
+  }
+  for (i = 0; i < 2; ++i) {
+    probe += u[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += p[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 36; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 36; ++i) A[i] = res_[i];
+  for (i = 0; i < 36; ++i) {
+    A[i] = res_[i];
+  }
   return status;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 36; ++i) A[i] = 0.0;
+  for (i = 0; i < 36; ++i) {
+    A[i] = 0.0;
+  }
   return status;
 }

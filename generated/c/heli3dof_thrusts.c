@@ -18,6 +18,8 @@
 #error "heli3dof_thrusts: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  double value;
-  uint64_t bits;
-} bits_;
+   union read (heli3dof_bits_t, heli3dof.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(double v)
+static bool nonzero_(double v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(double v)
+static bool finite_(double v)
 {
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
@@ -73,9 +71,9 @@ static int finite_(double v)
 /* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
    general path (and compare it with the fast path). */
 #if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
-#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#define HELI3DOF_TEST_GENERAL_PATH_ true
 #else
-#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#define HELI3DOF_TEST_GENERAL_PATH_ false
 #endif
 
 /* The law with its guards and the status of every check: where the fast path in
@@ -91,7 +89,7 @@ static int heli3dof_thrusts_general_(const double u[2], const double physical[9]
   double res_[2], probe;
   double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w19, w24, w26, w28, w29, w37, w39, w41, w42, w43, w44;
   double r0, r1;
-  int b16, b20, b30, b33, b45, b46, b47, b49, b50, b51;
+  bool b16, b20, b30, b33, b45, b46, b47, b49, b50, b51;
   int i, status = HELI3DOF_OK;
   w0 = physical[3];
   w1 = physical[0];
@@ -105,8 +103,10 @@ static int heli3dof_thrusts_general_(const double u[2], const double physical[9]
   w44 = 0.0;
   b45 = (w43<=w44);
   b46 = (w19<w15);
-  b47 = (!!b45 | !!b46);
-  if (b47) goto param;   /* outputs 0: skip the work (and its divisions) */
+  b47 = (b45 || b46);
+  if (b47) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   w2 = (w0*w1);
   w3 = u[1];
   w4 = (w2*w3);
@@ -132,34 +132,52 @@ static int heli3dof_thrusts_general_(const double u[2], const double physical[9]
   w37 = (b33 ? w19 : w29);
   w39 = (b30 ? w15 : w37);
   res_[1] = w39;
-  b49 = (!!b16 | !!b30);
-  b50 = (!!b49 | !!b20);
-  b51 = (!!b50 | !!b33);
+  b49 = (b16 || b30);
+  b50 = (b49 || b20);
+  b51 = (b50 || b33);
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b51) status |= HELI3DOF_E_THRUST_LIMIT;
+  if (b51) {
+    status |= HELI3DOF_E_THRUST_LIMIT;
+  }
   probe = 0.0;
-  for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 2; ++i) {
+    probe += u[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += physical[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 2; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 2; ++i) F[i] = res_[i];
+  for (i = 0; i < 2; ++i) {
+    F[i] = res_[i];
+  }
   return status;
 param:
   probe = 0.0;
-  for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 2; ++i) {
+    probe += u[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += physical[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 2; ++i) F[i] = 0.0;
+  for (i = 0; i < 2; ++i) {
+    F[i] = 0.0;
+  }
   return status;
 }
 
@@ -174,9 +192,9 @@ int heli3dof_thrusts(const double u[2], const double physical[9], double F[2])
   double res_[2], probe;
   double fw0, fw1, fw2, fw3, fw4, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw19, fw28, fw29, fw41, fw42, fw43, fw44;
   double fr0, fr1;
-  int fb16, fb20, fb30, fb33, fb45, fb46, fb49, fb50;
-  if (!u || !physical || !F) {
-    if (F) {
+  bool fb16, fb20, fb30, fb33, fb45, fb46, fb49, fb50;
+  if ((u == NULL) || (physical == NULL) || (F == NULL)) {
+    if (F != NULL) {
       F[0] = 0.0; F[1] = 0.0;
     }
     return HELI3DOF_E_NULL;
@@ -198,7 +216,9 @@ int heli3dof_thrusts(const double u[2], const double physical[9], double F[2])
   fw44 = 0.0;
   fb45 = (fw43<=fw44);
   fb46 = (fw19<fw15);
-  if ((!!fb45 | !!fb46)) return heli3dof_thrusts_general_(u, physical, F);
+  if ((fb45 || fb46)) {
+    return heli3dof_thrusts_general_(u, physical, F);
+  }
   fw2 = (fw0*fw1);
   fw3 = u[1];
   fw4 = (fw2*fw3);
@@ -218,9 +238,11 @@ int heli3dof_thrusts(const double u[2], const double physical[9], double F[2])
   fw29 = (fw28*fw13);
   fb30 = (fw29<fw15);
   fb33 = (fw19<fw29);
-  fb49 = (!!fb16 | !!fb30);
-  fb50 = (!!fb49 | !!fb20);
-  if (HELI3DOF_TEST_GENERAL_PATH_ || (!!fb50 | !!fb33)) return heli3dof_thrusts_general_(u, physical, F);
+  fb49 = (fb16 || fb30);
+  fb50 = (fb49 || fb20);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fb50 || fb33)) {
+    return heli3dof_thrusts_general_(u, physical, F);
+  }
   res_[0] = fw14;
   res_[1] = fw29;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
@@ -229,7 +251,9 @@ int heli3dof_thrusts(const double u[2], const double physical[9], double F[2])
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + physical[4] + physical[5] + physical[6] + physical[7] + physical[8]) * 0.0;
-  if (nonzero_(probe)) return heli3dof_thrusts_general_(u, physical, F);
+  if (nonzero_(probe)) {
+    return heli3dof_thrusts_general_(u, physical, F);
+  }
   F[0] = res_[0];
   F[1] = res_[1];
   return HELI3DOF_OK;

@@ -18,6 +18,8 @@
 #error "heli3dof_voltages: do not compile this file with -fno-signed-zeros (__NO_SIGNED_ZEROS__): its NaN/Inf probe is folded away"
 #endif
 #include <math.h>
+#include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "heli3dof.h"
@@ -42,30 +44,26 @@
 /* From templates/c_bits.c.j2: NaN and finiteness without a floating-point equality and
    without the library's isfinite (newlib's fallback macro promotes a float to double
    under Clang): nothing for -Wfloat-equal or -Wdouble-promotion, no flag raised. The
-   union read is the one type pun of this file. */
-typedef union {
-  double value;
-  uint64_t bits;
-} bits_;
+   union read (heli3dof_bits_t, heli3dof.h) is the one type pun of this file. */
 
 /* A probe (a sum of v * 0 terms: +-0, or NaN when a NaN or Inf went in) fired. GCC and
    Clang: the type-generic builtin, one quiet compare (no flag raised, no promotion, no
    library macro); other compilers: the bits (not +-0). */
-static int nonzero_(double v)
+static bool nonzero_(double v)
 {
 #if defined(__GNUC__)
   return __builtin_isnan(v);
 #else
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits << 1) != 0u;
 #endif
 }
 
 /* v is neither NaN nor +-Inf (its exponent is not all ones). */
-static int finite_(double v)
+static bool finite_(double v)
 {
-  bits_ b;
+  heli3dof_bits_t b;
   b.value = v;
   return (b.bits & 0x7ff0000000000000u) != 0x7ff0000000000000u;
 }
@@ -73,9 +71,9 @@ static int finite_(double v)
 /* Tests build with -DHELI3DOF_TEST_GENERAL_PATH=1 to send every call through the
    general path (and compare it with the fast path). */
 #if defined(HELI3DOF_TEST_GENERAL_PATH) && HELI3DOF_TEST_GENERAL_PATH
-#define HELI3DOF_TEST_GENERAL_PATH_ 1
+#define HELI3DOF_TEST_GENERAL_PATH_ true
 #else
-#define HELI3DOF_TEST_GENERAL_PATH_ 0
+#define HELI3DOF_TEST_GENERAL_PATH_ false
 #endif
 
 /* The law with its guards and the status of every check: where the fast path in
@@ -91,7 +89,7 @@ static int heli3dof_voltages_general_(const double u[2], const double physical[9
   double res_[2], probe;
   double w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w21, w26, w28, w30, w31, w39, w41, w43, w44, w45, w46, w47;
   double r0, r1, r2;
-  int b18, b22, b32, b35, b48, b49, b50, b52, b53, b54;
+  bool b18, b22, b32, b35, b48, b49, b50, b52, b53, b54;
   int i, status = HELI3DOF_OK;
   w0 = physical[3];
   w1 = physical[0];
@@ -107,8 +105,10 @@ static int heli3dof_voltages_general_(const double u[2], const double physical[9
   w47 = 0.0;
   b48 = (w46<=w47);
   b49 = (w21<w17);
-  b50 = (!!b48 | !!b49);
-  if (b50) goto param;   /* outputs 0: skip the work (and its divisions) */
+  b50 = (b48 || b49);
+  if (b50) {
+    goto param;   /* outputs 0: skip the work (and its divisions) */
+  }
   w2 = (w0*w1);
   w3 = u[1];
   w4 = (w2*w3);
@@ -136,34 +136,52 @@ static int heli3dof_voltages_general_(const double u[2], const double physical[9
   w39 = (b35 ? w21 : w31);
   w41 = (b32 ? w17 : w39);
   res_[1] = w41;
-  b52 = (!!b18 | !!b32);
-  b53 = (!!b52 | !!b22);
-  b54 = (!!b53 | !!b35);
+  b52 = (b18 || b32);
+  b53 = (b52 || b22);
+  b54 = (b53 || b35);
   /* A status condition holds or a result is not finite: which status applies. */
-  if (b54) status |= HELI3DOF_E_THRUST_LIMIT;
+  if (b54) {
+    status |= HELI3DOF_E_THRUST_LIMIT;
+  }
   probe = 0.0;
-  for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 2; ++i) {
+    probe += u[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += physical[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   for (i = 0; i < 2; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 2; ++i) V[i] = res_[i];
+  for (i = 0; i < 2; ++i) {
+    V[i] = res_[i];
+  }
   return status;
 param:
   probe = 0.0;
-  for (i = 0; i < 2; ++i) probe += u[i] * 0.0;
-  for (i = 0; i < 9; ++i) probe += physical[i] * 0.0;
-  if (nonzero_(probe)) goto nonfinite;
+  for (i = 0; i < 2; ++i) {
+    probe += u[i] * 0.0;
+  }
+  for (i = 0; i < 9; ++i) {
+    probe += physical[i] * 0.0;
+  }
+  if (nonzero_(probe)) {
+    goto nonfinite;
+  }
   status = HELI3DOF_E_PARAM;
   goto zero;
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 2; ++i) V[i] = 0.0;
+  for (i = 0; i < 2; ++i) {
+    V[i] = 0.0;
+  }
   return status;
 }
 
@@ -178,9 +196,9 @@ int heli3dof_voltages(const double u[2], const double physical[9], double V[2])
   double res_[2], probe;
   double fw0, fw1, fw2, fw3, fw4, fw5, fw6, fw7, fw8, fw9, fw10, fw11, fw12, fw13, fw14, fw15, fw16, fw17, fw21, fw30, fw31, fw43, fw44, fw45, fw46, fw47;
   double fr0, fr1, fr2;
-  int fb18, fb22, fb32, fb35, fb48, fb49, fb52, fb53;
-  if (!u || !physical || !V) {
-    if (V) {
+  bool fb18, fb22, fb32, fb35, fb48, fb49, fb52, fb53;
+  if ((u == NULL) || (physical == NULL) || (V == NULL)) {
+    if (V != NULL) {
       V[0] = 0.0; V[1] = 0.0;
     }
     return HELI3DOF_E_NULL;
@@ -204,7 +222,9 @@ int heli3dof_voltages(const double u[2], const double physical[9], double V[2])
   fw47 = 0.0;
   fb48 = (fw46<=fw47);
   fb49 = (fw21<fw17);
-  if ((!!fb48 | !!fb49)) return heli3dof_voltages_general_(u, physical, V);
+  if ((fb48 || fb49)) {
+    return heli3dof_voltages_general_(u, physical, V);
+  }
   fw2 = (fw0*fw1);
   fw3 = u[1];
   fw4 = (fw2*fw3);
@@ -226,9 +246,11 @@ int heli3dof_voltages(const double u[2], const double physical[9], double V[2])
   fw31 = (fw30*fw15);
   fb32 = (fw31<fw17);
   fb35 = (fw21<fw31);
-  fb52 = (!!fb18 | !!fb32);
-  fb53 = (!!fb52 | !!fb22);
-  if (HELI3DOF_TEST_GENERAL_PATH_ || (!!fb53 | !!fb35)) return heli3dof_voltages_general_(u, physical, V);
+  fb52 = (fb18 || fb32);
+  fb53 = (fb52 || fb22);
+  if (HELI3DOF_TEST_GENERAL_PATH_ || (fb53 || fb35)) {
+    return heli3dof_voltages_general_(u, physical, V);
+  }
   res_[0] = fw16;
   res_[1] = fw31;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
@@ -237,7 +259,9 @@ int heli3dof_voltages(const double u[2], const double physical[9], double V[2])
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
   probe = (res_[0] + res_[1] + physical[4] + physical[5] + physical[6] + physical[7] + physical[8]) * 0.0;
-  if (nonzero_(probe)) return heli3dof_voltages_general_(u, physical, V);
+  if (nonzero_(probe)) {
+    return heli3dof_voltages_general_(u, physical, V);
+  }
   V[0] = res_[0];
   V[1] = res_[1];
   return HELI3DOF_OK;
