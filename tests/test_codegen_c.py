@@ -110,6 +110,8 @@ def test_float_objects_reference_no_double_math(objects, tmp_path):
         for o in (obj, plain):
             undefined = {fields[-1] for fields in _nm(o, "-u")}
             assert not undefined & DOUBLE_MATH, f"{o.name} calls double math {undefined & DOUBLE_MATH}"
+            if src.stem == "heli3dof_f32_self_test":     # it calls the functions it tests
+                undefined = {u for u in undefined if not u.startswith("heli3dof_f32_")}
             assert undefined <= FLOAT_MATH, f"{o.name} references {undefined - FLOAT_MATH}"
             seen |= undefined
     assert {"sinf", "cosf", "fabsf", "copysignf"} <= seen  # the check saw the calls

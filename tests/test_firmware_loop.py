@@ -237,6 +237,7 @@ def test_float_objects_need_only_libm_memset_and_memcpy(opt, tmp_path):
         objs.append(str(obj))
     nm = subprocess.run(["arm-none-eabi-nm", "-u", *objs], capture_output=True, text=True,
                         check=True).stdout
-    undefined = {ln.split()[-1] for ln in nm.splitlines() if ln.strip().startswith("U ")}
+    undefined = {ln.split()[-1] for ln in nm.splitlines() if ln.strip().startswith("U ")
+                 and not ln.split()[-1].startswith("heli3dof_f32_")}   # the self-test's calls
     assert undefined <= {"sinf", "cosf", "memset", "memcpy"}, undefined
     assert "`memset` and `memcpy`" in (REPO / "firmware" / "README.md").read_text()

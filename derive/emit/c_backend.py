@@ -7,7 +7,9 @@ function has external linkage (no helper goes through a PLT in a shared library)
 from __future__ import annotations
 
 import re
+import zlib
 from dataclasses import replace
+from pathlib import Path
 
 from derive.emit.algorithm import Algorithm, walk
 from derive.emit.fast_path import conditions_first, fast, shared_calls, without
@@ -92,6 +94,26 @@ def _body(spec: FunctionSpec, kernels: tuple, cfg: CConfig, status: dict[str, in
             "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed]}
 
 
+def version() -> str:
+    """The emitting package's version (its metadata; pyproject.toml in a checkout)."""
+    from importlib import metadata
+
+    try:
+        return metadata.version("heli3dof")
+    except metadata.PackageNotFoundError:
+        text = (Path(__file__).resolve().parents[2] / "pyproject.toml").read_text()
+        return re.search(r'^version = "([^"]+)"', text, re.M).group(1)
+
+
+def _abi(sigs: list[dict], checks: list[dict], status: dict[str, int]) -> int:
+    """CRC-32 of every function's name and argument sizes and the status bits."""
+    parts = [f"{s['name']}({','.join(str(a['size']) for a in s['inputs'])};"
+             f"{','.join(str(o['size']) for o in s['outputs'])})" for s in sigs]
+    parts += [f"{c['name']}({c['size']})" for c in checks]
+    parts += [f"{k}={v}" for k, v in sorted(status.items())]
+    return zlib.crc32("\n".join(parts).encode())
+
+
 def _divides(st) -> bool:
     """A statement that divides (a reciprocal, or a quotient)."""
     return st.kind == "recip" or (st.kind == "binary" and st.op == "/")
@@ -144,7 +166,8 @@ def emit_c(specs: list[FunctionSpec], algorithms: list[Algorithm], constants: Em
                    [cfg.prefix + m for m in f.members], "rule": c_rule(f, cfg.literal)}
                   for f in fams]
         files[f"c/{cfg.header}"] = render_template("c_header.h.j2", functions=sigs,
-                                                   checks=checks, **common)
+                                                   checks=checks, version=version(),
+                                                   abi=_abi(sigs, checks, status), **common)
         for check in checks:
             files[f"c/{check['name']}.c"] = render_template("c_params_check.c.j2",
                                                             check=check, **common)

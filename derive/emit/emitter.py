@@ -18,6 +18,7 @@ from derive.emit.contract import DEFAULT_FLOORS, PARAM_LIMITS, STATUS, Floors, s
 from derive.emit.functions import (baseline_spec, controller_spec, flat_outputs_spec,
                                    normal_form_spec, plant_spec, printed_controller_spec)
 from derive.emit.jacobian_functions import controller_jacobian_spec, plant_jacobian_specs
+from derive.emit.self_test import emit as emit_self_test
 from derive.emit.python_backend import emit_python, serialize_casadi
 from derive.emit.render import render_template
 from derive.emit.spec import FunctionSpec
@@ -143,6 +144,8 @@ def _emit_all(d: Derivation, prefix: str, log, floors: Floors) -> Files:
                        lambda: emit_c(specs, algs, constants, prefix), log))
     files.update(timed("Python NumPy module", lambda: emit_python(
         specs, algs, constants, plant_parameters(), f"{prefix}.h"), log))
+    files.update(timed("float self-test vectors", lambda: emit_self_test(
+        specs, files["__init__.py"], dict(constants.status), prefix), log))
     files.update(timed("CasADi serialized functions",
                        lambda: serialize_casadi(funcs, p_names, constants.divisor), log))
     files["DERIVATION.md"] = timed("derivation report", lambda: report_text(d, p_names), log)

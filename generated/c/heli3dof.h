@@ -41,6 +41,11 @@
 
 #include <stdint.h>
 
+/** The version of heli3dof that emitted this file, and the ABI: a checksum of every
+ *  function's name, argument sizes and the status bits (it changes when a call would). */
+#define HELI3DOF_VERSION "0.1.0"
+#define HELI3DOF_ABI 1377820887u
+
 #ifdef __cplusplus
 extern "C" {
 #endif

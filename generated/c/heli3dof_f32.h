@@ -42,6 +42,11 @@
 
 #include <stdint.h>
 
+/** The version of heli3dof that emitted this file, and the ABI: a checksum of every
+ *  function's name, argument sizes and the status bits (it changes when a call would). */
+#define HELI3DOF_F32_VERSION "0.1.0"
+#define HELI3DOF_F32_ABI 2616488788u
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -372,6 +377,15 @@ int heli3dof_f32_integral_controller(const float x[6], const float z[2], const f
  * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_COS_PHI, HELI3DOF_E_THRUST, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_f32_integral_antiwindup(const float x[6], const float z[2], const float ref[10], const float p[11], const float u_applied[2], float z_dot[2]);
+
+/**
+ * The target self-test (heli3dof_f32_self_test.c): every function of this header on its
+ * golden vectors (its nominal point, each status a search of its inputs raised, a NaN
+ * input), the status exactly and each output within a relative tolerance. Run it once at
+ * start and refuse to fly on a nonzero result.
+ * @return 0, or 2k - 1 when vector k failed, 2k when vector k with a NaN input did.
+ */
+int heli3dof_f32_self_test(void);
 
 #ifdef __cplusplus
 }
