@@ -55,7 +55,7 @@ $(BUILD)/rig_unit: rig_unit.c rig_loop.c rig_encoder.c $(LOOP:%=$(GEN)/heli3dof_
 
 BOARD := board/rig_board.c board/rig_board.h board/host/stm32f4xx.h
 $(BUILD)/board_check: board/host/board_check.c $(BOARD) rig_loop.c rig_encoder.c \
-                      $(LOOP:%=$(GEN)/heli3dof_f32_%.c) $(HDR)
+                      $(wildcard $(GEN)/heli3dof_f32_*.c) $(HDR)
 	$(CC) -std=$(STD) -O2 $(WARN) -Iboard -Iboard/host -I. -I$(BUILD) -I$(GEN) \
 	    $(filter %.c,$^) -lm -o $@
 

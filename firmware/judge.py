@@ -26,6 +26,7 @@ class Flight:
     status: np.ndarray
     ref: np.ndarray
     final: list[int] = field(default_factory=list)
+    transcript: list[tuple[str, str]] = field(default_factory=list)   # (line, answer)
 
 
 def flat_errors(f: Flight) -> np.ndarray:

@@ -1,6 +1,7 @@
 """Fly the rig loop through its line protocol with the simulator's plant, tick by tick.
 
 Usage: python firmware/lockstep.py --build DIR [--json FILE] [--no-target | --target NAME,...]
+                                     [--lines DIR]
 
 DIR holds the programs of ``make firmware-rig``: ``rig_replay`` (the loop on the host, float
 law), ``rig_replay_double`` and ``rig_uart.elf`` (the target, run by ``firmware/run-uart``
@@ -45,6 +46,7 @@ class Link:
     def __init__(self, argv: list[str]):
         self.proc = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                                      text=True, bufsize=1)
+        self.transcript: list[tuple[str, str]] = []    # (line sent, answer)
 
     def ask(self, line: str) -> str:
         self.proc.stdin.write(line + "\n")
@@ -52,6 +54,7 @@ class Link:
         out = self.proc.stdout.readline()
         if not out:
             raise RuntimeError(f"{self.proc.args[0]} ended without answering {line!r}")
+        self.transcript.append((line, out.strip()))
         return out.strip()
 
     def close(self) -> list[int]:
@@ -127,10 +130,17 @@ def fly(argv: list[str], sc: Scenario, cfg: dict) -> Flight:
     final = link.close()
     a = np.array(rows)
     return Flight(a[:, 0], np.array(xs), a[:, 1:3], a[:, 3].astype(int), a[:, 4].astype(int),
-                  a[:, 5:7], final)
+                  a[:, 5:7], final, link.transcript)
 
 
-def run_all(build: Path, target: set[str]) -> tuple[dict, list[str]]:
+def write_lines(f: Flight, stem: Path) -> None:
+    """A flight's lines into ``stem.in`` and the answers into ``stem.out``."""
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    stem.with_suffix(".in").write_text("".join(q + "\n" for q, _ in f.transcript))
+    stem.with_suffix(".out").write_text("".join(a + "\n" for _, a in f.transcript))
+
+
+def run_all(build: Path, target: set[str], lines: Path | None = None) -> tuple[dict, list[str]]:
     """Every scenario on the host, those named in ``target`` on the target too (nominal
     always with them: the reference of ``same``); the figures and the failures."""
     cfg = config(build)
@@ -144,6 +154,8 @@ def run_all(build: Path, target: set[str]) -> tuple[dict, list[str]]:
         flights = {}
         for where in ("host", "target") if sc.name in target else ("host",):
             f = flights[where] = fly(programs[where], sc, cfg)
+            if lines is not None and where == "host":
+                write_lines(f, lines / sc.name)
             nominal.setdefault(where, f)
             bad += [f"{where} {sc.name}: {m}" for m in judge(sc, f, nominal[where], cfg)]
         if "target" in flights:
@@ -161,6 +173,8 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--target", help="the scenarios the target flies too (comma-separated; "
                     "default all)")
     ap.add_argument("--no-target", action="store_true", help="the host program only")
+    ap.add_argument("--lines", type=Path, help="write each host flight's lines to DIR/NAME.in "
+                    "and the answers to DIR/NAME.out (rig_replay < NAME.in replays it)")
     args = ap.parse_args(argv)
     names = {sc.name for sc in SCENARIOS}
     target = set() if args.no_target else set(args.target.split(",")) if args.target else names
@@ -168,7 +182,7 @@ def main(argv: list[str]) -> int:
         print(f"lockstep: unknown scenario(s) {sorted(target - names)}; known: {sorted(names)}",
               file=sys.stderr)
         return 2
-    results, bad = run_all(args.build, target)
+    results, bad = run_all(args.build, target, args.lines)
     for name, r in results["scenarios"].items():
         h = r["host"]
         print(f"lockstep {name}: max |V| {h['max_abs_V']:.3g} V, longest hold "

@@ -241,3 +241,16 @@ def test_float_objects_need_only_libm_memset_and_memcpy(opt, tmp_path):
                  and not ln.split()[-1].startswith("heli3dof_f32_")}   # the self-test's calls
     assert undefined <= {"sinf", "cosf", "memset", "memcpy"}, undefined
     assert "`memset` and `memcpy`" in (REPO / "firmware" / "README.md").read_text()
+
+
+def test_a_logged_run_replays_answer_for_answer(build, tmp_path):
+    """rig_replay < NAME.in (the lines of a flight, lockstep.py --lines) answers exactly
+    what the flight got: the loop is a function of its lines."""
+    cfg = lockstep.config(build)
+    glitch = next(sc for sc in scenarios.SCENARIOS if sc.name == "glitch")
+    flight = lockstep.fly([str(build / "rig_replay")], glitch, cfg)
+    lockstep.write_lines(flight, tmp_path / "glitch")
+    replay = subprocess.run([str(build / "rig_replay")], stdin=(tmp_path / "glitch.in").open(),
+                            capture_output=True, text=True, check=True).stdout
+    assert replay == (tmp_path / "glitch.out").read_text()
+    assert len(replay.splitlines()) == len(flight.t) + 1          # every tick and quit

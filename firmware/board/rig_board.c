@@ -3,6 +3,10 @@
  * Drop it into an STM32Cube project as firmware/README.md ("On a board")
  * says, and write the five rig_board_* hooks of rig_board.h for your pins.
  *
+ * At start: the law's self-test (its golden vectors on this build; -DRIG_BOARD_NO_SELF_TEST
+ * leaves it out, and its 15 KB of flash), then rig_start; a failure of either leaves the
+ * loop TRIPPED at 0 V.
+ *
  * Per tick, in this order: clear the update flag; read the three encoder counters; take
  * the set-point; rig_tick; write the voltages; then, if the update flag is set again,
  * the tick overran its period: rig_overrun. The state decides what else to do:
@@ -21,6 +25,7 @@
 #define RIG_BOARD_PERIOD ((RIG_BOARD_TIM_CLOCK_HZ / RIG_BOARD_PRESCALER) / (uint32_t)RIG_RATE_HZ)
 
 #define RIG_REAL(c) c##f
+#define R_ZERO RIG_REAL(0.0)
 #include "rig_params.h"
 
 static const rig_real P[RIG_NP] = RIG_P_INIT;
@@ -43,7 +48,16 @@ uint32_t rig_board_start(void)
     uint32_t raw[3];
     rig_real V[2];
     rig_board_read_counters(raw);
-    const uint32_t st = rig_start(&loop, P, PHYS, QE, QR, raw);
+    uint32_t st = rig_start(&loop, P, PHYS, QE, QR, raw);
+#ifndef RIG_BOARD_NO_SELF_TEST
+    /* the law's golden vectors on this build (PFX_f32_self_test.c): a wrong build never flies */
+    if (RIG_F(self_test)() != 0) {
+        st |= RIG_E_START;
+        loop.state = RIG_TRIPPED;
+        loop.V[0] = R_ZERO;
+        loop.V[1] = R_ZERO;
+    }
+#endif
     V[RIG_MOTOR_FRONT] = loop.V[0];
     V[RIG_MOTOR_REAR] = loop.V[1];
     apply(V);
