@@ -26,8 +26,8 @@ import scenarios  # noqa: E402
 
 ARM = bool(shutil.which("arm-none-eabi-gcc") and shutil.which("qemu-system-arm"))
 needs_arm = pytest.mark.skipif(not ARM, reason="needs arm-none-eabi-gcc and qemu-system-arm")
-#: The scenarios the target flies too (one of each kind of fault; nominal comes with them).
-TARGET = {"wrap", "glitch", "garbage", "setpoint-nan", "bad-start"}
+#: The scenarios the target flies too: all of them.
+TARGET = {sc.name for sc in scenarios.SCENARIOS}
 
 
 def _make(build: Path, *targets: str, **var: str) -> None:

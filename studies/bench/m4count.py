@@ -173,18 +173,25 @@ class Interval:
     libm_cycles: int
 
 
+def _stretches(log: Path, mark: str) -> tuple[list[tuple[int, str]], list[tuple[int, int]]]:
+    """The executed (pc, symbol) sequence of a trace, and the index ranges between
+    consecutive calls of ``mark``."""
+    trace = [(int(m.group(1), 16), m.group(2)) for m in map(_TRACE.match,
+             Path(log).read_text().splitlines()) if m]
+    marks = [i for i, (_, sym) in enumerate(trace) if sym == mark
+             and (i == 0 or trace[i - 1][1] != mark)]
+    return trace, list(zip(marks, marks[1:]))
+
+
 def intervals(log: Path, insns: dict[int, tuple[str, str, int]], mark: str,
               skip: frozenset[str] | set[str], own) -> list[Interval]:
     """Counts between consecutive calls of ``mark`` in a trace: the instructions of every
     symbol but ``skip`` (the mark and the driver's own code); those outside ``own`` (a
     predicate or a collection of symbol names) count as libm."""
     is_own = own if callable(own) else set(own).__contains__
-    trace = [(int(m.group(1), 16), m.group(2)) for m in map(_TRACE.match,
-             Path(log).read_text().splitlines()) if m]
-    marks = [i for i, (_, sym) in enumerate(trace) if sym == mark
-             and (i == 0 or trace[i - 1][1] != mark)]
+    trace, stretches = _stretches(log, mark)
     out = []
-    for lo, hi in zip(marks, marks[1:]):
+    for lo, hi in stretches:
         ins = cyc = libm = libm_cyc = 0
         for i in range(lo, hi):
             pc, sym = trace[i]
@@ -207,12 +214,9 @@ def profile(log: Path, insns: dict[int, tuple[str, str, int]], mark: str,
     cycles, taken branches)}`` of every symbol but ``skip`` (a taken branch: the next
     executed instruction is not the following one; a flash wait-state model charges
     each a prefetch refill)."""
-    trace = [(int(m.group(1), 16), m.group(2)) for m in map(_TRACE.match,
-             Path(log).read_text().splitlines()) if m]
-    marks = [i for i, (_, sym) in enumerate(trace) if sym == mark
-             and (i == 0 or trace[i - 1][1] != mark)]
+    trace, stretches = _stretches(log, mark)
     out = []
-    for lo, hi in zip(marks, marks[1:]):
+    for lo, hi in stretches:
         part: dict[str, list[int]] = {}
         for i in range(lo, hi):
             pc, sym = trace[i]
