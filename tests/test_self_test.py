@@ -89,7 +89,8 @@ def test_self_test_passes_on_the_emulated_cortex_m4f(tmp_path):
 
 
 def test_headers_carry_the_version_and_an_abi_checksum():
-    from derive.emit.c_backend import _abi, version
+    from derive.emit.c_backend import _abi
+    from heli3dof.cli import version
 
     for header, macro in (("heli3dof.h", "HELI3DOF"), ("heli3dof_f32.h", "HELI3DOF_F32")):
         text = (GEN / header).read_text()

@@ -9,9 +9,9 @@ from __future__ import annotations
 import re
 import zlib
 from dataclasses import replace
-from pathlib import Path
 
 from derive.emit.algorithm import Algorithm, walk
+from heli3dof.cli import version
 from derive.emit.fast_path import conditions_first, fast, shared_calls, without
 from derive.emit.config import DEFAULT_PREFIX, CConfig, EmitConstants, c_configs
 from derive.emit.spec import FunctionSpec
@@ -92,17 +92,6 @@ def _body(spec: FunctionSpec, kernels: tuple, cfg: CConfig, status: dict[str, in
             "flags": [f for f in all_flags if not (n_param and f[0] == param)],
             "param": next((c for m, c in all_flags if n_param and m == param), None),
             "absorbed": [f"{spec.arg_names[i]}[{j}]" for i, j in alg.absorbed]}
-
-
-def version() -> str:
-    """The emitting package's version (its metadata; pyproject.toml in a checkout)."""
-    from importlib import metadata
-
-    try:
-        return metadata.version("heli3dof")
-    except metadata.PackageNotFoundError:
-        text = (Path(__file__).resolve().parents[2] / "pyproject.toml").read_text()
-        return re.search(r'^version = "([^"]+)"', text, re.M).group(1)
 
 
 def _abi(sigs: list[dict], checks: list[dict], status: dict[str, int]) -> int:

@@ -98,6 +98,17 @@ def test_installed_derivation_emits_what_the_checkout_has(steps):
 def test_console_scripts(steps):
     record, _ = steps
     assert "--prefix" in record["derive_script"]["stdout"]
+    from heli3dof.cli import version
+
+    assert record["derive_version"]["stdout"].strip() == f"heli3dof-derive {version()}"
+
+
+def test_installed_copy_passes_its_own_drift_check(steps):
+    """`heli3dof-derive --check` on an installed copy: its manifest is in the wheel, and
+    what it derives now is what it holds (exit 0)."""
+    record, _ = steps
+    check = record["derive_check"]
+    assert check["rc"] == 0, check["stdout"][-2000:] + check["stderr"][-2000:]
     missing = record["sim_without_extra"]
     assert missing["rc"] == 2
     assert missing["stderr"].strip().splitlines() == [

@@ -71,6 +71,10 @@ def main(work: Path) -> int:
         ("derive", [str(bin_ / "python"), "-m", "derive", "--out", str(work / "emitted")], work,
          {"PYTHONHASHSEED": "12345"}),
         ("derive_script", [str(bin_ / "heli3dof-derive"), "--help"], work),
+        ("derive_version", [str(bin_ / "heli3dof-derive"), "--version"], work),
+        # the installed generated/ against a derivation now (its manifest ships with it)
+        ("derive_check", [str(bin_ / "heli3dof-derive"), "--check"], work,
+         {"PYTHONHASHSEED": "12345"}),
         ("sim_without_extra", [str(bin_ / "heli3dof-sim"), "--help"], work),
         ("install_sim", [*pip, "heli3dof[sim]"], work),
         ("sim", [str(bin_ / "heli3dof-sim"), "simulate", "--scenario", "step", "--t-final", "2",
