@@ -29,7 +29,7 @@ from derive.emit.render import IN_CHECKOUT, ROOT
 from derive.model import paper_plant, quanser_full_plant, quanser_rig_plant, roll_stiffness_plant
 from derive.neglect import DEFAULT_ORDER, MAX_ORDER
 from derive.pipeline import run_derivation
-from heli3dof.cli import Parser, program_name
+from heli3dof.cli import Parser, interruptible, program_name
 from heli3dof.outdir import MANIFEST, OutputDir, OutputError, manifest_text
 
 GENERATED = ROOT / "generated"
@@ -128,4 +128,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(interruptible("python -m derive", main))

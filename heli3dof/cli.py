@@ -20,6 +20,20 @@ def program_name(script: str, module: str, argv0: str | None = None) -> str:
     return name if name.startswith(script) else module
 
 
+#: The exit status after Ctrl-C (128 + SIGINT, as a shell reports it).
+INTERRUPTED = 130
+
+
+def interruptible(prog: str, fn, *args) -> int:
+    """``fn(*args)``, or, on Ctrl-C, one line naming ``prog`` and exit status 130 (no
+    traceback)."""
+    try:
+        return fn(*args)
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted", file=sys.stderr)
+        return INTERRUPTED
+
+
 def version() -> str:
     """The installed package's version (its metadata; pyproject.toml in a checkout that
     was never installed)."""

@@ -5,7 +5,7 @@ import importlib.util
 import sys
 from typing import Sequence
 
-from heli3dof.cli import program_name
+from heli3dof.cli import interruptible, program_name
 
 #: The extras of pyproject.toml and what each provides.
 EXTRAS = {"derive": "the derivation and code generation (derive, heli3dof-derive)",
@@ -37,7 +37,7 @@ def sim_main(argv: Sequence[str] | None = None) -> int:
     except MissingExtra as exc:
         print(f"{prog}: {exc}", file=sys.stderr)
         return 2
-    return main(argv, prog=prog)
+    return interruptible(prog, lambda: main(argv, prog=prog))
 
 
 def derive_main(argv: Sequence[str] | None = None) -> int:
@@ -48,4 +48,4 @@ def derive_main(argv: Sequence[str] | None = None) -> int:
         print(f"heli3dof-derive: {exc}", file=sys.stderr)
         return 2
     from derive.__main__ import main
-    return main(None if argv is None else list(argv))
+    return interruptible("heli3dof-derive", main, None if argv is None else list(argv))

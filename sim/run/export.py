@@ -20,6 +20,18 @@ def table(r: SimResult) -> np.ndarray:
     return np.column_stack([r.t, r.x, r.u, r.flat_error])
 
 
+def write_csv(path: Path, columns: list[str] | tuple[str, ...], data: np.ndarray,
+              integers: frozenset[str] | set[str] = frozenset()) -> Path:
+    """``data`` under a header of ``columns``, each value in its shortest form that reads
+    back to the same double (``0.1``, not ``0.10000000000000001``); ``integers`` as ints."""
+    ints = [c in integers for c in columns]
+    lines = [",".join(columns)]
+    for row in np.asarray(data, dtype=float).tolist():
+        lines.append(",".join(str(int(v)) if i and v == v else repr(v) for v, i in zip(row, ints)))
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
 def write_run(r: SimResult, path: str | Path) -> Path:
     """Writes ``path`` (.csv or .npz, by its suffix).
 
@@ -32,7 +44,7 @@ def write_run(r: SimResult, path: str | Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     data = table(r)
     if path.suffix == ".csv":
-        np.savetxt(path, data, delimiter=",", header=",".join(COLUMNS), comments="", fmt="%.17g")
+        write_csv(path, COLUMNS, data)
     else:
         np.savez(path, **{name: data[:, i] for i, name in enumerate(COLUMNS)})
     return path

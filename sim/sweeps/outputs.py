@@ -24,6 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from sim.run.export import write_csv  # noqa: E402
 from sim.sweeps.runner import FLAGS, OUTPUTS  # noqa: E402
 
 _TINY = 1e-16
@@ -32,9 +33,7 @@ _TINY = 1e-16
 def write_results(results: dict[str, np.ndarray], names: list[str], path: Path) -> Path:
     cols = names + [c for c in OUTPUTS if c in results]
     data = np.column_stack([results[c].astype(float) for c in cols])
-    fmt = ["%d" if c in FLAGS else "%.17g" for c in cols]
-    np.savetxt(path, data, delimiter=",", header=",".join(cols), comments="", fmt=fmt)
-    return path
+    return write_csv(path, cols, data, set(FLAGS))
 
 
 def _cell(results, mask, key, how):
