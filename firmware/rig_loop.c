@@ -187,20 +187,7 @@ uint32_t rig_rearm(rig_loop *loop, const uint32_t raw[3])
 {
     uint32_t st = RIG_E_START;
     if (loop->state == RIG_TRIPPED) {
-        rig_real p[RIG_NP], phys[9], qe[RIG_NQE], qr[RIG_NQR];
-        for (int i = 0; i < RIG_NP; ++i) {
-            p[i] = loop->p[i];
-        }
-        for (int i = 0; i < 9; ++i) {
-            phys[i] = loop->phys[i];
-        }
-        for (int i = 0; i < RIG_NQE; ++i) {
-            qe[i] = loop->qe[i];
-        }
-        for (int i = 0; i < RIG_NQR; ++i) {
-            qr[i] = loop->qr[i];
-        }
-        st = rig_start(loop, p, phys, qe, qr, raw);
+        st = rig_start(loop, loop->p, loop->phys, loop->qe, loop->qr, raw);   /* kept ones */
     }
     return st;
 }

@@ -40,6 +40,7 @@
 #define RIG_LAW_HEADER "heli3dof.h"
 #endif
 typedef double rig_real;
+#define RIG_REAL(c) c             /* a literal of rig_real */
 #define RIG_F(name) RIG_CAT(RIG_CAT(RIG_LAW, _), name)
 #define RIG_C(name) RIG_CAT(RIG_CAT(RIG_LAW_UP, _), name)
 #else
@@ -47,6 +48,7 @@ typedef double rig_real;
 #define RIG_LAW_HEADER "heli3dof_f32.h"
 #endif
 typedef float rig_real;
+#define RIG_REAL(c) c##f
 #define RIG_F(name) RIG_CAT(RIG_CAT(RIG_LAW, _f32_), name)
 #define RIG_C(name) RIG_CAT(RIG_CAT(RIG_LAW_UP, _F32_), name)
 #endif
@@ -94,7 +96,7 @@ typedef struct {
  * width), zeroes the counts on them (elevation RIG_THETA_REST), starts the estimator
  * there and the command at rest on the measured flat outputs, and sets the voltages to
  * hover. Returns 0 (state RUN), or the failing status (state TRIPPED, V = 0). The
- * settings are kept for rig_rearm either way. */
+ * settings are kept for rig_rearm either way (they may be the loop's own: loop->p ...). */
 uint32_t rig_start(rig_loop *loop, const rig_real p[RIG_NP], const rig_real phys[9],
                    const rig_real qe[RIG_NQE], const rig_real qr[RIG_NQR],
                    const uint32_t raw[3]);

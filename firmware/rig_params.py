@@ -1,6 +1,7 @@
 """Write the settings header of the rig loop's line-protocol programs (rig_replay, the UART
 target): the law's ``p``, the physical set, and the estimator's and command generator's
-settings at the configured rate, each an initializer of ``rig_real`` values.
+settings at the configured rate, each an initializer of ``rig_real`` values (``RIG_REAL``,
+rig_loop.h).
 
 Usage: python firmware/rig_params.py --out FILE.h [--rate HZ]
 

@@ -16,7 +16,6 @@
 #ifndef RIG_TICKS
 #define RIG_TICKS 40
 #endif
-#define RIG_REAL(c) c##f
 #define PAINT 0xA5A5A5A5u
 #define PROBE_WORDS 1024
 

@@ -6,10 +6,8 @@
 #include "rig_params.h"
 
 #ifdef RIG_DOUBLE
-#define RIG_REAL(c) c
 #define STRTOR strtod
 #else
-#define RIG_REAL(c) c##f
 #define STRTOR strtof
 #endif
 

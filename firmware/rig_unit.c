@@ -7,11 +7,6 @@
 #include "rig_loop.h"
 #include "rig_params.h"
 
-#ifdef RIG_DOUBLE
-#define RIG_REAL(c) c
-#else
-#define RIG_REAL(c) c##f
-#endif
 
 unsigned long rig_unit_kicks;
 

@@ -30,6 +30,10 @@ needs_arm = pytest.mark.skipif(not ARM, reason="needs arm-none-eabi-gcc and qemu
 TARGET = {sc.name for sc in scenarios.SCENARIOS}
 
 
+def _scenario(name: str) -> scenarios.Scenario:
+    return next(sc for sc in scenarios.SCENARIOS if sc.name == name)
+
+
 def _make(build: Path, *targets: str, **var: str) -> None:
     extra = [f"{k}={v}" for k, v in var.items()]
     subprocess.run(["make", "-s", "-C", str(REPO / "firmware"), f"BUILD={build}",
@@ -76,7 +80,7 @@ def test_print_config_names_the_lab_rig(build):
     assert (cfg["counts_psi"], cfg["dir_phi"], cfg["width_theta"], cfg["motor_front"]) == (
         4096, -1, 32, 1)
     # and flies it: the plant reads that configuration's registers and channels
-    nominal = next(sc for sc in scenarios.SCENARIOS if sc.name == "nominal")
+    nominal = _scenario("nominal")
     flight = lockstep.fly([str(other / "rig_replay")], nominal, cfg)
     assert judge.judge(nominal, flight, flight, cfg) == []
 
@@ -172,7 +176,7 @@ def test_bad_lines_answer_err_and_leave_the_loop_alone(build):
 
 def test_double_build_flies_nominal_as_the_float_build(host_run, build):
     cfg = lockstep.config(build)
-    nominal = next(sc for sc in scenarios.SCENARIOS if sc.name == "nominal")
+    nominal = _scenario("nominal")
     f64 = lockstep.fly([str(build / "rig_replay_double")], nominal, cfg)
     f32 = lockstep.fly([str(build / "rig_replay")], nominal, cfg)
     assert judge.judge(nominal, f64, f64, cfg) == []
@@ -198,7 +202,7 @@ def test_gnu_c_target_contracts_and_still_agrees(build, tmp_path):
     _make(tmp_path, "rig-uart", STD="gnu11")
     assert _fma_count(tmp_path / "rig_uart.elf") > _fma_count(build / "rig_uart.elf")
     cfg = lockstep.config(build)
-    nominal = next(sc for sc in scenarios.SCENARIOS if sc.name == "nominal")
+    nominal = _scenario("nominal")
     host = lockstep.fly([str(build / "rig_replay")], nominal, cfg)
     target = lockstep.fly([str(REPO / "firmware" / "run-uart"), str(tmp_path / "rig_uart.elf")],
                           nominal, cfg)
@@ -247,7 +251,7 @@ def test_a_logged_run_replays_answer_for_answer(build, tmp_path):
     """rig_replay < NAME.in (the lines of a flight, lockstep.py --lines) answers exactly
     what the flight got: the loop is a function of its lines."""
     cfg = lockstep.config(build)
-    glitch = next(sc for sc in scenarios.SCENARIOS if sc.name == "glitch")
+    glitch = _scenario("glitch")
     flight = lockstep.fly([str(build / "rig_replay")], glitch, cfg)
     lockstep.write_lines(flight, tmp_path / "glitch")
     replay = subprocess.run([str(build / "rig_replay")], stdin=(tmp_path / "glitch.in").open(),

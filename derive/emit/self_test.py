@@ -15,7 +15,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from derive.emit.config import c_configs
 from derive.emit.param_check import c_kernel_spec
+from derive.emit.render import render_template
 from derive.emit.spec import FunctionSpec
 
 #: The self-test's tolerance: |out - golden| <= TOL (1 + |golden|) for every output.
@@ -95,7 +97,7 @@ def vectors(specs: list[FunctionSpec], mod, status: dict[str, int], seed: int = 
     for spec in specs:
         rng = np.random.default_rng(seed)
         sizes = [(a, len(s)) for a, s in spec.inputs]
-        wanted = [0] + sorted({b for b, _ in c_kernel_spec(spec)[0].flags})
+        wanted = [0, *c_kernel_spec(spec)[0].status_bits]
         for negative in PASSES:                    # until every wanted status has a vector
             rows = [_draw(rng, a, k, SAMPLES, negative) for a, k in sizes]
             with np.errstate(all="ignore"):
@@ -120,9 +122,6 @@ def vectors(specs: list[FunctionSpec], mod, status: dict[str, int], seed: int = 
 def emit(specs: list[FunctionSpec], python_text: str, status: dict[str, int],
          prefix: str) -> dict[str, str]:
     """``{"c/PFX_f32_self_test.c": text}``: the float vectors and ``PFX_f32_self_test``."""
-    from derive.emit.config import c_configs
-    from derive.emit.render import render_template
-
     cfg = c_configs(prefix)[1]
     found = vectors(specs, module(python_text), status)
     by_name = {s.name: s.describe() for s in specs}

@@ -24,8 +24,6 @@
 #define RIG_BOARD_PRESCALER 84u         /* 1 MHz timer counts at 84 MHz */
 #define RIG_BOARD_PERIOD ((RIG_BOARD_TIM_CLOCK_HZ / RIG_BOARD_PRESCALER) / (uint32_t)RIG_RATE_HZ)
 
-#define RIG_REAL(c) c##f
-#define R_ZERO RIG_REAL(0.0)
 #include "rig_params.h"
 
 static const rig_real P[RIG_NP] = RIG_P_INIT;
@@ -54,8 +52,8 @@ uint32_t rig_board_start(void)
     if (RIG_F(self_test)() != 0) {
         st |= RIG_E_START;
         loop.state = RIG_TRIPPED;
-        loop.V[0] = R_ZERO;
-        loop.V[1] = R_ZERO;
+        loop.V[0] = RIG_REAL(0.0);
+        loop.V[1] = RIG_REAL(0.0);
     }
 #endif
     V[RIG_MOTOR_FRONT] = loop.V[0];
