@@ -22,8 +22,9 @@ bearing and ``b_psi psi'`` in the travel bearing.
 :func:`rigid_body_model` is that system as it stands (``LagrangesMethod``). Under
 the assumptions of :data:`ASSUMPTIONS` (:func:`reduced_model`) it is exactly the
 contract's ``quanser_full`` (:func:`quanser_full_field`, typed from the contract), with
-the parameters of :data:`PARAMETERS`; with ``nu = 0`` and no friction it is
-:func:`derive.model.quanser_rig_plant`. :func:`full_rig_parameters` gives their values
+the parameters of :data:`PARAMETERS`; with ``nu = 0``, no friction and ``h = 0`` it is
+:func:`derive.model.quanser_rig_plant`. :mod:`derive.pendulum` sizes the ``h``-terms the
+reduction drops. :func:`full_rig_parameters` gives their values
 (lab defaults :data:`LAB_FULL_RIG`), :func:`mechanics_report` the Markdown section.
 """
 from __future__ import annotations
@@ -35,7 +36,8 @@ from sympy.physics import mechanics as me
 
 from derive.physical import LAB_HELICOPTER
 from derive.symbols import (D, EPS, F1, F2, G, H, I_PP, I_TT, J_RATIO, KAPPA, L0, L1, LC, M, MC,
-                            MR, OMEGA2, PHI, PHI_D, PSI, PSI_D, THETA, THETA_D, U_D, U_S)
+                            MR, OMEGA2, OMEGA2_ROLL, PHI, PHI_D, PSI, PSI_D, THETA, THETA_D, U_D,
+                            U_S)
 
 # Parameters of quanser_full beyond quanser_rig's.
 NU = sp.Symbol("nu", real=True)
@@ -59,6 +61,7 @@ PARAMETERS_IN_INERTIAS: dict[sp.Symbol, sp.Expr] = {
     NU: (I_PSI0_S - A_X - I_PP) / I_PSI0_S,
     C_THETA: B_THETA / I_THETA_S,
     C_PSI: B_PSI / I_PSI0_S,
+    OMEGA2_ROLL: 2 * MR * G * H / I_PP,
 }
 #: The same, fully in the rig's quantities.
 PARAMETERS: dict[sp.Symbol, sp.Expr] = {
@@ -80,9 +83,11 @@ LAB_FULL_RIG: dict[sp.Symbol, float] = {**LAB_HELICOPTER, A_X: 0.0, A_Y: _A, A_Z
 
 #: The assumptions under which the rigid-body model is quanser_full (name, statement).
 ASSUMPTIONS: tuple[tuple[str, str], ...] = (
-    ("rotor centre of mass on the roll axis",
-     "h = 0: the roll pendulum (omega2 = 2 m_r g h / I_phiphi of the roll-stiffness plant) and "
-     "the h-terms it brings into elevation and travel are dropped, as in quanser_rig and the paper"),
+    ("roll pendulum to first order in h, at a level arm",
+     "the rotor assembly's centre of mass hangs h below the roll axis: its weight's moment about "
+     "the roll axis with the arm level, -omega2 sin(phi) (omega2 = 2 m_r g h / I_phiphi), is kept; "
+     "every other h-term (its cos(theta) factor, the inertial couplings of elevation, travel and "
+     "roll, and all of order h^2) is dropped, with the sizes listed below"),
     ("rotor assembly symmetric about its roll axis",
      "I_cy = I_cz = I_c: its kinetic energy does not depend on the roll angle (the limiting case "
      "of small rotor-assembly inertia about its own transverse axes, I_c = 0, included)"),
@@ -97,9 +102,10 @@ ASSUMPTIONS: tuple[tuple[str, str], ...] = (
      "the centres of mass of arm, counterweight and rotor assembly lie on the arm line through "
      "the elevation axis (no rest-angle offset: the lab table puts the net centre of mass on that "
      "line) and the arm's principal axes are b_x, b_y, b_z"),
-    ("no rotor spin, no motor dynamics",
-     "propeller angular momentum (gyroscopic moments) and rotor lag are not modelled; thrusts are "
-     "the inputs"),
+    ("no rotor spin",
+     "propeller angular momentum (gyroscopic moments) is not modelled; thrusts are the inputs "
+     "(the rotor lag F' = (K_f V - F) / motor_lag sits between voltages and thrusts, outside "
+     "this model)"),
     ("viscous bearing friction",
      "elevation and travel bearings: torques -b_theta theta', -b_psi psi'; no roll friction"),
     ("inputs scaled by the inertias",
@@ -170,15 +176,31 @@ def rigid_body_model(coupling: bool = True) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     return tuple(sp.sympify(a).subs(back).subs(back2) for a in acc)
 
 
-#: The reductions applied to the rigid-body model: h = 0, I_cy = I_cz = I_c, small cant.
-REDUCTION = {H: 0, I_CY: I_C, I_CZ: I_C}
+#: The reductions applied to the rigid-body model: I_cy = I_cz = I_c, small cant.
+REDUCTION = {I_CY: I_C, I_CZ: I_C}
+_CANT = {sp.cos(KAPPA): 1, sp.sin(KAPPA): KAPPA}
+
+
+def symmetric_model() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """The rigid-body model without roll-travel coupling, symmetric rotor assembly and small
+    cant (assumptions 2-4), ``h`` as it is; in the thrusts ``F1, F2``."""
+    return tuple(sp.sympify(a).subs(REDUCTION).subs(_CANT)
+                 for a in rigid_body_model(coupling=False))
+
+
+def pendulum_term() -> sp.Expr:
+    """The roll pendulum kept (assumption 1): the moment of the rotor assembly's weight about
+    the roll axis with the arm level, over ``I_phiphi``: ``-2 m_r g h sin(phi) / I_phiphi``."""
+    q, N, _, B, C = _frames()
+    height = (L1 * B.x - H * C.z).dot(N.z)
+    moment = -sp.diff(2 * MR * G * height, q[2]).subs(q[1], 0)
+    return sp.simplify(moment.subs(q[2], PHI) / I_PP)
 
 
 def reduced_model() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """``(psi'', theta'', phi'')`` under :data:`ASSUMPTIONS`, in the thrusts ``F1, F2``."""
-    acc = rigid_body_model(coupling=False)
-    cant = {sp.cos(KAPPA): 1, sp.sin(KAPPA): KAPPA}
-    return tuple(sp.sympify(a).subs(REDUCTION).subs(cant) for a in acc)
+    psi_dd, theta_dd, phi_dd = (a.subs(H, 0) for a in symmetric_model())
+    return psi_dd, theta_dd, phi_dd + pendulum_term()
 
 
 def trig_zero(expr: sp.Expr) -> sp.Expr:
@@ -203,8 +225,8 @@ def thrust_of_inputs() -> dict[sp.Symbol, sp.Expr]:
     return sol[0]
 
 
-def quanser_full_field(nu: sp.Expr = NU, c_theta: sp.Expr = C_THETA,
-                       c_psi: sp.Expr = C_PSI) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+def quanser_full_field(nu: sp.Expr = NU, c_theta: sp.Expr = C_THETA, c_psi: sp.Expr = C_PSI,
+                       omega2: sp.Expr = OMEGA2_ROLL) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     """``(psi'', theta'', phi'')`` of the contract's ``quanser_full``, typed from its text."""
     s, c = sp.sin(PHI), sp.cos(PHI)
     st, ct = sp.sin(THETA), sp.cos(THETA)
@@ -212,7 +234,7 @@ def quanser_full_field(nu: sp.Expr = NU, c_theta: sp.Expr = C_THETA,
                 - c_theta * THETA_D)
     psi_dd = ((J_RATIO * ct * (-U_S * s + EPS * U_D * c) + 2 * nu * st * ct * THETA_D * PSI_D
                - c_psi * PSI_D) / (1 - nu * st**2))
-    return psi_dd, theta_dd, U_D
+    return psi_dd, theta_dd, U_D - omega2 * s
 
 
 def reduction_residual() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
@@ -224,12 +246,12 @@ def reduction_residual() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
 
 
 #: The rig's quantities with nu = 0 (A_x = I_psi0 - I_phiphi: the travel inertia does not
-#: change with elevation) and no friction.
-NO_NU_NO_FRICTION = {A_X: I_PSI0 - I_PP, B_THETA: 0, B_PSI: 0}
+#: change with elevation), no friction and no pendulum.
+NO_NU_NO_FRICTION = {A_X: I_PSI0 - I_PP, B_THETA: 0, B_PSI: 0, H: 0}
 
 
 def rig_residual() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
-    """Reduced rigid-body model at ``nu = 0`` without friction minus ``quanser_rig``
+    """Reduced rigid-body model at ``nu = 0`` without friction and pendulum minus ``quanser_rig``
     (:func:`derive.model.quanser_rig_plant`, parameters by :data:`PARAMETERS`), canonical form."""
     from derive.model import quanser_rig_plant
 
@@ -240,7 +262,8 @@ def rig_residual() -> tuple[sp.Expr, sp.Expr, sp.Expr]:
 
 
 def full_rig_parameters(values: dict | None = None) -> dict[str, float]:
-    """``epsilon, Omega2, J_ratio, nu, c_theta, c_psi`` of a physical set (default the lab).
+    """``epsilon, Omega2, J_ratio, nu, c_theta, c_psi, omega2`` of a physical set (default the
+    lab).
 
     Args:
         values: Rig quantities by symbol or by name (``"l_1"``, ``"A_y"``, ...); missing ones
@@ -266,7 +289,8 @@ def full_rig_parameters(values: dict | None = None) -> dict[str, float]:
 
 
 def mechanics_report() -> str:
-    """Markdown: the model's bodies, the assumptions, the reduction and the parameters."""
+    """Markdown: the model's bodies, the assumptions, the reduction, the parameters and the
+    sizes of the dropped pendulum terms."""
     lab = full_rig_parameters()
     lines = [
         "## quanser_full from the rig's Lagrangian",
@@ -281,7 +305,8 @@ def mechanics_report() -> str:
         "elevation and travel bearings. `LagrangesMethod` gives its equations of motion. Under "
         "these assumptions they are exactly `quanser_full` (tests/test_mechanics.py: the "
         "difference, numerators as polynomials in the sines and cosines of `theta, phi` reduced "
-        "modulo `sin^2 + cos^2 = 1`, is zero), and `quanser_rig` at `nu = 0` without friction:",
+        "modulo `sin^2 + cos^2 = 1`, is zero), and `quanser_rig` at `nu = 0` without friction "
+        "and pendulum:",
         "",
     ]
     lines += [f"{k}. **{name}**: {text}." for k, (name, text) in enumerate(ASSUMPTIONS, 1)]
@@ -296,4 +321,7 @@ def mechanics_report() -> str:
               "masses), `I_c = 0` and no friction gives "
               + ", ".join(f"`{k} = {v:.4g}`" for k, v in lab.items())
               + " (`derive.mechanics.full_rig_parameters`)."]
+    from derive.pendulum import dropped_report  # it builds on this module
+
+    lines += [""] + dropped_report()
     return "\n".join(lines) + "\n"

@@ -7,8 +7,8 @@ editing the derivation. Two plants are provided: the paper's model
 ``omega^2`` that the paper defines under Eq. 3 but drops
 (:func:`roll_stiffness_plant`), a lab rig of the Quanser type whose gravity
 moment and yaw gain depend on the pitch angle (:func:`quanser_rig_plant`), and
-that rig with the pitch-dependent travel inertia and viscous friction of published
-models (:func:`quanser_full_plant`).
+that rig with the pitch-dependent travel inertia, viscous friction and roll pendulum of
+published models (:func:`quanser_full_plant`).
 """
 from __future__ import annotations
 
@@ -125,18 +125,20 @@ def quanser_rig_plant() -> Plant:
 
 
 def quanser_full_plant() -> Plant:
-    """:func:`quanser_rig_plant` with a pitch-dependent travel inertia and viscous friction.
+    """:func:`quanser_rig_plant` with a pitch-dependent travel inertia, viscous friction
+    and the roll pendulum.
 
     The travel (yaw) inertia falls as the arm rises, ``I_psi(theta) = I_psi0 (1 - nu
     sin^2 theta)``: the centrifugal term of the travel rate acts on the elevation axis
     and the Coriolis term on the travel axis; ``c_theta, c_psi`` are viscous friction
-    rates (1/s)::
+    rates (1/s); the rotor assembly's centre of mass hangs ``h`` below the roll axis,
+    ``omega2 = 2 m_r g h / I_phiphi`` (:mod:`derive.mechanics` derives all of it)::
 
         theta'' = u_s cos(phi) + epsilon u_d sin(phi) - Omega2 cos(theta)
                   - (nu / J_ratio) sin(theta) cos(theta) psi'^2 - c_theta theta'
         psi''   = [J_ratio cos(theta) (-u_s sin(phi) + epsilon u_d cos(phi))
                    + 2 nu sin(theta) cos(theta) theta' psi' - c_psi psi'] / (1 - nu sin^2 theta)
-        phi''   = u_d
+        phi''   = u_d - omega2 sin(phi)
     """
     s_th, c_th = sp.sin(THETA), sp.cos(THETA)
     inertia = 1 - NU * s_th**2
@@ -147,7 +149,7 @@ def quanser_full_plant() -> Plant:
               + 2 * NU * s_th * c_th * THETA_D * PSI_D - C_PSI * PSI_D) / inertia,
              U_S * sp.cos(PHI) + EPS * U_D * sp.sin(PHI) - OMEGA2 * c_th
              - NU / J_RATIO * s_th * c_th * PSI_D**2 - C_THETA * THETA_D,
-             U_D),
-        params=(EPS, OMEGA2, J_RATIO, NU, C_THETA, C_PSI),
+             U_D - OMEGA2_ROLL * sp.sin(PHI)),
+        params=(EPS, OMEGA2, J_RATIO, NU, C_THETA, C_PSI, OMEGA2_ROLL),
         light=True,
     )

@@ -1,5 +1,5 @@
 """The published-type rig ``quanser_full`` (travel inertia falling with the pitch, viscous
-friction): its emitted law, C and NumPy, in closed loop on the rig's equations typed below.
+friction, roll pendulum): its emitted law, C and NumPy, in closed loop on the rig's equations typed below.
 
 The controller and flat outputs are derived once for the module, emitted into a folder
 (NumPy module and C with prefix ``full``) and loaded as sim/model/rig.py's ``load_law``
@@ -11,7 +11,9 @@ is checked against it)::
               - (nu / J) sin(theta) cos(theta) psi'^2 - c_theta theta'
     psi''   = [J cos(theta) (-u_s sin(phi) + eps u_d cos(phi))
                + 2 nu sin(theta) cos(theta) theta' psi' - c_psi psi'] / (1 - nu sin^2 theta)
-    phi''   = u_d
+    phi''   = u_d - omega2 sin(phi)
+
+``p`` is built by the module's ``P_NAMES``.
 """
 from __future__ import annotations
 
@@ -39,7 +41,7 @@ from studies.reference.cbuild import STRICT_FLOAT, build_shared
 
 EPS_LAB, OMEGA2_LAB = LAB_HELICOPTER["epsilon"], LAB_HELICOPTER["Omega2"]
 GAINS = [0.2, 1.0, 2.0, 1.0, 4.0, 6.0, 4.0]          # eps1, k1..k6
-J, NU, C_TH, C_PSI = 1.0, 0.9, 0.2, 0.1
+J, NU, C_TH, C_PSI, ROLL2 = 1.0, 0.9, 0.2, 0.1, 1.25
 #: The emitted controller's size (instructions after CSE; about 6 800 today, 25 000+ before
 #: the slow model was brought to one quotient per order of epsilon).
 MAX_INSTRUCTIONS = 8000
@@ -82,7 +84,14 @@ def c_law(fn):
     return law
 
 
-def full_xdot(x, u, eps, om2, j, nu, c_th, c_psi):
+def p_of(module, eps, nu, c_th, c_psi, roll2):
+    """``p`` by the module's ``P_NAMES``."""
+    values = dict(epsilon=eps, Omega2=OMEGA2_LAB, J_ratio=J, nu=nu, c_theta=c_th, c_psi=c_psi,
+                  omega2=roll2, **dict(zip(("eps1", "k1", "k2", "k3", "k4", "k5", "k6"), GAINS)))
+    return np.array([values[n] for n in module.P_NAMES])
+
+
+def full_xdot(x, u, eps, om2, j, nu, c_th, c_psi, roll2):
     """The rig's vector field, typed from the equations in the module docstring."""
     _, psi_d, th, th_d, ph, ph_d = x
     us, ud = u
@@ -90,7 +99,7 @@ def full_xdot(x, u, eps, om2, j, nu, c_th, c_psi):
     psi_dd = (j * ct * (-us * s + eps * ud * c) + 2 * nu * st * ct * th_d * psi_d
               - c_psi * psi_d) / (1 - nu * st**2)
     th_dd = us * c + eps * ud * s - om2 * ct - nu / j * st * ct * psi_d**2 - c_th * th_d
-    return [psi_d, psi_dd, th_d, th_dd, ph_d, ud]
+    return [psi_d, psi_dd, th_d, th_dd, ph_d, ud - roll2 * s]
 
 
 def start_on_reference(ref_fn, om2, j, nu, c_th, c_psi):
@@ -108,18 +117,18 @@ def start_on_reference(ref_fn, om2, j, nu, c_th, c_psi):
     return np.array([r[0], r[1], r[5], r[6], roll(0.0), (roll(h) - roll(-h)) / (2 * h)])
 
 
-def run(emitted, eps, nu, c_th, c_psi, from_reference):
+def run(emitted, eps, nu, c_th, c_psi, roll2, from_reference):
     """Max |psib - psib_c|, |thb - thb_c| (rad): over the run, or over its last 10 s of 40 s."""
     _, module, fn, _ = emitted
     law = c_law(fn)
     scen = get_scenario("sine", t_final=40.0)
     pp = PlantParams("rig", eps, OMEGA2_LAB)
     ref_fn = lambda t: scen.reference(t, pp)[0]  # noqa: E731
-    p = np.array([eps, OMEGA2_LAB, J, nu, c_th, c_psi] + GAINS)
+    p = p_of(module, eps, nu, c_th, c_psi, roll2)
     x0 = start_on_reference(ref_fn, OMEGA2_LAB, J, nu, c_th, c_psi) if from_reference else np.zeros(6)
     t_eval = np.linspace(0, 40, 801) if from_reference else np.linspace(30, 40, 401)
     sol = solve_ivp(lambda t, x: full_xdot(x, law(x, ref_fn(t), p), eps, OMEGA2_LAB,
-                                           J, nu, c_th, c_psi),
+                                           J, nu, c_th, c_psi, roll2),
                     (0, 40), x0, method="DOP853", t_eval=t_eval, rtol=1e-10, atol=1e-12)
     assert sol.success
     ref = scen.reference(sol.t, pp)
@@ -133,7 +142,7 @@ def test_law_is_small_and_c_matches_numpy(emitted):
     _, module, fn, instructions = emitted
     assert instructions <= MAX_INSTRUCTIONS, instructions
     rng = np.random.default_rng(3)
-    p = np.array([EPS_LAB, OMEGA2_LAB, J, NU, C_TH, C_PSI] + GAINS)
+    p = p_of(module, EPS_LAB, NU, C_TH, C_PSI, ROLL2)
     for _ in range(5):
         x = rng.uniform(-0.4, 0.4, 6)
         ref = np.concatenate([rng.uniform(-0.3, 0.3, 5), [0.3], rng.uniform(-0.1, 0.1, 4)])
@@ -141,14 +150,14 @@ def test_law_is_small_and_c_matches_numpy(emitted):
                                    rtol=1e-12, atol=1e-12)
 
 
-def test_exact_at_epsilon_zero_with_friction_and_travel_inertia(emitted):
+def test_exact_at_epsilon_zero_with_friction_travel_inertia_and_pendulum(emitted):
     """epsilon = 0: nothing is dropped; from the reference, the flat outputs stay on their
     commands to the integrator's tolerance over the whole run."""
-    e_psi, e_th = run(emitted, 0.0, NU, C_TH, C_PSI, from_reference=True)
+    e_psi, e_th = run(emitted, 0.0, NU, C_TH, C_PSI, ROLL2, from_reference=True)
     assert e_psi < 1e-8 and e_th < 1e-8, (e_psi, e_th)
 
 
 def test_lab_epsilon_tracks_the_sine(emitted):
     """Lab epsilon, from rest: yaw error at most 1e-5 rad over the last 10 s of 40 s."""
-    e_psi, e_th = run(emitted, EPS_LAB, NU, C_TH, C_PSI, from_reference=False)
+    e_psi, e_th = run(emitted, EPS_LAB, NU, C_TH, C_PSI, ROLL2, from_reference=False)
     assert e_psi < 1e-5 and e_th < 1e-8, (e_psi, e_th)

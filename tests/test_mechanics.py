@@ -2,8 +2,9 @@
 
 The rigid-body model of sympy.physics.mechanics, under the stated assumptions, minus
 the contract's quanser_full (typed from its text), minus quanser_rig at nu = 0
-without friction: all zero in an exact canonical form. The parameters agree with the
-lab table of derive/physical.py.
+without friction and pendulum: all zero in an exact canonical form. The parameters agree
+with the lab table of derive/physical.py; the h-terms the reduction drops are sized
+(derive/pendulum.py).
 """
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ import sympy as sp
 
 import derive.mechanics as mech
 from derive.physical import LAB_HELICOPTER, plant_parameters
-from derive.symbols import EPS, I_PP, I_TT, J_RATIO, OMEGA2, THETA
+from derive.symbols import EPS, I_PP, I_TT, J_RATIO, OMEGA2, OMEGA2_ROLL, PHI, THETA
 
 pytestmark = pytest.mark.xdist_group("mechanics")
 
@@ -54,8 +55,9 @@ def test_a_wrong_parameter_expression_is_caught():
 
 def test_lab_parameters():
     p = mech.full_rig_parameters()
-    assert set(p) == {"epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi"}
+    assert set(p) == {"epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi", "omega2"}
     lab = plant_parameters()
+    assert p["omega2"] == pytest.approx(lab["omega2"], rel=1e-12)
     assert p["epsilon"] == pytest.approx(lab["epsilon"], rel=1e-12)
     assert p["Omega2"] == pytest.approx(lab["Omega2"], rel=1e-12)
     assert p["J_ratio"] == pytest.approx(1.0, rel=1e-12)          # slender-rod arm
@@ -84,7 +86,7 @@ def test_against_heli3dof_rig_parameters():
 
     theirs, ours = rig_parameters().model(), mech.full_rig_parameters()
     common = set(theirs) & set(ours)
-    assert {"epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi"} <= common
+    assert {"epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi", "omega2"} <= common
     for k in common:
         assert theirs[k] == pytest.approx(ours[k], rel=1e-9, abs=1e-12), k
     # a rig with a yaw inertia, an arm with axial inertia and friction, by name on both sides
@@ -113,9 +115,36 @@ def test_the_derivations_quanser_full_is_the_lagrangian_model():
     if make is None:
         pytest.skip("derive.model has no quanser_full_plant here")
     plant = make()
-    by_name = {str(s): s for s in (mech.NU, mech.C_THETA, mech.C_PSI)}
+    by_name = {str(s): s for s in (mech.NU, mech.C_THETA, mech.C_PSI, OMEGA2_ROLL)}
     rename = {s: by_name[str(s)] for s in plant.params if str(s) in by_name}
-    assert [str(s) for s in plant.params] == ["epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi"]
+    assert [str(s) for s in plant.params] == ["epsilon", "Omega2", "J_ratio", "nu", "c_theta",
+                                             "c_psi", "omega2"]
     from derive.symbols import PHI, PSI
     for q, want in zip((PSI, THETA, PHI), mech.quanser_full_field()):
         assert mech.trig_zero(sp.sympify(plant.acc(q)).subs(rename) - want) == 0
+
+
+def test_the_pendulum_kept_and_a_wrong_one_caught():
+    """The kept term is quanser_full's -omega2 sin(phi); a pendulum with the arm's cos(theta)
+    (what assumption 1 drops) or without the factor 2 of the two rotors leaves a residual."""
+    assert sp.simplify(mech.pendulum_term() + OMEGA2_ROLL.subs(mech.PARAMETERS) * sp.sin(PHI)) == 0
+    reduced = [a.subs(mech.thrust_of_inputs()) for a in mech.reduced_model()]
+    for wrong in (mech.quanser_full_field(omega2=OMEGA2_ROLL * sp.cos(THETA)),
+                  mech.quanser_full_field(omega2=OMEGA2_ROLL / 2)):
+        roll = sp.sympify(wrong[2]).subs(mech.PARAMETERS)
+        assert mech.trig_zero(reduced[2] - roll) != 0
+
+
+def test_dropped_pendulum_terms_are_sized():
+    """What assumption 1 drops, on the lab sine: finite, below the kept pendulum term in roll,
+    and in elevation and roll first order in h carries nearly all of it (the lab h is 4 mm)."""
+    from derive.pendulum import dropped_report, dropped_sizes
+
+    rows = dropped_sizes(n=401)
+    assert [r.equation for r in rows] == ["psi''", "theta''", "phi''"]
+    for r in rows:
+        assert 0.0 < r.first_order < np.inf and 0.0 < r.total < np.inf
+    for r in rows[1:]:
+        assert 0.9 * r.first_order < r.total < 1.1 * r.first_order
+    assert rows[2].total < 0.5 * rows[2].kept
+    assert "| `theta''` |" in "\n".join(dropped_report())

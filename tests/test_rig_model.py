@@ -19,8 +19,8 @@ import sympy as sp
 import derive.mechanics as mech
 import hand_entries_rig as R
 from derive.model import quanser_rig_plant
-from derive.symbols import (EPS, EPS1, F1, F2, J_RATIO, K, OMEGA2, PHI, PHI_D, PSI, PSI_D, PSIB_C,
-                            THB_C, THETA, THETA_D, U_D, U_S)
+from derive.symbols import (EPS, EPS1, F1, F2, J_RATIO, K, OMEGA2, OMEGA2_ROLL, PHI, PHI_D, PSI,
+                            PSI_D, PSIB_C, THB_C, THETA, THETA_D, U_D, U_S)
 from generated import LAB_HELICOPTER
 from sim.model import rig
 from sim.model.scenarios import get_scenario
@@ -57,15 +57,16 @@ def test_rig_field_is_quanser_rig_of_the_derivation():
 
 
 def test_rig_field_is_quanser_full_of_the_contract():
-    params = (EPS, OMEGA2, J_RATIO, mech.NU, mech.C_THETA, mech.C_PSI)
+    params = (EPS, OMEGA2, J_RATIO, mech.NU, mech.C_THETA, mech.C_PSI, OMEGA2_ROLL)
     acc = mech.quanser_full_field()
     f = sp.lambdify([X, (U_S, U_D), params], [PSI_D, acc[0], THETA_D, acc[1], PHI_D, acc[2]], "math")
     rng = np.random.default_rng(RNG_SEED + 1)
     for x in _states(200, rng):
         u = rng.uniform([0.0, -3.0], [3.0, 3.0])
         p = (rng.uniform(0.0, 0.3), rng.uniform(0.2, 2.0), rng.uniform(0.3, 2.0),
-             rng.uniform(0.0, 0.95), rng.uniform(0.0, 0.5), rng.uniform(0.0, 0.5))
-        got = _field(x, u, *p[:3], nu=p[3], c_theta=p[4], c_psi=p[5])
+             rng.uniform(0.0, 0.95), rng.uniform(0.0, 0.5), rng.uniform(0.0, 0.5),
+             rng.uniform(0.0, 3.0))
+        got = _field(x, u, *p[:3], nu=p[3], c_theta=p[4], c_psi=p[5], roll2=p[6])
         np.testing.assert_allclose(got, f(x, u, p), rtol=1e-12, atol=1e-12)
 
 
@@ -97,7 +98,7 @@ def test_rig_field_is_the_lagrangian_model(lagrangian_field):
         u = (values[mech.L1] * thrust.sum() / i_theta,
              values[mech.D] * (thrust[0] - thrust[1]) / values[mech.I_PP])
         got = _field(x, u, par["epsilon"], par["Omega2"], par["J_ratio"], nu=par["nu"],
-                     c_theta=par["c_theta"], c_psi=par["c_psi"])
+                     c_theta=par["c_theta"], c_psi=par["c_psi"], roll2=par["omega2"])
         np.testing.assert_allclose(got, f(x, thrust, [values[q] for q in quantities]),
                                    rtol=1e-10, atol=1e-12)
 
@@ -127,6 +128,8 @@ def _hand_law_source() -> str:
     p = (EPS, OMEGA2, J_RATIO, EPS1) + tuple(K)
     f = sp.lambdify([X, ref, p], list(R.controller_closed_form()), "math", dummify=True)
     return ("from math import *\nimport math\nimport numpy as np\n\n" + inspect.getsource(f)
+            + "\n\nP_NAMES = ('epsilon', 'Omega2', 'J_ratio', 'eps1', 'k1', 'k2', 'k3', 'k4', 'k5', "
+              "'k6')\n"
             + "\n\ndef controller(x, ref, p):\n"
               "    return np.array(_lambdifygenerated(list(x), list(ref), list(p)), dtype=float)\n")
 
@@ -139,14 +142,18 @@ def rig_law(tmp_path_factory):
 
 
 class _FullFromRig:
-    """A stand-in quanser_full package: the rig law, which takes p without nu, c_theta, c_psi."""
+    """A stand-in quanser_full package: the rig law, which takes p without nu, c_theta, c_psi,
+    omega2 (its P_NAMES put them after the gains, so a p built by position would fail)."""
+
+    P_NAMES = ("epsilon", "Omega2", "J_ratio", "eps1", "k1", "k2", "k3", "k4", "k5", "k6",
+               "nu", "c_theta", "c_psi", "omega2")
 
     def __init__(self, law):
         self.law, self.seen = law, []
 
     def controller(self, x, ref, p):
-        self.seen.append(np.array(p[3:6]))
-        return self.law.controller(x, ref, np.concatenate([p[:3], p[6:]]))
+        self.seen.append(np.array(p[10:]))
+        return self.law.controller(x, ref, p[:10])
 
 
 def test_rig_law_tracks_on_the_rig_model(rig_law):
@@ -162,15 +169,15 @@ def test_rig_law_tracks_on_the_rig_model(rig_law):
 
 
 def test_full_law_slot_and_the_unmodelled_terms(rig_law):
-    """law='full' passes p = (epsilon, Omega2, J, nu, c_theta, c_psi, eps1, k1..k6); the rig law,
-    which does not know nu and friction, tracks worse on the quanser_full rig than on quanser_rig."""
+    """law='full' passes p by the package's P_NAMES; the rig law, which does not know nu and
+    friction, tracks worse on the quanser_full rig than on quanser_rig."""
     scen = get_scenario("step", t_final=30.0)
     full = _FullFromRig(rig_law)
-    kw = dict(nu=0.9, c_theta=0.2, c_psi=0.1)
+    kw = dict(nu=0.9, c_theta=0.2, c_psi=0.1, roll2=0.0)
     a = rig.run("full", scen, 0.0, OMEGA2_LAB, 1.0, full_law=full, window=3.0, **kw)
     b = rig.run("rig", scen, 0.0, OMEGA2_LAB, 1.0, rig_law, window=3.0, **kw)
     clean = rig.run("rig", scen, 0.0, OMEGA2_LAB, 1.0, rig_law, window=3.0)
-    np.testing.assert_allclose(full.seen[0], [0.9, 0.2, 0.1])
+    np.testing.assert_allclose(full.seen[0], [0.9, 0.2, 0.1, 0.0])
     assert a == b
     assert b.err_psib > 100 * clean.err_psib                   # 0.096 deg against ~1e-6
 
@@ -187,6 +194,8 @@ def test_run_and_load_law_errors(tmp_path, rig_law):
         rig.load_law(tmp_path)
 
     class Blowup:
+        P_NAMES = _FullFromRig.P_NAMES
+
         @staticmethod
         def controller(x, ref, p):
             return np.array([np.nan, 0.0])

@@ -7,10 +7,10 @@ gain, travel inertia ``I_psi0 (1 - nu sin^2 theta)``, viscous friction)::
               - (nu / J_ratio) sin(theta) cos(theta) psi'^2 - c_theta theta'
     psi''   = [J_ratio cos(theta) (-u_s sin(phi) + epsilon u_d cos(phi))
                + 2 nu sin(theta) cos(theta) theta' psi' - c_psi psi'] / (1 - nu sin^2 theta)
-    phi''   = u_d
+    phi''   = u_d - omega2 sin(phi)
 
 which is ``quanser_rig`` (``python -m derive --plant quanser_rig``) at
-``nu = c_theta = c_psi = 0``. :func:`rig_field` is that vector field typed from the
+``nu = c_theta = c_psi = omega2 = 0``. :func:`rig_field` is that vector field typed from the
 equations above (not taken from the derivation), so a run checks an emitted law
 against an independent model. The rig laws are imported from folders emitted by
 ``python -m derive --plant quanser_rig --out DIR`` or ``--plant quanser_full``
@@ -37,10 +37,12 @@ DEG = 180.0 / math.pi
 
 def rig_field(x: np.ndarray, u: np.ndarray, epsilon: float, omega2: float,
               j_ratio: float, nu: float = 0.0, c_theta: float = 0.0,
-              c_psi: float = 0.0) -> np.ndarray:
+              c_psi: float = 0.0, roll2: float = 0.0) -> np.ndarray:
     """``x' = f(x, u)`` of the rig, ``x = (psi, psi', theta, theta', phi, phi')``.
 
-    ``nu, c_theta, c_psi`` of ``quanser_full``; all zero (the default) is ``quanser_rig``.
+    ``omega2`` is the gravity term ``Omega2``; ``nu, c_theta, c_psi`` and ``roll2`` (the
+    roll pendulum's ``omega2``) are ``quanser_full``'s; all zero (the default) is
+    ``quanser_rig``.
     """
     _, psi_d, theta, theta_d, phi, phi_d = x
     u_s, u_d = u
@@ -50,7 +52,7 @@ def rig_field(x: np.ndarray, u: np.ndarray, epsilon: float, omega2: float,
                 - (nu / j_ratio) * st * ct * psi_d**2 - c_theta * theta_d)
     psi_dd = ((j_ratio * ct * (-u_s * s + epsilon * u_d * c) + 2.0 * nu * st * ct * theta_d * psi_d
                - c_psi * psi_d) / (1.0 - nu * st * st))
-    return np.array([psi_d, psi_dd, theta_d, theta_dd, phi_d, u_d])
+    return np.array([psi_d, psi_dd, theta_d, theta_dd, phi_d, u_d - roll2 * s])
 
 
 def rig_flat_outputs(x: np.ndarray, epsilon: float, j_ratio: float,
@@ -98,7 +100,7 @@ LAWS = ("paper", "rig", "full")
 
 def run(law: str, scenario: Scenario, epsilon: float, omega2: float, j_ratio: float,
         rig_law: ModuleType | None = None, gains: Gains = DEFAULT_GAINS, window: float = 10.0,
-        *, nu: float = 0.0, c_theta: float = 0.0, c_psi: float = 0.0,
+        *, nu: float = 0.0, c_theta: float = 0.0, c_psi: float = 0.0, roll2: float = 0.0,
         full_law: ModuleType | None = None) -> RigRun:
     """Simulate the rig in closed loop from rest at the origin.
 
@@ -111,22 +113,21 @@ def run(law: str, scenario: Scenario, epsilon: float, omega2: float, j_ratio: fl
         rig_law: The emitted quanser_rig package (:func:`load_law`), for ``law="rig"``.
         gains: ``eps1, k1..k6``.
         window: The errors are the maxima over the last ``window`` seconds.
-        nu, c_theta, c_psi: The rig's travel-inertia fall and friction (``quanser_full``);
-            the ``"full"`` law gets the same values, the others know nothing of them.
+        nu, c_theta, c_psi, roll2: The rig's travel-inertia fall, friction and roll pendulum
+            (``quanser_full``'s ``omega2``); the ``"full"`` law gets the same values, the
+            others know nothing of them.
         full_law: The emitted quanser_full package, for ``law="full"``.
 
     Raises:
         ValueError: An unknown law, or the package it needs not given.
         RuntimeError: The integration failed.
     """
-    tail = list(gains.vector(epsilon, omega2)[2:])
+    values = {"epsilon": epsilon, "Omega2": omega2, "J_ratio": j_ratio, "nu": nu,
+              "c_theta": c_theta, "c_psi": c_psi, "omega2": roll2, **gains.named()}
     params = PlantParams("rig", epsilon, omega2)
-    if law == "paper":
-        ctl, p = generated.controller, np.array([epsilon, omega2] + tail)
-    elif law == "rig" and rig_law is not None:
-        ctl, p = rig_law.controller, np.array([epsilon, omega2, j_ratio] + tail)
-    elif law == "full" and full_law is not None:
-        ctl, p = full_law.controller, np.array([epsilon, omega2, j_ratio, nu, c_theta, c_psi] + tail)
+    module = {"paper": generated, "rig": rig_law, "full": full_law}.get(law)
+    if module is not None:
+        ctl, p = module.controller, np.array([values[n] for n in module.P_NAMES])
     elif law in LAWS:
         raise ValueError(f"law {law!r} needs its emitted package ({law}_law=...)")
     else:
@@ -134,7 +135,7 @@ def run(law: str, scenario: Scenario, epsilon: float, omega2: float, j_ratio: fl
 
     def f(t: float, x: np.ndarray) -> np.ndarray:
         return rig_field(x, ctl(x, scenario.reference(t, params)[0], p), epsilon, omega2, j_ratio,
-                         nu, c_theta, c_psi)
+                         nu, c_theta, c_psi, roll2)
 
     t = np.linspace(0.0, scenario.t_final, int(round(scenario.t_final * 100)) + 1)
     sol = solve_ivp(f, (0.0, t[-1]), np.zeros(6), method="DOP853", t_eval=t, rtol=1e-9, atol=1e-11)
