@@ -17,6 +17,7 @@ from derive.calculus import simplification
 from derive.model import Plant, paper_plant
 from derive.neglect import DEFAULT_ORDER, Neglected
 from derive.normal_form import NormalForm, derive_normal_form
+from derive.regressor import Regressor, derive_regressor
 from derive.two_timescale import TwoTimescale, derive_two_timescale
 from derive.zero_dynamics import (DynamicExtension, ZeroDynamics, derive_dynamic_extension,
                                   derive_zero_dynamics)
@@ -41,6 +42,7 @@ class Derivation:
         integral_law: Comparison law: integral action on the flat-output errors.
         integral_offsets: Equilibria of the plain and integral laws under a model error.
         integral_antiwindup: Conditional integration of the integral law under saturation.
+        regressor: The equations linear in parameter groups (identification).
     """
 
     order: int
@@ -57,6 +59,7 @@ class Derivation:
     integral_law: IntegralLaw | NotDerived
     integral_offsets: Offsets | NotDerived
     integral_antiwindup: AntiWindup | NotDerived
+    regressor: Regressor | NotDerived
 
     @property
     def neglected(self) -> tuple[Neglected, ...]:
@@ -124,7 +127,8 @@ def _run(pl: Plant, log, order: int) -> Derivation:
         if isinstance(ia, IntegralLaw) else ia
     aw = attempt("integral law: conditional integration (anti-windup)",
                  lambda: derive_antiwindup(ia), log) if isinstance(ia, IntegralLaw) else ia
+    rg = attempt("identification regressor (parameter groups)", lambda: derive_regressor(pl), log)
     return Derivation(order=order, plant=pl, normal_form=nf, zero_dynamics=zd, eps0_extension=de,
                       flat_outputs=fo, two_timescale=tt, lie_chain=lc, closed_loop=cl,
                       controller=ctl, dynext_law=dx, integral_law=ia, integral_offsets=off,
-                      integral_antiwindup=aw)
+                      integral_antiwindup=aw, regressor=rg)

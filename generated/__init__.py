@@ -48,9 +48,9 @@ import math as _m
 
 import numpy as np
 
-__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "printed_controller", "printed_controller_status", "plant_jacobian_x", "plant_jacobian_x_status", "plant_jacobian_u", "plant_jacobian_u_status", "controller_jacobian_x", "controller_jacobian_x_status", "thrusts", "thrusts_status", "inputs_from_thrusts", "inputs_from_thrusts_status", "estimator_init", "estimator_init_status", "estimator_update", "estimator_update_status", "differentiator_init", "differentiator_init_status", "differentiator_update", "differentiator_update_status", "reference_update", "reference_update_status", "voltages", "voltages_status", "inputs_from_voltages", "inputs_from_voltages_status", "dynext_controller", "dynext_controller_status", "dynext_init", "dynext_init_status", "integral_controller", "integral_controller_status", "integral_antiwindup", "integral_antiwindup_status", "params_check", "dynext_params_check", "integral_params_check", "COS_PHI_MIN", "A_MIN",
+__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "printed_controller", "printed_controller_status", "plant_jacobian_x", "plant_jacobian_x_status", "plant_jacobian_u", "plant_jacobian_u_status", "controller_jacobian_x", "controller_jacobian_x_status", "thrusts", "thrusts_status", "inputs_from_thrusts", "inputs_from_thrusts_status", "estimator_init", "estimator_init_status", "estimator_update", "estimator_update_status", "differentiator_init", "differentiator_init_status", "differentiator_update", "differentiator_update_status", "reference_update", "reference_update_status", "voltages", "voltages_status", "inputs_from_voltages", "inputs_from_voltages_status", "regressor", "regressor_status", "dynext_controller", "dynext_controller_status", "dynext_init", "dynext_init_status", "integral_controller", "integral_controller_status", "integral_antiwindup", "integral_antiwindup_status", "params_check", "dynext_params_check", "integral_params_check", "COS_PHI_MIN", "A_MIN",
 "EPS1_MIN", "EPS1_MAX", "GAIN_MAX",            "UBAR_MIN", "LAB_HELICOPTER", "LAB_PHYSICAL", "P_NAMES", "P_UNITS",
-"ESTIMATOR_NS", "ESTIMATOR_NQ", "REFERENCE_NQ", "ESTIMATOR_Q_NAMES", "REFERENCE_Q_NAMES", ]
+"ESTIMATOR_NS", "ESTIMATOR_NQ", "REFERENCE_NQ", "REGRESSOR_NG", "ESTIMATOR_Q_NAMES", "REFERENCE_Q_NAMES", "REGRESSOR_GROUPS", ]
 
 OK = 0
 E_NONFINITE = 1
@@ -78,10 +78,12 @@ LAB_PHYSICAL = (0.66, 0.177, 0.93, 0.036, 0.0, 2.8512, 0.1188, -24.0, 24.0)
 ESTIMATOR_NS = 6
 ESTIMATOR_NQ = 5
 REFERENCE_NQ = 7
+REGRESSOR_NG = 4
 #: Entries of the settings q, in order (q by name: heli3dof.estimator_settings,
 #: heli3dof.reference_settings).
 ESTIMATOR_Q_NAMES = ("dt", "f_psi", "f_theta", "f_phi", "zeta", )
 REFERENCE_Q_NAMES = ("dt", "f_psib", "f_thb", "rate_psib", "rate_thb", "thb_min", "thb_max", )
+REGRESSOR_GROUPS = ("Omega2", "a", "b", "b*epsilon", )
 #: Entries of p, in order (p by name: heli3dof.parameter_vector).
 P_NAMES = ("epsilon", "Omega2", "eps1", "k1", "k2", "k3", "k4", "k5", "k6", )
 #: Unit of each entry of p ("1": dimensionless).
@@ -3086,6 +3088,114 @@ def inputs_from_voltages(V, physical):
 def inputs_from_voltages_status(V, physical):
     """C status bits of :func:`inputs_from_voltages` per row (int array, or int for one vector)."""
     return _status(_INPUTS_FROM_VOLTAGES, "inputs_from_voltages_status", (("V", V, 2), ("physical", physical, 9)))
+
+
+def _regressor_chunk(x, qdd, w, out, flags, W, B, R):
+    w0 = 0.0
+    out[:, 0] = w0
+    w1 = w[0]
+    w2 = x[4]
+    w3 = np.sin(w2, out=W[3])
+    w4 = np.multiply(w1, w3, out=W[4])
+    w5 = w[1]
+    w3 = np.multiply(w5, w3, out=W[3])
+    w6 = np.add(w4, w3, out=W[6])
+    w6 = np.negative(w6, out=W[6])
+    out[:, 1] = w6
+    out[:, 2] = w0
+    w2 = np.cos(w2, out=W[2])
+    w6 = np.multiply(w1, w2, out=W[6])
+    w2 = np.multiply(w5, w2, out=W[2])
+    w7 = np.subtract(w6, w2, out=W[7])
+    out[:, 3] = w7
+    w7 = qdd[0]
+    out[:, 4] = w7
+    w7 = -1.0
+    out[:, 5] = w7
+    w6 = np.add(w6, w2, out=W[6])
+    out[:, 6] = w6
+    out[:, 7] = w0
+    w4 = np.subtract(w4, w3, out=W[4])
+    out[:, 8] = w4
+    w4 = qdd[1]
+    out[:, 9] = w4
+    out[:, 10] = w0
+    out[:, 11] = w0
+    w1 = np.subtract(w1, w5, out=W[1])
+    out[:, 12] = w1
+    out[:, 13] = w0
+    w0 = qdd[2]
+    out[:, 14] = w0
+
+
+def _regressor_scalar(x, qdd, w):
+    if not (_m.isfinite(x[0]) and _m.isfinite(x[1]) and _m.isfinite(x[2]) and _m.isfinite(x[3]) and _m.isfinite(x[5])):
+        return None
+    flags = 0
+    w3 = x[4]
+    w4 = _m.sin(w3)
+    w12 = _m.cos(w3)
+    w0 = 0.0
+    o0 = w0
+    w2 = w[0]
+    w5 = (w2*w4)
+    w6 = w[1]
+    w7 = (w6*w4)
+    o1 = (-(w5+w7))
+    o2 = w0
+    w13 = (w2*w12)
+    w14 = (w6*w12)
+    o3 = (w13-w14)
+    o4 = qdd[0]
+    o5 = -1.0
+    o6 = (w13+w14)
+    o7 = w0
+    o8 = (w5-w7)
+    o9 = qdd[1]
+    o10 = w0
+    o11 = w0
+    o12 = (w2-w6)
+    o13 = w0
+    o14 = qdd[2]
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9) and _m.isfinite(o10) and _m.isfinite(o11) and _m.isfinite(o12) and _m.isfinite(o13) and _m.isfinite(o14)):
+        return None
+    return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11, o12, o13, o14]
+
+
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_REGRESSOR = (_regressor_chunk, 15, (8, 0, 0), [(0, 1, 2, 3, 5), (), ()], None)
+
+
+def regressor(x, qdd, w):
+    """Identification regressor: the equations of motion linear in the groups.
+
+    group 0: Omega2
+    group 1: a
+    group 2: b
+    group 3: b*epsilon
+    w: the voltages the rotors act on, after the rotor lag (V); u_s = a (w_1 + w_2), u_d = b (w_1 - w_2)
+
+    Args:
+        x: (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        qdd: (3,) or (N, 3): psi_ddot [rad/s^2], theta_ddot [rad/s^2], phi_ddot [rad/s^2].
+        w: (2,) or (N, 2): w_1, w_2.
+
+    Returns:
+        rows, (3, 5) or (N, 3, 5): rows[..., i, j] = coefficient of group j in the equation of psi'', theta'', phi'' (row i); column 4 is the measured side.
+
+    Raises:
+        ValueError: A wrong shape, a non-finite entry or an overflowed result.
+    """
+    out = _scalar(_regressor_scalar, ((x, 6), (qdd, 3), (w, 2), ))
+    if out is None:
+        out = _evaluate(_REGRESSOR, "regressor", (("x", x, 6), ("qdd", qdd, 3), ("w", w, 2)), None)
+    return out.reshape(out.shape[:-1] + (3, 5))
+
+
+def regressor_status(x, qdd, w):
+    """C status bits of :func:`regressor` per row (int array, or int for one vector)."""
+    return _status(_REGRESSOR, "regressor_status", (("x", x, 6), ("qdd", qdd, 3), ("w", w, 2)))
 
 
 def _dynext_controller_chunk(x, xi, ref, p, out, flags, W, B, R):

@@ -23,6 +23,7 @@ from derive.emit.python_backend import emit_python, serialize_casadi
 from derive.emit.render import render_template
 from derive.emit.spec import FunctionSpec
 from derive.emit.thrust_functions import inputs_from_thrusts_spec, thrusts_spec
+from derive.emit.regressor_functions import regressor_constants, regressor_spec
 from derive.emit.rig_functions import rig_constants, rig_specs
 from derive.physical import (DEFINITIONS, INPUTS, LAB_HELICOPTER, lab_physical, plant_parameters,
                              thrusts)
@@ -33,13 +34,18 @@ from derive.symbols import latex, plain_name
 from derive.units import unit_or_unknown
 
 
-def emit_constants(divisor: str = "thb_c'' + Omega2",
-                   floors: Floors = DEFAULT_FLOORS) -> EmitConstants:
+def emit_constants(divisor: str = "thb_c'' + Omega2", floors: Floors = DEFAULT_FLOORS,
+                   regressor=None) -> EmitConstants:
     """The contract's constants for every backend (derive.emit.contract, derive.physical);
-    ``divisor`` names the plant's guarded divisor of Eq. 58, ``floors`` the guards' floors."""
+    ``divisor`` names the plant's guarded divisor of Eq. 58, ``floors`` the guards' floors,
+    ``regressor`` (a :class:`derive.regressor.Regressor`) adds its group names."""
+    rig = rig_constants()
+    if regressor is not None:
+        extra = regressor_constants(regressor)
+        rig = {k: {**rig[k], **extra[k]} for k in rig}
     return EmitConstants(status=STATUS, status_doc=status_doc(divisor), cos_phi_min=floors.cos_phi,
                          a_min=floors.a, ubar_min=floors.ubar, param_limits=PARAM_LIMITS,
-                         lab_physical=lab_physical(), divisor=divisor, **rig_constants())
+                         lab_physical=lab_physical(), divisor=divisor, **rig)
 
 
 def specs_for(d: Derivation, floors: Floors = DEFAULT_FLOORS) -> list[FunctionSpec]:
@@ -63,6 +69,8 @@ def specs_for(d: Derivation, floors: Floors = DEFAULT_FLOORS) -> list[FunctionSp
     specs += plant_jacobian_specs(field) + [controller_jacobian_spec(control)]
     specs += [thrusts_spec(), inputs_from_thrusts_spec()]
     specs += rig_specs(plant, p)
+    if not isinstance(d.regressor, NotDerived):
+        specs.append(regressor_spec(d.regressor))
     if not isinstance(d.dynext_law, NotDerived):
         p_dx = dynext_params(plant.params)
         specs += [dynext_controller_spec(x, p_dx, d.dynext_law, floors),
@@ -106,7 +114,16 @@ def report_text(d: Derivation, p_names: tuple[str, ...]) -> str:
         lab=[(latex(k), f"{v:.6g}", unit_or_unknown(str(k))) for k, v in LAB_HELICOPTER.items()],
         p_units=[(n, unit_or_unknown(n)) for n in p_names],
         lab_plant={k: f"{v:.6g}" for k, v in plant_parameters().items()},
-        cmp=comparison_context(d))
+        cmp=comparison_context(d), **_regressor_context(d))
+
+
+def _regressor_context(d: Derivation) -> dict:
+    """The report's table of parameter groups (or why there is none)."""
+    if isinstance(d.regressor, NotDerived):
+        return {"regressor": [], "regressor_missing": d.regressor.reason}
+    rows = [(j, name, latex(g), ", ".join(f"`{plain_name(s)}`" for s in sorted(g.free_symbols, key=str)))
+            for j, (name, g) in enumerate(zip(d.regressor.names, d.regressor.groups))]
+    return {"regressor": rows, "regressor_missing": ""}
 
 
 def _vanishes_at_hover(n, plant) -> str:
@@ -134,7 +151,8 @@ def emit_all(d: Derivation, prefix: str = DEFAULT_PREFIX, log=None,
 def _emit_all(d: Derivation, prefix: str, log, floors: Floors) -> Files:
     ctl = d.controller
     specs = specs_for(d, floors)
-    constants = emit_constants(ctl.divisor_name, floors)
+    constants = emit_constants(ctl.divisor_name, floors,
+                               None if isinstance(d.regressor, NotDerived) else d.regressor)
     p_names = tuple(plain_name(s) for s in ctl.p)
     funcs = timed("CasADi SX functions (one translator)", lambda: [s.to_casadi() for s in specs], log)
     algs = timed("SX algorithms walked for the printers",

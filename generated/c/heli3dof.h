@@ -44,7 +44,7 @@
 /** The version of heli3dof that emitted this file, and the ABI: a checksum of every
  *  function's name, argument sizes and the status bits (it changes when a call would). */
 #define HELI3DOF_VERSION "0.1.0"
-#define HELI3DOF_ABI 1377820887u
+#define HELI3DOF_ABI 2185973059u
 
 #ifdef __cplusplus
 extern "C" {
@@ -94,10 +94,12 @@ typedef union {
  *  q's entries, in order:
  *  ESTIMATOR_Q_NAMES: dt, f_psi, f_theta, f_phi, zeta
  *  REFERENCE_Q_NAMES: dt, f_psib, f_thb, rate_psib, rate_thb, thb_min, thb_max
+ *  REGRESSOR_GROUPS: Omega2, a, b, b*epsilon
  */
 #define HELI3DOF_ESTIMATOR_NS 6
 #define HELI3DOF_ESTIMATOR_NQ 5
 #define HELI3DOF_REFERENCE_NQ 7
+#define HELI3DOF_REGRESSOR_NG 4
 
 /*
  * Parameters are checked once: call the family's params_check when p changes (at
@@ -320,6 +322,21 @@ int heli3dof_voltages(const double u[2], const double physical[9], double V[2]);
  * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_THRUST_LIMIT, HELI3DOF_E_OVERFLOW.
  */
 int heli3dof_inputs_from_voltages(const double V[2], const double physical[9], double u[2]);
+
+/**
+ * Identification regressor: the equations of motion linear in the groups.
+ * group 0: Omega2
+ * group 1: a
+ * group 2: b
+ * group 3: b*epsilon
+ * w: the voltages the rotors act on, after the rotor lag (V); u_s = a (w_1 + w_2), u_d = b (w_1 - w_2)
+ * @param x [6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param qdd [3] psi_ddot [rad/s^2], theta_ddot [rad/s^2], phi_ddot [rad/s^2]
+ * @param w [2] w_1, w_2
+ * @param rows [out, 15] row-major 3x5: rows[i*5 + j] = coefficient of group j in the equation of psi'', theta'', phi'' (row i); column 4 is the measured side
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_OVERFLOW.
+ */
+int heli3dof_regressor(const double x[6], const double qdd[3], const double w[2], double rows[15]);
 
 /**
  * Dynamic extension of the flat outputs (Remark 1): u and xi_dot, xi = (ubar_s, ubar_s').

@@ -38,7 +38,8 @@ def argument_samples(rng: np.random.Generator, n: int) -> dict[tuple[str, int], 
     ``p`` of 9 entries from :func:`random_inputs`; of 10 (dynamic extension: epsilon,
     Omega2, a0..a3, b0..b3) and 11 (integral law: p, ki_psi, ki_th) with gains in
     (0.5, 5); ``xi = (ubar_s, ubar_s')`` with ubar_s in (0.5, 5), away from its guard;
-    valid estimator and command-generator settings ``q`` (5 and 7 entries) at 0.5-5 kHz.
+    valid estimator and command-generator settings ``q`` (5 and 7 entries) at 0.5-5 kHz;
+    accelerations ``qdd`` and lagged voltages ``w`` of the regressor.
     """
     from heli3dof import generated
 
@@ -60,4 +61,5 @@ def argument_samples(rng: np.random.Generator, n: int) -> dict[tuple[str, int], 
             ("u_applied", 2): rng.uniform(-5, 5, (n, 2)),      # applied input of the anti-windup rule
             ("s", 6): x + rng.normal(0.0, 0.01, (n, 6)), ("y", 3): x[:, ::2],
             ("q", 5): q_est, ("q", 7): q_ref, ("setpoint", 2): rng.uniform(-1, 1, (n, 2)),
-            ("V", 2): rng.uniform(-30, 30, (n, 2))}            # some outside [V_min, V_max]
+            ("V", 2): rng.uniform(-30, 30, (n, 2)),            # some outside [V_min, V_max]
+            ("qdd", 3): rng.uniform(-3, 3, (n, 3)), ("w", 2): rng.uniform(-24, 24, (n, 2))}
