@@ -1,0 +1,143 @@
+"""heli3dof-identify on a log that an independent simulation wrote (studies/reference/rig_flight.py).
+
+The rig differs from the lab model as the identification issue's rig does (Omega2 x1.15,
+K_f x0.9, epsilon x1.3, friction 0.2/0.1, nu 0.9, the pendulum 1.25 rad/s^2, the rotor lag
+1/6 s); the paper's law flies 60 s of several sines on it, at 1 kHz, with the lab encoders.
+The command writes a rig file; its values must be the rig's (tolerances below, from the
+smoothing's bias and the encoders' steps), the held-out free runs must beat the lab
+model's by far, and a log it cannot use gets one line and exit 2.
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+
+import numpy as np
+import pytest
+
+from studies.reference import rig_flight as rig_log
+from identify.cli import main
+from identify.log import write_log
+from identify.model import PARAMETERS
+from identify.run import Settings
+from identify.validate import free_runs
+
+#: Relative tolerance per parameter (epsilon: the elevation equation barely excites it).
+TOLERANCE = {"epsilon": 0.15, "Omega2": 0.01, "J_ratio": 0.01, "nu": 0.03, "c_theta": 0.05,
+             "c_psi": 0.01, "omega2": 0.01, "a": 0.01, "b": 0.01, "motor_lag": 0.02}
+
+
+@pytest.fixture(scope="module")
+def flight(tmp_path_factory):
+    """``(log path, t, counts, volts, true state)`` of a 60 s flight."""
+    t, counts, volts, x = rig_log.fly(60.0)
+    path = tmp_path_factory.mktemp("identify") / "flight.csv"
+    write_log(path, t, counts, volts)
+    return path, t, counts, volts, x
+
+
+@pytest.fixture(scope="module")
+def identified(flight, tmp_path_factory):
+    """The rig file the command writes, read back, and what it printed."""
+    out = tmp_path_factory.mktemp("rig") / "rig.toml"
+    plot = out.with_name("validation.png")
+    import contextlib
+    import io
+
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert main([str(flight[0]), "--out", str(out), "--plot", str(plot)]) == 0
+    with open(out, "rb") as f:
+        return tomllib.load(f), buf.getvalue(), plot
+
+
+def test_values_are_the_rigs(identified):
+    data, _, _ = identified
+    fit = data["fit"]
+    for name, tol in TOLERANCE.items():
+        value, low, high = fit[name]
+        true = rig_log.TRUE[name]
+        assert abs(value - true) <= tol * abs(true), (name, value, true)
+        assert low <= value <= high and high - low < 0.5 * abs(true), (name, low, high)
+    for name in ("epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi", "omega2"):
+        assert data["model"][name] == fit[name][0]
+
+
+def test_physical_set_carries_the_gains_and_the_lag(identified):
+    """I_thetatheta and I_phiphi are those of the identified gains with the base's l1, d,
+    K_f; the file loads as a --rig file, with its motor_lag and [fit]."""
+    from sim.model.rigfile import base_rig, load_rig
+
+    data, _, plot = identified
+    ph, fit = data["physical"], data["fit"]
+    assert ph["l1"] * ph["K_f"] / ph["I_thetatheta"] == pytest.approx(fit["a"][0], rel=1e-12)
+    assert ph["d"] * ph["K_f"] / ph["I_phiphi"] == pytest.approx(fit["b"][0], rel=1e-12)
+    rig = load_rig(plot.with_name("rig.toml"), base_rig("lab"))
+    assert rig.motor_lag == ph["motor_lag"] == fit["motor_lag"][0]
+    assert rig.model["omega2"] == data["model"]["omega2"] and rig.fit["a"][0] == fit["a"][0]
+
+
+def test_validation_beats_the_lab_model(identified, flight):
+    """The held-out free runs of the identified model against those of the lab model (the
+    law's own values, no lag): at least 5 times smaller errors on every axis."""
+    data, printed, plot = identified
+    assert "validation on the held-out part of flight.csv" in printed and plot.stat().st_size > 0
+    path, t, counts, volts, x = flight
+    s = Settings()
+    stop = int(round(len(t) * (1 - s.holdout)))
+    q = 2 * math.pi * counts / np.array(rig_log.COUNTS)
+    steps = 2 * math.pi / np.array(rig_log.COUNTS)
+    from heli3dof import rig_parameters
+    from identify.signals import lagged
+
+    lab = {**rig_parameters().model(), "a": 0.66 * 0.1188 / 0.93, "b": 0.177 * 0.1188 / 0.036}
+    fit = data["fit"]
+    runs = {}
+    for label, p, tau in (("lab", [lab[n] for n in PARAMETERS], 0.0),
+                          ("fit", [fit[n][0] for n in PARAMETERS], fit["motor_lag"][0])):
+        w = lagged(volts, 1e-3, tau)
+        runs[label] = free_runs(t[stop:], q[stop:], x[stop:], w[stop:], volts[stop:], 1e-3,
+                                p, tau, s.horizon, steps).rms
+    assert np.all(runs["fit"] * 5 < runs["lab"]), runs
+
+
+def _run(args, capsys) -> tuple[int, str]:
+    code = main([str(a) for a in args])
+    return code, capsys.readouterr().err
+
+
+def test_refusals(flight, tmp_path, capsys):
+    """Each log it cannot use: one line naming what is wrong, exit 2, nothing written."""
+    path, t, counts, volts, _ = flight
+    out = tmp_path / "rig.toml"
+    bad = tmp_path / "bad.csv"
+    cases = []
+    bad.write_text("t,psi,theta\n0,0,0\n")
+    cases.append(("the header must be", bad))
+    short = tmp_path / "short.csv"
+    write_log(short, t[:50], counts[:50], volts[:50])
+    cases.append(("too short", short))
+    gap = tmp_path / "gap.csv"
+    keep = np.r_[0:20000, 20100:len(t)]
+    write_log(gap, t[keep], counts[keep], volts[keep])
+    cases.append(("a gap in t after t = 19.999 s", gap))
+    frac = tmp_path / "frac.csv"
+    frac.write_text(path.read_text().replace("\n0.001,0,0,0,", "\n0.001,0.5,0,0,", 1))
+    cases.append(("line 3: psi_counts '0.5' is not an integer count", frac))
+    sat = tmp_path / "sat.csv"
+    v = volts.copy()
+    v[:5000, 0] = 24.0
+    write_log(sat, t, counts, v)
+    cases.append(("saturated: V1 is at its limit in 8.3 %", sat))
+    hover = tmp_path / "hover.csv"
+    write_log(hover, t, np.zeros_like(counts), np.full_like(volts, 4.0))
+    cases.append(("not excited enough", hover))
+    for message, log in cases:
+        code, err = _run([log, "--out", out], capsys)
+        assert code == 2 and message in err and len(err.strip().splitlines()) == 1, (message, err)
+        assert not out.exists()
+    out.write_text("mine")
+    with pytest.raises(SystemExit) as exc:
+        main([str(path), "--out", str(out)])
+    assert exc.value.code == 2 and "exists: give --force" in capsys.readouterr().err
+    assert out.read_text() == "mine"
