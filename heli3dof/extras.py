@@ -10,10 +10,12 @@ from heli3dof.cli import interruptible, program_name
 #: The extras of pyproject.toml and what each provides.
 EXTRAS = {"derive": "the derivation and code generation (derive, heli3dof-derive)",
           "sim": "the closed-loop simulation and its figures (sim, heli3dof-sim)",
+          "identify": "the identification of a rig from its logs (identify, heli3dof-identify)",
           "control": "the python-control systems (heli3dof.iosys)"}
 
 #: The modules each extra installs that heli3dof checks for.
 MODULES = {"derive": ("sympy", "casadi", "jinja2"), "sim": ("scipy", "matplotlib"),
+           "identify": ("sympy", "scipy", "matplotlib"),
            "control": ("control",)}
 
 
@@ -49,3 +51,15 @@ def derive_main(argv: Sequence[str] | None = None) -> int:
         return 2
     from derive.__main__ import main
     return interruptible("heli3dof-derive", main, None if argv is None else list(argv))
+
+
+def identify_main(argv: Sequence[str] | None = None) -> int:
+    """``heli3dof-identify``: a rig file from logs, or one line naming the missing extra."""
+    prog = program_name("heli3dof-identify", "heli3dof-identify")
+    try:
+        require_extra("identify", *MODULES["identify"])
+    except MissingExtra as exc:
+        print(f"{prog}: {exc}", file=sys.stderr)
+        return 2
+    from identify.cli import main
+    return interruptible(prog, main, None if argv is None else list(argv), prog)

@@ -87,6 +87,10 @@ def test_model_override_on_the_lab_set_changes_the_controller(capsys):
      "K_f = 0\n", "K_f must be > 0"),
     ("colour = 'red'\n", "unknown key(s) ['colour']"),
     ("[model]\nepsilon = 'x'\n", "epsilon must be a number"),
+    ("[physical]\nmotor_lag = -0.1\n", "motor_lag must be a time >= 0 s"),
+    ("[fit]\nepsilon = [0.1, 0.2]\n", "[fit]: epsilon must be [value, low, high]"),
+    ("[fit]\nepsilon = [0.1, 0.2, 0.3]\n", "need low <= value <= high"),
+    ("fit = 3\n", "fit must be a [fit] section"),
 ])
 def test_bad_rig_file_one_line_exit_2(tmp_path, capsys, text, message):
     path = tmp_path / "bad.toml"
@@ -228,3 +232,25 @@ def test_rig_file_motor_entries_are_optional(tmp_path):
                                                         -24.0, 24.0)
     path.write_text(six + "K_f = 0.2\nV_min = 0\nV_max = 12\n")
     assert load_rig(path, base_rig("lab")).physical[6:] == (0.2, 0.0, 12.0)
+
+
+def test_rig_file_motor_lag_is_the_runs_unless_given(tmp_path):
+    """[physical] motor_lag (heli3dof-identify writes it) is the run's rotor lag; --motor-lag
+    replaces it; without either, none."""
+    from sim.cli.args import run_options
+    from sim.cli.main import _parser
+
+    def parse_simulate(argv):
+        parser = _parser()
+        args = parser.parse_args(["simulate", *argv])
+        return run_options(args, parser._subparsers._group_actions[0].choices["simulate"])
+
+    six = "[physical]\nl1 = 0.5\nd = 0.1\nI_thetatheta = 1\nI_phiphi = 1\nF_min = 0\nF_max = 2\n"
+    path = tmp_path / "lag.toml"
+    path.write_text(six + "motor_lag = 0.125\n[fit]\nmotor_lag = [0.125, 0.12, 0.13]\n")
+    rig = load_rig(path, base_rig("lab"))
+    assert rig.motor_lag == 0.125 and rig.fit["motor_lag"] == (0.125, 0.12, 0.13)
+    base = ["--scenario", "step", "--t-final", "1", "--integrator", "rk4", "--hold"]
+    assert parse_simulate(base + ["--rig", str(path)]).motor_lag == 0.125
+    assert parse_simulate(base + ["--rig", str(path), "--motor-lag", "0.05"]).motor_lag == 0.05
+    assert parse_simulate(base).motor_lag == 0.0

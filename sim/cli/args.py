@@ -146,8 +146,9 @@ def add_rig_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--estimator-settings", type=model_assignments, default={},
                    metavar="NAME=VALUE,...", help="f_psi, f_theta, f_phi (Hz), zeta over "
                    "heli3dof.estimator_settings' defaults at the control rate")
-    p.add_argument("--motor-lag", type=numbers(1), default=(0.0,), metavar="TAU",
-                   help="first-order lag of each rotor's thrust, s (default 0: none)")
+    p.add_argument("--motor-lag", type=numbers(1), default=None, metavar="TAU",
+                   help="first-order lag of each rotor's thrust, s (default: the --rig file's "
+                        "motor_lag, else 0: none)")
     p.add_argument("--voltage-limits", type=numbers(2), default=None, metavar="VMIN,VMAX",
                    help="motor voltages clamped to [VMIN, VMAX] V (F = K_f V of the physical "
                         "set; VMIN < 0: reverse thrust)")
@@ -206,7 +207,9 @@ def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Ru
         seed=args.seed, thrust_limits=args.thrust_limits, t_final=args.t_final,
         remark3=args.remark3, rig=rig, model=args.model, law_dir=args.law_dir,
         sensors=args.sensors, encoder_counts=args.encoder_counts, estimator=args.estimator,
-        estimator_settings=args.estimator_settings, motor_lag=args.motor_lag[0],
+        estimator_settings=args.estimator_settings,
+        motor_lag=args.motor_lag[0] if args.motor_lag is not None else
+        (rig.motor_lag if rig is not None and rig.motor_lag is not None else 0.0),
         voltage_limits=args.voltage_limits, setpoint=args.setpoint or sp.SETPOINT,
         reference_settings=args.reference_settings, backend=args.backend)
     if args.scenario != sp.NAME and (args.setpoint is not None or args.reference_settings):

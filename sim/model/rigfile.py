@@ -18,6 +18,9 @@ A rig file is TOML (read with :mod:`tomllib`, Python >= 3.11)::
     K_f = 0.1188                            # N/V, F = K_f V (optional: the lab's)
     V_min = -24.0                           # V (optional: the lab's -24 V)
     V_max = 24.0                            # V (optional: the lab's 24 V)
+    motor_lag = 0.1667                      # s, the rotor lag (optional: none)
+    [fit]                                   # optional, written by heli3dof-identify:
+    epsilon = [0.0072, 0.0070, 0.0074]      # value and its 95 % interval
 
 The base is the named set of ``--params`` (lab or vtol): its ``epsilon``, ``Omega2``
 and (lab only) the lab physical set ``generated.LAB_PHYSICAL``. The file's entries
@@ -52,6 +55,8 @@ class Rig:
         physical: ``(l1, d, I_thetatheta, I_phiphi, F_min, F_max, K_f, V_min, V_max)``
             (m, m, kg m^2, kg m^2, N, N, N/V, V, V), or None for a set without a rig (vtol).
         source: The TOML file it was read from, if any.
+        motor_lag: The rotor lag of ``[physical]`` (s), or None if the file gives none.
+        fit: ``[fit]``: identified values and their 95 % intervals, by name.
     """
 
     name: str
@@ -59,6 +64,8 @@ class Rig:
     model: dict = field(default_factory=dict)
     physical: tuple | None = None
     source: str | None = None
+    motor_lag: float | None = None
+    fit: dict = field(default_factory=dict)
 
 
 def named_physical(name: str) -> tuple | None:
@@ -107,24 +114,28 @@ def load_rig(path: str | Path, base: Rig) -> Rig:
         raise ValueError(f"{where}: invalid TOML: {exc}") from None
     except UnicodeDecodeError:
         raise ValueError(f"{where}: invalid TOML: not UTF-8 text") from None
-    unknown = sorted(set(data) - {"name", "description", "model", "physical"})
+    unknown = sorted(set(data) - {"name", "description", "model", "physical", "fit"})
     if unknown:
         raise ValueError(f"{where}: unknown key(s) {unknown}; a rig file has name, description, "
-                         f"[model] and [physical]")
+                         f"[model], [physical] and [fit]")
     for key in ("name", "description"):
         if key in data and not (isinstance(data[key], str) and data[key].strip()):
             raise ValueError(f"{where}: {key} must be a non-empty string, got {data[key]!r}")
-    for key in ("model", "physical"):
+    for key in ("model", "physical", "fit"):
         if key in data and not isinstance(data[key], dict):
             raise ValueError(f"{where}: {key} must be a [{key}] section")
     model = {k: _finite(f"{where} [model]", k, v) for k, v in data.get("model", {}).items()}
-    physical = base.physical
+    physical, lag = base.physical, None
     if "physical" in data:
-        sec = data["physical"]
+        sec = dict(data["physical"])
+        if "motor_lag" in sec:
+            lag = _finite(f"{where} [physical]", "motor_lag", sec.pop("motor_lag"))
+            if lag < 0.0:
+                raise ValueError(f"{where} [physical]: motor_lag must be a time >= 0 s, got {lag!r}")
         extra = sorted(set(sec) - set(PHYSICAL_NAMES))
         if extra:
             raise ValueError(f"{where} [physical]: unknown name(s) {extra}; it has "
-                             f"{list(PHYSICAL_NAMES)}")
+                             f"{list(PHYSICAL_NAMES)} and motor_lag")
         sec = {**MOTOR_DEFAULTS, **sec}
         missing = [n for n in PHYSICAL_NAMES if n not in sec]
         if missing:
@@ -133,7 +144,24 @@ def load_rig(path: str | Path, base: Rig) -> Rig:
         physical = tuple(_finite(f"{where} [physical]", n, sec[n]) for n in PHYSICAL_NAMES)
         check_physical(physical, f"{where} [physical]")
     name = data.get("name", Path(path).stem)
-    return Rig(name, data.get("description", name), {**base.model, **model}, physical, str(path))
+    return Rig(name, data.get("description", name), {**base.model, **model}, physical, str(path),
+               lag, _fit(data.get("fit", {}), f"{where} [fit]"))
+
+
+def _fit(sec: dict, where: str) -> dict:
+    """``[fit]``: each entry a number or ``[value, low, high]`` with ``low <= value <= high``."""
+    out = {}
+    for k, v in sec.items():
+        if isinstance(v, list):
+            if len(v) != 3:
+                raise ValueError(f"{where}: {k} must be [value, low, high], got {v!r}")
+            v = tuple(_finite(where, k, e) for e in v)
+            if not v[1] <= v[0] <= v[2]:
+                raise ValueError(f"{where}: {k}: need low <= value <= high, got {list(v)}")
+        else:
+            v = _finite(where, k, v)
+        out[k] = v
+    return out
 
 
 def check_physical(physical: tuple, where: str) -> None:

@@ -101,6 +101,18 @@ def test_console_scripts(steps):
     from heli3dof.cli import version
 
     assert record["derive_version"]["stdout"].strip() == f"heli3dof-derive {version()}"
+    assert record["identify_version"]["stdout"].strip() == f"heli3dof-identify {version()}"
+
+
+def test_installed_identify_refuses_a_rig_at_rest(steps):
+    """The installed heli3dof-identify derives its regressor and refuses a log that moves
+    nothing: one line, exit 2, no rig file."""
+    record, work = steps
+    step = record["identify_at_rest"]
+    assert step["rc"] == 2, step["stderr"]
+    lines = step["stderr"].strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("heli3dof-identify: not excited enough")
+    assert not (work / "rest.toml").exists()
 
 
 def test_installed_copy_passes_its_own_drift_check(steps):

@@ -2,7 +2,8 @@
 
 The base install (NumPy only) runs the generated code and refuses the
 derivation in one line; the ``[derive]`` extra then emits, the ``[sim]`` extra
-simulates.
+simulates, the ``[identify]`` extra derives its regressor and refuses a log of a rig at
+rest (one line, exit 2).
 
 ``python tests/install/wheel_checks.py WORK`` records every step (command, exit
 status, output, seconds) in ``WORK/steps.json`` and stops at the first that
@@ -26,7 +27,8 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[2]
-SOURCES = ("derive", "templates", "generated", "sim", "heli3dof", "pyproject.toml", "README.md")
+SOURCES = ("derive", "templates", "generated", "sim", "identify", "heli3dof", "pyproject.toml",
+           "README.md")
 #: A package of the user's own called ``generated`` (the name clash of docs/install.md, "Names").
 USER_PACKAGE = 'WHO = "user"\n'
 CALL = ("import numpy as np, generated, heli3dof; "
@@ -38,7 +40,10 @@ DERIVE_MODULES = ("sympy", "casadi", "jinja2")
 INSTALLED = ("import importlib.util, json; "
              f"print(json.dumps([m for m in {DERIVE_MODULES!r} if importlib.util.find_spec(m)]))")
 #: Steps that are meant to fail (a console script without its extra): exit status 2.
-EXPECTED_TO_FAIL = ("derive_without_extra", "sim_without_extra")
+EXPECTED_TO_FAIL = ("derive_without_extra", "sim_without_extra", "identify_at_rest")
+#: A log of a rig at rest: 10 s at 1 kHz, counts 0, 4 V on each rotor.
+REST_LOG = "t,psi_counts,theta_counts,phi_counts,V1,V2\n" + "".join(
+    f"{k / 1000!r},0,0,0,4.0,4.0\n" for k in range(10000))
 
 
 def main(work: Path) -> int:
@@ -79,7 +84,12 @@ def main(work: Path) -> int:
         ("install_sim", [*pip, "heli3dof[sim]"], work),
         ("sim", [str(bin_ / "heli3dof-sim"), "simulate", "--scenario", "step", "--t-final", "2",
                  "--track-tol", "10", "--allow-infeasible"], work),  # 2 s of a step: tracked only loosely; its transient needs more than the lab rotors (exit 3)
+        ("install_identify", [*pip, "heli3dof[identify]"], work),
+        ("identify_version", [str(bin_ / "heli3dof-identify"), "--version"], work),
+        ("identify_at_rest", [str(bin_ / "heli3dof-identify"), str(work / "rest.csv"), "--out",
+                              str(work / "rest.toml")], work),
     ]
+    (work / "rest.csv").write_text(REST_LOG)
     record = []
     for name, cmd, cwd, *extra_env in steps:
         t0 = time.perf_counter()
