@@ -6,7 +6,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: help venv derive check test docs bench figures robustness comparison rig-docs sim-docs rig-owner unclamped clean-venv
+.PHONY: help venv derive check test docs bench figures robustness comparison rig-docs sim-docs rig-owner identify-docs unclamped clean-venv
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -75,10 +75,15 @@ sim-docs: $(STAMP)
 rig-owner: $(STAMP)
 	$(PY) -m studies.rig_owner --out docs/rig-owner.md
 
+## make identify-docs: the measured block of docs/identification.md (heli3dof-identify on a 60 s
+## log of an independently simulated rig; docs/identification.results.json and its figure)
+identify-docs: $(STAMP)
+	$(PY) -m studies.identify_docs --out docs/identification.md
+
 ## make docs: regenerate every measured page: figures, robustness, comparison, rig-docs, sim-docs,
-## rig-owner, bench, and firmware/README.md's tables (firmware-rig-bench, firmware-rig-faults, firmware-worst:
+## rig-owner, identify-docs, bench, and firmware/README.md's tables (firmware-rig-bench, firmware-rig-faults, firmware-worst:
 ## they need gcc-arm-none-eabi and qemu-system-arm)
-docs: figures robustness comparison rig-docs sim-docs rig-owner bench firmware-rig-bench firmware-rig-faults firmware-worst
+docs: figures robustness comparison rig-docs sim-docs rig-owner identify-docs bench firmware-rig-bench firmware-rig-faults firmware-worst
 
 ## make firmware-pil: the float controller and plant on an emulated Cortex-M4F against the host
 ## (firmware/firmware.mk; needs gcc-arm-none-eabi and qemu-system-arm)

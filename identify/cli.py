@@ -47,8 +47,8 @@ def parser(prog: str) -> Parser:
                     help="fraction at the end of each log kept out of the fit (default 0.25)")
     ap.add_argument("--window", type=float, default=1.0,
                     help="smoothing kernel applied to both sides of each equation, s (default 1)")
-    ap.add_argument("--smooth", type=float, default=0.1,
-                    help="window of the angles' smoothing and differentiation, s (default 0.1)")
+    ap.add_argument("--smooth", type=float, default=0.2,
+                    help="window of the angles' smoothing and differentiation, s (default 0.2)")
     ap.add_argument("--force", action="store_true", help="replace --out and --plot if they exist")
     return ap
 

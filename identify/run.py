@@ -26,7 +26,7 @@ class Settings:
     counts: tuple = (8192, 4096, 4096)
     theta_rest: float = 0.0
     holdout: float = 0.25
-    smooth: float = 0.1
+    smooth: float = 0.2
     window: float = 1.0
     horizon: float = 2.0
 

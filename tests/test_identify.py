@@ -141,3 +141,38 @@ def test_refusals(flight, tmp_path, capsys):
         main([str(path), "--out", str(out)])
     assert exc.value.code == 2 and "exists: give --force" in capsys.readouterr().err
     assert out.read_text() == "mine"
+
+
+def test_expected_errors_predict_the_fit(identified):
+    """identify.design on the flight's commands (the fitted 45 s) predicts, from the encoders'
+    rounding alone, intervals within a factor of 4 of those the fit found (it leaves out the
+    smoothing's residual, so the fit's are wider), and a small condition number."""
+    from heli3dof.models import PlantParams
+    from identify.design import expected
+
+    data, _, _ = identified
+    t = np.arange(0.0, 45.0, 1e-3)
+    ref = rig_log.EXCITATION.reference(t, PlantParams("lab", 0.0072, 0.527))
+    nominal = {k: v for k, v in rig_log.TRUE.items() if k != "motor_lag"}
+    e = expected(ref, 1e-3, nominal, rig_log.COUNTS)
+    assert e["condition"] < 100
+    for name, value, sd in e["parameters"]:
+        v, lo, hi = data["fit"][name]
+        ratio = (hi - lo) / 2 / (1.96 * sd)
+        assert 0.5 < ratio < 4.0, (name, ratio)
+
+
+def test_excitation_starts_at_rest_and_its_derivatives_are_consistent():
+    """The excitation commands and their four derivatives are 0 at t = 0, and each derivative
+    is the finite difference of the one before (the fade-in's product rule)."""
+    from heli3dof.models import PlantParams
+
+    pp = PlantParams("lab", 0.0, 1.0)
+    assert np.all(rig_log.EXCITATION.reference(np.array([0.0]), pp) == 0.0)
+    t = np.linspace(0.5, 30.0, 400)
+    h = 1e-5
+    lo, mid, hi = (rig_log.EXCITATION.reference(t + d, pp) for d in (-h, 0.0, h))
+    for base in (0, 5):
+        for k in range(4):
+            fd = (hi[:, base + k] - lo[:, base + k]) / (2 * h)
+            np.testing.assert_allclose(fd, mid[:, base + k + 1], rtol=1e-5, atol=1e-7)

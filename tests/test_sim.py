@@ -296,7 +296,8 @@ def test_cli_simulate_prints_summary(capsys):
 def test_sim_imports_only_generated_and_numeric_stack():
     """sim is driven by the generated functions alone: no derive, SymPy, CasADi, studies or
     tests (dask only in the optional distributed sweep, python-control only in the optional
-    LQR design, sim/model/lqr.py), and the generated package only
+    LQR design, sim/model/lqr.py, heli3dof-identify's design of an excitation flight only in
+    sim/cli/simulate.py, with the identify extra), and the generated package only
     through the guarded path (``heli3dof.generated``, never a plain ``import generated``
     that a user's own package of that name would shadow)."""
     import ast
@@ -310,7 +311,8 @@ def test_sim_imports_only_generated_and_numeric_stack():
     modules = sorted(Path(sim.__file__).parent.rglob("*.py"))
     assert len(modules) >= 25
     for path in modules:
-        extra = {"distributed.py": {"dask"}, "lqr.py": {"control"}}.get(path.name, set())
+        extra = {"distributed.py": {"dask"}, "lqr.py": {"control"},
+                 "simulate.py": {"identify"}}.get(path.name, set())
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.Import):
                 names = [a.name for a in node.names]

@@ -254,3 +254,16 @@ def test_rig_file_motor_lag_is_the_runs_unless_given(tmp_path):
     assert parse_simulate(base + ["--rig", str(path)]).motor_lag == 0.125
     assert parse_simulate(base + ["--rig", str(path), "--motor-lag", "0.05"]).motor_lag == 0.05
     assert parse_simulate(base).motor_lag == 0.0
+
+
+def test_excitation_flies_within_the_lab_rotors_and_says_what_it_will_tell(capsys):
+    """--scenario excitation: the expected errors and condition number come before the run,
+    and the nominal law flies it inside the lab rotors' thrust range (exit 0)."""
+    code = main(["simulate", "--scenario", "excitation"])
+    out = capsys.readouterr()
+    assert code == 0, out.err
+    lines = out.out.splitlines()
+    first = next(i for i, l in enumerate(lines) if l.startswith("excitation: expected"))
+    assert "condition number" in lines[first] and any("group b*epsilon" in l for l in lines)
+    assert first < next(i for i, l in enumerate(lines) if l.startswith("excitation / "))
+    assert lines[0].startswith("feasible:")

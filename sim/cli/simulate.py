@@ -50,6 +50,8 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         print(line, file=sys.stderr if infeasible else sys.stdout)
         if allow_infeasible:
             infeasible = None
+    if getattr(opts.scenario_obj, "name", "") == "excitation":
+        print("\n".join(excitation_lines(opts)))
     progress = _progress(opts, stream)
     try:  # off a terminal the bar draws nothing: not even its calls are made
         r = run(opts, progress=progress if progress.tty else None)
@@ -78,6 +80,31 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         if line:
             print(line, file=sys.stderr)
     return status
+
+
+def excitation_lines(opts: RunOptions) -> list[str]:
+    """What heli3dof-identify can expect of this flight (:mod:`identify.design`): the nominal
+    values are the lab rig's, the run's model entries and, with a physical set, its gains
+    ``a = l1 K_f / I_thetatheta`` and ``b = d K_f / I_phiphi``; the encoders' counts."""
+    import numpy as np
+
+    from heli3dof import generated, rig_parameters
+    from heli3dof.extras import MODULES, MissingExtra, require_extra
+
+    try:
+        require_extra("identify", *MODULES["identify"])
+    except MissingExtra as exc:
+        return [f"excitation: no expected errors printed: {exc}"]
+    from identify.design import expected, lines
+
+    physical = opts.physical if opts.physical is not None else tuple(generated.LAB_PHYSICAL)
+    l1, d, i_tt, i_pp, _, _, k_f = physical[:7]
+    nominal = {**rig_parameters().model(), **opts.model_values,
+               "a": l1 * k_f / i_tt, "b": d * k_f / i_pp}
+    sc, dt = opts.scenario_obj, 1.0 / opts.rate
+    t = np.arange(0.0, sc.t_final, dt)
+    return lines(expected(sc.reference(t, opts.controller_params), dt, nominal,
+                          opts.encoder_counts))
 
 
 def command_check(opts: RunOptions, limits) -> tuple[str, str | None]:

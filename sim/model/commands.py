@@ -103,6 +103,24 @@ class Sine:
         return out
 
 
+@dataclass(frozen=True)
+class SineSum:
+    """``(offset + sum_k a_k sin(omega_k t)) e(t)``: ``terms`` are ``(a_k, omega_k)`` pairs,
+    ``e`` the smooth step from 0 to 1 over ``ramp`` s (:class:`SmoothStep`), so the signal
+    and its four derivatives start at 0 (a flight from rest)."""
+
+    offset: float
+    terms: tuple[tuple[float, float], ...]
+    ramp: float = 10.0
+
+    def derivatives(self, t: np.ndarray | float, order: int) -> np.ndarray:
+        s = sum(Sine(0.0, a, w).derivatives(t, order) for a, w in self.terms)
+        s[0] += self.offset
+        e = SmoothStep(1.0, self.ramp).derivatives(t, order)
+        return np.stack([sum(math.comb(n, k) * s[k] * e[n - k] for k in range(n + 1))
+                         for n in range(order + 1)])       # Leibniz: (s e)^(n)
+
+
 def stack_reference(psib: np.ndarray, thb: np.ndarray) -> np.ndarray:
     """Packs derivatives 0..4 of (psib_c, thb_c), shapes (>=5, N), into ``ref`` (N, 10)."""
     return np.concatenate([psib[:5], thb[:5]]).T

@@ -4,6 +4,10 @@
 ``smooth-step``: the same steps through the degree-9 smooth step prefilter.
 ``sine``: ``thb_c = 20 (1 + sin(pi t / 40)) deg``, ``psib_c = 90 sin(pi t / 20) deg``
 (Figs. 4-6).
+``excitation``: a flight for identification (docs/identification.md): three sines on
+each flat output, periods 30, 11, 4.3 s on travel and 23, 8.7, 3.1 s on elevation about a
+raised arm (0.3 rad), so that the elevation sweeps its gravity and centrifugal terms, the
+travel its rate terms and the roll both directions, faded in over 10 s from rest; 90 s.
 
 By default the signals are flat-output commands, as in the paper. With
 ``original=True`` they are commands on the original outputs (psi, theta) and
@@ -17,7 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.model.commands import Signal, Sine, SmoothStep, Step, stack_command, stack_reference
+from sim.model.commands import (Signal, Sine, SineSum, SmoothStep, Step, stack_command,
+                                stack_reference)
 from heli3dof.models import PlantParams
 from sim.model.remark3 import flat_commands
 
@@ -85,6 +90,13 @@ SCENARIOS: dict[str, Scenario] = {
         "sine", Sine(0.0, 90 * DEG, math.pi / 20), Sine(20 * DEG, 20 * DEG, math.pi / 40),
         t_final=80.0,
     ),
+    "excitation": Scenario(
+        "excitation",
+        SineSum(0.0, ((1.2, 2 * math.pi / 30), (0.3, 2 * math.pi / 11), (0.05, 2 * math.pi / 4.3))),
+        SineSum(0.3, ((0.25, 2 * math.pi / 23), (0.08, 2 * math.pi / 8.7),
+                      (0.02, 2 * math.pi / 3.1))),
+        t_final=90.0,
+    ),
 }
 
 
@@ -94,7 +106,7 @@ def get_scenario(
     """Returns a named scenario, optionally as original-output commands (Remark 3).
 
     Args:
-        name: One of ``SCENARIOS`` ("step", "smooth-step", "sine").
+        name: One of ``SCENARIOS`` ("step", "smooth-step", "sine", "excitation").
         original: Treat the signals as (psi_c, theta_c) and convert them with Remark 3.
         t_final: Override of the duration in s.
         iterations: Remark 3 fixed-point iterations (0 = the paper's approximation).

@@ -3,8 +3,9 @@
 The rig is ``quanser_full`` with the rotor lag, typed here (sim.model.rig.rig_field, which
 tests/test_rig_model.py checks against the rig's Lagrangian), with inputs through the
 voltages: ``u_s = a (w_1 + w_2)``, ``u_d = b (w_1 - w_2)``, ``w' = (V - w) / tau``. The
-paper's law (generated.controller, lab model, true state) flies commands of several
-sines; its inputs become voltages through generated.voltages with the lab physical set.
+paper's law (generated.controller, lab model, true state, eps1 = 0.5) flies the
+simulator's ``excitation`` commands; its inputs become voltages through
+generated.voltages with the lab physical set.
 RK4 at the 1 kHz tick, voltages held over each tick, from rest with the rotors off; the
 angles are rounded to encoder counts.
 """
@@ -15,7 +16,11 @@ import math
 import numpy as np
 
 import generated
+from heli3dof.models import PlantParams
 from sim.model.rig import rig_field
+from sim.model.scenarios import get_scenario
+
+EXCITATION = get_scenario("excitation")
 
 #: A rig that differs from the lab model the law knows (the identification issue's rig).
 TRUE = {"epsilon": 0.0072170585 * 1.3, "Omega2": 0.5272083871 * 1.15, "J_ratio": 1.0,
@@ -25,16 +30,8 @@ COUNTS = (8192, 4096, 4096)
 
 
 def commands(t: float) -> np.ndarray:
-    """Flat-output commands and 4 derivatives: sums of sines on travel and elevation."""
-    psi = [(1.2, 2 * math.pi / 30), (0.3, 2 * math.pi / 11), (0.05, 2 * math.pi / 4.3)]
-    th = [(0.25, 2 * math.pi / 23), (0.08, 2 * math.pi / 8.7), (0.02, 2 * math.pi / 3.1)]
-    out = np.zeros(10)
-    for base, terms in ((0, psi), (5, th)):
-        for amp, w in terms:
-            for k in range(5):
-                out[base + k] += amp * w**k * math.sin(w * t + k * math.pi / 2)
-    out[5] += 0.3                                        # hover with the arm raised
-    return out
+    """Flat-output commands and 4 derivatives: the simulator's ``excitation`` scenario."""
+    return EXCITATION.reference(t, PlantParams("lab", 0.0, 1.0))[0]
 
 
 def fly(t_final: float, rig: dict = TRUE, dt: float = 1e-3, eps1: float = 0.5):
