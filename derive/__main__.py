@@ -54,8 +54,9 @@ def main(argv: list[str] | None = None) -> int:
                          f"DIR/{MANIFEST}, lists what was written; a later run deletes only "
                          "listed files it no longer emits, never other files")
     ap.add_argument("--force", action="store_true",
-                    help="write into a non-empty folder that has no manifest (overwriting "
-                         "files of the emitted names); nothing it did not write is deleted")
+                    help="write into a non-empty folder that has no manifest; a file of an "
+                         "emitted name that no manifest lists is still refused by name, and "
+                         "nothing it did not write is deleted")
     ap.add_argument("--prefix", default=DEFAULT_PREFIX, metavar="PFX",
                     help="prefix of every C symbol, status macro, include guard and header "
                          f"(PFX.h, PFX_f32.h, PFX_controller, PFX_E_NONFINITE; default {DEFAULT_PREFIX})")

@@ -9,9 +9,9 @@ anything else: a user's ``main.c`` or ``drivers/uart.c`` beside the generated fi
 
 A folder that is not empty and has no manifest of the tool is refused (the caller exits
 2 with the one-line message of :class:`OutputError`) unless ``force`` is given; with
-``force`` the tool writes into it, overwriting the files of the names it produces, and
-still deletes nothing it did not write. A path that is an existing regular file is
-refused always.
+``force`` the tool writes into it, but it never replaces a file its manifest does not list
+(refused by name, before anything is written) and deletes nothing it did not write. A
+path that is an existing regular file is refused always.
 
 Where several tools write into one folder (the studies into docs/ and docs/figures/,
 beside hand-written pages), each keeps its own manifest, ``.heli3dof-manifest-TOOL``
@@ -126,8 +126,8 @@ class OutputDir:
         """Write ``{relative path: text (UTF-8, LF) or bytes}`` and record the paths.
 
         Raises:
-            OutputError: Without ``force``, one of the paths is a file this tool did not
-                write (checked for all before anything is written).
+            OutputError: One of the paths is a file this tool did not write (checked for
+                all before anything is written), with or without ``force``.
         """
         self.claim(files)
         for rel, content in sorted(files.items()):
@@ -142,16 +142,18 @@ class OutputDir:
     def claim(self, paths: Iterable[str]) -> None:
         """Check, before writing them, that the files ``paths`` (relative) may be written.
 
+        ``force`` lets the tool write into a folder that is not its own, never over a file
+        it did not write: that needs the user to move the file.
+
         Raises:
-            OutputError: Without ``force``, one of them exists and this tool's manifest
-                does not list it (checked for all before anything is written).
+            OutputError: One of them exists and this tool's manifest does not list it
+                (checked for all before anything is written).
         """
-        if self.force:
-            return
         for rel in sorted(paths):
             if rel not in self.previous and (self.path / rel).exists():
                 raise OutputError(f"{self.path / rel} exists and was not written by "
-                                  f"{self.tool}: nothing written; move it or pass --force")
+                                  f"{self.tool} (its manifest does not list it): nothing "
+                                  f"written; move it away first")
 
     def record(self, paths: Iterable[str]) -> None:
         """Record files (relative POSIX paths) the caller wrote into the folder itself."""

@@ -66,9 +66,10 @@ class Page:
 def add_force_option(parser) -> None:
     """``--force`` on a study's command line."""
     parser.add_argument("--force", action="store_true",
-                        help="overwrite a page or figure that this study's manifests "
-                             "(.heli3dof-manifest-STUDY in docs/ and docs/figures/) do not "
-                             "list; nothing it did not write is ever deleted")
+                        help="write into docs/ and docs/figures/ without this study's "
+                             "manifests (.heli3dof-manifest-STUDY); a page or figure they "
+                             "do not list is still never replaced, nothing it did not write "
+                             "ever deleted")
 
 
 def page_main(parser, argv, name: str, sections: int, write) -> int:

@@ -58,9 +58,15 @@ def test_non_empty_folder_without_manifest_is_refused(tmp_path):
 
 
 def test_force_writes_and_keeps_user_files(tmp_path):
+    """--force writes into a folder that is not the tool's, never over a user's file of an
+    emitted name: that one is refused by name, before anything is written."""
     _plant(tmp_path, USER | {"c/pfx.h": "/* the user's old copy */\n"})
+    with pytest.raises(OutputError, match="c/pfx.h exists and was not written by derive"):
+        _run(tmp_path, V1, force=True)
+    assert (tmp_path / "c/pfx.h").read_text() == "/* the user's old copy */\n"
+    assert not (tmp_path / MANIFEST).exists() and not (tmp_path / "c/pfx_controller.c").exists()
+    (tmp_path / "c/pfx.h").unlink()                                  # the user moves it away
     assert _run(tmp_path, V1, force=True) == []
-    assert (tmp_path / "c/pfx.h").read_text() == V1["c/pfx.h"]       # an emitted name: overwritten
     assert all((tmp_path / k).read_text() == v for k, v in USER.items())
     assert read_manifest(tmp_path) == ("derive", sorted(V1))
     assert _run(tmp_path, V2, force=True) == ["c/old/pfx_gone.c"]

@@ -70,6 +70,10 @@ def test_a_study_page_beside_hand_written_pages(tmp_path):
     page.write_text("an older page of unknown origin\n")
     with pytest.raises(OutputError, match="no .heli3dof-manifest-study"):
         Page(page, "study").prepare()
+    with pytest.raises(OutputError, match="study.md exists and was not written by study"):
+        Page(page, "study", force=True).prepare()       # --force never replaces it
+    assert page.read_text() == "an older page of unknown origin\n"
+    page.unlink()                                       # the user moves it away
     first = Page(page, "study", force=True)
     first.prepare()
     (first.figures / "study_a.png").write_bytes(b"png")
