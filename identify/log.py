@@ -1,8 +1,6 @@
-"""The log format (one row per control tick): ``t,psi_counts,theta_counts,phi_counts,V1,V2``.
+"""Reading the log format of :mod:`heli3dof.logfile` (one row per control tick).
 
-Time in s, the three encoder counts (integers, zero at the start, when travel and roll are
-taken as 0 and the elevation as the rest angle ``theta_rest``) and the voltages applied from
-that tick on. :func:`read_log` refuses a log it cannot use with one line (ValueError).
+:func:`read_log` refuses a log it cannot use with one line (ValueError).
 """
 from __future__ import annotations
 
@@ -13,7 +11,8 @@ from pathlib import Path
 
 import numpy as np
 
-HEADER = ("t", "psi_counts", "theta_counts", "phi_counts", "V1", "V2")
+from heli3dof.logfile import HEADER
+
 #: Counts per revolution of the lab encoders (travel, elevation, roll).
 LAB_COUNTS = (8192, 4096, 4096)
 
@@ -89,14 +88,3 @@ def read_log(path: str | Path, min_rows: int = 100) -> Log:
         raise ValueError(f"{where}: a gap in t after t = {data[i, 0]:g} s "
                          f"({steps[i]:g} s, the tick is {tick:g} s)")
     return Log(Path(path).name, data[:, 0], data[:, 1:4].astype(np.int64), data[:, 4:6])
-
-
-def write_log(path: str | Path, t, counts, volts) -> None:
-    """Writes a log (values in their shortest round-trip form)."""
-    counts, volts = np.asarray(counts), np.asarray(volts, float)
-    with open(path, "w", newline="") as f:
-        f.write(",".join(HEADER) + "\n")
-        for k, tk in enumerate(np.asarray(t, float)):
-            c, v = counts[k], volts[k]
-            f.write(f"{float(tk)!r},{int(c[0])},{int(c[1])},{int(c[2])},{float(v[0])!r},"
-                    f"{float(v[1])!r}\n")

@@ -59,7 +59,7 @@ def measure() -> dict:
     """Fly, identify, validate (the results file's content without its run record)."""
     from heli3dof import rig_parameters
     from identify.cli import main
-    from identify.log import write_log
+    from heli3dof.logfile import write_log
     from identify.model import PARAMETERS
     from studies.reference import rig_flight
 

@@ -17,7 +17,7 @@ import pytest
 
 from studies.reference import rig_flight as rig_log
 from identify.cli import main
-from identify.log import write_log
+from heli3dof.logfile import write_log
 from identify.model import PARAMETERS
 from identify.run import Settings
 from identify.validate import free_runs

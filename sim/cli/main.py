@@ -35,6 +35,10 @@ def _parser(prog: str | None = None) -> Parser:
     add_run_options(run, integrator="adaptive")
     run.add_argument("--plot", default=None, metavar="FILE.png", help="write a PNG of the run")
     run.add_argument("--out", default=None, metavar="FILE.csv|FILE.npz", help="write the run")
+    run.add_argument("--log-out", default=None, metavar="FILE.csv",
+                     help="write the run as a rig's log (t, encoder counts, voltages; one row "
+                          "per control tick, --integrator rk4 --hold): what heli3dof-identify "
+                          "reads")
     run.add_argument("--force", action="store_true",
                      help="overwrite an existing --out or --plot file (refused without it)")
     run.add_argument("--allow-infeasible", action="store_true",
@@ -81,7 +85,8 @@ def main(argv: Sequence[str] | None = None, prog: str | None = None) -> int:
             from sim.cli.simulate import simulate_command
 
             return simulate_command(opts, args.plot, args.out, track_tol=args.track_tol,
-                                    allow_infeasible=args.allow_infeasible, force=args.force)
+                                    allow_infeasible=args.allow_infeasible, force=args.force,
+                                    log_out=args.log_out)
         from sim.cli.sweep import sweep_command
 
         return sweep_command(opts, args, sub)

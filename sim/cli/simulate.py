@@ -6,7 +6,7 @@ from typing import TextIO
 
 from sim.cli.outputs import check_file, written
 from sim.cli.progress import Progress
-from sim.run.export import write_run
+from sim.run.export import write_log, write_run
 from sim.run.feasibility import check
 from sim.run.integrate import progress_total, run
 from sim.run.result import SimulationError
@@ -18,7 +18,8 @@ from sim.run.options import RunOptions
 
 def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
                      track_tol: float = TRACK_TOL, allow_infeasible: bool = False,
-                     stream: TextIO | None = None, force: bool = False) -> int:
+                     stream: TextIO | None = None, force: bool = False,
+                     log_out: str | None = None) -> int:
     """Runs ``opts``; returns the exit status (see :mod:`sim.cli.main`).
 
     The command is checked against the thrust limits before simulating:
@@ -29,7 +30,9 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
     a run whose applied thrusts (the transient from ``x0`` included) leave the
     physical set's limits is infeasible too, with its own warning line. ``stream``
     receives the progress of the integration (default stderr; drawn only on a terminal).
-    An existing ``--out`` or ``--plot`` file is refused unless ``force``.
+    An existing ``--out``, ``--plot`` or ``--log-out`` file is refused unless ``force``.
+    ``log_out``: the run in the log format, one row per control tick (sampled control
+    only; the records are then taken every tick).
 
     Raises:
         ValueError: An inconsistent option or an output path that cannot be written
@@ -37,9 +40,17 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
     """
     if out is not None and not out.endswith((".csv", ".npz")):
         raise ValueError(f"--out {out}: the file name must end in .csv or .npz")
-    for option, path in (("--out", out), ("--plot", plot)):
+    for option, path in (("--out", out), ("--plot", plot), ("--log-out", log_out)):
         if path is not None:
             check_file(option, path, force)
+    if log_out is not None:
+        if not (opts.integrator == "rk4" and opts.hold):
+            raise ValueError("--log-out writes one row per control tick: it needs sampled "
+                             "control, --integrator rk4 --hold")
+        if opts.physical is None:
+            raise ValueError("--log-out writes voltages: it needs a physical set (--params lab "
+                             "or --rig FILE with [physical])")
+        opts = opts.replace(dt_out=1.0 / opts.rate)
     infeasible = None
     limits = opts.limits_range
     if limits is not None and opts.law_dir is not None:
@@ -67,6 +78,10 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
         print(f"wrote {written('--plot', plot, lambda: plot_run(r, plot))}")
     if out:
         print(f"wrote {written('--out', out, lambda: write_run(r, out))}")
+    if log_out:
+        log = written("--log-out", log_out,
+                      lambda: write_log(r, log_out, opts.physical, opts.encoder_counts))
+        print(f"wrote {log}")
     applied = run_warning(r, opts, limits)
     if applied:
         print(applied, file=sys.stderr)

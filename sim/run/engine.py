@@ -109,8 +109,9 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
         stop_when_lost: End the run once every row has lost control (the final values
             of lost rows are then those of that time; a study that reports lost runs
             by their time of loss only).
-        record: Also return the trajectory ``x`` (R, Ns, 6), applied ``u`` (R, Ns, 2)
-            and controller state ``s`` (R, Ns, n_state) at the Ns sample times.
+        record: Also return the trajectory ``x`` (R, Ns, 6), applied ``u`` (R, Ns, 2),
+            the input as written ``u_written`` (R, Ns, 2: before the rotor lag) and the
+            controller state ``s`` (R, Ns, n_state) at the Ns sample times.
 
     Returns:
         ``t``, the sample times (Ns,), and, with ``record``, ``x``, ``u`` and ``s``.
@@ -125,6 +126,7 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
     ns = len(sample_steps(t_final, rate, dt_out))
     xs = np.empty((len(batch), ns, 6)) if record else None
     us = np.empty((len(batch), ns, 2)) if record else None
+    uw = np.empty((len(batch), ns, 2)) if record else None   # as written (before the lag)
     ss = np.empty((len(batch), ns, law.n_state)) if record else None
 
     def control(y: np.ndarray, s: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -161,7 +163,7 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
         if is_sample[k]:
             metrics.guards(law.status_of(xm, s, c0, pc), k * h)
         if record and is_sample[k]:
-            xs[:, j], us[:, j], ss[:, j] = x, u_out, s
+            xs[:, j], us[:, j], uw[:, j], ss[:, j] = x, u_out, u0, s
             j += 1
         if k == n:
             break
@@ -169,6 +171,7 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
         if all_lost or metrics.dead.all():  # the rest of the records stay frozen
             if record:
                 xs[:, j:], us[:, j:], ss[:, j:] = x[:, None], np.nan, s[:, None]
+                uw[:, j:] = np.nan
             break
         if progress is not None and k % 200 == 199:
             progress(200 * len(batch))
@@ -197,7 +200,7 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
         progress((n % 200) * len(batch))  # the steps after the last report
     out = {"t": sample_steps(t_final, rate, dt_out) * h}
     if record:
-        out.update(x=xs, u=us, s=ss)
+        out.update(x=xs, u=us, s=ss, u_written=uw)
     return out
 
 

@@ -92,9 +92,11 @@ def run(opts: RunOptions, rtol: float = 1e-10, atol: float = 1e-12, progress=Non
                                  opts.rate, opts.hold, record=True, dt_out=opts.dt_out,
                                  progress=None if progress is None else progress.advance)
         t, x, u, xc = out["t"], out["x"][0], out["u"][0], out["s"][0]
+        written = out["u_written"][0] if "u_written" in out else u
     else:
         out = {}
         t, x, u, xc = _adaptive(opts, law, batch, metrics, rtol, atol, progress)
+        written = u
     wall = time.perf_counter() - start
     ctrl = opts.controller_params
     ref, cmd = sc.reference(t, ctrl), sc.command(t)
@@ -110,7 +112,7 @@ def run(opts: RunOptions, rtol: float = 1e-10, atol: float = 1e-12, progress=Non
     p = batch.p_ctrl[0]
     return SimResult(t, x, u, ref, cmd, p, sc, ctrl, law.name, opts.integrator,
                      status, wall, batch.p_plant[0], summary, xc, law.flat_outputs, law.folder,
-                     law.ubar_min)
+                     law.ubar_min, written)
 
 
 def progress_total(opts: RunOptions) -> float:

@@ -45,6 +45,7 @@ class SimResult:
     flat: Callable = field(default=flat_outputs, repr=False)  # flat outputs of the law's plant
     law_dir: str | None = None  # the folder of an emitted law (--law-dir), else None
     ubar_min: float = UBAR_MIN  # the law's UBAR_MIN (the dynamic extension's singular rule)
+    u_written: np.ndarray | None = field(default=None, repr=False)  # (N, 2) before the lag
 
     @property
     def law_label(self) -> str:
