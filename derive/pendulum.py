@@ -9,7 +9,7 @@ couplings between roll, elevation and travel) and everything of order ``h^2``.
 
 :func:`dropped_sizes` evaluates both along the lab sine (Figs. 4-6: ``psib_c = 90 sin(pi t
 / 20) deg``, ``thb_c = 20 (1 + sin(pi t / 40)) deg``, 0..40 s), the state and inputs taken
-from the flat outputs' flags of the paper's model (:func:`heli3dof.flat.reverse`, lab
+from the flat outputs' flags of the paper's model (:func:`heli3dof.flat_maps.reverse`, lab
 ``epsilon, Omega2``), the rig's quantities from the lab table (:data:`LAB_FULL_RIG`).
 """
 from __future__ import annotations
@@ -45,7 +45,7 @@ class DroppedSize:
 
 def _lab_sine(n: int) -> tuple[np.ndarray, np.ndarray]:
     """State ``(psi', theta, theta', phi, phi')`` and inputs ``(u_s, u_d)`` along the lab sine."""
-    from heli3dof.flat import reverse
+    from heli3dof.flat_maps import reverse
 
     lab = full_rig_parameters()
     t = np.linspace(0.0, 40.0, n)

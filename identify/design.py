@@ -1,7 +1,7 @@
 """What a flight will tell the fit, before it flies: each group's expected standard error.
 
 Along the commands, the state and inputs are those of the flat outputs' flags
-(:func:`heli3dof.flat.reverse`, the paper's model with the controller's ``epsilon, Omega2``),
+(:func:`heli3dof.flat_maps.reverse`, the paper's model with the controller's ``epsilon, Omega2``),
 the voltages those of the inputs through the gains ``a, b``, the accelerations those of the
 ``quanser_full`` model at the nominal values (so the rows hold exactly). The noise is the
 encoders' rounding, ``step / sqrt(12)`` per angle, through the fit's kernels into each
@@ -46,7 +46,7 @@ def expected(reference: np.ndarray, dt: float, nominal: dict, counts, smooth_s: 
     Returns:
         ``{"groups": [(name, value, sd)], "parameters": [(name, value, sd)], "condition": c}``.
     """
-    from heli3dof.flat import reverse
+    from heli3dof.flat_maps import reverse
 
     x, u = reverse((reference[:, :5].T, reference[:, 5:].T),
                    {"epsilon": nominal["epsilon"], "Omega2": nominal["Omega2"]})

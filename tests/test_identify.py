@@ -176,3 +176,17 @@ def test_excitation_starts_at_rest_and_its_derivatives_are_consistent():
         for k in range(4):
             fd = (hi[:, base + k] - lo[:, base + k]) / (2 * h)
             np.testing.assert_allclose(fd, mid[:, base + k + 1], rtol=1e-5, atol=1e-7)
+
+
+def test_excitation_lines_need_no_python_control():
+    """The simulator's expected errors of --scenario excitation run without python-control
+    (the [identify] extra does not bring it): heli3dof.flat_maps is NumPy only."""
+    import subprocess
+    import sys
+
+    code = ("import sys; sys.modules['control'] = None\n"
+            "from sim.cli.main import main\n"
+            "sys.exit(main(['simulate', '--scenario', 'excitation', '--t-final', '12']))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "excitation: expected from the encoders' rounding" in r.stdout
