@@ -6,7 +6,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from identify.fit import Fit, Signals, fit, prepare
+from identify.fit import Fit, fit, prepare
 from identify.log import Log
 from identify.model import PARAMETERS
 from identify.validate import Validation, free_runs

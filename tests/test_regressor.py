@@ -15,7 +15,7 @@ import generated
 from derive.model import (Plant, paper_plant, quanser_full_plant, quanser_rig_plant,
                           roll_stiffness_plant)
 from derive.regressor import GAIN_A, GAIN_B, QDD, W, derive_regressor
-from derive.symbols import OMEGA2, PHI, PHI_D, PSI, PSI_D, THETA, THETA_D, U_D, U_S
+from derive.symbols import OMEGA2, PHI, PHI_D, PSI_D, THETA, THETA_D, U_D, U_S
 
 PLANTS = (paper_plant, roll_stiffness_plant, quanser_rig_plant, quanser_full_plant)
 
