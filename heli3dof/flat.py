@@ -1,17 +1,8 @@
 """The paper's plant as a python-control ``FlatSystem`` in the flat outputs of Eqs. 11-12.
 
-``psib = psi - epsilon sin(phi)``, ``thb = theta + epsilon cos(phi)``. With
-``ubar_s = u_s - epsilon phi'^2`` (Eq. 17), ``psib'' = -ubar_s sin(phi)`` and
-``thb'' = ubar_s cos(phi) - Omega2``: the flag ``(z, z', ..., z'''')`` of both
-outputs gives ``phi``, ``ubar_s`` (second derivatives), ``phi'``, ``ubar_s'``
-(third) and ``phi'' = u_d``, ``ubar_s''`` (fourth), hence state and input
-(:func:`reverse`, exact wherever ``ubar_s > 0``).
-
-The flag needs ``u_s'`` and ``u_s''``, which a state and an input do not
-hold: :func:`forward` takes them as 0, and ``u_d' = 0`` (exact at rest and
-at the hover points ``fs.point_to_point`` joins; ``reverse(forward(x, u))`` is
-``(x, u)`` for every ``x``, ``u``). Both maps live in :mod:`heli3dof.flat_maps` (NumPy
-only); this module adds the python-control system.
+The flags' maps, :func:`forward` (state and input to the flags of ``psib, thb``) and
+:func:`reverse` (back), are those of :mod:`heli3dof.flat_maps` (NumPy only, with what they
+assume); this module adds the python-control system.
 """
 from __future__ import annotations
 
