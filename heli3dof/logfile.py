@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from heli3dof.csvfile import write_csv
+
 HEADER = ("t", "psi_counts", "theta_counts", "phi_counts", "V1", "V2")
 
 
@@ -25,13 +27,8 @@ def counts_of(angles: np.ndarray, counts_per_rev) -> np.ndarray:
 
 def write_log(path: str | Path, t, counts, volts) -> None:
     """Writes a log (values in their shortest round-trip form) through a temporary file."""
-    counts, volts = np.asarray(counts), np.asarray(volts, float)
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp")
-    with open(tmp, "w", newline="") as f:
-        f.write(",".join(HEADER) + "\n")
-        for k, tk in enumerate(np.asarray(t, float)):
-            c, v = counts[k], volts[k]
-            f.write(f"{float(tk)!r},{int(c[0])},{int(c[1])},{int(c[2])},{float(v[0])!r},"
-                    f"{float(v[1])!r}\n")
+    data = np.column_stack([np.asarray(t, float), np.asarray(counts), np.asarray(volts, float)])
+    write_csv(tmp, HEADER, data, set(HEADER[1:4]))
     tmp.replace(path)

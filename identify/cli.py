@@ -13,7 +13,7 @@ import numpy as np
 
 from heli3dof.cli import Parser
 from identify.log import LAB_COUNTS, read_log
-from identify.model import MODEL_NAMES, PARAMETERS
+from identify.model import MODEL_NAMES, PARAMETERS, nominal
 from identify.run import Settings, check_log, identify, summary
 
 
@@ -55,21 +55,17 @@ def parser(prog: str) -> Parser:
 
 def _base(rig: Path | None):
     """Starting values (PARAMETERS order), the physical set and the rig's name."""
-    from heli3dof import rig_parameters
     from sim.model.rigfile import base_rig, load_rig
 
-    model = rig_parameters().model()
     base = base_rig("lab")
     if rig is not None:
         base = load_rig(rig, base)
         unknown = sorted(set(base.model) - set(MODEL_NAMES))
         if unknown:
             raise ValueError(f"--rig {rig} [model]: unknown name(s) {unknown}")
-        model.update(base.model)
     if base.physical is None:
         raise ValueError(f"--rig {rig}: needs a [physical] section")
-    l1, d, i_tt, i_pp, _, _, k_f = base.physical[:7]
-    values = {**model, "a": l1 * k_f / i_tt, "b": d * k_f / i_pp}
+    values = nominal(base.physical, base.model)
     return np.array([values[n] for n in PARAMETERS]), base.physical, base.name
 
 

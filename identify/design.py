@@ -17,9 +17,9 @@ import math
 import numpy as np
 from scipy.signal import savgol_coeffs
 
-from identify.fit import Z95
+from identify.fit import Z95, row_step, smoothed_rows, weighted
 from identify.model import PARAMETERS, fit_model
-from identify.signals import ORDER, smooth, window_ticks
+from identify.signals import ORDER, window_ticks
 from identify.validate import field
 
 
@@ -55,12 +55,10 @@ def expected(reference: np.ndarray, dt: float, nominal: dict, counts, smooth_s: 
                   (u[:, 0] / nominal["a"] - u[:, 1] / nominal["b"]) / 2], axis=1)
     qdd = field(x, w, nominal)[:, [1, 3, 5]]
     fm = fit_model()
-    rows = smooth(fm.regressor(x, qdd, w), dt, window)
-    edge, thin = int(round(window / dt)), max(1, int(round(window / (10 * dt))))
-    rows = rows[edge:len(rows) - edge:thin]
+    rows = smoothed_rows(fm.regressor(x, qdd, w), dt, window)
     steps = 2 * math.pi / np.asarray(counts, float)
-    sigma, inflation = _noise(steps[[0, 1, 2]], dt, smooth_s, window, thin)
-    A = (rows[:, :, :-1] / sigma[None, :, None]).reshape(-1, rows.shape[2] - 1)
+    sigma, inflation = _noise(steps, dt, smooth_s, window, row_step(dt, window))
+    A, _ = weighted(rows, sigma)
     norm = np.sqrt(np.sum(A * A, axis=0))
     sv = np.linalg.svd(A / np.where(norm > 0, norm, 1.0), compute_uv=False)
     cov = np.linalg.pinv(A.T @ A) * inflation

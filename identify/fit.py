@@ -88,25 +88,41 @@ def prepare(q: np.ndarray, volts: np.ndarray, dt: float, window: float) -> Signa
     return Signals(dt, window, x, sdd, np.asarray(volts, float))
 
 
+def row_step(dt: float, window: float) -> int:
+    """Ticks between the rows the fit keeps: ``window / 10``."""
+    return max(1, int(round(window / (10 * dt))))
+
+
+def smoothed_rows(m: np.ndarray, dt: float, window: float, stop: int | None = None) -> Rows:
+    """Regressor matrices ``m`` (N, 3, G + 1) per tick, both sides smoothed by the fit's
+    kernel, without the ends (one-sided fits) and the held-out part from ``stop``, every
+    ``window / 10``."""
+    m = smooth(m, dt, window)
+    n = len(m) if stop is None else stop
+    edge = int(round(window / dt))
+    keep = slice(edge, n - edge, row_step(dt, window))
+    return Rows(m[keep, :, :-1], m[keep, :, -1])
+
+
 def rows_of(sig: Signals, tau: float, window: float) -> Rows:
     """The regressor rows of one log at lag ``tau``, both sides smoothed, thinned."""
     w = smooth(lagged(sig.volts, sig.dt, tau), sig.dt, sig.window)   # the angles' kernel
-    m = smooth(fit_model().regressor(sig.x, sig.qdd, w), sig.dt, window)
-    n = len(m) if sig.stop is None else sig.stop
-    edge = int(round(window / sig.dt))                   # the fits' ends are one-sided
-    step = max(1, int(round(window / (10 * sig.dt))))
-    keep = slice(edge, n - edge, step)
-    return Rows(m[keep, :, :-1], m[keep, :, -1])
+    return smoothed_rows(fit_model().regressor(sig.x, sig.qdd, w), sig.dt, window, sig.stop)
 
 
 def _stack(parts: list[Rows]) -> Rows:
     return Rows(np.concatenate([p.A for p in parts]), np.concatenate([p.y for p in parts]))
 
 
+def weighted(rows: Rows, sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The stacked equations, each divided by its residual sigma: ``A`` (3 n, G), ``y``."""
+    return ((rows.A / sigma[None, :, None]).reshape(-1, rows.A.shape[2]),
+            (rows.y / sigma[None, :]).ravel())
+
+
 def _solve(rows: Rows, sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
     """Weighted LS: groups, (unscaled) inverse normal matrix, weighted residual sum."""
-    A = (rows.A / sigma[None, :, None]).reshape(-1, rows.A.shape[2])
-    y = (rows.y / sigma[None, :]).ravel()
+    A, y = weighted(rows, sigma)
     scale = np.sqrt(np.sum(A * A, axis=0))
     scale[scale == 0] = 1.0
     As = A / scale
@@ -187,7 +203,7 @@ def _excitation(rows: Rows, sigma: np.ndarray) -> float:
         ValueError: Above :data:`CONDITION_MAX`, naming the group that leads the direction
             the logs do not excite.
     """
-    A = (rows.A / sigma[None, :, None]).reshape(-1, rows.A.shape[2])
+    A, _ = weighted(rows, sigma)
     norm = np.sqrt(np.sum(A * A, axis=0))
     names = fit_model().names
     if np.any(norm == 0):

@@ -12,9 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from heli3dof.logfile import HEADER
-
-#: Counts per revolution of the lab encoders (travel, elevation, roll).
-LAB_COUNTS = (8192, 4096, 4096)
+from sim.run.rig_io import ENCODER_COUNTS as LAB_COUNTS  # the lab encoders' counts per rev
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,17 @@ MODEL_NAMES = ("epsilon", "Omega2", "J_ratio", "nu", "c_theta", "c_psi", "omega2
 PARAMETERS = MODEL_NAMES + ("a", "b")
 
 
+def nominal(physical, model: dict | None = None) -> dict[str, float]:
+    """``PARAMETERS`` by name: the lab rig's model (:func:`heli3dof.rig_parameters`) with the
+    entries of ``model``, and the input gains of the physical set, ``a = l1 K_f /
+    I_thetatheta``, ``b = d K_f / I_phiphi``."""
+    from heli3dof import rig_parameters
+
+    l1, d, i_tt, i_pp, _, _, k_f = (float(v) for v in tuple(physical)[:7])
+    return {**rig_parameters().model(), **(model or {}), "a": l1 * k_f / i_tt,
+            "b": d * k_f / i_pp}
+
+
 @dataclass(frozen=True)
 class FitModel:
     """NumPy forms of the regressor.

@@ -7,7 +7,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from identify.fit import Fit, fit, prepare
-from identify.log import Log
+from identify.log import LAB_COUNTS, Log
 from identify.model import PARAMETERS
 from identify.validate import Validation, free_runs
 from identify.signals import lagged
@@ -23,7 +23,7 @@ SATURATED_MAX = 0.02
 class Settings:
     """The options of one identification (the command line's)."""
 
-    counts: tuple = (8192, 4096, 4096)
+    counts: tuple = LAB_COUNTS
     theta_rest: float = 0.0
     holdout: float = 0.25
     smooth: float = 0.2
@@ -52,28 +52,36 @@ def identify(logs: list[Log], base: np.ndarray, s: Settings):
     for log in logs[1:]:
         if not math.isclose(log.dt, dt, rel_tol=1e-6):
             raise ValueError(f"{log.name}: its tick {log.dt:g} s is not {logs[0].name}'s {dt:g} s")
-    sigs, held = [], []
+    sigs = []
     for log in logs:
-        stop = int(round(len(log.t) * (1.0 - s.holdout)))
-        q = log.angles(s.counts, s.theta_rest)
-        sig = prepare(q, log.volts, dt, s.smooth)
+        stop = held_out_start(len(log.t), s)
+        sig = prepare(log.angles(s.counts, s.theta_rest), log.volts, dt, s.smooth)
         if (stop * dt) < 4 * s.window:
             raise ValueError(f"{log.name}: too short: {stop * dt:.3g} s to fit (at least "
                              f"{4 * s.window:g} s with --window {s.window:g})")
         sigs.append(replace(sig, stop=stop))
-        held.append((log, q, sig, stop))
     result = fit(sigs, s.window, base)
     _check_excitation(result)
-    steps = 2 * math.pi / np.asarray(s.counts, float)
-    checks = []
-    for log, q, sig, stop in held:
-        if stop >= len(log.t) - 1:
-            continue
-        w = lagged(log.volts, dt, result.tau)
-        checks.append((log.name, free_runs(log.t[stop:], q[stop:], sig.x[stop:], w[stop:],
-                                           log.volts[stop:], dt, result.params, result.tau,
-                                           s.horizon, steps)))
+    checks = [(log.name, validate(log, result.params, result.tau, s, sig.x))
+              for log, sig in zip(logs, sigs) if sig.stop < len(log.t) - 1]
     return result, checks
+
+
+def held_out_start(n: int, s: Settings) -> int:
+    """The first of a log's ``n`` ticks kept out of the fit."""
+    return int(round(n * (1.0 - s.holdout)))
+
+
+def validate(log: Log, params, tau: float, s: Settings, x: np.ndarray | None = None) -> Validation:
+    """Free runs of a model (``params`` in PARAMETERS order, rotor lag ``tau``) over the
+    held-out part of ``log``, from its smoothed state ``x`` (smoothed here if not given)."""
+    dt, stop = log.dt, held_out_start(len(log.t), s)
+    q = log.angles(s.counts, s.theta_rest)
+    if x is None:
+        x = prepare(q, log.volts, dt, s.smooth).x
+    w = lagged(log.volts, dt, tau)
+    return free_runs(log.t[stop:], q[stop:], x[stop:], w[stop:], log.volts[stop:], dt, params,
+                     tau, s.horizon, 2 * math.pi / np.asarray(s.counts, float))
 
 
 def _check_excitation(f: Fit) -> None:

@@ -2,7 +2,7 @@
 
 The held-out part is cut into windows of ``horizon`` s. Each window starts from the
 smoothed state of the log and the lag's state there and integrates the identified
-``quanser_full`` model (typed below, RK4 at the log's tick, voltages held over each tick)
+``quanser_full`` model (the simulator's rig model, RK4 at the log's tick, voltages held over each tick)
 with the logged voltages; the simulated angles are compared with the logged ones. A model
 flown open loop drifts (the travel integrates every error), so the windows bound how far
 each run can drift; the numbers are per axis, in rad and in counts of that axis.
@@ -14,19 +14,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from identify.model import PARAMETERS
+from sim.model.rig import rig_field
 
 
 def field(x: np.ndarray, w: np.ndarray, p: dict) -> np.ndarray:
-    """``x'`` of quanser_full (x: (n, 6), w: (n, 2) voltages after the lag)."""
-    psi_d, th, th_d, ph, ph_d = x[:, 1], x[:, 2], x[:, 3], x[:, 4], x[:, 5]
-    us, ud = p["a"] * (w[:, 0] + w[:, 1]), p["b"] * (w[:, 0] - w[:, 1])
-    s, c, st, ct = np.sin(ph), np.cos(ph), np.sin(th), np.cos(th)
-    eps, j, nu = p["epsilon"], p["J_ratio"], p["nu"]
-    th_dd = (us * c + eps * ud * s - p["Omega2"] * ct - nu / j * st * ct * psi_d**2
-             - p["c_theta"] * th_d)
-    psi_dd = ((j * ct * (-us * s + eps * ud * c) + 2 * nu * st * ct * th_d * psi_d
-               - p["c_psi"] * psi_d) / (1 - nu * st**2))
-    return np.stack([psi_d, psi_dd, th_d, th_dd, ph_d, ud - p["omega2"] * s], axis=1)
+    """``x'`` of quanser_full (x: (n, 6), w: (n, 2) voltages after the lag): the simulator's
+    rig model (:func:`sim.model.rig.rig_field`) with ``u_s = a (w_1 + w_2)``,
+    ``u_d = b (w_1 - w_2)``."""
+    u = np.stack([p["a"] * (w[:, 0] + w[:, 1]), p["b"] * (w[:, 0] - w[:, 1])], axis=1)
+    return rig_field(x, u, p["epsilon"], p["Omega2"], p["J_ratio"], nu=p["nu"],
+                     c_theta=p["c_theta"], c_psi=p["c_psi"], roll2=p["omega2"])
 
 
 @dataclass(frozen=True)

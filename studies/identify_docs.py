@@ -14,14 +14,12 @@ from __future__ import annotations
 
 import contextlib
 import io
-import math
 import sys
 import tempfile
 import time
 import tomllib
 from pathlib import Path
 
-import numpy as np
 
 from heli3dof.cli import Parser
 from heli3dof.outdir import OutputError
@@ -37,30 +35,22 @@ T_LOG = 60.0
 
 def _validation_of(params: list[float], tau: float, flight) -> list[float]:
     """rms free-run errors (rad) of a model on the held-out windows of the flight, each from
-    the log's smoothed state (as the command's validation)."""
-    from identify.fit import prepare
-    from identify.run import Settings
-    from identify.signals import lagged
-    from identify.validate import free_runs
+    the log's smoothed state (the command's own validation, identify.run.validate)."""
+    from identify.log import Log
+    from identify.run import Settings, validate
     from studies.reference import rig_flight
 
     t, counts, volts, _ = flight
-    s = Settings()
-    stop = int(round(len(t) * (1 - s.holdout)))
-    steps = 2 * math.pi / np.array(rig_flight.COUNTS)
-    q = counts * steps
-    x = prepare(q, volts, 1e-3, s.smooth).x
-    w = lagged(volts, 1e-3, tau)
-    return free_runs(t[stop:], q[stop:], x[stop:], w[stop:], volts[stop:], 1e-3, params, tau,
-                     s.horizon, steps).rms.tolist()
+    log = Log("flight", t, counts, volts)
+    return validate(log, params, tau, Settings(counts=rig_flight.COUNTS)).rms.tolist()
 
 
 def measure() -> dict:
     """Fly, identify, validate (the results file's content without its run record)."""
-    from heli3dof import rig_parameters
+    from heli3dof import generated
     from identify.cli import main
     from heli3dof.logfile import write_log
-    from identify.model import PARAMETERS
+    from identify.model import PARAMETERS, nominal
     from studies.reference import rig_flight
 
     flight = rig_flight.fly(T_LOG)
@@ -76,7 +66,7 @@ def measure() -> dict:
             raise RuntimeError(f"heli3dof-identify failed on the study's log (exit {code})")
         with open(out, "rb") as f:
             rig = tomllib.load(f)
-    lab = {**rig_parameters().model(), "a": 0.66 * 0.1188 / 0.93, "b": 0.177 * 0.1188 / 0.036}
+    lab = nominal(generated.LAB_PHYSICAL)
     fit = rig["fit"]
     return {"t_log": T_LOG, "seconds": seconds, "printed": buf.getvalue().splitlines(),
             "true": dict(rig_flight.TRUE), "fit": {k: list(fit[k]) for k in PARAMETERS + ("motor_lag",)},

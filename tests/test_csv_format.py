@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim.run.export import write_csv
+from heli3dof.csvfile import write_csv
 
 
 def test_values_are_shortest_and_read_back_exactly(tmp_path):

@@ -9,18 +9,18 @@ model's by far, and a log it cannot use gets one line and exit 2.
 """
 from __future__ import annotations
 
-import math
 import tomllib
 
 import numpy as np
 import pytest
 
-from studies.reference import rig_flight as rig_log
-from identify.cli import main
+import generated
 from heli3dof.logfile import write_log
-from identify.model import PARAMETERS
-from identify.run import Settings
-from identify.validate import free_runs
+from identify.cli import main
+from identify.log import Log
+from identify.model import PARAMETERS, nominal
+from identify.run import Settings, validate
+from studies.reference import rig_flight as rig_log
 
 #: Relative tolerance per parameter (epsilon: the elevation equation barely excites it).
 TOLERANCE = {"epsilon": 0.15, "Omega2": 0.01, "J_ratio": 0.01, "nu": 0.03, "c_theta": 0.05,
@@ -83,21 +83,14 @@ def test_validation_beats_the_lab_model(identified, flight):
     data, printed, plot = identified
     assert "validation on the held-out part of flight.csv" in printed and plot.stat().st_size > 0
     path, t, counts, volts, x = flight
-    s = Settings()
-    stop = int(round(len(t) * (1 - s.holdout)))
-    q = 2 * math.pi * counts / np.array(rig_log.COUNTS)
-    steps = 2 * math.pi / np.array(rig_log.COUNTS)
-    from heli3dof import rig_parameters
-    from identify.signals import lagged
-
-    lab = {**rig_parameters().model(), "a": 0.66 * 0.1188 / 0.93, "b": 0.177 * 0.1188 / 0.036}
+    log = Log("flight", t, counts, volts)
+    s = Settings(counts=rig_log.COUNTS)
+    lab = nominal(generated.LAB_PHYSICAL)
     fit = data["fit"]
     runs = {}
     for label, p, tau in (("lab", [lab[n] for n in PARAMETERS], 0.0),
                           ("fit", [fit[n][0] for n in PARAMETERS], fit["motor_lag"][0])):
-        w = lagged(volts, 1e-3, tau)
-        runs[label] = free_runs(t[stop:], q[stop:], x[stop:], w[stop:], volts[stop:], 1e-3,
-                                p, tau, s.horizon, steps).rms
+        runs[label] = validate(log, p, tau, s, x).rms
     assert np.all(runs["fit"] * 5 < runs["lab"]), runs
 
 

@@ -103,7 +103,7 @@ def excitation_lines(opts: RunOptions) -> list[str]:
     ``a = l1 K_f / I_thetatheta`` and ``b = d K_f / I_phiphi``; the encoders' counts."""
     import numpy as np
 
-    from heli3dof import generated, rig_parameters
+    from heli3dof import generated
     from heli3dof.extras import MODULES, MissingExtra, require_extra
 
     try:
@@ -111,15 +111,13 @@ def excitation_lines(opts: RunOptions) -> list[str]:
     except MissingExtra as exc:
         return [f"excitation: no expected errors printed: {exc}"]
     from identify.design import expected, lines
+    from identify.model import nominal
 
     physical = opts.physical if opts.physical is not None else tuple(generated.LAB_PHYSICAL)
-    l1, d, i_tt, i_pp, _, _, k_f = physical[:7]
-    nominal = {**rig_parameters().model(), **opts.model_values,
-               "a": l1 * k_f / i_tt, "b": d * k_f / i_pp}
     sc, dt = opts.scenario_obj, 1.0 / opts.rate
     t = np.arange(0.0, sc.t_final, dt)
-    return lines(expected(sc.reference(t, opts.controller_params), dt, nominal,
-                          opts.encoder_counts))
+    return lines(expected(sc.reference(t, opts.controller_params), dt,
+                          nominal(physical, opts.model_values), opts.encoder_counts))
 
 
 def command_check(opts: RunOptions, limits) -> tuple[str, str | None]:

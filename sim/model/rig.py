@@ -38,21 +38,23 @@ DEG = 180.0 / math.pi
 def rig_field(x: np.ndarray, u: np.ndarray, epsilon: float, omega2: float,
               j_ratio: float, nu: float = 0.0, c_theta: float = 0.0,
               c_psi: float = 0.0, roll2: float = 0.0) -> np.ndarray:
-    """``x' = f(x, u)`` of the rig, ``x = (psi, psi', theta, theta', phi, phi')``.
+    """``x' = f(x, u)`` of the rig, ``x = (psi, psi', theta, theta', phi, phi')``: one state
+    (6,) or a batch (..., 6) with inputs (..., 2).
 
     ``omega2`` is the gravity term ``Omega2``; ``nu, c_theta, c_psi`` and ``roll2`` (the
     roll pendulum's ``omega2``) are ``quanser_full``'s; all zero (the default) is
     ``quanser_rig``.
     """
-    _, psi_d, theta, theta_d, phi, phi_d = x
-    u_s, u_d = u
-    c, s = math.cos(phi), math.sin(phi)
-    ct, st = math.cos(theta), math.sin(theta)
+    x, u = np.asarray(x, float), np.asarray(u, float)
+    psi_d, theta, theta_d, phi, phi_d = (x[..., k] for k in range(1, 6))
+    u_s, u_d = u[..., 0], u[..., 1]
+    c, s = np.cos(phi), np.sin(phi)
+    ct, st = np.cos(theta), np.sin(theta)
     theta_dd = (u_s * c + epsilon * u_d * s - omega2 * ct
                 - (nu / j_ratio) * st * ct * psi_d**2 - c_theta * theta_d)
     psi_dd = ((j_ratio * ct * (-u_s * s + epsilon * u_d * c) + 2.0 * nu * st * ct * theta_d * psi_d
                - c_psi * psi_d) / (1.0 - nu * st * st))
-    return np.array([psi_d, psi_dd, theta_d, theta_dd, phi_d, u_d - roll2 * s])
+    return np.stack([psi_d, psi_dd, theta_d, theta_dd, phi_d, u_d - roll2 * s], axis=-1)
 
 
 def rig_flat_outputs(x: np.ndarray, epsilon: float, j_ratio: float,

@@ -24,7 +24,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from sim.run.export import write_csv  # noqa: E402
+from heli3dof.csvfile import write_csv  # noqa: E402
 from sim.sweeps.runner import FLAGS, OUTPUTS  # noqa: E402
 
 _TINY = 1e-16
