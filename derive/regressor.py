@@ -58,10 +58,7 @@ def _split(expr: sp.Expr, params: tuple[sp.Symbol, ...]) -> dict[sp.Expr, sp.Exp
     out: dict[sp.Expr, sp.Expr] = {}
     for term in sp.Add.make_args(sp.expand(expr)):
         coeff, monomial = term.as_independent(*params, as_Add=False)
-        num, _ = sp.fraction(monomial)
-        c = sp.Integer(1)
-        if num.is_Mul and any(f.is_number for f in num.args):   # a constant factor goes left
-            c, monomial = monomial.as_coeff_Mul()
+        c, monomial = monomial.as_coeff_Mul()                   # a constant factor goes left
         out[monomial] = out.get(monomial, 0) + c * coeff
     return out
 
