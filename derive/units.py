@@ -35,13 +35,14 @@ PHYSICAL_UNITS = {"F1": "N", "F2": "N", "F_1": "N", "F_2": "N", "F_min": "N", "F
 SETTINGS_UNITS = {"dt": "s", "f_psi": "Hz", "f_theta": "Hz", "f_phi": "Hz", "zeta": "1",
                   "f_psib": "Hz", "f_thb": "Hz", "rate_psib": "rad/s", "rate_thb": "rad/s",
                   "thb_min": "rad", "thb_max": "rad", "psib_sp": "rad", "thb_sp": "rad",
-                  "psi_meas": "rad", "theta_meas": "rad", "phi_meas": "rad"}
+                  "psi_meas": "rad", "theta_meas": "rad", "phi_meas": "rad",
+                  "motor_lag": "s", "lag_follow": "s", "lag_known": "1"}
 #: Entries whose base is an angle (rad); their derivatives add s^-1 each.
 _ANGLES = {"psi", "theta", "phi", "psib", "thb", "psib_c", "thb_c", "psi_c", "theta_c",
            "e1", "e3", "eta1"}
 #: Entries that are already a rate or an acceleration.
 _RATES = {"e2": 1, "e4": 1, "eta2": 1, "u_s": 2, "u_d": 2, "ubar_s": 2, "u_s_applied": 2,
-          "u_d_applied": 2}
+          "u_d_applied": 2, "u_s_rotor": 2, "u_d_rotor": 2, "u_s_cmd": 2, "u_d_cmd": 2}
 #: Controller states of the integral law (integrals of angle errors) and their rates.
 _INTEGRALS = {"z_psi": "rad s", "z_th": "rad s", "psib_err": "rad", "thb_err": "rad"}
 

@@ -22,7 +22,7 @@ RIG_CFLAGS ?=
 STD   ?= c11
 
 LOOP   := estimator_init estimator_update reference_update controller voltages \
-          inputs_from_voltages flat_outputs params_check
+          inputs_from_voltages lag_command flat_outputs params_check
 SRC    := rig_protocol.c rig_loop.c rig_encoder.c
 HDR    := rig_protocol.h rig_loop.h rig_encoder.h rig_config.h $(BUILD)/rig_params.h
 WARN   := -Wall -Wextra -Wconversion -Wdouble-promotion -Werror

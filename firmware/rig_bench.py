@@ -37,7 +37,7 @@ from studies.bench import m4count  # noqa: E402
 
 GEN = REPO / "generated" / "c"
 LOOP_FUNCS = ("estimator_init", "estimator_update", "reference_update", "controller",
-              "voltages", "inputs_from_voltages", "flat_outputs", "params_check")
+              "voltages", "inputs_from_voltages", "lag_command", "flat_outputs", "params_check")
 OPTS = ("-O0", "-Os", "-O2")
 WAIT_STATES = 5
 TICK = 168_000                      # cycles of a 1 ms tick at 168 MHz

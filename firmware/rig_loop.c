@@ -202,7 +202,7 @@ static void hold_voltages(rig_loop *loop, rig_real V[2])
 uint32_t rig_tick(rig_loop *loop, const uint32_t raw[3], const rig_real setpoint[2],
                   rig_real V[2])
 {
-    rig_real y[3], s_next[RIG_NS], xhat[6], ref_next[10], u[2], Vn[2];
+    rig_real y[3], s_next[RIG_NS], xhat[6], ref_next[10], u[2], u_cmd[2], Vn[2];
     const rig_real V_last[2] = {loop->V[0], loop->V[1]};   /* the voltages written last */
     uint32_t st, est, cmd;
     loop->ticks++;
@@ -235,13 +235,15 @@ uint32_t rig_tick(rig_loop *loop, const uint32_t raw[3], const rig_real setpoint
                 loop->ref[i] = ref_next[i];
             }
             cmd |= (uint32_t)RIG_F(controller)(xhat, loop->ref, loop->p, u);
+            /* through the rotor lag the estimator knows (u itself without one) */
+            cmd |= (uint32_t)RIG_F(lag_command)(u, loop->s, loop->qe, u_cmd);
         }
         st |= est | cmd;
     }
     if ((st & (RIG_E_IMPLAUSIBLE | RIG_NO_COMMAND)) != 0u) {
         hold_voltages(loop, V);
     } else {
-        const uint32_t sv = (uint32_t)RIG_F(voltages)(u, loop->phys, Vn);   /* clamped */
+        const uint32_t sv = (uint32_t)RIG_F(voltages)(u_cmd, loop->phys, Vn);   /* clamped */
         if ((sv & RIG_THRUST_LIMIT) != 0u) {
             loop->saturations++;
         }

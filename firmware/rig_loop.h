@@ -74,7 +74,7 @@ typedef enum { RIG_RUN = 0, RIG_HOLD = 1, RIG_RAMP = 2, RIG_TRIPPED = 3 } rig_st
 typedef struct {
     rig_real p[RIG_NP];        /* the law's parameters (checked by rig_start) */
     rig_real phys[9];          /* l1, d, I_thetatheta, I_phiphi, F_min, F_max, K_f, V_min, V_max */
-    rig_real qe[RIG_NQE];      /* estimator settings (dt, f_psi, f_theta, f_phi, zeta) */
+    rig_real qe[RIG_NQE];      /* estimator settings (dt, f_psi, f_theta, f_phi, zeta, motor_lag, lag_follow) */
     rig_real qr[RIG_NQR];      /* command generator settings (thb_min, thb_max last) */
     rig_real s[RIG_NS];        /* estimator state */
     rig_real ref[10];          /* command: psib_c and 4 derivatives, thb_c and 4 derivatives */

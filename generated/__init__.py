@@ -48,7 +48,7 @@ import math as _m
 
 import numpy as np
 
-__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "printed_controller", "printed_controller_status", "plant_jacobian_x", "plant_jacobian_x_status", "plant_jacobian_u", "plant_jacobian_u_status", "controller_jacobian_x", "controller_jacobian_x_status", "thrusts", "thrusts_status", "inputs_from_thrusts", "inputs_from_thrusts_status", "estimator_init", "estimator_init_status", "estimator_update", "estimator_update_status", "differentiator_init", "differentiator_init_status", "differentiator_update", "differentiator_update_status", "reference_update", "reference_update_status", "voltages", "voltages_status", "inputs_from_voltages", "inputs_from_voltages_status", "regressor", "regressor_status", "dynext_controller", "dynext_controller_status", "dynext_init", "dynext_init_status", "integral_controller", "integral_controller_status", "integral_antiwindup", "integral_antiwindup_status", "params_check", "dynext_params_check", "integral_params_check", "COS_PHI_MIN", "A_MIN",
+__all__ = ["controller", "controller_status", "plant", "plant_status", "flat_outputs", "flat_outputs_status", "normal_form", "normal_form_status", "baseline", "baseline_status", "printed_controller", "printed_controller_status", "plant_jacobian_x", "plant_jacobian_x_status", "plant_jacobian_u", "plant_jacobian_u_status", "controller_jacobian_x", "controller_jacobian_x_status", "thrusts", "thrusts_status", "inputs_from_thrusts", "inputs_from_thrusts_status", "estimator_init", "estimator_init_status", "estimator_update", "estimator_update_status", "differentiator_init", "differentiator_init_status", "differentiator_update", "differentiator_update_status", "lag_command", "lag_command_status", "reference_update", "reference_update_status", "voltages", "voltages_status", "inputs_from_voltages", "inputs_from_voltages_status", "regressor", "regressor_status", "dynext_controller", "dynext_controller_status", "dynext_init", "dynext_init_status", "integral_controller", "integral_controller_status", "integral_antiwindup", "integral_antiwindup_status", "params_check", "dynext_params_check", "integral_params_check", "COS_PHI_MIN", "A_MIN",
 "EPS1_MIN", "EPS1_MAX", "GAIN_MAX",            "UBAR_MIN", "LAB_HELICOPTER", "LAB_PHYSICAL", "P_NAMES", "P_UNITS",
 "ESTIMATOR_NS", "ESTIMATOR_NQ", "REFERENCE_NQ", "REGRESSOR_NG", "ESTIMATOR_Q_NAMES", "REFERENCE_Q_NAMES", "REGRESSOR_GROUPS", ]
 
@@ -75,13 +75,13 @@ LAB_HELICOPTER = { "Omega2": 0.5272083870967741, "epsilon": 0.007217058501913614
 #: V_min, V_max.
 LAB_PHYSICAL = (0.66, 0.177, 0.93, 0.036, 0.0, 2.8512, 0.1188, -24.0, 24.0)
 #: Sizes of the estimators' state and settings and of the command generator's settings.
-ESTIMATOR_NS = 6
-ESTIMATOR_NQ = 5
+ESTIMATOR_NS = 9
+ESTIMATOR_NQ = 7
 REFERENCE_NQ = 7
 REGRESSOR_NG = 4
 #: Entries of the settings q, in order (q by name: heli3dof.estimator_settings,
 #: heli3dof.reference_settings).
-ESTIMATOR_Q_NAMES = ("dt", "f_psi", "f_theta", "f_phi", "zeta", )
+ESTIMATOR_Q_NAMES = ("dt", "f_psi", "f_theta", "f_phi", "zeta", "motor_lag", "lag_follow", )
 REFERENCE_Q_NAMES = ("dt", "f_psib", "f_thb", "rate_psib", "rate_thb", "thb_min", "thb_max", )
 REGRESSOR_GROUPS = ("Omega2", "a", "b", "b*epsilon", )
 #: Entries of p, in order (p by name: heli3dof.parameter_vector).
@@ -1716,6 +1716,9 @@ def _estimator_init_chunk(y, p, q, out, flags, W, B, R):
     w1 = y[2]
     out[:, 4] = w1
     out[:, 5] = w0
+    out[:, 6] = w0
+    out[:, 7] = w0
+    out[:, 8] = w0
     w1 = 10.0
     w2 = q[4]
     b1 = np.less(w1, w2, out=B[1])
@@ -1729,19 +1732,26 @@ def _estimator_init_chunk(y, p, q, out, flags, W, B, R):
     w5 = np.fmin(w5, w2, out=W[5])
     b5 = np.less_equal(w5, w0, out=B[5])
     b1 = np.logical_or(b1, b5, out=B[1])
+    w5 = q[5]
+    b5 = np.less(w5, w0, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
     w5 = 0.5
     w4 = np.multiply(w3, w4, out=W[4])
     w6 = np.multiply(w3, w6, out=W[6])
     w4 = np.fmax(w4, w6, out=W[4])
-    w3 = np.multiply(w3, w7, out=W[3])
-    w4 = np.fmax(w4, w3, out=W[4])
+    w7 = np.multiply(w3, w7, out=W[7])
+    w4 = np.fmax(w4, w7, out=W[4])
     b5 = np.less(w5, w4, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    w5 = q[6]
+    w3 = np.add(w3, w3, out=W[3])
+    b5 = np.less(w5, w3, out=B[5])
     b1 = np.logical_or(b1, b5, out=B[1])
     np.bitwise_or(flags, 8, out=flags, where=b1)
 
 
 def _estimator_init_scalar(y, p, q):
-    if not (_m.isfinite(p[0]) and _m.isfinite(p[1]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8]) and _m.isfinite(q[0]) and _m.isfinite(q[1]) and _m.isfinite(q[2]) and _m.isfinite(q[3]) and _m.isfinite(q[4])):
+    if not (_m.isfinite(p[0]) and _m.isfinite(p[1]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8]) and _m.isfinite(q[0]) and _m.isfinite(q[1]) and _m.isfinite(q[2]) and _m.isfinite(q[3]) and _m.isfinite(q[4]) and _m.isfinite(q[5]) and _m.isfinite(q[6])):
         return None
     flags = 0
     o0 = y[0]
@@ -1751,52 +1761,55 @@ def _estimator_init_scalar(y, p, q):
     o3 = w2
     o4 = y[2]
     o5 = w2
-    w11 = q[4]
-    w13 = q[0]
-    w14 = q[3]
-    w15 = (w13 if w13 < w14 else w14)
-    w16 = q[1]
-    w17 = (w15 if w15 < w16 else w16)
-    w18 = q[2]
-    w19 = (w17 if w17 < w18 else w18)
-    w24 = (w13*w14)
-    w25 = (w13*w16)
-    w26 = (w24 if w24 > w25 else w25)
-    w27 = (w13*w18)
-    if (((10.0<w11) or ((w19 if w19 < w11 else w11)<=w2)) or (0.5<(w26 if w26 > w27 else w27))): flags |= 8
-    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5)):
+    o6 = w2
+    o7 = w2
+    o8 = w2
+    w14 = q[4]
+    w16 = q[0]
+    w17 = q[3]
+    w18 = (w16 if w16 < w17 else w17)
+    w19 = q[1]
+    w20 = (w18 if w18 < w19 else w19)
+    w21 = q[2]
+    w22 = (w20 if w20 < w21 else w21)
+    w30 = (w16*w17)
+    w31 = (w16*w19)
+    w32 = (w30 if w30 > w31 else w31)
+    w33 = (w16*w21)
+    if (((((10.0<w14) or ((w22 if w22 < w14 else w14)<=w2)) or (q[5]<w2)) or (0.5<(w32 if w32 > w33 else w33))) or (q[6]<(w16+w16))): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8)):
         return None
-    return [o0, o1, o2, o3, o4, o5]
+    return [o0, o1, o2, o3, o4, o5, o6, o7, o8]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
 #: argument, range rule (argument, ranges) or None
-_ESTIMATOR_INIT = (_estimator_init_chunk, 6, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)], None)
+_ESTIMATOR_INIT = (_estimator_init_chunk, 9, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4, 5, 6)], None)
 
 
 def estimator_init(y, p, q):
-    """Starting state s of estimator_update: the measured angles, zero rates.
+    """Starting state s of estimator_update: the measured angles, zero rates, the delivered inputs not yet known.
 
     Args:
         y: (3,) or (N, 3): psi_meas [rad], theta_meas [rad], phi_meas [rad].
         p: (9,) or (N, 9): epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1].
-        q: (5,) or (N, 5): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1].
+        q: (7,) or (N, 7): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1], motor_lag [s], lag_follow [s].
 
     Returns:
-        s, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        s, (9,) or (N, 9): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1].
 
     Raises:
-        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]) or an overflowed result.
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt], q[4] (zeta) in (0, 10], q[5] (motor_lag) >= 0 and q[6] (lag_follow) >= 2 dt) or an overflowed result.
     """
-    out = _scalar(_estimator_init_scalar, ((y, 3), (p, 9), (q, 5), ))
+    out = _scalar(_estimator_init_scalar, ((y, 3), (p, 9), (q, 7), ))
     if out is None:
-        out = _evaluate(_ESTIMATOR_INIT, "estimator_init", (("y", y, 3), ("p", p, 9), ("q", q, 5)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]")
+        out = _evaluate(_ESTIMATOR_INIT, "estimator_init", (("y", y, 3), ("p", p, 9), ("q", q, 7)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt], q[4] (zeta) in (0, 10], q[5] (motor_lag) >= 0 and q[6] (lag_follow) >= 2 dt")
     return out
 
 
 def estimator_init_status(y, p, q):
     """C status bits of :func:`estimator_init` per row (int array, or int for one vector)."""
-    return _status(_ESTIMATOR_INIT, "estimator_init_status", (("y", y, 3), ("p", p, 9), ("q", q, 5)))
+    return _status(_ESTIMATOR_INIT, "estimator_init_status", (("y", y, 3), ("p", p, 9), ("q", q, 7)))
 
 
 def _estimator_update_chunk(s, y, u, p, q, out, flags, W, B, R):
@@ -1808,246 +1821,303 @@ def _estimator_update_chunk(s, y, u, p, q, out, flags, W, B, R):
     w3 = 0.5
     w4 = p[0]
     w5 = u[1]
-    w4 = np.multiply(w4, w5, out=W[4])
-    w6 = s[4]
-    w7 = np.cos(w6, out=W[7])
-    w8 = np.multiply(w4, w7, out=W[8])
-    w9 = u[0]
-    w10 = np.sin(w6, out=W[10])
-    w11 = np.multiply(w9, w10, out=W[11])
-    w8 = np.subtract(w8, w11, out=W[8])
-    w11 = np.multiply(w1, w1, out=W[11])
-    w12 = np.multiply(w8, w11, out=W[12])
-    w12 = np.multiply(w3, w12, out=W[12])
-    w0 = np.add(w0, w12, out=W[0])
-    w12 = 6.283185307179586
-    w13 = q[1]
-    w14 = np.multiply(w12, w13, out=W[14])
-    w15 = np.multiply(w1, w14, out=W[15])
-    w16 = np.add(w15, w15, out=W[16])
-    w17 = y[0]
-    w17 = np.subtract(w17, w0, out=W[17])
-    w16 = np.multiply(w16, w17, out=W[16])
-    w18 = 1.0
-    w19 = np.multiply(w3, w15, out=W[19])
-    w19 = np.multiply(w19, w19, out=W[19])
-    w19 = np.add(w18, w19, out=W[19])
-    w20 = q[4]
-    w15 = np.multiply(w15, w20, out=W[15])
-    w19 = np.add(w19, w15, out=W[19])
-    r0 = np.divide(1.0, w19, out=R[0])
-    w16 = np.multiply(w16, r0, out=W[16])
-    w16 = np.multiply(w16, w20, out=W[16])
-    w0 = np.add(w0, w16, out=W[0])
+    w6 = q[5]
+    r0 = np.divide(1.0, w1, out=R[0])
+    w7 = np.multiply(w6, r0, out=W[7])
+    w8 = 1.0
+    b9 = np.less_equal(w7, w3, out=B[9])
+    b9 = np.logical_not(b9, out=B[9])
+    w10 = -1.0
+    w11 = np.add(w7, w7, out=W[11])
+    w10 = np.add(w10, w11, out=W[10])
+    w11 = np.add(w8, w11, out=W[11])
+    r1 = np.divide(1.0, w11, out=R[1])
+    w10 = np.multiply(w10, r1, out=W[10])
+    w11 = np.negative(w10, out=W[11])
+    w11 = np.where(b9, w11, 0.0)
+    w11 = np.add(w8, w11, out=W[11])
+    w7 = np.multiply(w7, w11, out=W[7])
+    w11 = 0.0
+    w12 = s[8]
+    b12 = np.less(w11, w12, out=B[12])
+    w13 = s[7]
+    w13 = np.where(b12, w13, w5)
+    w13 = np.subtract(w13, w5, out=W[13])
+    w15 = np.multiply(w7, w13, out=W[15])
+    w15 = np.add(w5, w15, out=W[15])
+    w4 = np.multiply(w4, w15, out=W[4])
+    w16 = s[4]
+    w17 = np.cos(w16, out=W[17])
+    w18 = np.multiply(w4, w17, out=W[18])
+    w19 = u[0]
+    w20 = s[6]
+    w12 = np.where(b12, w20, w19)
+    w12 = np.subtract(w12, w19, out=W[12])
+    w7 = np.multiply(w7, w12, out=W[7])
+    w7 = np.add(w19, w7, out=W[7])
+    w14 = np.sin(w16, out=W[14])
+    w20 = np.multiply(w7, w14, out=W[20])
+    w18 = np.subtract(w18, w20, out=W[18])
+    w20 = np.multiply(w1, w1, out=W[20])
+    w21 = np.multiply(w18, w20, out=W[21])
+    w21 = np.multiply(w3, w21, out=W[21])
+    w0 = np.add(w0, w21, out=W[0])
+    w21 = 6.283185307179586
+    w22 = q[1]
+    w23 = np.multiply(w21, w22, out=W[23])
+    w24 = np.multiply(w1, w23, out=W[24])
+    w25 = np.add(w24, w24, out=W[25])
+    w26 = y[0]
+    w26 = np.subtract(w26, w0, out=W[26])
+    w25 = np.multiply(w25, w26, out=W[25])
+    w27 = np.multiply(w3, w24, out=W[27])
+    w27 = np.multiply(w27, w27, out=W[27])
+    w27 = np.add(w8, w27, out=W[27])
+    w28 = q[4]
+    w24 = np.multiply(w24, w28, out=W[24])
+    w27 = np.add(w27, w24, out=W[27])
+    r2 = np.divide(1.0, w27, out=R[2])
+    w25 = np.multiply(w25, r2, out=W[25])
+    w25 = np.multiply(w25, w28, out=W[25])
+    w0 = np.add(w0, w25, out=W[0])
     out[:, 0] = w0
-    w8 = np.multiply(w8, w1, out=W[8])
-    w2 = np.add(w2, w8, out=W[2])
-    w17 = np.multiply(w1, w17, out=W[17])
-    w17 = np.multiply(w17, r0, out=W[17])
-    w14 = np.multiply(w14, w14, out=W[14])
-    w17 = np.multiply(w17, w14, out=W[17])
-    w2 = np.add(w2, w17, out=W[2])
+    w18 = np.multiply(w18, w1, out=W[18])
+    w2 = np.add(w2, w18, out=W[2])
+    w26 = np.multiply(w1, w26, out=W[26])
+    w26 = np.multiply(w26, r2, out=W[26])
+    w23 = np.multiply(w23, w23, out=W[23])
+    w26 = np.multiply(w26, w23, out=W[26])
+    w2 = np.add(w2, w26, out=W[2])
     out[:, 1] = w2
-    w17 = s[2]
-    w14 = s[3]
-    w19 = np.multiply(w1, w14, out=W[19])
-    w17 = np.add(w17, w19, out=W[17])
-    w9 = np.multiply(w9, w7, out=W[9])
-    w7 = p[1]
-    w9 = np.subtract(w9, w7, out=W[9])
-    w4 = np.multiply(w4, w10, out=W[4])
-    w9 = np.add(w9, w4, out=W[9])
-    w4 = np.multiply(w9, w11, out=W[4])
+    w26 = s[2]
+    w23 = s[3]
+    w27 = np.multiply(w1, w23, out=W[27])
+    w26 = np.add(w26, w27, out=W[26])
+    w7 = np.multiply(w7, w17, out=W[7])
+    w17 = p[1]
+    w7 = np.subtract(w7, w17, out=W[7])
+    w4 = np.multiply(w4, w14, out=W[4])
+    w7 = np.add(w7, w4, out=W[7])
+    w4 = np.multiply(w7, w20, out=W[4])
     w4 = np.multiply(w3, w4, out=W[4])
-    w17 = np.add(w17, w4, out=W[17])
+    w26 = np.add(w26, w4, out=W[26])
     w4 = q[2]
-    w10 = np.multiply(w12, w4, out=W[10])
-    w7 = np.multiply(w1, w10, out=W[7])
-    w19 = np.add(w7, w7, out=W[19])
-    w8 = y[1]
-    w8 = np.subtract(w8, w17, out=W[8])
-    w19 = np.multiply(w19, w8, out=W[19])
-    w16 = np.multiply(w3, w7, out=W[16])
-    w16 = np.multiply(w16, w16, out=W[16])
-    w16 = np.add(w18, w16, out=W[16])
-    w7 = np.multiply(w7, w20, out=W[7])
-    w16 = np.add(w16, w7, out=W[16])
-    r1 = np.divide(1.0, w16, out=R[1])
-    w19 = np.multiply(w19, r1, out=W[19])
-    w19 = np.multiply(w19, w20, out=W[19])
-    w17 = np.add(w17, w19, out=W[17])
-    out[:, 2] = w17
-    w9 = np.multiply(w9, w1, out=W[9])
-    w14 = np.add(w14, w9, out=W[14])
-    w8 = np.multiply(w1, w8, out=W[8])
-    w8 = np.multiply(w8, r1, out=W[8])
-    w10 = np.multiply(w10, w10, out=W[10])
-    w8 = np.multiply(w8, w10, out=W[8])
-    w14 = np.add(w14, w8, out=W[14])
-    out[:, 3] = w14
-    w8 = s[5]
-    w10 = np.multiply(w1, w8, out=W[10])
-    w6 = np.add(w6, w10, out=W[6])
-    w11 = np.multiply(w5, w11, out=W[11])
-    w11 = np.multiply(w3, w11, out=W[11])
-    w6 = np.add(w6, w11, out=W[6])
-    w11 = q[3]
-    w12 = np.multiply(w12, w11, out=W[12])
-    w10 = np.multiply(w1, w12, out=W[10])
-    w16 = np.add(w10, w10, out=W[16])
-    w9 = y[2]
-    w9 = np.subtract(w9, w6, out=W[9])
-    w16 = np.multiply(w16, w9, out=W[16])
-    w19 = np.multiply(w3, w10, out=W[19])
-    w19 = np.multiply(w19, w19, out=W[19])
-    w18 = np.add(w18, w19, out=W[18])
-    w10 = np.multiply(w10, w20, out=W[10])
-    w18 = np.add(w18, w10, out=W[18])
-    r2 = np.divide(1.0, w18, out=R[2])
-    w16 = np.multiply(w16, r2, out=W[16])
-    w16 = np.multiply(w16, w20, out=W[16])
-    w6 = np.add(w6, w16, out=W[6])
-    out[:, 4] = w6
-    w5 = np.multiply(w5, w1, out=W[5])
-    w8 = np.add(w8, w5, out=W[8])
-    w9 = np.multiply(w1, w9, out=W[9])
-    w9 = np.multiply(w9, r2, out=W[9])
-    w12 = np.multiply(w12, w12, out=W[12])
-    w9 = np.multiply(w9, w12, out=W[9])
-    w8 = np.add(w8, w9, out=W[8])
-    out[:, 5] = w8
-    out[:, 6] = w0
-    out[:, 7] = w2
-    out[:, 8] = w17
-    out[:, 9] = w14
-    out[:, 10] = w6
-    out[:, 11] = w8
-    w8 = 10.0
-    b8 = np.less(w8, w20, out=B[8])
-    w6 = np.fmin(w1, w11, out=W[6])
-    w6 = np.fmin(w6, w13, out=W[6])
-    w6 = np.fmin(w6, w4, out=W[6])
-    w6 = np.fmin(w6, w20, out=W[6])
-    w20 = 0.0
-    b6 = np.less_equal(w6, w20, out=B[6])
-    b8 = np.logical_or(b8, b6, out=B[8])
-    w11 = np.multiply(w1, w11, out=W[11])
-    w13 = np.multiply(w1, w13, out=W[13])
-    w11 = np.fmax(w11, w13, out=W[11])
-    w1 = np.multiply(w1, w4, out=W[1])
-    w11 = np.fmax(w11, w1, out=W[11])
-    b3 = np.less(w3, w11, out=B[3])
-    b8 = np.logical_or(b8, b3, out=B[8])
-    np.bitwise_or(flags, 8, out=flags, where=b8)
+    w14 = np.multiply(w21, w4, out=W[14])
+    w17 = np.multiply(w1, w14, out=W[17])
+    w27 = np.add(w17, w17, out=W[27])
+    w18 = y[1]
+    w18 = np.subtract(w18, w26, out=W[18])
+    w27 = np.multiply(w27, w18, out=W[27])
+    w25 = np.multiply(w3, w17, out=W[25])
+    w25 = np.multiply(w25, w25, out=W[25])
+    w25 = np.add(w8, w25, out=W[25])
+    w17 = np.multiply(w17, w28, out=W[17])
+    w25 = np.add(w25, w17, out=W[25])
+    r3 = np.divide(1.0, w25, out=R[3])
+    w27 = np.multiply(w27, r3, out=W[27])
+    w27 = np.multiply(w27, w28, out=W[27])
+    w26 = np.add(w26, w27, out=W[26])
+    out[:, 2] = w26
+    w7 = np.multiply(w7, w1, out=W[7])
+    w23 = np.add(w23, w7, out=W[23])
+    w18 = np.multiply(w1, w18, out=W[18])
+    w18 = np.multiply(w18, r3, out=W[18])
+    w14 = np.multiply(w14, w14, out=W[14])
+    w18 = np.multiply(w18, w14, out=W[18])
+    w23 = np.add(w23, w18, out=W[23])
+    out[:, 3] = w23
+    w18 = s[5]
+    w14 = np.multiply(w1, w18, out=W[14])
+    w16 = np.add(w16, w14, out=W[16])
+    w20 = np.multiply(w15, w20, out=W[20])
+    w20 = np.multiply(w3, w20, out=W[20])
+    w16 = np.add(w16, w20, out=W[16])
+    w20 = q[3]
+    w21 = np.multiply(w21, w20, out=W[21])
+    w14 = np.multiply(w1, w21, out=W[14])
+    w25 = np.add(w14, w14, out=W[25])
+    w7 = y[2]
+    w7 = np.subtract(w7, w16, out=W[7])
+    w25 = np.multiply(w25, w7, out=W[25])
+    w27 = np.multiply(w3, w14, out=W[27])
+    w27 = np.multiply(w27, w27, out=W[27])
+    w27 = np.add(w8, w27, out=W[27])
+    w14 = np.multiply(w14, w28, out=W[14])
+    w27 = np.add(w27, w14, out=W[27])
+    r4 = np.divide(1.0, w27, out=R[4])
+    w25 = np.multiply(w25, r4, out=W[25])
+    w25 = np.multiply(w25, w28, out=W[25])
+    w16 = np.add(w16, w25, out=W[16])
+    out[:, 4] = w16
+    w15 = np.multiply(w15, w1, out=W[15])
+    w18 = np.add(w18, w15, out=W[18])
+    w7 = np.multiply(w1, w7, out=W[7])
+    w7 = np.multiply(w7, r4, out=W[7])
+    w21 = np.multiply(w21, w21, out=W[21])
+    w7 = np.multiply(w7, w21, out=W[7])
+    w18 = np.add(w18, w7, out=W[18])
+    out[:, 5] = w18
+    w12 = np.multiply(w10, w12, out=W[12])
+    w12 = np.where(b9, w12, 0.0)
+    w19 = np.add(w19, w12, out=W[19])
+    out[:, 6] = w19
+    w10 = np.multiply(w10, w13, out=W[10])
+    w9 = np.where(b9, w10, 0.0)
+    w5 = np.add(w5, w9, out=W[5])
+    out[:, 7] = w5
+    out[:, 8] = w8
+    out[:, 9] = w0
+    out[:, 10] = w2
+    out[:, 11] = w26
+    out[:, 12] = w23
+    out[:, 13] = w16
+    out[:, 14] = w18
+    w18 = 10.0
+    b18 = np.less(w18, w28, out=B[18])
+    w16 = np.fmin(w1, w20, out=W[16])
+    w16 = np.fmin(w16, w22, out=W[16])
+    w16 = np.fmin(w16, w4, out=W[16])
+    w16 = np.fmin(w16, w28, out=W[16])
+    b16 = np.less_equal(w16, w11, out=B[16])
+    b18 = np.logical_or(b18, b16, out=B[18])
+    b6 = np.less(w6, w11, out=B[6])
+    b18 = np.logical_or(b18, b6, out=B[18])
+    w20 = np.multiply(w1, w20, out=W[20])
+    w22 = np.multiply(w1, w22, out=W[22])
+    w20 = np.fmax(w20, w22, out=W[20])
+    w4 = np.multiply(w1, w4, out=W[4])
+    w20 = np.fmax(w20, w4, out=W[20])
+    b3 = np.less(w3, w20, out=B[3])
+    b18 = np.logical_or(b18, b3, out=B[18])
+    w3 = q[6]
+    w1 = np.add(w1, w1, out=W[1])
+    b3 = np.less(w3, w1, out=B[3])
+    b18 = np.logical_or(b18, b3, out=B[18])
+    np.bitwise_or(flags, 8, out=flags, where=b18)
 
 
 def _estimator_update_scalar(s, y, u, p, q):
-    if not (_m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8])):
+    if not (_m.isfinite(s[6]) and _m.isfinite(s[7]) and _m.isfinite(s[8]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8]) and _m.isfinite(q[6])):
         return None
     flags = 0
-    w9 = s[4]
-    w10 = _m.cos(w9)
-    w13 = _m.sin(w9)
+    w34 = s[4]
+    w35 = _m.cos(w34)
+    w45 = _m.sin(w34)
     w1 = q[0]
     w2 = s[1]
-    w7 = u[1]
-    w8 = (p[0]*w7)
-    w12 = u[0]
-    w15 = ((w8*w10)-(w12*w13))
-    w16 = (w1*w1)
+    w8 = q[5]
+    w9 = (w8*(1.0/w1))
     w5 = 0.5
-    w19 = ((s[0]+(w1*w2))+(w5*(w15*w16)))
-    w20 = 6.283185307179586
-    w21 = q[1]
-    w22 = (w20*w21)
-    w23 = (w1*w22)
-    w26 = (y[0]-w19)
-    w29 = (w5*w23)
-    w28 = 1.0
-    w32 = q[4]
-    r0 = (1.0/((w28+(w29*w29))+(w23*w32)))
-    w37 = (w19+((((w23+w23)*w26)*r0)*w32))
-    o0 = w37
-    w45 = ((w2+(w15*w1))+(((w1*w26)*r0)*(w22*w22)))
-    o1 = w45
-    w48 = s[3]
-    w55 = (((w12*w10)-p[1])+(w8*w13))
-    w58 = ((s[2]+(w1*w48))+(w5*(w55*w16)))
-    w59 = q[2]
-    w60 = (w20*w59)
-    w61 = (w1*w60)
-    w64 = (y[1]-w58)
-    w66 = (w5*w61)
-    r1 = (1.0/((w28+(w66*w66))+(w61*w32)))
-    w73 = (w58+((((w61+w61)*w64)*r1)*w32))
-    o2 = w73
-    w81 = ((w48+(w55*w1))+(((w1*w64)*r1)*(w60*w60)))
-    o3 = w81
-    w83 = s[5]
-    w88 = ((w9+(w1*w83))+(w5*(w7*w16)))
-    w89 = q[3]
-    w90 = (w20*w89)
-    w91 = (w1*w90)
-    w94 = (y[2]-w88)
-    w96 = (w5*w91)
-    r2 = (1.0/((w28+(w96*w96))+(w91*w32)))
-    w103 = (w88+((((w91+w91)*w94)*r2)*w32))
-    o4 = w103
-    w111 = ((w83+(w7*w1))+(((w1*w94)*r2)*(w90*w90)))
-    o5 = w111
-    o6 = w37
-    o7 = w45
-    o8 = w73
-    o9 = w81
-    o10 = w103
-    o11 = w111
-    w121 = (w1 if w1 < w89 else w89)
-    w122 = (w121 if w121 < w21 else w21)
-    w123 = (w122 if w122 < w59 else w59)
-    w128 = (w1*w89)
-    w129 = (w1*w21)
-    w130 = (w128 if w128 > w129 else w129)
-    w131 = (w1*w59)
-    if (((10.0<w32) or ((w123 if w123 < w32 else w32)<=0.0)) or (w5<(w130 if w130 > w131 else w131))): flags |= 8
-    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9) and _m.isfinite(o10) and _m.isfinite(o11)):
+    b12 = (not (w9<=w5))
+    w14 = (w9+w9)
+    w10 = 1.0
+    w17 = ((-1.0+w14)*(1.0/(w10+w14)))
+    w21 = (w9*(w10+((-w17) if b12 else 0.0)))
+    w22 = 0.0
+    b24 = (w22<s[8])
+    w7 = u[1]
+    w30 = ((s[7] if b24 else w7)-w7)
+    w32 = (w7+(w21*w30))
+    w33 = (p[0]*w32)
+    w37 = u[0]
+    w42 = ((s[6] if b24 else w37)-w37)
+    w44 = (w37+(w21*w42))
+    w47 = ((w33*w35)-(w44*w45))
+    w48 = (w1*w1)
+    w51 = ((s[0]+(w1*w2))+(w5*(w47*w48)))
+    w52 = 6.283185307179586
+    w53 = q[1]
+    w54 = (w52*w53)
+    w55 = (w1*w54)
+    w58 = (y[0]-w51)
+    w60 = (w5*w55)
+    w63 = q[4]
+    r2 = (1.0/((w10+(w60*w60))+(w55*w63)))
+    w68 = (w51+((((w55+w55)*w58)*r2)*w63))
+    o0 = w68
+    w76 = ((w2+(w47*w1))+(((w1*w58)*r2)*(w54*w54)))
+    o1 = w76
+    w79 = s[3]
+    w86 = (((w44*w35)-p[1])+(w33*w45))
+    w89 = ((s[2]+(w1*w79))+(w5*(w86*w48)))
+    w90 = q[2]
+    w91 = (w52*w90)
+    w92 = (w1*w91)
+    w95 = (y[1]-w89)
+    w97 = (w5*w92)
+    r3 = (1.0/((w10+(w97*w97))+(w92*w63)))
+    w104 = (w89+((((w92+w92)*w95)*r3)*w63))
+    o2 = w104
+    w112 = ((w79+(w86*w1))+(((w1*w95)*r3)*(w91*w91)))
+    o3 = w112
+    w114 = s[5]
+    w119 = ((w34+(w1*w114))+(w5*(w32*w48)))
+    w120 = q[3]
+    w121 = (w52*w120)
+    w122 = (w1*w121)
+    w125 = (y[2]-w119)
+    w127 = (w5*w122)
+    r4 = (1.0/((w10+(w127*w127))+(w122*w63)))
+    w134 = (w119+((((w122+w122)*w125)*r4)*w63))
+    o4 = w134
+    w142 = ((w114+(w32*w1))+(((w1*w125)*r4)*(w121*w121)))
+    o5 = w142
+    o6 = (w37+((w17*w42) if b12 else 0.0))
+    o7 = (w7+((w17*w30) if b12 else 0.0))
+    o8 = w10
+    o9 = w68
+    o10 = w76
+    o11 = w104
+    o12 = w112
+    o13 = w134
+    o14 = w142
+    w161 = (w1 if w1 < w120 else w120)
+    w162 = (w161 if w161 < w53 else w53)
+    w163 = (w162 if w162 < w90 else w90)
+    w169 = (w1*w120)
+    w170 = (w1*w53)
+    w171 = (w169 if w169 > w170 else w170)
+    w172 = (w1*w90)
+    if (((((10.0<w63) or ((w163 if w163 < w63 else w63)<=w22)) or (w8<w22)) or (w5<(w171 if w171 > w172 else w172))) or (q[6]<(w1+w1))): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9) and _m.isfinite(o10) and _m.isfinite(o11) and _m.isfinite(o12) and _m.isfinite(o13) and _m.isfinite(o14)):
         return None
-    return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]
+    return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11, o12, o13, o14]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
 #: argument, range rule (argument, ranges) or None
-_ESTIMATOR_UPDATE = (_estimator_update_chunk, 12, (21, 9, 3), [(), (), (), (2, 3, 4, 5, 6, 7, 8), ()], None)
+_ESTIMATOR_UPDATE = (_estimator_update_chunk, 15, (29, 19, 5), [(6, 7, 8), (), (), (2, 3, 4, 5, 6, 7, 8), (6,)], None)
 
 
 def estimator_update(s, y, u, p, q):
-    """Model-based observer of x from the measured angles and the applied u (plant step with u, Tustin-placed correction; docs/estimator.md).
+    """Model-based observer of x from the measured angles and the applied u (plant step with u through the rotor lag, Tustin-placed correction; docs/estimator.md).
 
-    s is the estimate of x at the last sample; u the input applied since then.
+    s is the estimate of x at the last sample and the delivered inputs; u the input written since then.
     Estimation error per axis: z^2 + c1 z + c0 = 0, the Tustin image of s^2 + 2 zeta w s + w^2, w = 2 pi f.
 
     Args:
-        s: (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        s: (9,) or (N, 9): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1].
         y: (3,) or (N, 3): psi_meas [rad], theta_meas [rad], phi_meas [rad].
         u: (2,) or (N, 2): u_s [rad/s^2], u_d [rad/s^2].
         p: (9,) or (N, 9): epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1].
-        q: (5,) or (N, 5): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1].
+        q: (7,) or (N, 7): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1], motor_lag [s], lag_follow [s].
 
     Returns:
-        s_next, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        s_next, (9,) or (N, 9): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1].
         xhat, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
 
     Raises:
-        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]) or an overflowed result.
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt], q[4] (zeta) in (0, 10], q[5] (motor_lag) >= 0 and q[6] (lag_follow) >= 2 dt) or an overflowed result.
     """
-    out = _scalar(_estimator_update_scalar, ((s, 6), (y, 3), (u, 2), (p, 9), (q, 5), ))
+    out = _scalar(_estimator_update_scalar, ((s, 9), (y, 3), (u, 2), (p, 9), (q, 7), ))
     if out is None:
-        out = _evaluate(_ESTIMATOR_UPDATE, "estimator_update", (("s", s, 6), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 5)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]")
-    return out[..., 0:6], out[..., 6:12]
+        out = _evaluate(_ESTIMATOR_UPDATE, "estimator_update", (("s", s, 9), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 7)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt], q[4] (zeta) in (0, 10], q[5] (motor_lag) >= 0 and q[6] (lag_follow) >= 2 dt")
+    return out[..., 0:9], out[..., 9:15]
 
 
 def estimator_update_status(s, y, u, p, q):
     """C status bits of :func:`estimator_update` per row (int array, or int for one vector)."""
-    return _status(_ESTIMATOR_UPDATE, "estimator_update_status", (("s", s, 6), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 5)))
+    return _status(_ESTIMATOR_UPDATE, "estimator_update_status", (("s", s, 9), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 7)))
 
 
 def _differentiator_init_chunk(y, p, q, out, flags, W, B, R):
@@ -2061,6 +2131,9 @@ def _differentiator_init_chunk(y, p, q, out, flags, W, B, R):
     w1 = y[2]
     out[:, 4] = w1
     out[:, 5] = w0
+    out[:, 6] = w0
+    out[:, 7] = w0
+    out[:, 8] = w0
     w1 = 10.0
     w2 = q[4]
     b1 = np.less(w1, w2, out=B[1])
@@ -2074,19 +2147,26 @@ def _differentiator_init_chunk(y, p, q, out, flags, W, B, R):
     w5 = np.fmin(w5, w2, out=W[5])
     b5 = np.less_equal(w5, w0, out=B[5])
     b1 = np.logical_or(b1, b5, out=B[1])
+    w5 = q[5]
+    b5 = np.less(w5, w0, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
     w5 = 0.5
     w4 = np.multiply(w3, w4, out=W[4])
     w6 = np.multiply(w3, w6, out=W[6])
     w4 = np.fmax(w4, w6, out=W[4])
-    w3 = np.multiply(w3, w7, out=W[3])
-    w4 = np.fmax(w4, w3, out=W[4])
+    w7 = np.multiply(w3, w7, out=W[7])
+    w4 = np.fmax(w4, w7, out=W[4])
     b5 = np.less(w5, w4, out=B[5])
+    b1 = np.logical_or(b1, b5, out=B[1])
+    w5 = q[6]
+    w3 = np.add(w3, w3, out=W[3])
+    b5 = np.less(w5, w3, out=B[5])
     b1 = np.logical_or(b1, b5, out=B[1])
     np.bitwise_or(flags, 8, out=flags, where=b1)
 
 
 def _differentiator_init_scalar(y, p, q):
-    if not (_m.isfinite(p[0]) and _m.isfinite(p[1]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8]) and _m.isfinite(q[0]) and _m.isfinite(q[1]) and _m.isfinite(q[2]) and _m.isfinite(q[3]) and _m.isfinite(q[4])):
+    if not (_m.isfinite(p[0]) and _m.isfinite(p[1]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8]) and _m.isfinite(q[0]) and _m.isfinite(q[1]) and _m.isfinite(q[2]) and _m.isfinite(q[3]) and _m.isfinite(q[4]) and _m.isfinite(q[5]) and _m.isfinite(q[6])):
         return None
     flags = 0
     o0 = y[0]
@@ -2096,52 +2176,55 @@ def _differentiator_init_scalar(y, p, q):
     o3 = w2
     o4 = y[2]
     o5 = w2
-    w11 = q[4]
-    w13 = q[0]
-    w14 = q[3]
-    w15 = (w13 if w13 < w14 else w14)
-    w16 = q[1]
-    w17 = (w15 if w15 < w16 else w16)
-    w18 = q[2]
-    w19 = (w17 if w17 < w18 else w18)
-    w24 = (w13*w14)
-    w25 = (w13*w16)
-    w26 = (w24 if w24 > w25 else w25)
-    w27 = (w13*w18)
-    if (((10.0<w11) or ((w19 if w19 < w11 else w11)<=w2)) or (0.5<(w26 if w26 > w27 else w27))): flags |= 8
-    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5)):
+    o6 = w2
+    o7 = w2
+    o8 = w2
+    w14 = q[4]
+    w16 = q[0]
+    w17 = q[3]
+    w18 = (w16 if w16 < w17 else w17)
+    w19 = q[1]
+    w20 = (w18 if w18 < w19 else w19)
+    w21 = q[2]
+    w22 = (w20 if w20 < w21 else w21)
+    w30 = (w16*w17)
+    w31 = (w16*w19)
+    w32 = (w30 if w30 > w31 else w31)
+    w33 = (w16*w21)
+    if (((((10.0<w14) or ((w22 if w22 < w14 else w14)<=w2)) or (q[5]<w2)) or (0.5<(w32 if w32 > w33 else w33))) or (q[6]<(w16+w16))): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8)):
         return None
-    return [o0, o1, o2, o3, o4, o5]
+    return [o0, o1, o2, o3, o4, o5, o6, o7, o8]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
 #: argument, range rule (argument, ranges) or None
-_DIFFERENTIATOR_INIT = (_differentiator_init_chunk, 6, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4)], None)
+_DIFFERENTIATOR_INIT = (_differentiator_init_chunk, 9, (8, 6, 0), [(), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4, 5, 6)], None)
 
 
 def differentiator_init(y, p, q):
-    """Starting state s of differentiator_update: the measured angles, zero rates.
+    """Starting state s of differentiator_update: the measured angles, zero rates, the delivered inputs not yet known.
 
     Args:
         y: (3,) or (N, 3): psi_meas [rad], theta_meas [rad], phi_meas [rad].
         p: (9,) or (N, 9): epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1].
-        q: (5,) or (N, 5): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1].
+        q: (7,) or (N, 7): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1], motor_lag [s], lag_follow [s].
 
     Returns:
-        s, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        s, (9,) or (N, 9): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1].
 
     Raises:
-        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]) or an overflowed result.
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt], q[4] (zeta) in (0, 10], q[5] (motor_lag) >= 0 and q[6] (lag_follow) >= 2 dt) or an overflowed result.
     """
-    out = _scalar(_differentiator_init_scalar, ((y, 3), (p, 9), (q, 5), ))
+    out = _scalar(_differentiator_init_scalar, ((y, 3), (p, 9), (q, 7), ))
     if out is None:
-        out = _evaluate(_DIFFERENTIATOR_INIT, "differentiator_init", (("y", y, 3), ("p", p, 9), ("q", q, 5)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]")
+        out = _evaluate(_DIFFERENTIATOR_INIT, "differentiator_init", (("y", y, 3), ("p", p, 9), ("q", q, 7)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt], q[4] (zeta) in (0, 10], q[5] (motor_lag) >= 0 and q[6] (lag_follow) >= 2 dt")
     return out
 
 
 def differentiator_init_status(y, p, q):
     """C status bits of :func:`differentiator_init` per row (int array, or int for one vector)."""
-    return _status(_DIFFERENTIATOR_INIT, "differentiator_init_status", (("y", y, 3), ("p", p, 9), ("q", q, 5)))
+    return _status(_DIFFERENTIATOR_INIT, "differentiator_init_status", (("y", y, 3), ("p", p, 9), ("q", q, 7)))
 
 
 def _differentiator_update_chunk(s, y, u, p, q, out, flags, W, B, R):
@@ -2224,61 +2307,97 @@ def _differentiator_update_chunk(s, y, u, p, q, out, flags, W, B, R):
     w3 = np.multiply(w3, w17, out=W[3])
     w5 = np.multiply(w1, w3, out=W[5])
     w5 = np.multiply(w5, w7, out=W[5])
-    w2 = np.add(w2, w5, out=W[2])
+    w5 = np.add(w2, w5, out=W[5])
     w3 = np.multiply(w3, w3, out=W[3])
     w9 = np.multiply(w9, w3, out=W[9])
     w8 = np.multiply(w8, w9, out=W[8])
-    w2 = np.add(w2, w8, out=W[2])
-    r2 = np.divide(1.0, w2, out=R[2])
-    w2 = np.multiply(w1, r2, out=W[2])
+    w5 = np.add(w5, w8, out=W[5])
+    r2 = np.divide(1.0, w5, out=R[2])
+    w5 = np.multiply(w1, r2, out=W[5])
     w8 = s[5]
     w9 = y[2]
-    w5 = np.subtract(w9, w14, out=W[5])
-    w6 = np.multiply(w1, w5, out=W[6])
-    w6 = np.multiply(w6, w3, out=W[6])
-    w6 = np.multiply(w11, w6, out=W[6])
-    w6 = np.add(w8, w6, out=W[6])
-    w6 = np.multiply(w2, w6, out=W[6])
-    w14 = np.add(w14, w6, out=W[14])
+    w6 = np.subtract(w9, w14, out=W[6])
+    w18 = np.multiply(w1, w6, out=W[18])
+    w18 = np.multiply(w18, w3, out=W[18])
+    w18 = np.multiply(w11, w18, out=W[18])
+    w18 = np.add(w8, w18, out=W[18])
+    w18 = np.multiply(w5, w18, out=W[18])
+    w14 = np.add(w14, w18, out=W[14])
     out[:, 4] = w14
-    w5 = np.multiply(w5, w3, out=W[5])
+    w6 = np.multiply(w6, w3, out=W[6])
     w3 = np.multiply(w1, w3, out=W[3])
     w3 = np.multiply(w11, w3, out=W[3])
     w0 = np.multiply(w0, w17, out=W[0])
     w0 = np.multiply(w0, w7, out=W[0])
     w3 = np.add(w3, w0, out=W[3])
     w3 = np.multiply(w8, w3, out=W[3])
-    w5 = np.subtract(w5, w3, out=W[5])
-    w2 = np.multiply(w2, w5, out=W[2])
-    w8 = np.add(w8, w2, out=W[8])
+    w6 = np.subtract(w6, w3, out=W[6])
+    w5 = np.multiply(w5, w6, out=W[5])
+    w8 = np.add(w8, w5, out=W[8])
     out[:, 5] = w8
-    out[:, 6] = w12
-    out[:, 7] = w10
-    out[:, 8] = w16
-    out[:, 9] = w15
-    out[:, 10] = w9
-    out[:, 11] = w8
+    w5 = u[0]
+    w6 = q[5]
+    r3 = np.divide(1.0, w1, out=R[3])
+    w3 = np.multiply(w6, r3, out=W[3])
+    b0 = np.less_equal(w3, w11, out=B[0])
+    b0 = np.logical_not(b0, out=B[0])
+    w14 = -1.0
+    w3 = np.add(w3, w3, out=W[3])
+    w14 = np.add(w14, w3, out=W[14])
+    w3 = np.add(w2, w3, out=W[3])
+    r4 = np.divide(1.0, w3, out=R[4])
+    w14 = np.multiply(w14, r4, out=W[14])
+    w3 = 0.0
+    w18 = s[8]
+    b18 = np.less(w3, w18, out=B[18])
+    w19 = s[6]
+    w19 = np.where(b18, w19, w5)
+    w19 = np.subtract(w19, w5, out=W[19])
+    w19 = np.multiply(w14, w19, out=W[19])
+    w19 = np.where(b0, w19, 0.0)
+    w5 = np.add(w5, w19, out=W[5])
+    out[:, 6] = w5
+    w5 = u[1]
+    w19 = s[7]
+    w18 = np.where(b18, w19, w5)
+    w18 = np.subtract(w18, w5, out=W[18])
+    w14 = np.multiply(w14, w18, out=W[14])
+    w0 = np.where(b0, w14, 0.0)
+    w5 = np.add(w5, w0, out=W[5])
+    out[:, 7] = w5
+    out[:, 8] = w2
+    out[:, 9] = w12
+    out[:, 10] = w10
+    out[:, 11] = w16
+    out[:, 12] = w15
+    out[:, 13] = w9
+    out[:, 14] = w8
     w8 = 10.0
     b8 = np.less(w8, w7, out=B[8])
     w9 = np.fmin(w1, w17, out=W[9])
     w9 = np.fmin(w9, w4, out=W[9])
     w9 = np.fmin(w9, w13, out=W[9])
     w9 = np.fmin(w9, w7, out=W[9])
-    w7 = 0.0
-    b9 = np.less_equal(w9, w7, out=B[9])
+    b9 = np.less_equal(w9, w3, out=B[9])
     b8 = np.logical_or(b8, b9, out=B[8])
+    b6 = np.less(w6, w3, out=B[6])
+    b8 = np.logical_or(b8, b6, out=B[8])
     w17 = np.multiply(w1, w17, out=W[17])
     w4 = np.multiply(w1, w4, out=W[4])
     w17 = np.fmax(w17, w4, out=W[17])
-    w1 = np.multiply(w1, w13, out=W[1])
-    w17 = np.fmax(w17, w1, out=W[17])
+    w13 = np.multiply(w1, w13, out=W[13])
+    w17 = np.fmax(w17, w13, out=W[17])
     b11 = np.less(w11, w17, out=B[11])
+    b8 = np.logical_or(b8, b11, out=B[8])
+    w11 = q[6]
+    w1 = np.add(w1, w1, out=W[1])
+    b11 = np.less(w11, w1, out=B[11])
     b8 = np.logical_or(b8, b11, out=B[8])
     np.bitwise_or(flags, 8, out=flags, where=b8)
 
 
 def _differentiator_update_scalar(s, y, u, p, q):
-    if not (_m.isfinite(u[0]) and _m.isfinite(u[1]) and _m.isfinite(p[0]) and _m.isfinite(p[1]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8])):
+    if not (_m.isfinite(s[6]) and _m.isfinite(s[7]) and _m.isfinite(s[8]) and _m.isfinite(p[0]) and _m.isfinite(p[1]) and _m.isfinite(p[2]) and _m.isfinite(p[3]) and _m.isfinite(p[4]) and _m.isfinite(p[5]) and _m.isfinite(p[6]) and _m.isfinite(p[7]) and _m.isfinite(p[8]) and _m.isfinite(q[5]) and _m.isfinite(q[6])):
         return None
     flags = 0
     w3 = 6.283185307179586
@@ -2322,58 +2441,194 @@ def _differentiator_update_scalar(s, y, u, p, q):
     o4 = (w72+(w82*(w83+(w18*((w1*w85)*w78)))))
     w102 = (w83+(w82*((w85*w78)-(w83*((w18*(w1*w78))+((w31*w73)*w7))))))
     o5 = w102
-    o6 = w19
-    o7 = w38
-    o8 = w52
-    o9 = w70
-    o10 = w84
-    o11 = w102
-    w112 = (w1 if w1 < w73 else w73)
-    w113 = (w112 if w112 < w4 else w4)
-    w114 = (w113 if w113 < w41 else w41)
-    w119 = (w1*w73)
-    w120 = (w1*w4)
-    w121 = (w119 if w119 > w120 else w120)
-    w122 = (w1*w41)
-    if (((10.0<w7) or ((w114 if w114 < w7 else w7)<=0.0)) or (w18<(w121 if w121 > w122 else w122))): flags |= 8
-    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9) and _m.isfinite(o10) and _m.isfinite(o11)):
+    w105 = q[5]
+    w106 = (w105*(1.0/w1))
+    b108 = (not (w106<=w18))
+    w110 = (w106+w106)
+    w113 = ((-1.0+w110)*(1.0/(w2+w110)))
+    w114 = 0.0
+    b116 = (w114<s[8])
+    w104 = u[0]
+    o6 = (w104+((w113*((s[6] if b116 else w104)-w104)) if b108 else 0.0))
+    w127 = u[1]
+    o7 = (w127+((w113*((s[7] if b116 else w127)-w127)) if b108 else 0.0))
+    o8 = w2
+    o9 = w19
+    o10 = w38
+    o11 = w52
+    o12 = w70
+    o13 = w84
+    o14 = w102
+    w146 = (w1 if w1 < w73 else w73)
+    w147 = (w146 if w146 < w4 else w4)
+    w148 = (w147 if w147 < w41 else w41)
+    w154 = (w1*w73)
+    w155 = (w1*w4)
+    w156 = (w154 if w154 > w155 else w155)
+    w157 = (w1*w41)
+    if (((((10.0<w7) or ((w148 if w148 < w7 else w7)<=w114)) or (w105<w114)) or (w18<(w156 if w156 > w157 else w157))) or (q[6]<(w1+w1))): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1) and _m.isfinite(o2) and _m.isfinite(o3) and _m.isfinite(o4) and _m.isfinite(o5) and _m.isfinite(o6) and _m.isfinite(o7) and _m.isfinite(o8) and _m.isfinite(o9) and _m.isfinite(o10) and _m.isfinite(o11) and _m.isfinite(o12) and _m.isfinite(o13) and _m.isfinite(o14)):
         return None
-    return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11]
+    return [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11, o12, o13, o14]
 
 
 #: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
 #: argument, range rule (argument, ranges) or None
-_DIFFERENTIATOR_UPDATE = (_differentiator_update_chunk, 12, (19, 12, 3), [(), (), (0, 1), (0, 1, 2, 3, 4, 5, 6, 7, 8), ()], None)
+_DIFFERENTIATOR_UPDATE = (_differentiator_update_chunk, 15, (20, 19, 5), [(6, 7, 8), (), (), (0, 1, 2, 3, 4, 5, 6, 7, 8), (5, 6)], None)
 
 
 def differentiator_update(s, y, u, p, q):
     """Filtered differentiator (baseline estimator): the measured angles and their rates through s^2 + 2 zeta w s + w^2 (Tustin).
 
-    s holds the filtered angles and rates; p and u are not used (the same signature as estimator_update).
+    s holds the filtered angles and rates and the delivered inputs; p is not used and u drives the rotor lag only (the same signature as estimator_update).
 
     Args:
-        s: (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        s: (9,) or (N, 9): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1].
         y: (3,) or (N, 3): psi_meas [rad], theta_meas [rad], phi_meas [rad].
         u: (2,) or (N, 2): u_s [rad/s^2], u_d [rad/s^2].
         p: (9,) or (N, 9): epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1].
-        q: (5,) or (N, 5): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1].
+        q: (7,) or (N, 7): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1], motor_lag [s], lag_follow [s].
 
     Returns:
-        s_next, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
+        s_next, (9,) or (N, 9): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1].
         xhat, (6,) or (N, 6): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s].
 
     Raises:
-        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]) or an overflowed result.
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt], q[4] (zeta) in (0, 10], q[5] (motor_lag) >= 0 and q[6] (lag_follow) >= 2 dt) or an overflowed result.
     """
-    out = _scalar(_differentiator_update_scalar, ((s, 6), (y, 3), (u, 2), (p, 9), (q, 5), ))
+    out = _scalar(_differentiator_update_scalar, ((s, 9), (y, 3), (u, 2), (p, 9), (q, 7), ))
     if out is None:
-        out = _evaluate(_DIFFERENTIATOR_UPDATE, "differentiator_update", (("s", s, 6), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 5)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt] and q[4] (zeta) in (0, 10]")
-    return out[..., 0:6], out[..., 6:12]
+        out = _evaluate(_DIFFERENTIATOR_UPDATE, "differentiator_update", (("s", s, 9), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 7)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt], q[4] (zeta) in (0, 10], q[5] (motor_lag) >= 0 and q[6] (lag_follow) >= 2 dt")
+    return out[..., 0:9], out[..., 9:15]
 
 
 def differentiator_update_status(s, y, u, p, q):
     """C status bits of :func:`differentiator_update` per row (int array, or int for one vector)."""
-    return _status(_DIFFERENTIATOR_UPDATE, "differentiator_update_status", (("s", s, 6), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 5)))
+    return _status(_DIFFERENTIATOR_UPDATE, "differentiator_update_status", (("s", s, 9), ("y", y, 3), ("u", u, 2), ("p", p, 9), ("q", q, 7)))
+
+
+def _lag_command_chunk(u, s, q, out, flags, W, B, R):
+    w0 = q[6]
+    w1 = q[5]
+    b2 = np.less(w0, w1, out=B[2])
+    w3 = 0.0
+    w4 = s[8]
+    b4 = np.less(w3, w4, out=B[4])
+    w5 = s[6]
+    b6 = np.logical_not(b4, out=B[6])
+    w7 = u[0]
+    w5 = np.where(b4, w5, w7)
+    r0 = np.divide(1.0, w0, out=R[0])
+    w8 = np.multiply(w1, r0, out=W[8])
+    w9 = np.subtract(w7, w5, out=W[9])
+    w9 = np.multiply(w8, w9, out=W[9])
+    w5 = np.add(w5, w9, out=W[5])
+    w5 = np.where(b2, w5, w7)
+    out[:, 0] = w5
+    w5 = s[7]
+    w4 = np.where(b4, w5, 0.0)
+    w5 = u[1]
+    w6 = np.where(b6, w5, 0.0)
+    w4 = np.add(w4, w6, out=W[4])
+    w6 = np.subtract(w5, w4, out=W[6])
+    w8 = np.multiply(w8, w6, out=W[8])
+    w4 = np.add(w4, w8, out=W[4])
+    w2 = np.where(b2, w4, w5)
+    out[:, 1] = w2
+    w2 = 10.0
+    w9 = q[4]
+    b2 = np.less(w2, w9, out=B[2])
+    w5 = q[0]
+    w4 = q[3]
+    w8 = np.fmin(w5, w4, out=W[8])
+    w6 = q[1]
+    w8 = np.fmin(w8, w6, out=W[8])
+    w7 = q[2]
+    w8 = np.fmin(w8, w7, out=W[8])
+    w8 = np.fmin(w8, w9, out=W[8])
+    b8 = np.less_equal(w8, w3, out=B[8])
+    b2 = np.logical_or(b2, b8, out=B[2])
+    b1 = np.less(w1, w3, out=B[1])
+    b2 = np.logical_or(b2, b1, out=B[2])
+    w1 = 0.5
+    w4 = np.multiply(w5, w4, out=W[4])
+    w6 = np.multiply(w5, w6, out=W[6])
+    w4 = np.fmax(w4, w6, out=W[4])
+    w7 = np.multiply(w5, w7, out=W[7])
+    w4 = np.fmax(w4, w7, out=W[4])
+    b1 = np.less(w1, w4, out=B[1])
+    b2 = np.logical_or(b2, b1, out=B[2])
+    w5 = np.add(w5, w5, out=W[5])
+    b0 = np.less(w0, w5, out=B[0])
+    b2 = np.logical_or(b2, b0, out=B[2])
+    np.bitwise_or(flags, 8, out=flags, where=b2)
+
+
+def _lag_command_scalar(u, s, q):
+    if not (_m.isfinite(u[0]) and _m.isfinite(u[1]) and _m.isfinite(s[0]) and _m.isfinite(s[1]) and _m.isfinite(s[2]) and _m.isfinite(s[3]) and _m.isfinite(s[4]) and _m.isfinite(s[5]) and _m.isfinite(s[6]) and _m.isfinite(s[7]) and _m.isfinite(s[8]) and _m.isfinite(q[0]) and _m.isfinite(q[1]) and _m.isfinite(q[2]) and _m.isfinite(q[3]) and _m.isfinite(q[4]) and _m.isfinite(q[5]) and _m.isfinite(q[6])):
+        return None
+    flags = 0
+    w0 = q[6]
+    w1 = q[5]
+    b2 = (w0<w1)
+    w3 = 0.0
+    b5 = (w3<s[8])
+    w9 = u[0]
+    w11 = (s[6] if b5 else w9)
+    w12 = (w1*(1.0/w0))
+    o0 = ((w11+(w12*(w9-w11))) if b2 else w9)
+    w23 = u[1]
+    w25 = ((s[7] if b5 else 0.0)+(w23 if (not b5) else 0.0))
+    o1 = ((w25+(w12*(w23-w25))) if b2 else w23)
+    w34 = q[4]
+    w36 = q[0]
+    w37 = q[3]
+    w38 = (w36 if w36 < w37 else w37)
+    w39 = q[1]
+    w40 = (w38 if w38 < w39 else w39)
+    w41 = q[2]
+    w42 = (w40 if w40 < w41 else w41)
+    w49 = (w36*w37)
+    w50 = (w36*w39)
+    w51 = (w49 if w49 > w50 else w50)
+    w52 = (w36*w41)
+    if (((((10.0<w34) or ((w42 if w42 < w34 else w34)<=w3)) or (w1<w3)) or (0.5<(w51 if w51 > w52 else w52))) or (w0<(w36+w36))): flags |= 8
+    if flags or not (_m.isfinite(o0) and _m.isfinite(o1)):
+        return None
+    return [o0, o1]
+
+
+#: chunk function, outputs, buffers (real, boolean, reciprocal), absorbed columns per
+#: argument, range rule (argument, ranges) or None
+_LAG_COMMAND = (_lag_command_chunk, 2, (10, 9, 1), [(0, 1), (0, 1, 2, 3, 4, 5, 6, 7, 8), (0, 1, 2, 3, 4, 5, 6)], None)
+
+
+def lag_command(u, s, q):
+    """The input to write so that the delivered inputs follow the law's u within lag_follow through the rotor lag (u itself when motor_lag <= lag_follow).
+
+    s is either estimator's state (its delivered inputs); the result goes to voltages(), and the input the voltages give back to the next update.
+    With the lag modelled exactly the delivered inputs obey lag_follow d' = u - d.
+
+    Args:
+        u: (2,) or (N, 2): u_s [rad/s^2], u_d [rad/s^2].
+        s: (9,) or (N, 9): psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1].
+        q: (7,) or (N, 7): dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1], motor_lag [s], lag_follow [s].
+
+    Returns:
+        u_cmd, (2,) or (N, 2): u_s_cmd [rad/s^2], u_d_cmd [rad/s^2].
+
+    Raises:
+        ValueError: A wrong shape, a non-finite entry, an invalid parameter (q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt], q[4] (zeta) in (0, 10], q[5] (motor_lag) >= 0 and q[6] (lag_follow) >= 2 dt) or an overflowed result.
+    """
+    out = _scalar(_lag_command_scalar, ((u, 2), (s, 9), (q, 7), ))
+    if out is None:
+        out = _evaluate(_LAG_COMMAND, "lag_command", (("u", u, 2), ("s", s, 9), ("q", q, 7)), "q[0] (dt) must be > 0, q[1..3] (f_psi, f_theta, f_phi) in (0, 0.5/dt], q[4] (zeta) in (0, 10], q[5] (motor_lag) >= 0 and q[6] (lag_follow) >= 2 dt")
+    return out
+
+
+def lag_command_status(u, s, q):
+    """C status bits of :func:`lag_command` per row (int array, or int for one vector)."""
+    return _status(_LAG_COMMAND, "lag_command_status", (("u", u, 2), ("s", s, 9), ("q", q, 7)))
 
 
 def _reference_update_chunk(ref, setpoint, q, out, flags, W, B, R):

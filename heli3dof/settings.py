@@ -27,8 +27,13 @@ def _vector(names: tuple[str, ...], values: dict[str, float], what: str) -> np.n
     return np.array([float(values[n]) for n in names])
 
 
+#: The compensated rotors' time constant, in samples (``lag_follow = LAG_FOLLOW_SAMPLES dt``).
+LAG_FOLLOW_SAMPLES = 5
+
+
 def estimator_settings(dt: float = 1e-3, f_psi: float | None = None, f_theta: float | None = None,
                        f_phi: float | None = None, zeta: float | None = None,
+                       motor_lag: float = 0.0, lag_follow: float | None = None,
                        kind: str = "observer") -> np.ndarray:
     """``q`` of the observer (``kind="observer"``) or of the differentiator (``"differentiator"``).
 
@@ -37,15 +42,19 @@ def estimator_settings(dt: float = 1e-3, f_psi: float | None = None, f_theta: fl
         f_psi, f_theta, f_phi: Bandwidth per axis, Hz (the error polynomial
             ``s^2 + 2 zeta w s + w^2``, ``w = 2 pi f``); None takes ``kind``'s default.
         zeta: Damping ratio; None takes ``kind``'s default.
+        motor_lag: The rotor lag the estimator predicts through, s (0: none).
+        lag_follow: The time constant within which ``lag_command`` makes the delivered
+            inputs follow the law's, s; None: ``LAG_FOLLOW_SAMPLES`` samples.
         kind: Whose defaults: ``observer`` (:data:`OBSERVER_DEFAULTS`) or
             ``differentiator`` (:data:`DIFFERENTIATOR_DEFAULTS`).
 
     Returns:
-        ``q`` (5,), in the order of ``generated.ESTIMATOR_Q_NAMES``.
+        ``q`` (7,), in the order of ``generated.ESTIMATOR_Q_NAMES``.
 
     Raises:
         ValueError: An unknown ``kind``, a value that is not a finite number, ``dt <= 0``,
-            a bandwidth outside ``(0, 0.5/dt]`` or ``zeta`` outside ``(0, 10]`` (one line).
+            a bandwidth outside ``(0, 0.5/dt]``, ``zeta`` outside ``(0, 10]``, ``motor_lag
+            < 0`` or ``lag_follow < 2 dt`` (one line).
     """
     from heli3dof import generated
 
@@ -53,8 +62,10 @@ def estimator_settings(dt: float = 1e-3, f_psi: float | None = None, f_theta: fl
     if kind not in defaults:
         raise ValueError(f"estimator_settings: kind must be 'observer' or 'differentiator', "
                          f"got {kind!r}")
-    given = {"dt": dt, "f_psi": f_psi, "f_theta": f_theta, "f_phi": f_phi, "zeta": zeta}
+    given = {"dt": dt, "f_psi": f_psi, "f_theta": f_theta, "f_phi": f_phi, "zeta": zeta,
+             "motor_lag": motor_lag}
     values = {k: defaults[kind][k] if v is None else v for k, v in given.items()}
+    values["lag_follow"] = LAG_FOLLOW_SAMPLES * dt if lag_follow is None else lag_follow
     q = _vector(generated.ESTIMATOR_Q_NAMES, values, "estimator_settings")
     if not q[0] > 0:
         raise ValueError(f"estimator_settings: dt must be > 0, got {dt!r}")
@@ -64,6 +75,11 @@ def estimator_settings(dt: float = 1e-3, f_psi: float | None = None, f_theta: fl
                              f"(0, {0.5 / q[0]:g}] Hz, got {f:g}")
     if not 0 < q[4] <= 10:
         raise ValueError(f"estimator_settings: zeta must be in (0, 10], got {q[4]:g}")
+    if not q[5] >= 0:
+        raise ValueError(f"estimator_settings: motor_lag must be a time >= 0 s, got {q[5]:g}")
+    if not q[6] >= 2 * q[0]:
+        raise ValueError(f"estimator_settings: lag_follow must be >= 2 dt = {2 * q[0]:g} s, "
+                         f"got {q[6]:g}")
     return q
 
 

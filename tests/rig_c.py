@@ -10,7 +10,7 @@ from tests.conftest import CDIR
 #: name -> number of pointer arguments (inputs and outputs).
 RIG_FUNCS = {"estimator_init": 4, "estimator_update": 7, "differentiator_init": 4,
              "differentiator_update": 7, "reference_update": 4, "voltages": 3,
-             "inputs_from_voltages": 3}
+             "inputs_from_voltages": 3, "lag_command": 4}
 
 
 def rig_libs(out) -> dict[str, tuple[dict, type]]:

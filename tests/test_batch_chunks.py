@@ -17,7 +17,7 @@ import pytest
 import generated as gen
 from tests.conftest import CDIR
 from studies.reference.cbuild import call_c
-from studies.reference.sampling import argument_samples
+from studies.reference.sampling import argument_samples, sample_of
 
 CHUNK = gen.CHUNK
 N = 2 * CHUNK + 1
@@ -41,7 +41,7 @@ VALUES = (gen.EPS1_MIN, gen.EPS1_MAX, gen.GAIN_MAX, 5e-324, 0.0, -0.0, -1.0,
 def _batch(name):
     """N valid rows; where the law has x and ref, every third row at a guard."""
     samples = argument_samples(np.random.default_rng(11), N)
-    args = [samples[(n, k)].copy() for n, k in INPUTS[name]]
+    args = [sample_of(samples, name, n, k).copy() for n, k in INPUTS[name]]
     names = [n for n, _ in INPUTS[name]]
     if "x" in names and "ref" in names:
         args[names.index("x")][::3, 4] = np.pi / 2       # |cos phi| < COS_PHI_MIN

@@ -8,7 +8,7 @@ import pytest
 
 import generated
 from studies.reference.compare import assert_close
-from studies.reference.sampling import argument_samples
+from studies.reference.sampling import argument_samples, sample_of
 
 FOLDER = Path(generated.__file__).parent / "casadi"
 FILES = sorted(FOLDER.glob("*.casadi"))
@@ -30,17 +30,19 @@ def test_every_emitted_function_has_a_file():
     assert names <= set(generated.__all__), names - set(generated.__all__)
 
 
-def _batch(samples: dict, name: str, size: int) -> np.ndarray:
+def _batch(samples: dict, function: str, name: str, size: int) -> np.ndarray:
     """The sample of an argument (a new argument needs one in argument_samples)."""
-    assert (name, size) in samples, f"no sample for {name}[{size}]"
-    return samples[(name, size)]
+    try:
+        return sample_of(samples, function, name, size)
+    except KeyError:
+        raise AssertionError(f"no sample for {name}[{size}]") from None
 
 
 @pytest.mark.parametrize("path", FILES, ids=[f.stem for f in FILES])
 def test_loads_and_matches_numpy(path, samples):
     f = ca.Function.load(str(path))          # the call the README shows
     assert f.name() == path.stem
-    args = [_batch(samples, f.name_in(i), f.size1_in(i)) for i in range(f.n_in())]
+    args = [_batch(samples, path.stem, f.name_in(i), f.size1_in(i)) for i in range(f.n_in())]
     res, flags = (np.asarray(v) for v in f.map(N)(*[a.T for a in args]))
     m, n = f.size1_out(0), f.size2_out(0)
     got = res.reshape(m, N, n).transpose(1, 0, 2).squeeze(-1 if n == 1 else ())

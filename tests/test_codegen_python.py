@@ -340,8 +340,9 @@ def test_lab_helicopter_from_the_table_by_hand():
 CASADI_FUNCS = {**FUNCS, "printed_controller": ((("x", "x"), ("ref", "ref"), ("p", "p")), 2)}
 
 
-#: Valid settings of the estimators (5 entries) and the command generator (7).
-VALID_Q = {5: (1e-3, 20.0, 20.0, 20.0, 0.9), 7: (1e-3, 0.5, 0.5, 0.5, 0.5, -0.48, 0.48)}
+#: Valid settings of the estimators (and the lag command) and of the command generator.
+VALID_Q = {"estimator": (1e-3, 20.0, 20.0, 20.0, 0.9, 0.1, 5e-3),
+           "reference_update": (1e-3, 0.5, 0.5, 0.5, 0.5, -0.48, 0.48)}
 
 
 def test_every_casadi_file_holds_the_function_it_is_named_after():
@@ -357,9 +358,11 @@ def test_every_casadi_file_holds_the_function_it_is_named_after():
         assert f.name_in() == list(inspect.signature(py).parameters), path.name
         sizes = [f.size1_in(i) * f.size2_in(i) for i in range(f.n_in())]
         # settings q at 1 kHz (0.5 s sample time is outside the command generator's range)
-        out = py(*[np.array(VALID_Q[n]) if a == "q" else np.full(n, 0.5)
+        q = VALID_Q.get(path.stem, VALID_Q["estimator"])
+        out = py(*[np.array(q) if a == "q" else np.full(n, 0.5)
                    for a, n in zip(f.name_in(), sizes)])
-        assert np.size(out) == f.size1_out(0) * f.size2_out(0), path.name
+        parts = out if isinstance(out, tuple) else (out,)
+        assert sum(np.size(o) for o in parts) == f.size1_out(0) * f.size2_out(0), path.name
 
 
 @pytest.mark.parametrize("name", list(CASADI_FUNCS))

@@ -52,13 +52,13 @@ HARNESS = {
                 "static void count_saturation(void) {}\nstatic void write_voltages(double a, double b) "
                 "{ (void)a; (void)b; }\n",
         "int main(void) {\n    const double lab_p[9] = " + P + ", lab_phys[9] = HELI3DOF_LAB_PHYSICAL;\n"
-        "    const double q_e[5] = {0.001, 2.0, 2.0, 2.0, 0.9}, q_r[7] = {0.001, 0.2, 0.5, 0.5, 0.3, -0.48, 0.48};\n"
+        "    const double q_e[7] = {0.001, 2.0, 2.0, 2.0, 0.9, 0.1667, 0.005}, q_r[7] = {0.001, 0.2, 0.5, 0.5, 0.3, -0.48, 0.48};\n"
         "    for (int i = 0; i < 9; ++i) { p[i] = lab_p[i]; phys[i] = lab_phys[i]; }\n"
-        "    for (int i = 0; i < 5; ++i) qe[i] = q_e[i];\n    for (int i = 0; i < 7; ++i) qr[i] = q_r[i];\n"
+        "    for (int i = 0; i < 7; ++i) qe[i] = q_e[i];\n    for (int i = 0; i < 7; ++i) qr[i] = q_r[i];\n"
         "    const double sp[2] = {1.0, 0.3};\n    if (loop_start() != 0) return 1;\n"
         "    for (int k = 0; k < 100; ++k) tick(sp);\n    return 0;\n}\n",
         ["params_check", "estimator_init", "estimator_update", "reference_update", "controller",
-         "flat_outputs", "voltages", "inputs_from_voltages"]),
+         "lag_command", "flat_outputs", "voltages", "inputs_from_voltages"]),
     ("firmware/README.md", 0): (
         "file", "static void clear_timer_flag(void) {}\n"
                 "static void read_state(float x[6]) { for (int i = 0; i < 6; ++i) x[i] = 0.01f * (float)i; }\n"

@@ -6,6 +6,11 @@ here by hand) held over the step, then the correction with ``L1 = 4 zeta a / D``
 ``z^2 + c1 z + c0``, the Tustin image of ``s^2 + 2 zeta w s + w^2``. Differentiator: the
 Tustin step of ``yf'' = w^2 (y - yf) - 2 zeta w yf'``, whose steady state on a ramp
 ``r t`` is the rate ``r`` exactly with the filtered angle ``2 zeta r / w - r dt / 2`` behind.
+
+Rotor lag (``q``'s ``motor_lag = tau``, ``s``'s last three entries): the delivered inputs
+move towards the written ``u`` by ``beta``, Tustin's ``(2c - 1) / (2c + 1)`` of ``c = tau / dt``
+(0 below half a sample), the observer's plant step takes their mean ``c (1 - beta)`` of
+the way from ``u``, and ``lag_command`` writes ``d + (tau / lag_follow) (u - d)``.
 """
 import numpy as np
 import pytest
@@ -38,21 +43,38 @@ def hand_gains(q):
     return w, 4 * zeta * a / den, w * w * dt / den
 
 
+def hand_lag(s, u, q):
+    """(delivered inputs at the next sample, their mean over the sample, the lag's s_next)."""
+    c = q[..., 5:6] / q[..., :1]
+    beta = np.where(c <= 0.5, 0.0, (2 * c - 1) / (2 * c + 1))
+    last = np.where(s[..., 8:9] > 0, s[..., 6:8], u)
+    nxt = u + (last - u) * beta
+    return nxt, u + (last - u) * c * (1 - beta), np.concatenate(
+        [nxt, np.ones_like(nxt[..., :1])], axis=-1)
+
+
 def hand_observer(s, y, u, p, q):
     dt = q[..., :1]
-    ang, rate = s[..., 0::2], s[..., 1::2]
-    acc = hand_accelerations(s, u, p)
+    ang, rate = s[..., 0:6:2], s[..., 1:6:2]
+    _, mean, lag = hand_lag(s, u, q)
+    acc = hand_accelerations(s, mean, p)
     pred, rate_pred = ang + dt * rate + dt * dt / 2 * acc, rate + dt * acc
     _, l1, l2 = hand_gains(q)
-    out = np.empty_like(s)
+    out = np.empty(s.shape[:-1] + (6,))
     out[..., 0::2], out[..., 1::2] = pred + l1 * (y - pred), rate_pred + l2 * (y - pred)
-    return out
+    return np.concatenate([out, lag], axis=-1), out
 
 
-def hand_differentiator(s, y, q):
+def hand_lag_command(u, s, q):
+    tau, follow = q[..., 5:6], q[..., 6:7]
+    last = np.where(s[..., 8:9] > 0, s[..., 6:8], u)
+    return np.where(tau > follow, last + tau / follow * (u - last), u)
+
+
+def hand_differentiator(s, y, u, q):
     dt, zeta = q[..., :1], q[..., 4:5]
     w, _, _ = hand_gains(q)
-    yf, vf = s[..., 0::2], s[..., 1::2]
+    yf, vf = s[..., 0:6:2], s[..., 1:6:2]
     # (I - A dt/2) d = A dt (z - y e1), A = [[0, 1], [-w^2, -2 zeta w]], solved by hand
     m = np.array([[0 * w, 1 + 0 * w], [-w * w, -2 * zeta * w]])
     lhs = np.eye(2)[:, :, None, None] - m * dt / 2
@@ -60,10 +82,10 @@ def hand_differentiator(s, y, q):
     det = lhs[0, 0] * lhs[1, 1] - lhs[0, 1] * lhs[1, 0]
     d0 = (lhs[1, 1] * rhs[0] - lhs[0, 1] * rhs[1]) / det
     d1 = (lhs[0, 0] * rhs[1] - lhs[1, 0] * rhs[0]) / det
-    s_next, xhat = np.empty_like(s), np.empty_like(s)
+    s_next, xhat = np.empty(s.shape[:-1] + (6,)), np.empty(s.shape[:-1] + (6,))
     s_next[..., 0::2], s_next[..., 1::2] = yf + d0, vf + d1
     xhat[..., 0::2], xhat[..., 1::2] = y, vf + d1
-    return s_next, xhat
+    return np.concatenate([s_next, hand_lag(s, u, q)[2]], axis=-1), xhat
 
 
 def samples(n, seed=1):
@@ -72,25 +94,88 @@ def samples(n, seed=1):
               rng.uniform(-2, 2, n), rng.uniform(-1, 1, n), rng.uniform(-2, 2, n)]
     y = x[:, ::2] + rng.normal(0, 0.01, (n, 3))
     u = np.c_[rng.uniform(0, 3, n), rng.uniform(-3, 3, n)]
-    q = np.c_[rng.uniform(2e-4, 5e-3, n), rng.uniform(0.5, 60, (n, 3)), rng.uniform(0.3, 2, n)]
+    dt = rng.uniform(2e-4, 5e-3, n)
+    tau = np.where(rng.random(n) < 0.3, 0.0, rng.uniform(0, 0.5, n))   # a third without lag
+    q = np.c_[dt, rng.uniform(0.5, 60, (n, 3)), rng.uniform(0.3, 2, n), tau,
+              dt * rng.uniform(2, 50, n)]
     p = np.tile(P, (n, 1))
     p[:, :2] = np.c_[rng.uniform(-0.1, 0.1, n), rng.uniform(0.3, 3, n)]
-    return x, y, u, p, q
+    s = np.c_[x, u + rng.normal(0, 0.5, (n, 2)), (rng.random(n) < 0.8).astype(float)]
+    return s, y, u, p, q
 
 
 def test_observer_and_differentiator_are_the_documented_steps():
-    x, y, u, p, q = samples(400)
-    s_next, xhat = gen.estimator_update(x, y, u, p, q)
-    assert_close(s_next, hand_observer(x, y, u, p, q), 1e-12)
-    np.testing.assert_array_equal(s_next, xhat)
-    d_next, d_hat = gen.differentiator_update(x, y, u, p, q)
-    want_next, want_hat = hand_differentiator(x, y, q)
+    s, y, u, p, q = samples(400)
+    s_next, xhat = gen.estimator_update(s, y, u, p, q)
+    want_next, want_hat = hand_observer(s, y, u, p, q)
+    assert_close(s_next, want_next, 1e-12)
+    np.testing.assert_array_equal(s_next[:, :6], xhat)
+    d_next, d_hat = gen.differentiator_update(s, y, u, p, q)
+    want_next, want_hat = hand_differentiator(s, y, u, q)
     assert_close(d_next, want_next, 1e-12)
     assert_close(d_hat, want_hat, 1e-12)
+    assert_close(gen.lag_command(u, s, q), hand_lag_command(u, s, q), 1e-12)
     for init in (gen.estimator_init, gen.differentiator_init):
         s0 = init(y, p, q)
-        np.testing.assert_array_equal(s0[:, 0::2], y)
-        assert np.all(s0[:, 1::2] == 0)
+        np.testing.assert_array_equal(s0[:, 0:6:2], y)
+        assert np.all(s0[:, 1:6:2] == 0) and np.all(s0[:, 6:] == 0)
+
+
+def test_without_lag_the_estimators_ignore_the_delivered_inputs():
+    """motor_lag = 0: the observer steps with u itself (bit for bit, whatever s holds of the
+    rotors), the delivered inputs become u, and lag_command returns u unchanged, as it does
+    for any lag not longer than lag_follow."""
+    s, y, u, p, q = samples(200, seed=2)
+    q[:, 5] = 0.0
+    s_next, _ = gen.estimator_update(s, y, u, p, q)
+    other = s.copy()
+    other[:, 6:] = [[40.0, -7.0, 1.0]]
+    np.testing.assert_array_equal(gen.estimator_update(other, y, u, p, q)[0], s_next)
+    np.testing.assert_array_equal(s_next[:, 6:8], u)
+    q[:, 5] = q[:, 6] * np.linspace(0, 1, len(q))
+    np.testing.assert_array_equal(gen.lag_command(u, s, q), u)
+
+
+def test_the_delivered_inputs_follow_the_exact_lag():
+    """Against exp(-t / tau) (not the emitted formula): a step of u seen through the
+    estimator's lag state at 1 kHz, for lags from 2 to 500 samples, within Tustin's error
+    (a backward-Euler step, tau + dt/2 in effect, is 0.37 dt / tau off: it fails), and the
+    first update takes the delivered inputs as the u written."""
+    for tau in (2e-3, 0.05, 1 / 6, 0.5):
+        q = heli3dof.estimator_settings(dt=DT, motor_lag=tau)
+        s = gen.estimator_init(np.zeros(3), P, q)
+        s, _ = gen.estimator_update(s, np.zeros(3), np.zeros(2), P, q)
+        np.testing.assert_array_equal(s[6:], [0.0, 0.0, 1.0])
+        got = []
+        for _ in range(int(3 * tau / DT)):
+            s, _ = gen.estimator_update(s, np.zeros(3), np.array([1.0, -2.0]), P, q)
+            got.append(s[6:8].copy())
+        k = np.arange(1, len(got) + 1)[:, None]
+        want = (1 - np.exp(-k * DT / tau)) * np.array([1.0, -2.0])
+        c = tau / DT   # Tustin's exponent is 1 + 1/(12 c^2) times the true one
+        np.testing.assert_allclose(np.array(got), want, rtol=0, atol=1 / (12 * c * c))
+
+
+def test_lag_command_makes_the_delivered_inputs_follow_within_lag_follow():
+    """The exact lag (exp) driven by lag_command's output, with one sample of delay as the
+    rig loop has: the delivered input reaches a step of the law's u as 1 - exp(-t /
+    lag_follow) would, not with the rotors' 1/6 s."""
+    tau, follow = 1 / 6, 5e-3
+    q = heli3dof.estimator_settings(dt=DT, motor_lag=tau, lag_follow=follow)
+    s = gen.estimator_init(np.zeros(3), P, q)
+    written, delivered = np.zeros(2), np.zeros(2)
+    s, _ = gen.estimator_update(s, np.zeros(3), written, P, q)
+    target, got = np.array([1.0, -0.5]), []
+    for _ in range(60):
+        cmd = gen.lag_command(target, s, q)
+        delivered = written + (delivered - written) * np.exp(-DT / tau)
+        s, _ = gen.estimator_update(s, np.zeros(3), written, P, q)
+        written = cmd
+        got.append(delivered.copy())
+    got = np.array(got)
+    assert np.all(np.abs(got[-1] - target) < 1e-3 * np.abs(target))     # 60 ms: 12 lag_follow
+    t90 = np.argmax(np.abs(got[:, 0]) >= 0.9) * DT
+    assert 1.5 * follow < t90 < 4 * follow                                 # ln 10 follow + delay
 
 
 def tustin_poles(f, zeta, dt):
@@ -103,10 +188,10 @@ def test_yaw_error_obeys_the_tustin_polynomial():
     evolves by a linear 2x2 recursion whose eigenvalues must be the Tustin images of the
     continuous poles (computed here from s, not from the gains)."""
     f, zeta = 7.0, 0.6
-    q = np.array([DT, f, 3.0, 3.0, zeta])
+    q = heli3dof.estimator_settings(dt=DT, f_psi=f, f_theta=3.0, f_phi=3.0, zeta=zeta)
     x = np.zeros(6)
     u = np.array([P[1], 0.0])                       # hover: u_s = Omega2, u_d = 0
-    s = x + np.array([0.1, -0.5, 0, 0, 0, 0])
+    s = np.r_[x + np.array([0.1, -0.5, 0, 0, 0, 0]), 0, 0, 0]
     errs = []
     for _ in range(6):
         s, _ = gen.estimator_update(s, x[::2], u, P, q)
@@ -119,21 +204,26 @@ def test_yaw_error_obeys_the_tustin_polynomial():
                                np.sort_complex(tustin_poles(f, zeta, DT)), rtol=1e-9)
 
 
-def model_trajectory(t_final, dt, x0, sub=20):
+def model_trajectory(t_final, dt, x0, tau=0.0, sub=20):
     """The plant (Eqs. 1-3 by hand) under a smooth input, RK4 with ``sub`` substeps; the
-    input is held over each sample as the estimator assumes."""
+    input is held over each sample as the estimator assumes, and with ``tau > 0`` the
+    plant gets it through the rotor lag (delivered = the first input at the start)."""
     n = int(round(t_final / dt))
-    x, xs, us = np.array(x0, float), [], []
+    x, xs, us, d = np.array(x0, float), [], [], None
     for k in range(n):
         t = k * dt
         u = np.array([P[1] + 0.5 * np.sin(2 * t), 0.8 * np.sin(3 * t) - 0.3 * x[4] - 0.4 * x[5]])
+        d = u.copy() if d is None else d
         h = dt / sub
         for _ in range(sub):
             def fx(v):
-                acc = hand_accelerations(v, u, P)
-                return np.array([v[1], acc[0], v[3], acc[1], v[5], acc[2]])
-            k1 = fx(x); k2 = fx(x + h / 2 * k1); k3 = fx(x + h / 2 * k2); k4 = fx(x + h * k3)
-            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+                acc = hand_accelerations(v[:6], v[6:], P)
+                lag = (u - v[6:]) / tau if tau > 0 else 0 * u
+                return np.r_[v[1], acc[0], v[3], acc[1], v[5], acc[2], lag]
+            z = np.r_[x, d if tau > 0 else u]
+            k1 = fx(z); k2 = fx(z + h / 2 * k1); k3 = fx(z + h / 2 * k2); k4 = fx(z + h * k3)
+            z = z + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            x, d = z[:6], z[6:]
         xs.append(x.copy()); us.append(u)
     return np.array(xs), np.array(us)
 
@@ -143,13 +233,21 @@ def trajectory():
     return model_trajectory(3.0, DT, [0.2, 0.3, 0.1, -0.2, 0.2, 0.5])
 
 
-def test_observer_converges_on_the_models_own_trajectory(trajectory):
+@pytest.fixture(scope="module")
+def lagged_trajectory():
+    return model_trajectory(3.0, DT, [0.2, 0.3, 0.1, -0.2, 0.2, 0.5], tau=1 / 6)
+
+
+@pytest.mark.parametrize("lagged", [False, True])
+def test_observer_converges_on_the_models_own_trajectory(trajectory, lagged_trajectory, lagged):
     """From angles only: the error falls at the designed rate (|z| = sqrt(c0) per sample,
     e^{-zeta w t} in time) down to the floor of the held-acceleration model, whose
     acceleration error over a step (dt/2 times the jerk, about 1.5e-3 rad/s^2 here) leaves
-    about 1.5e-3 / w^2 rad and 2 zeta / w times that in rad/s."""
-    xs, us = trajectory
-    q = heli3dof.estimator_settings(f_psi=5.0, f_theta=5.0, f_phi=5.0)
+    about 1.5e-3 / w^2 rad and 2 zeta / w times that in rad/s. Through a rotor lag of 1/6
+    s that the observer knows, the same floors hold."""
+    xs, us = lagged_trajectory if lagged else trajectory
+    q = heli3dof.estimator_settings(f_psi=5.0, f_theta=5.0, f_phi=5.0,
+                                    motor_lag=1 / 6 if lagged else 0.0)
     s = gen.estimator_init(xs[0, ::2] + 0.01, P, q)
     errs = []
     for k in range(1, len(xs)):
@@ -165,9 +263,22 @@ def test_observer_converges_on_the_models_own_trajectory(trajectory):
     assert errs[t > 2.0, 1::2].max() < 5e-4                     # rates: measured 1.5e-4 rad/s
 
 
+def test_an_observer_blind_to_the_lag_misses_the_floor(lagged_trajectory):
+    """The oracle of the test above: without motor_lag the same observer on the lagged
+    trajectory stays above its floors (the rates by over 1e-3 rad/s)."""
+    xs, us = lagged_trajectory
+    q = heli3dof.estimator_settings(f_psi=5.0, f_theta=5.0, f_phi=5.0)
+    s = gen.estimator_init(xs[0, ::2], P, q)
+    errs = []
+    for k in range(1, len(xs)):
+        s, xhat = gen.estimator_update(s, xs[k, ::2], us[k - 1], P, q)
+        errs.append(np.abs(xhat - xs[k]))
+    assert np.array(errs)[2000:, 1::2].max() > 1e-3
+
+
 def test_differentiator_on_a_ramp():
     f, zeta, r = 20.0, 0.9, 0.7
-    q = np.array([DT, f, f, f, zeta])
+    q = heli3dof.estimator_settings(dt=DT, f_psi=f, f_theta=f, f_phi=f, zeta=zeta)
     w = 2 * np.pi * f
     s = gen.differentiator_init(np.zeros(3), P, q)
     for k in range(1, 3001):
@@ -176,12 +287,13 @@ def test_differentiator_on_a_ramp():
     slope = r * np.array([1.0, -0.5, 2.0])
     np.testing.assert_allclose(xhat[1::2], slope, rtol=1e-9)
     np.testing.assert_array_equal(xhat[0::2], y)
-    np.testing.assert_allclose(y - s[0::2], slope * (2 * zeta / w - DT / 2), rtol=1e-7)
+    np.testing.assert_allclose(y - s[0:6:2], slope * (2 * zeta / w - DT / 2), rtol=1e-7)
 
 
 def test_bad_settings_and_inputs():
     x, y, u, p, q = samples(1)
-    for k, v in ((0, 0.0), (0, -1e-3), (1, 0.0), (2, 600.0), (3, -1.0), (4, 0.0), (4, 11.0)):
+    for k, v in ((0, 0.0), (0, -1e-3), (1, 0.0), (2, 600.0), (3, -1.0), (4, 0.0), (4, 11.0),
+                 (5, -1e-9), (6, 1.9 * q[0, 0])):
         bad = q[0].copy()
         bad[k] = v
         for fn in (gen.estimator_update, gen.differentiator_update):
@@ -189,6 +301,7 @@ def test_bad_settings_and_inputs():
                 fn(x[0], y[0], u[0], p[0], bad)
             assert getattr(gen, fn.__name__ + "_status")(x[0], y[0], u[0], p[0], bad) == gen.E_PARAM
         assert gen.estimator_init_status(y[0], p[0], bad) == gen.E_PARAM
+        assert gen.lag_command_status(u[0], x[0], bad) == gen.E_PARAM
     y_bad = y[0].copy()
     y_bad[2] = np.nan
     assert gen.estimator_update_status(x[0], y_bad, u[0], p[0], q[0]) == gen.E_NONFINITE
@@ -199,11 +312,14 @@ def test_bad_settings_and_inputs():
 def test_settings_builder():
     q = heli3dof.estimator_settings(dt=2e-3, f_phi=9.0)
     assert dict(zip(gen.ESTIMATOR_Q_NAMES, q)) == {"dt": 2e-3, "f_psi": 2.0, "f_theta": 2.0,
-                                                  "f_phi": 9.0, "zeta": 0.9}
+                                                  "f_phi": 9.0, "zeta": 0.9, "motor_lag": 0.0,
+                                                  "lag_follow": 1e-2}
     assert heli3dof.estimator_settings(kind="differentiator")[1] == 20.0
-    assert gen.ESTIMATOR_NS == 6 and gen.ESTIMATOR_NQ == 5 == len(q)
+    assert gen.ESTIMATOR_NS == 9 and gen.ESTIMATOR_NQ == 7 == len(q)
     for kw, text in (({"dt": 0.0}, "dt must be > 0"), ({"f_psi": 600.0}, "f_psi must be in"),
-                     ({"zeta": float("nan")}, "zeta must be a finite"), ({"kind": "ekf"}, "kind")):
+                     ({"zeta": float("nan")}, "zeta must be a finite"), ({"kind": "ekf"}, "kind"),
+                     ({"motor_lag": -0.1}, "motor_lag must be a time"),
+                     ({"lag_follow": 1e-3}, "lag_follow must be >= 2 dt")):
         with pytest.raises(ValueError, match=text):
             heli3dof.estimator_settings(**kw)
 
@@ -211,6 +327,17 @@ def test_settings_builder():
 @pytest.fixture(scope="module")
 def libs(tmp_path_factory):
     return rig_libs(tmp_path_factory.mktemp("estimator_c"))
+
+
+@pytest.mark.parametrize("prec", ["double", "float"])
+def test_c_lag_command_matches_numpy(prec, libs):
+    fns, dt = libs[prec]
+    s, _, u, _, q = samples(300, seed=5)
+    q[:2, 0] = [0.0, np.nan]
+    (got,), status = call_c(fns["lag_command"], (2,), u, s, q, dtype=dt)
+    np.testing.assert_array_equal(status, gen.lag_command_status(u, s, q))
+    assert list(status[:2]) == [gen.E_PARAM, gen.E_NONFINITE] and np.all(got[:2] == 0)
+    assert_close(got[2:], gen.lag_command(u[2:], s[2:], q[2:]), 1e-14 if prec == "double" else 1e-5)
 
 
 @pytest.mark.parametrize("prec", ["double", "float"])
@@ -223,7 +350,7 @@ def test_c_matches_numpy(prec, name, libs):
     x, y, u, p, q = samples(300, seed=4)
     q[:3, 0] = [0.0, np.nan, 1e-3]
     y[2, 1] = np.inf
-    (s_next, xhat), status = call_c(fns[name], (6, 6), x, y, u, p, q, dtype=dt)
+    (s_next, xhat), status = call_c(fns[name], (9, 6), x, y, u, p, q, dtype=dt)
     want_status = getattr(gen, name + "_status")(x, y, u, p, q)
     np.testing.assert_array_equal(status, want_status)
     assert list(status[:3]) == [gen.E_PARAM, gen.E_NONFINITE, gen.E_NONFINITE]

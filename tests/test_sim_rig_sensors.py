@@ -82,6 +82,17 @@ def test_encoders_with_observer_record_delivered_lagged_input():
     assert np.max(np.abs(r.u[5:50] - w.u[5:50])) > 1e-3  # then lag it
 
 
+def test_the_voltage_path_compensates_the_lag_the_estimator_knows():
+    """Rotors with a 1/6 s lag, the observer on ideal sensors, in one batch: told the lag
+    (estimator_motor_lag), the estimator predicts through it and lag_command leads it, and
+    the sine's flat errors over the last quarter fall by over 5x (measured 3.3e-5 ->
+    1.9e-6 rad of psib, 2.7e-6 -> 3.0e-8 rad of thb)."""
+    o = RunOptions(**{**SINE, "t_final": 40.0}, estimator="observer", motor_lag=1 / 6)
+    res = run_sweep(o, {"estimator_motor_lag": np.array([0.0, 1 / 6])})
+    for k in ("max_err_psib", "max_err_thb"):
+        assert res[k][1] < res[k][0] / 5, (k, res[k])
+
+
 def test_setpoint_reaches_the_setpoint_within_the_lab_voltages():
     o = RunOptions(scenario="setpoint", t_final=20.0, integrator="rk4", hold=True, delay=1,
                    sensors="encoders", estimator="observer", voltage_limits=(-24.0, 24.0))

@@ -14,7 +14,7 @@ import pytest
 
 import generated
 from studies.reference.compare import assert_close
-from studies.reference.sampling import argument_samples
+from studies.reference.sampling import argument_samples, sample_of
 
 FUNCTIONS = ["controller", "plant", "flat_outputs", "normal_form", "baseline", "thrusts",
              "inputs_from_thrusts", "dynext_controller", "dynext_init", "integral_controller",
@@ -69,8 +69,9 @@ def test_change_of_time_unit_scales_outputs_as_documented(name):
     values = argument_samples(np.random.default_rng(3), 200)
     args, outs = _documented(name)
     fn = getattr(generated, name)
-    plain = [values[(a, size)] for a, (size, _) in args.items()]
-    scaled = [values[(a, size)] * C ** -np.array(e, float) for a, (size, e) in args.items()]
+    plain = [sample_of(values, name, a, size) for a, (size, _) in args.items()]
+    scaled = [sample_of(values, name, a, size) * C ** -np.array(e, float)
+              for a, (size, e) in args.items()]
     got, want = fn(*scaled), fn(*plain)
     got, want = (got, want) if len(outs) > 1 else ((got,), (want,))
     # the same algorithm on rescaled inputs: rounding only, amplified by a few divisions

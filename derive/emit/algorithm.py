@@ -186,7 +186,7 @@ def _plain(op: int, target: tuple[str, int], args: tuple, fname: str) -> Stmt:
 def _fusions(ops, src, uses, slot_of):
     """``(c?x:0) + (!c?y:0)`` sums that become one select where c, x, y are still in their
     slots at the sum (the writes of the skipped parts do not count)."""
-    skip, fused = set(), {}
+    skip, fused, negs = set(), {}, {}
     for k, op in enumerate(ops):
         if op != ca.OP_ADD or len(set(src[k])) != 2:
             continue
@@ -204,6 +204,10 @@ def _fusions(ops, src, uses, slot_of):
                for v in (cond, x, y) for w in range(v + 1, k)):
             fused[k] = (cond, x, y)
             skip |= parts
+            negs[neg] = negs.get(neg, 0) + 1
+    # a negation that only fused selects read (one condition of several selects) goes too:
+    # skipping a write never breaks the slot check above
+    skip |= {neg for neg, n in negs.items() if n == uses[neg]}
     return skip, fused
 
 

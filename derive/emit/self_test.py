@@ -72,7 +72,9 @@ def _value(mod, name: str, row: list[np.ndarray], status: int, no_command: int,
         return np.zeros(n)
     try:
         with np.errstate(all="ignore"):
-            return np.atleast_1d(np.asarray(getattr(mod, name)(*row), dtype=float)).ravel()
+            out = getattr(mod, name)(*row)
+        parts = out if isinstance(out, tuple) else (out,)   # outputs of different sizes
+        return np.concatenate([np.asarray(o, dtype=float).ravel() for o in parts])
     except ValueError:
         return None
 

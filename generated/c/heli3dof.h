@@ -44,7 +44,7 @@
 /** The version of heli3dof that emitted this file, and the ABI: a checksum of every
  *  function's name, argument sizes and the status bits (it changes when a call would). */
 #define HELI3DOF_VERSION "0.1.0"
-#define HELI3DOF_ABI 2185973059u
+#define HELI3DOF_ABI 1473682961u
 
 #ifdef __cplusplus
 extern "C" {
@@ -92,12 +92,12 @@ typedef union {
 
 /** Sizes of the estimators' state s and settings q and of the command generator's q;
  *  q's entries, in order:
- *  ESTIMATOR_Q_NAMES: dt, f_psi, f_theta, f_phi, zeta
+ *  ESTIMATOR_Q_NAMES: dt, f_psi, f_theta, f_phi, zeta, motor_lag, lag_follow
  *  REFERENCE_Q_NAMES: dt, f_psib, f_thb, rate_psib, rate_thb, thb_min, thb_max
  *  REGRESSOR_GROUPS: Omega2, a, b, b*epsilon
  */
-#define HELI3DOF_ESTIMATOR_NS 6
-#define HELI3DOF_ESTIMATOR_NQ 5
+#define HELI3DOF_ESTIMATOR_NS 9
+#define HELI3DOF_ESTIMATOR_NQ 7
 #define HELI3DOF_REFERENCE_NQ 7
 #define HELI3DOF_REGRESSOR_NG 4
 
@@ -246,53 +246,65 @@ int heli3dof_thrusts(const double u[2], const double physical[9], double F[2]);
 int heli3dof_inputs_from_thrusts(const double F[2], const double physical[9], double u[2]);
 
 /**
- * Starting state s of estimator_update: the measured angles, zero rates.
+ * Starting state s of estimator_update: the measured angles, zero rates, the delivered inputs not yet known.
  * @param y [3] psi_meas [rad], theta_meas [rad], phi_meas [rad]
  * @param p [9] epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1]
- * @param q [5] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1]
- * @param s [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param q [7] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1], motor_lag [s], lag_follow [s]
+ * @param s [out, 9] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1]
  * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
-int heli3dof_estimator_init(const double y[3], const double p[9], const double q[5], double s[6]);
+int heli3dof_estimator_init(const double y[3], const double p[9], const double q[7], double s[9]);
 
 /**
- * Model-based observer of x from the measured angles and the applied u (plant step with u, Tustin-placed correction; docs/estimator.md).
- * s is the estimate of x at the last sample; u the input applied since then.
+ * Model-based observer of x from the measured angles and the applied u (plant step with u through the rotor lag, Tustin-placed correction; docs/estimator.md).
+ * s is the estimate of x at the last sample and the delivered inputs; u the input written since then.
  * Estimation error per axis: z^2 + c1 z + c0 = 0, the Tustin image of s^2 + 2 zeta w s + w^2, w = 2 pi f.
- * @param s [6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param s [9] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1]
  * @param y [3] psi_meas [rad], theta_meas [rad], phi_meas [rad]
  * @param u [2] u_s [rad/s^2], u_d [rad/s^2]
  * @param p [9] epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1]
- * @param q [5] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1]
- * @param s_next [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param q [7] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1], motor_lag [s], lag_follow [s]
+ * @param s_next [out, 9] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1]
  * @param xhat [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
  * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
-int heli3dof_estimator_update(const double s[6], const double y[3], const double u[2], const double p[9], const double q[5], double s_next[6], double xhat[6]);
+int heli3dof_estimator_update(const double s[9], const double y[3], const double u[2], const double p[9], const double q[7], double s_next[9], double xhat[6]);
 
 /**
- * Starting state s of differentiator_update: the measured angles, zero rates.
+ * Starting state s of differentiator_update: the measured angles, zero rates, the delivered inputs not yet known.
  * @param y [3] psi_meas [rad], theta_meas [rad], phi_meas [rad]
  * @param p [9] epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1]
- * @param q [5] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1]
- * @param s [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param q [7] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1], motor_lag [s], lag_follow [s]
+ * @param s [out, 9] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1]
  * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
-int heli3dof_differentiator_init(const double y[3], const double p[9], const double q[5], double s[6]);
+int heli3dof_differentiator_init(const double y[3], const double p[9], const double q[7], double s[9]);
 
 /**
  * Filtered differentiator (baseline estimator): the measured angles and their rates through s^2 + 2 zeta w s + w^2 (Tustin).
- * s holds the filtered angles and rates; p and u are not used (the same signature as estimator_update).
- * @param s [6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * s holds the filtered angles and rates and the delivered inputs; p is not used and u drives the rotor lag only (the same signature as estimator_update).
+ * @param s [9] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1]
  * @param y [3] psi_meas [rad], theta_meas [rad], phi_meas [rad]
  * @param u [2] u_s [rad/s^2], u_d [rad/s^2]
  * @param p [9] epsilon [1], Omega2 [rad/s^2], eps1 [s], k1 [1], k2 [1], k3 [s^-4], k4 [s^-3], k5 [s^-2], k6 [s^-1]
- * @param q [5] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1]
- * @param s_next [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
+ * @param q [7] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1], motor_lag [s], lag_follow [s]
+ * @param s_next [out, 9] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1]
  * @param xhat [out, 6] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s]
  * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
  */
-int heli3dof_differentiator_update(const double s[6], const double y[3], const double u[2], const double p[9], const double q[5], double s_next[6], double xhat[6]);
+int heli3dof_differentiator_update(const double s[9], const double y[3], const double u[2], const double p[9], const double q[7], double s_next[9], double xhat[6]);
+
+/**
+ * The input to write so that the delivered inputs follow the law's u within lag_follow through the rotor lag (u itself when motor_lag <= lag_follow).
+ * s is either estimator's state (its delivered inputs); the result goes to voltages(), and the input the voltages give back to the next update.
+ * With the lag modelled exactly the delivered inputs obey lag_follow d' = u - d.
+ * @param u [2] u_s [rad/s^2], u_d [rad/s^2]
+ * @param s [9] psi [rad], psi_dot [rad/s], theta [rad], theta_dot [rad/s], phi [rad], phi_dot [rad/s], u_s_rotor [rad/s^2], u_d_rotor [rad/s^2], lag_known [1]
+ * @param q [7] dt [s], f_psi [Hz], f_theta [Hz], f_phi [Hz], zeta [1], motor_lag [s], lag_follow [s]
+ * @param u_cmd [out, 2] u_s_cmd [rad/s^2], u_d_cmd [rad/s^2]
+ * @return HELI3DOF_OK, or HELI3DOF_E_NULL, HELI3DOF_E_NONFINITE, HELI3DOF_E_PARAM, HELI3DOF_E_OVERFLOW.
+ */
+int heli3dof_lag_command(const double u[2], const double s[9], const double q[7], double u_cmd[2]);
 
 /**
  * Command generator: ref one sample towards the set-point through a fifth-order chain per channel (continuous 4th derivative) with bandwidth, rate and range limits (docs/reference.md).

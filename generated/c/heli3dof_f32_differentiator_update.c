@@ -68,16 +68,16 @@ static bool finite_(float v)
   return (b.bits & 0x7f800000u) != 0x7f800000u;
 }
 
-int heli3dof_f32_differentiator_update(const float s[6], const float y[3], const float u[2], const float p[9], const float q[5], float s_next[6], float xhat[6])
+int heli3dof_f32_differentiator_update(const float s[9], const float y[3], const float u[2], const float p[9], const float q[7], float s_next[9], float xhat[6])
 {
-  float res_[12], probe;
-  float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w110, w112, w113, w114, w115, w116, w119, w120, w121, w122, w123;
-  float r0, r1, r2;
-  bool b111, b117, b118, b124, b125;
+  float res_[15], probe;
+  float w0, w1, w2, w3, w4, w5, w6, w7, w8, w9, w10, w11, w12, w13, w14, w15, w16, w17, w18, w19, w20, w21, w22, w23, w24, w25, w26, w28, w29, w30, w31, w32, w33, w34, w35, w36, w37, w38, w40, w41, w42, w43, w44, w45, w46, w47, w48, w49, w50, w51, w52, w53, w54, w55, w56, w57, w58, w59, w61, w62, w63, w64, w65, w66, w67, w68, w69, w70, w72, w73, w74, w75, w76, w77, w78, w79, w80, w81, w82, w83, w84, w85, w86, w87, w88, w89, w90, w91, w93, w94, w95, w96, w97, w98, w99, w100, w101, w102, w104, w105, w106, w109, w110, w111, w112, w113, w114, w115, w117, w121, w122, w123, w124, w125, w127, w128, w131, w132, w133, w134, w135, w144, w146, w147, w148, w149, w154, w155, w156, w157, w158, w161, w162;
+  float r0, r1, r2, r3, r4;
+  bool b107, b108, b116, b145, b150, b151, b152, b153, b159, b160, b163, b164;
   int i, status = HELI3DOF_OK;
   if ((s == NULL) || (y == NULL) || (u == NULL) || (p == NULL) || (q == NULL) || (s_next == NULL) || (xhat == NULL)) {
     if (s_next != NULL) {
-      s_next[0] = 0.0f; s_next[1] = 0.0f; s_next[2] = 0.0f; s_next[3] = 0.0f; s_next[4] = 0.0f; s_next[5] = 0.0f;
+      s_next[0] = 0.0f; s_next[1] = 0.0f; s_next[2] = 0.0f; s_next[3] = 0.0f; s_next[4] = 0.0f; s_next[5] = 0.0f; s_next[6] = 0.0f; s_next[7] = 0.0f; s_next[8] = 0.0f;
     }
     if (xhat != NULL) {
       xhat[0] = 0.0f; xhat[1] = 0.0f; xhat[2] = 0.0f; xhat[3] = 0.0f; xhat[4] = 0.0f; xhat[5] = 0.0f;
@@ -90,23 +90,30 @@ int heli3dof_f32_differentiator_update(const float s[6], const float y[3], const
   w18 = 0.5f;
   w41 = q[2];
   w73 = q[3];
-  w110 = 1e+01f;
-  b111 = (w110<w7);
-  w112 = (w1 < w73 ? w1 : w73);
-  w113 = (w112 < w4 ? w112 : w4);
-  w114 = (w113 < w41 ? w113 : w41);
-  w115 = (w114 < w7 ? w114 : w7);
-  w116 = 0.0f;
-  b117 = (w115<=w116);
-  b118 = (b111 || b117);
-  w119 = (w1*w73);
-  w120 = (w1*w4);
-  w121 = (w119 > w120 ? w119 : w120);
-  w122 = (w1*w41);
-  w123 = (w121 > w122 ? w121 : w122);
-  b124 = (w18<w123);
-  b125 = (b118 || b124);
-  if (b125) {
+  w105 = q[5];
+  w114 = 0.0f;
+  w144 = 1e+01f;
+  b145 = (w144<w7);
+  w146 = (w1 < w73 ? w1 : w73);
+  w147 = (w146 < w4 ? w146 : w4);
+  w148 = (w147 < w41 ? w147 : w41);
+  w149 = (w148 < w7 ? w148 : w7);
+  b150 = (w149<=w114);
+  b151 = (b145 || b150);
+  b152 = (w105<w114);
+  b153 = (b151 || b152);
+  w154 = (w1*w73);
+  w155 = (w1*w4);
+  w156 = (w154 > w155 ? w154 : w155);
+  w157 = (w1*w41);
+  w158 = (w156 > w157 ? w156 : w157);
+  b159 = (w18<w158);
+  b160 = (b153 || b159);
+  w162 = (w1+w1);
+  w161 = q[6];
+  b163 = (w161<w162);
+  b164 = (b160 || b163);
+  if (b164) {
     goto param;   /* outputs 0: skip the work (and its divisions) */
   }
   w3 = 6.2831855f;
@@ -210,18 +217,47 @@ int heli3dof_f32_differentiator_update(const float s[6], const float y[3], const
   w101 = (w82*w100);
   w102 = (w83+w101);
   res_[5] = w102;
-  res_[6] = w19;
-  res_[7] = w38;
-  res_[8] = w52;
-  res_[9] = w70;
-  res_[10] = w84;
-  res_[11] = w102;
+  r3 = (1.0f/w1);
+  w106 = (w105*r3);
+  b107 = (w106<=w18);
+  b108 = (!b107);
+  w110 = (w106+w106);
+  w109 = -1.0f;
+  w111 = (w109+w110);
+  w112 = (w2+w110);
+  r4 = (1.0f/w112);
+  w113 = (w111*r4);
+  w115 = s[8];
+  b116 = (w114<w115);
+  w117 = s[6];
+  w104 = u[0];
+  w121 = (b116 ? w117 : w104);
+  w122 = (w121-w104);
+  w123 = (w113*w122);
+  w124 = (b108 ? w123 : 0.0f);
+  w125 = (w104+w124);
+  res_[6] = w125;
+  w128 = s[7];
+  w127 = u[1];
+  w131 = (b116 ? w128 : w127);
+  w132 = (w131-w127);
+  w133 = (w113*w132);
+  w134 = (b108 ? w133 : 0.0f);
+  w135 = (w127+w134);
+  res_[7] = w135;
+  res_[8] = w2;
+  res_[9] = w19;
+  res_[10] = w38;
+  res_[11] = w52;
+  res_[12] = w70;
+  res_[13] = w84;
+  res_[14] = w102;
   /* s * 0 is +-0 for a finite s and NaN for a NaN or +-Inf s (or a finite sum that
      overflows: then the check below finds nothing wrong); s - s would be the same, but
      Clang folds it to 0 under -funsafe-math-optimizations. A NaN or Inf in an input
      makes a result non-finite, except in the entries added here, whose NaN/Inf the
      algorithm can absorb (a denominator, a compared value, an unused entry). */
-  probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + u[0] + u[1] + p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8]) * 0.0f;
+  probe = (res_[0] + res_[1] + res_[2] + res_[3] + res_[4] + res_[5] + res_[6] + res_[7] + res_[8] + res_[9] + res_[10] + res_[11] + res_[12] + res_[13] + res_[14] + s[6] + s[7] + s[8] + p[0] + p[1] + p[2] + p[3] + p[4] + p[5] + p[6] + p[7] + p[8] + q[5] + q[6]) * 0.0f;
   if (nonzero_(probe)) {
     goto check;
   }
@@ -231,17 +267,20 @@ int heli3dof_f32_differentiator_update(const float s[6], const float y[3], const
   s_next[3] = res_[3];
   s_next[4] = res_[4];
   s_next[5] = res_[5];
-  xhat[0] = res_[6];
-  xhat[1] = res_[7];
-  xhat[2] = res_[8];
-  xhat[3] = res_[9];
-  xhat[4] = res_[10];
-  xhat[5] = res_[11];
+  s_next[6] = res_[6];
+  s_next[7] = res_[7];
+  s_next[8] = res_[8];
+  xhat[0] = res_[9];
+  xhat[1] = res_[10];
+  xhat[2] = res_[11];
+  xhat[3] = res_[12];
+  xhat[4] = res_[13];
+  xhat[5] = res_[14];
   return HELI3DOF_OK;
 check:
   /* A status condition holds or a result is not finite: which status applies. */
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) {
+  for (i = 0; i < 9; ++i) {
     probe += s[i] * 0.0f;
   }
   for (i = 0; i < 3; ++i) {
@@ -253,28 +292,28 @@ check:
   for (i = 0; i < 9; ++i) {
     probe += p[i] * 0.0f;
   }
-  for (i = 0; i < 5; ++i) {
+  for (i = 0; i < 7; ++i) {
     probe += q[i] * 0.0f;
   }
   if (nonzero_(probe)) {
     goto nonfinite;
   }
-  for (i = 0; i < 12; ++i) {
+  for (i = 0; i < 15; ++i) {
     if (!finite_(res_[i])) {
       status |= HELI3DOF_E_OVERFLOW;
       goto zero;
     }
   }
-  for (i = 0; i < 6; ++i) {
+  for (i = 0; i < 9; ++i) {
     s_next[i] = res_[i];
   }
   for (i = 0; i < 6; ++i) {
-    xhat[i] = res_[6 + i];
+    xhat[i] = res_[9 + i];
   }
   return status;
 param:
   probe = 0.0f;
-  for (i = 0; i < 6; ++i) {
+  for (i = 0; i < 9; ++i) {
     probe += s[i] * 0.0f;
   }
   for (i = 0; i < 3; ++i) {
@@ -286,7 +325,7 @@ param:
   for (i = 0; i < 9; ++i) {
     probe += p[i] * 0.0f;
   }
-  for (i = 0; i < 5; ++i) {
+  for (i = 0; i < 7; ++i) {
     probe += q[i] * 0.0f;
   }
   if (nonzero_(probe)) {
@@ -297,7 +336,7 @@ param:
 nonfinite:
   status = HELI3DOF_E_NONFINITE;
 zero:
-  for (i = 0; i < 6; ++i) {
+  for (i = 0; i < 9; ++i) {
     s_next[i] = 0.0f;
   }
   for (i = 0; i < 6; ++i) {

@@ -144,8 +144,9 @@ def add_rig_options(p: argparse.ArgumentParser) -> None:
                    help="the emitted estimator that gives the law its state from the angles "
                         "and the input written (default none: the state itself)")
     p.add_argument("--estimator-settings", type=model_assignments, default={},
-                   metavar="NAME=VALUE,...", help="f_psi, f_theta, f_phi (Hz), zeta over "
-                   "heli3dof.estimator_settings' defaults at the control rate")
+                   metavar="NAME=VALUE,...", help="f_psi, f_theta, f_phi (Hz), zeta, motor_lag, "
+                   "lag_follow (s) over heli3dof.estimator_settings' defaults at the control "
+                   "rate (motor_lag: the --rig file's, else 0)")
     p.add_argument("--motor-lag", type=numbers(1), default=None, metavar="TAU",
                    help="first-order lag of each rotor's thrust, s (default: the --rig file's "
                         "motor_lag, else 0: none)")

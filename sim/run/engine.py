@@ -130,7 +130,7 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
     ss = np.empty((len(batch), ns, law.n_state)) if record else None
 
     def control(y: np.ndarray, s: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return limited_control(law, lim, y, s, c, pc)
+        return limited_control(law, lim, y, s, c, pc, None if rig is None else rig.command)
 
     def f(y: np.ndarray, u: np.ndarray) -> np.ndarray:
         return guarded(law.plant, law.plant_status, y, u, pp)
@@ -205,11 +205,14 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
 
 
 def limited_control(law: Law, lim: ThrustLimits | None, x: np.ndarray, s: np.ndarray,
-                    c: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                    c: np.ndarray, p: np.ndarray, command=None) -> tuple[np.ndarray, np.ndarray]:
     """``(u_applied, s_dot)`` of rows: the law's input as the rotors deliver it, and the
     controller state's rate (the anti-windup rule's, given ``u_applied``, for a law that
-    has one; it gets ``u`` itself where no rotor saturates)."""
+    has one; it gets ``u`` itself where no rotor saturates). ``command`` maps the law's
+    input to the one written before the limits (the rig loop's lag compensation)."""
     u, s_dot = law.evaluate(x, s, c, p)
+    if command is not None:
+        u = command(u)
     if lim is None:
         return u, s_dot
     u_a = lim.apply(u)

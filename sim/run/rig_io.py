@@ -13,8 +13,10 @@ law under sampled control (``--hold``):
   with ideal sensors), ``observer`` (``generated.estimator_update``) or
   ``differentiator`` (``generated.differentiator_update``), fed with the measured
   angles and the input written over the previous sample (after delay and limits);
+  its ``motor_lag`` setting is the lag it predicts through, and :meth:`RigLoop.command`
+  then writes ``generated.lag_command``'s compensated input for the law's;
 - **motor lag**: a first-order lag ``tau`` on what the rotors deliver (``tau = 0``:
-  none), integrated with the plant (:func:`lag_rate`).
+  none), integrated with the plant (:meth:`RigLoop.lag_rate`).
 
 At the first sample the estimator starts (``*_init``) on the angles read there and
 the law sees its starting state (those angles, zero rates); from the second sample
@@ -88,11 +90,18 @@ class RigLoop:
         init, update = _FUNCS[self.estimator]
         if u_prev is None or self.s is None:
             self.s = init(y, self.p, self.q)
-            xhat = self.s.copy()
+            xhat = self.s[:, :6].copy()
             xhat[:, 0::2] = y
             return xhat
         self.s, xhat = update(self.s, y, _finite(u_prev), self.p, self.q)
         return xhat
+
+    def command(self, u: np.ndarray) -> np.ndarray:
+        """The input to write for the law's ``u``: the estimator's rotor-lag compensation
+        (``generated.lag_command``), ``u`` itself where its ``motor_lag`` is 0."""
+        if self.estimator == "none" or self.s is None or not np.any(self.q[:, 5] > 0.0):
+            return u
+        return np.where(np.isfinite(u), generated.lag_command(_finite(u), self.s, self.q), u)
 
     def lag_rate(self, delivered: np.ndarray, written: np.ndarray) -> np.ndarray:
         """``d/dt`` of the delivered input: ``(written - delivered) / tau``; 0 without lag."""

@@ -4,7 +4,10 @@
 ``--motor-lag`` act under sampled control (``--integrator rk4 --hold``); the sweep
 names ``RIG_SWEEP_NAMES`` override them per run: ``encoder_counts_scale`` multiplies
 the three counts per revolution, ``motor_lag`` is the lag in s, ``estimator_f_psi``,
-``estimator_f_theta``, ``estimator_f_phi`` the estimator's bandwidths in Hz.
+``estimator_f_theta``, ``estimator_f_phi`` the estimator's bandwidths in Hz. The estimator's ``motor_lag`` (the
+lag it predicts through and the voltage path compensates) is the ``--rig`` file's, as its
+model is the law's, unless ``--estimator-settings motor_lag=...`` gives it; ``--motor-lag``
+is the simulated rotors' lag.
 """
 from __future__ import annotations
 
@@ -68,7 +71,8 @@ def check_rig(opts, swept: set[str] = frozenset()) -> None:
 def estimator_q(opts, over: dict, r: int) -> np.ndarray:
     """The estimator's ``q`` of r runs (R, ESTIMATOR_NQ) at the control rate."""
     kind = "observer" if opts.estimator == "observer" else "differentiator"
-    base = dict(opts.estimator_settings)
+    known = opts.rig.motor_lag if opts.rig is not None and opts.rig.motor_lag else 0.0
+    base = {"motor_lag": known, **opts.estimator_settings}
     cols = {n: np.broadcast_to(np.asarray(over.get(f"estimator_{n}", base.get(n, np.nan)),
                                           float), (r,)) for n in SETTING_NAMES}
     rows = []
@@ -94,7 +98,8 @@ def rig_loop(opts, over: dict, r: int, p_ctrl: np.ndarray) -> RigLoop | None:
         if np.any(~(scale > 0.0)) or np.any(~np.isfinite(scale)):
             raise ValueError("encoder_counts_scale: needs values > 0")
         steps = encoder_steps(np.asarray(opts.encoder_counts, float)[None, :] * scale[:, None])
-    q = estimator_q(opts, over, r) if opts.estimator != "none" else np.zeros((r, 5))
+    q = estimator_q(opts, over, r) if opts.estimator != "none" else \
+        np.zeros((r, len(generated.ESTIMATOR_Q_NAMES)))
     return RigLoop(steps, opts.estimator, q, p_ctrl[:, :9].copy(), lag)
 
 

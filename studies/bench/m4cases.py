@@ -69,7 +69,8 @@ def nominal_rows(rows: int, t_final: float) -> dict[str, np.ndarray]:
     y = x[:, 0::2] + 1e-4                 # a measurement a little off the estimate
     return {"x": x, "ref": ref, "u": u, "p": p, "p10": p10, "p11": p11,
             "xi": g.dynext_init(x, ref, p10), "z": np.full((rows, 2), 1e-3), "u_applied": u * 0.9,
-            "s": x, "y": y, "qe": np.tile(heli3dof.estimator_settings(dt=0.001), (rows, 1)),
+            "s": np.column_stack([x, u, np.ones(rows)]), "y": y,   # x, delivered inputs, known
+            "qe": np.tile(heli3dof.estimator_settings(dt=0.001), (rows, 1)),
             "setpoint": ref[:, [0, 5]] + 0.1,
             "qr": np.tile(heli3dof.reference_settings(dt=0.001), (rows, 1)),
             "phys": np.tile(g.LAB_PHYSICAL, (rows, 1))}

@@ -38,7 +38,9 @@ def argument_samples(rng: np.random.Generator, n: int) -> dict[tuple[str, int], 
     ``p`` of 9 entries from :func:`random_inputs`; of 10 (dynamic extension: epsilon,
     Omega2, a0..a3, b0..b3) and 11 (integral law: p, ki_psi, ki_th) with gains in
     (0.5, 5); ``xi = (ubar_s, ubar_s')`` with ubar_s in (0.5, 5), away from its guard;
-    valid estimator and command-generator settings ``q`` (5 and 7 entries) at 0.5-5 kHz;
+    valid estimator settings ``q`` (a third without rotor lag) and command-generator settings
+    (``("q_ref", 7)``: both have 7 entries, :func:`sample_of` tells them apart) at 0.5-5 kHz;
+    the estimators' state ``s`` (``x``, delivered inputs, whether they are known);
     accelerations ``qdd`` and lagged voltages ``w`` of the regressor.
     """
     from heli3dof import generated
@@ -49,7 +51,9 @@ def argument_samples(rng: np.random.Generator, n: int) -> dict[tuple[str, int], 
     physical[:, :4] *= rng.uniform(0.8, 1.2, (n, 4))        # other rigs, same limits
     physical[:, 6] *= rng.uniform(0.8, 1.2, n)               # other motors
     dt = rng.uniform(2e-4, 2e-3, n)                          # estimator, command generator
-    q_est = np.c_[dt, rng.uniform(1.0, 100.0, (n, 3)), rng.uniform(0.5, 1.5, n)]
+    lag = np.where(rng.random(n) < 1 / 3, 0.0, rng.uniform(0.0, 0.5, n))
+    q_est = np.c_[dt, rng.uniform(1.0, 100.0, (n, 3)), rng.uniform(0.5, 1.5, n), lag,
+                  dt * rng.uniform(2.0, 50.0, n)]
     q_ref = np.c_[dt, rng.uniform(0.1, 10.0, (n, 2)), rng.uniform(0.1, 3.0, (n, 2)),
                   rng.uniform(-0.6, -0.2, n), rng.uniform(0.2, 0.6, n)]
     return {("x", 6): x, ("ref", 10): ref, ("p", 9): p, ("u", 2): rng.uniform(-5, 5, (n, 2)),
@@ -59,7 +63,15 @@ def argument_samples(rng: np.random.Generator, n: int) -> dict[tuple[str, int], 
             ("xi", 2): np.c_[rng.uniform(0.5, 5, n), rng.uniform(-1, 1, n)],
             ("z", 2): rng.uniform(-1, 1, (n, 2)),
             ("u_applied", 2): rng.uniform(-5, 5, (n, 2)),      # applied input of the anti-windup rule
-            ("s", 6): x + rng.normal(0.0, 0.01, (n, 6)), ("y", 3): x[:, ::2],
-            ("q", 5): q_est, ("q", 7): q_ref, ("setpoint", 2): rng.uniform(-1, 1, (n, 2)),
+            ("s", 9): np.c_[x + rng.normal(0.0, 0.01, (n, 6)), rng.uniform(-5, 5, (n, 2)),
+                            rng.random(n) < 0.8], ("y", 3): x[:, ::2],
+            ("q", 7): q_est, ("q_ref", 7): q_ref, ("setpoint", 2): rng.uniform(-1, 1, (n, 2)),
             ("V", 2): rng.uniform(-30, 30, (n, 2)),            # some outside [V_min, V_max]
             ("qdd", 3): rng.uniform(-3, 3, (n, 3)), ("w", 2): rng.uniform(-24, 24, (n, 2))}
+
+
+def sample_of(samples: dict, function: str, name: str, size: int) -> NDArray:
+    """The batch of argument ``name`` (``size`` entries) of ``function`` from
+    :func:`argument_samples`: the command generator's ``q`` is ``("q_ref", 7)``."""
+    key = ("q_ref", size) if (function, name) == ("reference_update", "q") else (name, size)
+    return samples[key]
