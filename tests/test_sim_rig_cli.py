@@ -267,3 +267,55 @@ def test_excitation_flies_within_the_lab_rotors_and_says_what_it_will_tell(capsy
     assert "condition number" in lines[first] and any("group b*epsilon" in l for l in lines)
     assert first < next(i for i, l in enumerate(lines) if l.startswith("excitation / "))
     assert lines[0].startswith("feasible:")
+
+
+def test_law_dir_runs_with_the_folders_own_estimator(rig_law_dir, monkeypatch):
+    """--sensors encoders --estimator observer with --law-dir: the folder's observer, on its
+    plant's model (J_ratio = 0.5), gives the law the state; the paper's observer (J_ratio 1,
+    planted) predicts the yaw with the wrong inertia ratio and the run tracks far worse."""
+    from sim.run import rig_io
+    from sim.run.integrate import run
+
+    opts = RunOptions(scenario="sine", t_final=8.0, law_dir=str(rig_law_dir), integrator="rk4",
+                      hold=True, delay=1, model={"J_ratio": 0.5}, sensors="encoders",
+                      estimator="observer")
+    own = run(opts)
+    full = run(opts.replace(sensors="ideal", estimator="none"))
+    monkeypatch.setattr(rig_io.RigLoop, "sees", _paper_observer(rig_io.RigLoop.sees))
+    paper = run(opts)
+    # over 6-8 s: psib 0.1452 (own) and 0.1451 rad (full state); thb 9.9e-6 and 5.3e-7
+    # rad, against 4.8e-3 rad with the paper's observer
+    assert own.summary["max_err_psib"] < 1.01 * full.summary["max_err_psib"]
+    assert own.summary["max_err_thb"] < 5e-5 < 1e-3 < paper.summary["max_err_thb"]
+
+
+def _paper_observer(sees):
+    def planted(self, xm, u_prev):
+        from heli3dof import generated
+
+        if self.p.shape[1] == 10:              # epsilon, Omega2, J_ratio, eps1, k1..k6
+            self.module, self.p = generated, self.p[:, [0, 1, 3, 4, 5, 6, 7, 8, 9]]
+        return sees(self, xm, u_prev)
+    return planted
+
+
+def test_law_dir_emitted_with_another_estimator_is_refused(rig_law_dir, tmp_path, capsys):
+    """A folder whose estimator has other settings (emitted by an older version) is refused
+    for --estimator with one line, not run with a q it does not take."""
+    import shutil
+
+    old = tmp_path / "old"
+    shutil.copytree(rig_law_dir, old)
+    init = old / "__init__.py"
+    text = init.read_text()
+    start = text.index("\nESTIMATOR_Q_NAMES = ")
+    end = text.index("\n", start + 1)
+    init.write_text(text[:start] + '\nESTIMATOR_Q_NAMES = ("dt", "f_psi", "f_theta", "f_phi", '
+                    '"zeta")' + text[end:])
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "--scenario", "sine", "--t-final", "0.1", "--law-dir", str(old),
+              "--model", "J_ratio=0.5", "--integrator", "rk4", "--hold", "--sensors", "encoders",
+              "--estimator", "observer"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "its estimator is not this version's" in err[0], err

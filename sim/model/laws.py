@@ -75,6 +75,8 @@ class Law:
         antiwindup: ``s_dot = antiwindup(x, s, ref, p, u_applied)``, the rule that replaces
             the law's ``s_dot`` where the applied input differs from the law's, and its
             status function (``antiwindup_status``); None: none.
+        module: The emitted module the law comes from, whose estimators and lag command
+            run with it in the rig loop (its plant's; None: the generated package).
     """
 
     name: str
@@ -93,6 +95,7 @@ class Law:
     folder: str | None = None
     antiwindup: Callable[..., np.ndarray] | None = None
     antiwindup_status: Callable[..., np.ndarray] | None = None
+    module: ModuleType | None = None
 
     @property
     def label(self) -> str:
@@ -173,7 +176,8 @@ def law_of(module: ModuleType, name: str, folder: str | None = None) -> Law:
                flat_outputs=module.flat_outputs, p_names=p_names, plant_p_names=main,
                ubar_min=float(getattr(module, "UBAR_MIN", UBAR_MIN)), folder=folder,
                antiwindup=getattr(module, aw[0]) if aw else None,
-               antiwindup_status=getattr(module, aw[0] + "_status") if aw else None)
+               antiwindup_status=getattr(module, aw[0] + "_status") if aw else None,
+               module=module)
 
 
 def folder_law(folder: str, name: str = "two-timescale") -> Law:

@@ -10,8 +10,8 @@ law under sampled control (``--hold``):
   position, so that the angle error is within half a step either side (a floored
   count reads up to one step low, half a step low on average);
 - **estimator**: ``none`` (the law sees the measured state, rates included: only
-  with ideal sensors), ``observer`` (``generated.estimator_update``) or
-  ``differentiator`` (``generated.differentiator_update``), fed with the measured
+  with ideal sensors), ``observer`` (``estimator_update``) or ``differentiator``
+  (``differentiator_update``) of the law's emitted module (its plant's), fed with the measured
   angles and the input written over the previous sample (after delay and limits);
   its ``motor_lag`` setting is the lag it predicts through, and :meth:`RigLoop.command`
   then writes ``generated.lag_command``'s compensated input for the law's;
@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from types import ModuleType
 
 import numpy as np
 
@@ -35,8 +36,8 @@ SENSORS = ("ideal", "encoders")
 ESTIMATORS = ("none", "differentiator", "observer")
 #: Counts per revolution of psi (travel), theta (elevation), phi (pitch/roll).
 ENCODER_COUNTS = (8192, 4096, 4096)
-_FUNCS = {"observer": (generated.estimator_init, generated.estimator_update),
-          "differentiator": (generated.differentiator_init, generated.differentiator_update)}
+#: The emitted functions of each estimator, by name prefix.
+PREFIX = {"observer": "estimator", "differentiator": "differentiator"}
 
 
 def encoder_steps(counts: np.ndarray) -> np.ndarray:
@@ -61,8 +62,10 @@ class RigLoop:
         steps: (R, 3) encoder steps in rad, or None for ideal sensors.
         estimator: One of ``ESTIMATORS``.
         q: (R, ESTIMATOR_NQ) the estimator's settings (unused for ``none``).
-        p: (R, 9) the estimator's model parameters (the controller's).
+        p: (R, NP) the estimator's model parameters (the controller's ``p`` of the
+            module's plant).
         tau: (R,) rotor lag in s (0: none).
+        module: The emitted module whose estimator and ``lag_command`` run.
     """
 
     steps: np.ndarray | None
@@ -70,6 +73,7 @@ class RigLoop:
     q: np.ndarray
     p: np.ndarray
     tau: np.ndarray
+    module: ModuleType = generated
     s: np.ndarray | None = None
 
     @property
@@ -87,7 +91,8 @@ class RigLoop:
         y = _finite(xm[:, 0::2])
         if self.steps is not None:
             y = quantize(y, self.steps)
-        init, update = _FUNCS[self.estimator]
+        init, update = (getattr(self.module, f"{PREFIX[self.estimator]}_{f}")
+                        for f in ("init", "update"))
         if u_prev is None or self.s is None:
             self.s = init(y, self.p, self.q)
             xhat = self.s[:, :6].copy()
@@ -101,7 +106,7 @@ class RigLoop:
         (``generated.lag_command``), ``u`` itself where its ``motor_lag`` is 0."""
         if self.estimator == "none" or self.s is None or not np.any(self.q[:, 5] > 0.0):
             return u
-        return np.where(np.isfinite(u), generated.lag_command(_finite(u), self.s, self.q), u)
+        return np.where(np.isfinite(u), self.module.lag_command(_finite(u), self.s, self.q), u)
 
     def lag_rate(self, delivered: np.ndarray, written: np.ndarray) -> np.ndarray:
         """``d/dt`` of the delivered input: ``(written - delivered) / tau``; 0 without lag."""

@@ -17,7 +17,7 @@ import numpy as np
 
 import heli3dof
 from heli3dof import generated
-from sim.run.rig_io import ESTIMATORS, SENSORS, RigLoop, encoder_steps
+from sim.run.rig_io import ESTIMATORS, PREFIX, SENSORS, RigLoop, encoder_steps
 
 RIG_SWEEP_NAMES = ("encoder_counts_scale", "motor_lag", "estimator_f_psi", "estimator_f_theta",
                    "estimator_f_phi")
@@ -62,8 +62,12 @@ def check_rig(opts, swept: set[str] = frozenset()) -> None:
     if on and not (opts.integrator == "rk4" and opts.hold):
         raise ValueError(f"{', '.join(on)} act on sampled control: add --integrator rk4 --hold")
     if opts.estimator != "none" and opts.law_dir is not None:
-        raise ValueError("--estimator runs the generated package's estimator of Eqs. 1-3; "
-                         "it is not available with --law-dir")
+        module = opts.law_obj.module
+        lacks = [f"{PREFIX[opts.estimator]}_update", "lag_command"]
+        lacks = [n for n in lacks if not hasattr(module, n)]
+        if lacks or tuple(getattr(module, "ESTIMATOR_Q_NAMES", ())) != generated.ESTIMATOR_Q_NAMES:
+            raise ValueError(f"--law-dir {opts.law_dir}: its estimator is not this version's "
+                             f"(emit the folder again with heli3dof-derive --out)")
     if opts.estimator != "none":
         estimator_q(opts, {}, 1)  # the settings' values, one line each
 
@@ -86,7 +90,8 @@ def estimator_q(opts, over: dict, r: int) -> np.ndarray:
 
 
 def rig_loop(opts, over: dict, r: int, p_ctrl: np.ndarray) -> RigLoop | None:
-    """The :class:`RigLoop` of r runs, or None when the law sees the state (no rig option)."""
+    """The :class:`RigLoop` of r runs, or None when the law sees the state (no rig option);
+    ``p_ctrl`` (R, NP) is the controller's ``p`` of the law's plant, the estimator's model."""
     lag = np.broadcast_to(np.asarray(over.get("motor_lag", opts.motor_lag), float), (r,)).copy()
     if np.any(~np.isfinite(lag) | (lag < 0.0)):
         raise ValueError(f"motor_lag: needs times >= 0 s, got {lag[(lag < 0) | ~np.isfinite(lag)][:3]}")
@@ -100,7 +105,8 @@ def rig_loop(opts, over: dict, r: int, p_ctrl: np.ndarray) -> RigLoop | None:
         steps = encoder_steps(np.asarray(opts.encoder_counts, float)[None, :] * scale[:, None])
     q = estimator_q(opts, over, r) if opts.estimator != "none" else \
         np.zeros((r, len(generated.ESTIMATOR_Q_NAMES)))
-    return RigLoop(steps, opts.estimator, q, p_ctrl[:, :9].copy(), lag)
+    module = opts.law_obj.module or generated
+    return RigLoop(steps, opts.estimator, q, p_ctrl.copy(), lag, module)
 
 
 def rig_line(opts) -> str | None:
