@@ -146,3 +146,28 @@ def test_sweep_names_of_the_rig():
     assert len(set(res["rms_err_psib"].tolist())) == 3
     with pytest.raises(ValueError, match="needs --sensors encoders"):
         run_sweep(opts.replace(sensors="ideal"), {"encoder_counts_scale": np.array([1.0])})
+
+
+def test_a_plant_rig_is_the_plant_and_its_rotors(tmp_path, capsys):
+    """--plant-rig: its [model] is the plant's, its motor_lag the rotors', and its K_f over
+    the controller's (0.9: a weaker motor) scales what the rotors deliver."""
+    from sim.model.rigfile import base_rig, load_rig
+
+    plant = tmp_path / "weak.toml"
+    plant.write_text('name = "weak"\n[model]\nOmega2 = 0.6\n[physical]\nl1 = 0.66\nd = 0.177\n'
+                     'I_thetatheta = 0.93\nI_phiphi = 0.036\nF_min = 0.0\nF_max = 2.8512\n'
+                     'K_f = 0.10692\nmotor_lag = 0.05\n')
+    o = RunOptions(**{**SINE, "t_final": 0.3}, dt_out=1e-3,
+                   plant_rig=load_rig(plant, base_rig("lab")))
+    assert o.input_gains == pytest.approx((0.9, 0.9), rel=1e-12)
+    assert o.plant_values["Omega2"] == 0.6 and o.model_values["Omega2"] != 0.6
+    r = run(o)
+    np.testing.assert_allclose(r.u[0], 0.9 * r.u_written[0], rtol=1e-12)   # delivered
+    assert main(["simulate", "--scenario", "sine", "--integrator", "rk4", "--hold",
+                 "--t-final", "0.05", "--plant-rig", str(plant), "--allow-infeasible",
+                 "--track-tol", "10"]) == 0
+    out = capsys.readouterr().out
+    assert "rotor lag 0.05 s" in out and "the plant is rig weak (the rotors deliver 0.9, 0.9" in out
+    with pytest.raises(SystemExit) as exc:
+        main(["simulate", "--scenario", "sine", "--t-final", "0.05", "--plant-rig", str(plant)])
+    assert exc.value.code == 2 and "--plant-rig" in capsys.readouterr().err

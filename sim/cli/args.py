@@ -87,6 +87,12 @@ def add_run_options(p: argparse.ArgumentParser, integrator: str) -> None:
     p.add_argument("--rig", default=None, metavar="FILE.toml",
                    help="the controller's model ([model]) and the physical set ([physical]: "
                         "thrust geometry and limits) of your rig, over --params")
+    p.add_argument("--plant-rig", default=None, metavar="FILE.toml",
+                   help="the rig the plant is, when it differs from --rig's: its [model] "
+                        "entries are the plant's (under --plant-params), its motor_lag the "
+                        "rotors' (under --motor-lag), and its input gains l1 K_f / "
+                        "I_thetatheta, d K_f / I_phiphi over --rig's scale what the rotors "
+                        "deliver (sampled control)")
     p.add_argument("--model", type=model_assignments, default={}, metavar="NAME=VALUE,...",
                    help="entries of the controller's model (epsilon, Omega2, ...) over "
                         "--params and --rig")
@@ -163,6 +169,7 @@ def add_rig_options(p: argparse.ArgumentParser) -> None:
 def rig_io(opts: RunOptions) -> tuple[str, ...]:
     """The rig-as-firmware-sees-it options ``opts`` uses, by their option names."""
     used = (("--sensors encoders", opts.sensors != "ideal"),
+            ("--plant-rig", opts.plant_rig is not None),
             ("--estimator", opts.estimator != "none"), ("--motor-lag", opts.motor_lag != 0.0),
             ("--voltage-limits", opts.voltage_limits is not None),
             ("--scenario setpoint", getattr(opts.scenario, "name", opts.scenario) == sp.NAME))
@@ -192,14 +199,17 @@ def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Ru
             folder_law(args.law_dir, args.law)
         except ValueError as exc:
             parser.error(str(exc))
-    rig = None
-    if args.rig is not None:
+    rig = plant_rig = None
+    if args.rig is not None or args.plant_rig is not None:
         from sim.model.rigfile import base_rig, load_rig
 
         try:
-            rig = load_rig(args.rig, base_rig(args.params))
+            rig = None if args.rig is None else load_rig(args.rig, base_rig(args.params))
+            plant_rig = None if args.plant_rig is None else \
+                load_rig(args.plant_rig, base_rig(args.params))
         except ValueError as exc:
             parser.error(str(exc))
+    lags = [r.motor_lag for r in (plant_rig, rig) if r is not None and r.motor_lag is not None]
     opts = RunOptions(
         scenario=args.scenario, params=args.params, law=args.law, plant_params=args.plant_params,
         x0=args.x0, eps1=args.eps1, gains=args.gains, poles=poles, ki=args.ki,
@@ -207,10 +217,10 @@ def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Ru
         rate=args.rate or 1000.0, hold=args.hold, delay=args.delay, noise=args.noise,
         seed=args.seed, thrust_limits=args.thrust_limits, t_final=args.t_final,
         remark3=args.remark3, rig=rig, model=args.model, law_dir=args.law_dir,
+        plant_rig=plant_rig,
         sensors=args.sensors, encoder_counts=args.encoder_counts, estimator=args.estimator,
         estimator_settings=args.estimator_settings,
-        motor_lag=args.motor_lag[0] if args.motor_lag is not None else
-        (rig.motor_lag if rig is not None and rig.motor_lag is not None else 0.0),
+        motor_lag=args.motor_lag[0] if args.motor_lag is not None else (lags + [0.0])[0],
         voltage_limits=args.voltage_limits, setpoint=args.setpoint or sp.SETPOINT,
         reference_settings=args.reference_settings, backend=args.backend)
     if args.scenario != sp.NAME and (args.setpoint is not None or args.reference_settings):

@@ -154,11 +154,12 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
         if hold:
             buf[k % len(buf)], s_dot = control(xm, s, c0)
             u_prev = u0 = buf[np.maximum(k - batch.delay, 0) % len(buf), rows]
+            u_in = u0 if rig is None else rig.delivers(u0)   # what the rotors settle to
             if lagged:
-                ud = u0.copy() if ud is None else np.where(rig.tau[:, None] > 0.0, ud, u0)
+                ud = u_in.copy() if ud is None else np.where(rig.tau[:, None] > 0.0, ud, u_in)
         else:
             u0, s_dot = control(x, s, c0)
-        u_out = ud if lagged else u0
+        u_out = ud if lagged else (u_in if hold else u0)
         metrics.update(k * h, x, u_out, is_sample[k])
         if is_sample[k]:
             metrics.guards(law.status_of(xm, s, c0, pc), k * h)
@@ -178,9 +179,9 @@ def run_batch(law: Law, commands: np.ndarray, batch: Batch, metrics: Metrics, t_
         if hold:
             for _ in range(sub):
                 if lagged:
-                    x, ud = _rk4_lagged(f, rig, x, ud, u0, h / sub)
+                    x, ud = _rk4_lagged(f, rig, x, ud, u_in, h / sub)
                 else:
-                    x = _rk4(lambda y: f(y, u0), x, h / sub)
+                    x = _rk4(lambda y: f(y, u_in), x, h / sub)
                 x = metrics.check(x, (k + 1) * h)
             s = s + h * s_dot
         else:

@@ -55,6 +55,7 @@ class RunOptions:
     rig: Rig | None = None  # --rig FILE: the controller's model and the physical set
     model: dict = field(default_factory=dict)  # --model: entries of the controller's model
     law_dir: str | None = None  # --law-dir: a law emitted with python -m derive --out DIR
+    plant_rig: Rig | None = None  # --plant-rig FILE: the rig the plant is, if not --rig's
     backend: str = "numpy"  # --backend: the engine (sim.run.backends)
     sensors: str = "ideal"  # --sensors {ideal,encoders}
     encoder_counts: tuple = ENCODER_COUNTS  # counts per revolution of psi, theta, phi
@@ -112,30 +113,49 @@ class RunOptions:
         return PlantParams(rig.name, mv["epsilon"], mv["Omega2"], f"{rig.description} ({values})")
 
     @property
+    def plant_over(self) -> dict[str, float]:
+        """The plant's entries that differ from the controller's: ``--plant-rig``'s model
+        under ``plant_params``."""
+        base = {} if self.plant_rig is None else {
+            k: v for k, v in self.plant_rig.model.items() if k in self.model_names}
+        return {**base, **self.plant_params}
+
+    @property
+    def input_gains(self) -> tuple[float, float]:
+        """What the rotors deliver over what the law wrote, per input: the ``--plant-rig``'s
+        ``l1 K_f / I_thetatheta`` and ``d K_f / I_phiphi`` over those of the controller's
+        physical set (1, 1 without a plant rig)."""
+        if self.plant_rig is None or self.plant_rig.physical is None or self.physical is None:
+            return (1.0, 1.0)
+        gain = lambda ph: (ph[0] * ph[6] / ph[2], ph[1] * ph[6] / ph[3])
+        return tuple(t / c for t, c in zip(gain(self.plant_rig.physical), gain(self.physical)))
+
+    @property
     def plant(self) -> PlantParams:
-        """The plant's parameters: the controller's set with ``plant_params`` applied."""
+        """The plant's parameters: the controller's set with ``plant_over`` applied."""
         c = self.controller_params
         if isinstance(self.plant_params, PlantParams):
             return self.plant_params
         names = self.model_names
-        unknown = sorted(set(self.plant_params) - set(names))
+        over = self.plant_over
+        unknown = sorted(set(over) - set(names))
         if unknown:
             plant = "the plant of Eqs. 1-3" if self.law_dir is None else \
                 f"the plant of {self.law_dir}"
             raise ValueError(f"plant parameter(s) {unknown} unknown; {plant} has {list(names)}")
-        if not self.plant_params:
+        if not over:
             return c
-        return PlantParams(f"{c.name}-plant", self.plant_params.get("epsilon", c.epsilon),
-                           self.plant_params.get("Omega2", c.Omega2),
-                           f"plant epsilon = {self.plant_params.get('epsilon', c.epsilon):.4g}, "
-                           f"Omega^2 = {self.plant_params.get('Omega2', c.Omega2):.4g}")
+        return PlantParams(f"{c.name}-plant", over.get("epsilon", c.epsilon),
+                           over.get("Omega2", c.Omega2),
+                           f"plant epsilon = {over.get('epsilon', c.epsilon):.4g}, "
+                           f"Omega^2 = {over.get('Omega2', c.Omega2):.4g}")
 
     @property
     def plant_values(self) -> dict[str, float]:
         """The plant's plant-parameter entries by name: the controller's with ``plant_params``."""
         pl = self.plant
         over = self.plant_params.named() if isinstance(self.plant_params, PlantParams) else \
-            self.plant_params
+            self.plant_over
         return {**self.model_values, "epsilon": pl.epsilon, "Omega2": pl.Omega2, **over}
 
     @property

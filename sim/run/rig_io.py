@@ -66,6 +66,8 @@ class RigLoop:
             module's plant).
         tau: (R,) rotor lag in s (0: none).
         module: The emitted module whose estimator and ``lag_command`` run.
+        gain: (2,) what the rotors deliver over what the law wrote, per input (a plant
+            rig whose motors or inertias differ from the controller's physical set).
     """
 
     steps: np.ndarray | None
@@ -74,11 +76,16 @@ class RigLoop:
     p: np.ndarray
     tau: np.ndarray
     module: ModuleType = generated
+    gain: tuple = (1.0, 1.0)
     s: np.ndarray | None = None
 
     @property
     def lagged(self) -> bool:
         return bool(np.any(self.tau > 0.0))
+
+    def delivers(self, written: np.ndarray) -> np.ndarray:
+        """What the rotors settle to for the written input: ``gain`` times it."""
+        return written if self.gain == (1.0, 1.0) else written * np.asarray(self.gain)
 
     def sees(self, xm: np.ndarray, u_prev: np.ndarray | None) -> np.ndarray:
         """What the law sees at a sample: ``xm`` (the state plus noise) through the

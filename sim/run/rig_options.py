@@ -57,6 +57,7 @@ def check_rig(opts, swept: set[str] = frozenset()) -> None:
             what = "--sensors encoders" if name.startswith("encoder") else "an --estimator"
             raise ValueError(f"sweep name {name} needs {what}")
     on = [o for o, v in (("--sensors encoders", opts.sensors != "ideal"),
+                         ("--plant-rig", opts.input_gains != (1.0, 1.0)),
                          ("--estimator", opts.estimator != "none"),
                          ("--motor-lag", opts.motor_lag > 0.0 or "motor_lag" in swept)) if v]
     if on and not (opts.integrator == "rk4" and opts.hold):
@@ -95,7 +96,9 @@ def rig_loop(opts, over: dict, r: int, p_ctrl: np.ndarray) -> RigLoop | None:
     lag = np.broadcast_to(np.asarray(over.get("motor_lag", opts.motor_lag), float), (r,)).copy()
     if np.any(~np.isfinite(lag) | (lag < 0.0)):
         raise ValueError(f"motor_lag: needs times >= 0 s, got {lag[(lag < 0) | ~np.isfinite(lag)][:3]}")
-    if opts.sensors == "ideal" and opts.estimator == "none" and not np.any(lag > 0.0):
+    gain = tuple(float(g) for g in opts.input_gains)
+    if opts.sensors == "ideal" and opts.estimator == "none" and not np.any(lag > 0.0) \
+            and gain == (1.0, 1.0):
         return None
     steps = None
     if opts.sensors == "encoders":
@@ -106,13 +109,13 @@ def rig_loop(opts, over: dict, r: int, p_ctrl: np.ndarray) -> RigLoop | None:
     q = estimator_q(opts, over, r) if opts.estimator != "none" else \
         np.zeros((r, len(generated.ESTIMATOR_Q_NAMES)))
     module = opts.law_obj.module or generated
-    return RigLoop(steps, opts.estimator, q, p_ctrl.copy(), lag, module)
+    return RigLoop(steps, opts.estimator, q, p_ctrl.copy(), lag, module, gain)
 
 
 def rig_line(opts) -> str | None:
     """The summary's line on sensors, estimator, lag and voltage limits (None: none used)."""
     if opts.sensors == "ideal" and opts.estimator == "none" and not opts.motor_lag \
-            and opts.voltage_limits is None:
+            and opts.voltage_limits is None and opts.plant_rig is None:
         return None
     if opts.sensors == "encoders":
         c = opts.encoder_counts
@@ -130,4 +133,9 @@ def rig_line(opts) -> str | None:
     lag = f"rotor lag {opts.motor_lag:g} s" if opts.motor_lag else "no rotor lag"
     volts = "no voltage limits" if opts.voltage_limits is None else (
         f"voltages clamped to [{opts.voltage_limits[0]:g}, {opts.voltage_limits[1]:g}] V")
-    return f"rig loop: {sensors}; {est}; {lag}; {volts}"
+    line = f"rig loop: {sensors}; {est}; {lag}; {volts}"
+    if opts.plant_rig is not None:
+        gs, gd = opts.input_gains
+        line += (f"; the plant is rig {opts.plant_rig.name} (the rotors deliver {gs:.4g}, "
+                 f"{gd:.4g} times the inputs written)")
+    return line
