@@ -13,7 +13,15 @@
 # BUILD is the output folder (default build/ here); GEN the generated C (default
 # ../generated/c); STD the C dialect (c11; gnu11 lets GCC contract to FMA); RIG_CFLAGS
 # more flags, e.g. -DRIG_COUNTS_PSI=4096 (rig_config.h).
-GEN   ?= ../generated/c
+#
+# LAW_DIR=DIR builds the loop for the law `heli3dof-derive [--plant P] [--prefix PFX] --out
+# DIR` emitted (its C in DIR/c, its prefix and p), RIG=FILE.toml with a rig file's model,
+# physical set and rotor lag (rig_params.py); by default the package's law and the lab rig.
+# Give BUILD a folder of its own for each pair.
+LAW_DIR ?=
+RIG   ?=
+GEN   ?= $(if $(LAW_DIR),$(LAW_DIR)/c,../generated/c)
+PFX   := $(patsubst %_f32.h,%,$(notdir $(firstword $(wildcard $(GEN)/*_f32.h))))
 BUILD ?= build
 CC    ?= cc
 ARM   ?= arm-none-eabi-
@@ -25,6 +33,10 @@ LOOP   := estimator_init estimator_update reference_update controller voltages \
           inputs_from_voltages lag_command flat_outputs params_check
 SRC    := rig_protocol.c rig_loop.c rig_encoder.c
 HDR    := rig_protocol.h rig_loop.h rig_encoder.h rig_config.h $(BUILD)/rig_params.h
+# the law's prefix and size of p come first (rig_params.h), before rig_loop.h needs them
+LAW_INC := -include $(BUILD)/rig_params.h
+F32    := $(LOOP:%=$(GEN)/$(PFX)_f32_%.c)
+F64    := $(LOOP:%=$(GEN)/$(PFX)_%.c)
 WARN   := -Wall -Wextra -Wconversion -Wdouble-promotion -Werror
 MCU    := -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 
@@ -37,34 +49,34 @@ rig-board-check: board-check-host rig-board-arm
 board-check-host: $(BUILD)/board_check
 rig-board-arm: $(BUILD)/rig_board_arm.o
 
-$(BUILD)/rig_params.h: rig_params.py
+$(BUILD)/rig_params.h: rig_params.py $(RIG) $(if $(LAW_DIR),$(LAW_DIR)/__init__.py)
 	@mkdir -p $(@D)
-	$(PY) rig_params.py --out $@
+	$(PY) rig_params.py --out $@ $(if $(LAW_DIR),--law-dir $(LAW_DIR)) $(if $(RIG),--rig $(RIG))
 
-$(BUILD)/rig_replay: rig_replay.c $(SRC) $(LOOP:%=$(GEN)/heli3dof_f32_%.c) $(HDR)
-	$(CC) -std=$(STD) -O2 $(WARN) $(RIG_CFLAGS) -I. -I$(BUILD) -I$(GEN) $(filter %.c,$^) -lm -o $@
+$(BUILD)/rig_replay: rig_replay.c $(SRC) $(F32) $(HDR)
+	$(CC) -std=$(STD) -O2 $(WARN) $(RIG_CFLAGS) $(LAW_INC) -I. -I$(BUILD) -I$(GEN) $(filter %.c,$^) -lm -o $@
 
-$(BUILD)/rig_replay_double: rig_replay.c $(SRC) $(LOOP:%=$(GEN)/heli3dof_%.c) $(HDR)
-	$(CC) -std=c11 -O2 -Wall -Wextra -Werror -DRIG_DOUBLE $(RIG_CFLAGS) -I. -I$(BUILD) -I$(GEN) \
+$(BUILD)/rig_replay_double: rig_replay.c $(SRC) $(F64) $(HDR)
+	$(CC) -std=c11 -O2 -Wall -Wextra -Werror -DRIG_DOUBLE $(RIG_CFLAGS) $(LAW_INC) -I. -I$(BUILD) -I$(GEN) \
 	    $(filter %.c,$^) -lm -o $@
 
-$(BUILD)/rig_unit: rig_unit.c rig_loop.c rig_encoder.c $(LOOP:%=$(GEN)/heli3dof_f32_%.c) $(HDR)
+$(BUILD)/rig_unit: rig_unit.c rig_loop.c rig_encoder.c $(F32) $(HDR)
 	$(CC) -std=c11 -O2 $(WARN) -DRIG_WIDTH_PSI=32 \
 	    '-DRIG_WATCHDOG_KICK()=(void)(++rig_unit_kicks)' '-include' rig_unit.h \
-	    -I. -I$(BUILD) -I$(GEN) $(filter %.c,$^) -lm -o $@
+	    $(LAW_INC) -I. -I$(BUILD) -I$(GEN) $(filter %.c,$^) -lm -o $@
 
 BOARD := board/rig_board.c board/rig_board.h board/host/stm32f4xx.h
 $(BUILD)/board_check: board/host/board_check.c $(BOARD) rig_loop.c rig_encoder.c \
-                      $(wildcard $(GEN)/heli3dof_f32_*.c) $(HDR)
-	$(CC) -std=$(STD) -O2 $(WARN) -Iboard -Iboard/host -I. -I$(BUILD) -I$(GEN) \
+                      $(wildcard $(GEN)/$(PFX)_f32_*.c) $(HDR)
+	$(CC) -std=$(STD) -O2 $(WARN) -Iboard -Iboard/host $(LAW_INC) -I. -I$(BUILD) -I$(GEN) \
 	    $(filter %.c,$^) -lm -o $@
 
 $(BUILD)/rig_board_arm.o: $(BOARD) $(HDR)
-	$(ARM)gcc $(MCU) -std=$(STD) -O2 $(WARN) -Iboard -Iboard/host -I. -I$(BUILD) -I$(GEN) \
+	$(ARM)gcc $(MCU) -std=$(STD) -O2 $(WARN) -Iboard -Iboard/host $(LAW_INC) -I. -I$(BUILD) -I$(GEN) \
 	    -c board/rig_board.c -o $@
 
 $(BUILD)/rig_uart.elf: rig_uart.c rig_timer_lockstep_arm.c startup.c $(SRC) \
-                       $(LOOP:%=$(GEN)/heli3dof_f32_%.c) $(HDR) mps2_an386.ld
+                       $(F32) $(HDR) mps2_an386.ld
 	$(ARM)gcc $(MCU) -std=$(STD) -O2 -g -Wall -Wextra -ffunction-sections -fdata-sections \
-	    $(RIG_CFLAGS) -I. -I$(BUILD) -I$(GEN) -Wl,--gc-sections -T mps2_an386.ld \
+	    $(RIG_CFLAGS) $(LAW_INC) -I. -I$(BUILD) -I$(GEN) -Wl,--gc-sections -T mps2_an386.ld \
 	    --specs=rdimon.specs -nostartfiles $(filter %.c,$^) -lm -o $@

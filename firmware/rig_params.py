@@ -1,12 +1,19 @@
 """Write the settings header of the rig loop's line-protocol programs (rig_replay, the UART
-target): the law's ``p``, the physical set, and the estimator's and command generator's
-settings at the configured rate, each an initializer of ``rig_real`` values (``RIG_REAL``,
-rig_loop.h).
+target): the law's prefix and ``p``, the physical set, and the estimator's and command
+generator's settings at the configured rate, each an initializer of ``rig_real`` values
+(``RIG_REAL``, rig_loop.h).
 
-Usage: python firmware/rig_params.py --out FILE.h [--rate HZ]
+Usage: python firmware/rig_params.py --out FILE.h [--rate HZ] [--law-dir DIR] [--rig FILE.toml]
 
-The values are the package's lab set: ``heli3dof.LAB_P``, ``generated.LAB_PHYSICAL``,
-``heli3dof.estimator_settings(dt=1/HZ)`` and ``heli3dof.reference_settings(dt=1/HZ)``.
+Without ``--law-dir`` the law is the package's (prefix ``heli3dof``); with it, the one
+``heli3dof-derive --out DIR`` emitted (its prefix, its ``P_NAMES``). The values are the
+``--rig`` file's (its ``[model]``, ``[physical]`` and ``motor_lag``, which the estimator
+predicts through and the voltage path compensates), else the package's lab set; the gains
+are the package's (``heli3dof.LAB_P``), ``heli3dof.estimator_settings(dt=1/HZ)`` and
+``heli3dof.reference_settings(dt=1/HZ)`` the settings. The header defines ``RIG_LAW``,
+``RIG_LAW_UP``, ``RIG_NP`` and ``RIG_LAW_HEADER`` unless the build does (the makefile
+includes it before every source). Exit 2 with one line for a folder or rig file it
+cannot use.
 """
 from __future__ import annotations
 
@@ -23,21 +30,74 @@ def initializer(values) -> str:
     return "{" + ", ".join(f"RIG_REAL({float(v)!r})" for v in values) + "}"
 
 
-def header(rate_hz: float) -> str:
-    """The header text for the lab set at ``rate_hz``."""
+def law_of(law_dir: Path | None):
+    """``(prefix, P_NAMES)`` of the package's law or of the folder's.
+
+    Raises:
+        ValueError: One line: the folder holds no emitted law, or no C of it.
+    """
+    from heli3dof import generated
+
+    if law_dir is None:
+        return "heli3dof", tuple(generated.P_NAMES)
+    from sim.model.folder_laws import load_folder_law
+
+    names = tuple(load_folder_law(str(law_dir)).plant_p_names)
+    heads = sorted((law_dir / "c").glob("*_f32.h"))
+    if len(heads) != 1:
+        raise ValueError(f"--law-dir {law_dir}: no emitted C header c/PFX_f32.h in it")
+    prefix = heads[0].name[:-len("_f32.h")]
+    if prefix.upper() == "RIG":
+        raise ValueError(f"--law-dir {law_dir}: its prefix {prefix} clashes with the loop's own "
+                         f"RIG_ names; emit the law with another --prefix")
+    return prefix, names
+
+
+def values(names: tuple[str, ...], rig_file: Path | None):
+    """``(p, physical, motor_lag)`` of the rig file (else the lab set) for the law's names.
+
+    Raises:
+        ValueError: One line: the rig file's problem, or a model entry the law needs that
+            it does not give.
+    """
+    import heli3dof
+    from heli3dof import generated
+    from sim.model.rigfile import base_rig, load_rig
+
+    rig = base_rig("lab") if rig_file is None else load_rig(rig_file, base_rig("lab"))
+    gains = dict(zip(generated.P_NAMES, heli3dof.LAB_P))
+    missing = [n for n in names if n not in rig.model and n not in gains]
+    if missing:
+        where = rig_file or "the lab set"
+        raise ValueError(f"{where}: its [model] gives no {missing}, which the law needs")
+    p = [rig.model.get(n, gains.get(n)) for n in names]
+    return p, rig.physical, rig.motor_lag or 0.0
+
+
+def header(rate_hz: float, law_dir: Path | None = None, rig_file: Path | None = None) -> str:
+    """The header text for the law and rig at ``rate_hz``."""
     import heli3dof
     from heli3dof import generated
 
+    prefix, names = law_of(law_dir)
+    p, physical, lag = values(names, rig_file)
     dt = 1.0 / rate_hz
-    rows = (("RIG_P_INIT", heli3dof.LAB_P, ", ".join(generated.P_NAMES)),
-            ("RIG_PHYS_INIT", generated.LAB_PHYSICAL, "l1, d, I_thetatheta, I_phiphi, F_min, "
+    source = "the package's lab set" if rig_file is None else f"the rig file {rig_file.name}"
+    law = "the package's law" if law_dir is None else f"the law of {law_dir.name}"
+    rows = (("RIG_P_INIT", p, ", ".join(names)),
+            ("RIG_PHYS_INIT", physical, "l1, d, I_thetatheta, I_phiphi, F_min, "
              "F_max, K_f, V_min, V_max"),
-            ("RIG_QE_INIT", heli3dof.estimator_settings(dt=dt), ", ".join(generated.ESTIMATOR_Q_NAMES)),
+            ("RIG_QE_INIT", heli3dof.estimator_settings(dt=dt, motor_lag=lag),
+             ", ".join(generated.ESTIMATOR_Q_NAMES)),
             ("RIG_QR_INIT", heli3dof.reference_settings(dt=dt), ", ".join(generated.REFERENCE_Q_NAMES)))
-    lines = ["/* Written by firmware/rig_params.py (the package's lab set); do not edit. */",
-             "#ifndef RIG_PARAMS_H", "#define RIG_PARAMS_H", ""]
-    for name, values, what in rows:
-        lines += [f"/* {what} */", f"#define {name} {initializer(values)}"]
+    lines = [f"/* Written by firmware/rig_params.py ({law}, {source}); do not edit. */",
+             "#ifndef RIG_PARAMS_H", "#define RIG_PARAMS_H", "", "#ifndef RIG_LAW",
+             f"#define RIG_LAW {prefix}", f"#define RIG_LAW_UP {prefix.upper()}",
+             f"#define RIG_NP {len(names)}", "#ifdef RIG_DOUBLE",
+             f'#define RIG_LAW_HEADER "{prefix}.h"', "#else",
+             f'#define RIG_LAW_HEADER "{prefix}_f32.h"', "#endif", "#endif", ""]
+    for name, vals, what in rows:
+        lines += [f"/* {what} */", f"#define {name} {initializer(vals)}"]
     return "\n".join(lines + ["", "#endif", ""])
 
 
@@ -45,8 +105,15 @@ def main(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(description="The rig loop's settings header.")
     ap.add_argument("--out", type=Path, required=True)
     ap.add_argument("--rate", type=float, default=1000.0)
+    ap.add_argument("--law-dir", type=Path, default=None)
+    ap.add_argument("--rig", type=Path, default=None)
     args = ap.parse_args(argv)
-    args.out.write_text(header(args.rate))
+    try:
+        text = header(args.rate, args.law_dir, args.rig)
+    except ValueError as exc:
+        print(f"rig_params.py: {exc}", file=sys.stderr)
+        return 2
+    args.out.write_text(text)
     return 0
 
 

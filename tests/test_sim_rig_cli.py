@@ -2,15 +2,20 @@
 geometry and limits, and feasibility against them by default (exit 3)."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from heli3dof import generated
 from sim.cli.main import main
+from sim.model.rig import load_law
 from sim.model.rigfile import base_rig, load_rig
 from sim.model.thrust import apply_matrix, thrust_matrix
 from sim.run.feasibility import check
 from sim.run.options import RunOptions
+
+REPO = Path(__file__).resolve().parents[1]
 
 BENCH = """name = "bench"
 description = "bench rig, short arm"
@@ -147,12 +152,13 @@ def test_command_outside_the_rig_limits_exit_3(bench, tmp_path, capsys):
 
 @pytest.fixture(scope="module")
 def rig_law_dir(tmp_path_factory):
-    """``python -m derive --plant quanser_rig --prefix rig --out DIR`` (once per module)."""
+    """``python -m derive --plant quanser_rig --prefix qrig --out DIR`` (once per module; not
+    ``rig``, whose capitals the firmware loop's own names use)."""
     import subprocess
     import sys
 
     out = tmp_path_factory.mktemp("rig_law") / "law"
-    subprocess.run([sys.executable, "-m", "derive", "--plant", "quanser_rig", "--prefix", "rig",
+    subprocess.run([sys.executable, "-m", "derive", "--plant", "quanser_rig", "--prefix", "qrig",
                     "--out", str(out)], check=True, capture_output=True, timeout=900)
     return out
 
@@ -319,3 +325,78 @@ def test_law_dir_emitted_with_another_estimator_is_refused(rig_law_dir, tmp_path
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "its estimator is not this version's" in err[0], err
+
+
+def test_the_firmware_loop_builds_for_a_law_folder_and_a_rig_file(rig_law_dir, tmp_path):
+    """make -C firmware LAW_DIR=DIR RIG=FILE: the loop on the folder's law (its prefix, its
+    p by name from the rig file's [model]), the rig file's physical set and rotor lag. The
+    double build's answers are those of the folder's own NumPy functions composed as the
+    loop's tick is (estimator_update, reference_update, controller, lag_command, voltages),
+    tick for tick; the float build flies the same line to within float rounding."""
+    import subprocess
+
+    rig = tmp_path / "bench.toml"
+    rig.write_text('name = "bench"\n[model]\nJ_ratio = 0.5\nOmega2 = 0.6\n[physical]\nl1 = 0.6\n'
+                   'd = 0.17\nI_thetatheta = 0.9\nI_phiphi = 0.035\nF_min = 0.0\nF_max = 3.0\n'
+                   'K_f = 0.11\nmotor_lag = 0.1\n')
+    build = tmp_path / "fw"
+    subprocess.run(["make", "-s", "-C", str(REPO / "firmware"), f"BUILD={build}",
+                    f"LAW_DIR={rig_law_dir}", f"RIG={rig}", "rig-replay", "rig-replay-double"],
+                   check=True, capture_output=True, timeout=300)
+    header = (build / "rig_params.h").read_text()
+    assert "#define RIG_LAW qrig\n" in header and "#define RIG_NP 10\n" in header
+    sp = (0.05, 0.02)
+    lines = "".join(f"0 0 0 {sp[0]!r} {sp[1]!r}\n" for _ in range(301))
+    answers = {b: [ln.split() for ln in subprocess.run(
+        [str(build / b)], input=lines, capture_output=True, text=True, check=True).stdout.splitlines()]
+        for b in ("rig_replay", "rig_replay_double")}
+    got = np.array([[float(a[0]), float(a[1])] for a in answers["rig_replay_double"]])
+    assert {a[2] for a in answers["rig_replay_double"]} == {"RUN"}
+    np.testing.assert_allclose(got, _loop_by_hand(load_law(rig_law_dir), rig, sp, 300),
+                               rtol=2e-8, atol=1e-8)
+    f32 = np.array([[float(a[0]), float(a[1])] for a in answers["rig_replay"]])
+    np.testing.assert_allclose(f32, got, rtol=1e-3, atol=1e-3)
+
+
+def _loop_by_hand(mod, rig_file, sp, ticks):
+    """The voltages of the loop's start and ``ticks`` RUN ticks at zero counts (the rig at
+    rest, elevation 0), from the folder's module and the rig file's values."""
+    import heli3dof
+
+    rig = load_rig(rig_file, base_rig("lab"))
+    gains = dict(zip(("eps1", "k1", "k2", "k3", "k4", "k5", "k6"), heli3dof.LAB_P[2:]))
+    p = np.array([rig.model.get(n, gains.get(n)) for n in mod.P_NAMES])
+    phys = np.array(rig.physical)
+    qe = heli3dof.estimator_settings(dt=1e-3, motor_lag=0.1)
+    qr = heli3dof.reference_settings(dt=1e-3)
+    y = np.zeros(3)
+    s = mod.estimator_init(y, p, qe)
+    fo = mod.flat_outputs(np.zeros(6), p)
+    ref = np.zeros(10)
+    ref[0], ref[5] = fo[0], fo[2]
+    V = mod.voltages(np.array([p[1], 0.0]), phys)
+    written, out = mod.inputs_from_voltages(V, phys), [V]
+    for _ in range(ticks):
+        s, xhat = mod.estimator_update(s, y, written, p, qe)
+        ref = mod.reference_update(ref, np.array(sp), qr)
+        u = mod.lag_command(mod.controller(xhat, ref, p), s, qe)
+        V = mod.voltages(u, phys)
+        written = mod.inputs_from_voltages(V, phys)
+        out.append(V)
+    return np.array(out)
+
+
+def test_the_firmware_loop_refuses_a_law_prefixed_rig(rig_law_dir, tmp_path):
+    """A law emitted with --prefix rig would redefine the loop's RIG_ names: one line, exit 2."""
+    import shutil
+    import subprocess
+    import sys
+
+    law = tmp_path / "law"
+    shutil.copytree(rig_law_dir, law)
+    (law / "c" / "qrig_f32.h").rename(law / "c" / "rig_f32.h")
+    res = subprocess.run([sys.executable, str(REPO / "firmware" / "rig_params.py"), "--out",
+                          str(tmp_path / "p.h"), "--law-dir", str(law)], capture_output=True,
+                         text=True)
+    assert res.returncode == 2 and not (tmp_path / "p.h").exists()
+    assert res.stderr.count("\n") == 1 and "clashes with the loop's own RIG_ names" in res.stderr
