@@ -50,11 +50,17 @@ CASES = [  # (options, table): step, sine and smooth step; hold, delay, rate, th
     (dict(scenario="step", t_final=1.0, law="integral-aw", thrust_limits=(0.0, 1.2)),
      _table(thrust_max=[1.0, 1.2])),
     (dict(scenario="sine", t_final=0.5, hold=True, noise=(1e-3, 1e-2)), _table(eps1=[0.1, 0.15])),
+    # the rig loop: encoders, each estimator, its lag compensation, the rotor lag, volts
+    (dict(scenario="sine", t_final=1.0, hold=True, delay=1, sensors="encoders",
+          estimator="observer", estimator_settings={"motor_lag": 0.05}, motor_lag=0.05),
+     _table(motor_lag=[0.0, 0.05, 0.1], encoder_counts_scale=[1.0, 0.5, 2.0])),
+    (dict(scenario="step", t_final=1.0, hold=True, params="lab", estimator="differentiator",
+          voltage_limits=(0.0, 12.0)), _table(estimator_f_psi=[5.0, 20.0])),
 ]
 
 
-@pytest.mark.parametrize("opts, table", CASES, ids=[f"{o['scenario']}-{o.get('law', 'tt')}"
-                                                   for o, _ in CASES])
+@pytest.mark.parametrize("opts, table", CASES, ids=[
+    f"{o['scenario']}-{o.get('law', 'tt')}-{o.get('estimator', 'state')}" for o, _ in CASES])
 def test_sweep_rows_match_numpy(opts, table):
     base = RunOptions(integrator="rk4", **opts)
     want = run_sweep(base, table, batch=8)
@@ -107,9 +113,10 @@ def test_cache_key_follows_sources_and_never_writes_generated(tmp_path):
     src = tmp_path / "a.c"
     src.write_text("int a;\n")
     cc = shutil.which("gcc")
-    key = build._key(cc, [src])
+    key = build._key(cc, [src], [])
     src.write_text("int a = 1;\n")
-    assert build._key(cc, [src]) != key
+    assert build._key(cc, [src], []) != key
+    assert build._key(cc, [src], ["-DSIM_PFX=qrig"]) != build._key(cc, [src], [])
 
 
 def test_missing_compiler_is_one_line_exit_2(monkeypatch, capsys):
@@ -129,7 +136,9 @@ def test_missing_compiler_is_one_line_exit_2(monkeypatch, capsys):
 @pytest.mark.parametrize("args, word", [
     (["--law", "lqr-integral", "--integrator", "rk4"], "lqr-integral"),
     (["--integrator", "adaptive"], "--integrator rk4"),
-    (["--law-dir", "/nonexistent-law-dir", "--integrator", "rk4"], "law-dir"),
+    (["--scenario", "setpoint", "--integrator", "rk4"], "setpoint"),
+    (["--integrator", "rk4", "--hold", "--motor-lag", "0.1", "--backend", "c-float"],
+     "--motor-lag"),
 ])
 def test_unsupported_options_are_refused(args, word, capsys):
     with pytest.raises(SystemExit) as exc:

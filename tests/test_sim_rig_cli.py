@@ -400,3 +400,32 @@ def test_the_firmware_loop_refuses_a_law_prefixed_rig(rig_law_dir, tmp_path):
                          text=True)
     assert res.returncode == 2 and not (tmp_path / "p.h").exists()
     assert res.stderr.count("\n") == 1 and "clashes with the loop's own RIG_ names" in res.stderr
+
+
+def test_law_dir_runs_on_the_c_backend_as_on_numpy(rig_law_dir, tmp_path, monkeypatch):
+    """--backend c with --law-dir: the folder's C (prefix qrig) built into the cache, the
+    rig loop (encoders, the folder's observer and lag command, the rotor lag, a plant rig
+    whose motor is weaker) in C; the records are the NumPy engine's to 1e-12, and nothing
+    is written into the folder."""
+    import shutil
+
+    from sim.run.integrate import run
+
+    if shutil.which("gcc") is None:
+        pytest.skip("needs gcc")
+    monkeypatch.setenv("HELI3DOF_CACHE", str(tmp_path / "cache"))
+    plant = tmp_path / "weak.toml"
+    plant.write_text('name = "weak"\n[model]\nJ_ratio = 0.55\n[physical]\nl1 = 0.66\nd = 0.177\n'
+                     'I_thetatheta = 0.93\nI_phiphi = 0.04\nF_min = 0.0\nF_max = 2.8512\n'
+                     'K_f = 0.10692\nmotor_lag = 0.08\n')
+    before = sorted(p.name for p in rig_law_dir.rglob("*"))
+    opts = RunOptions(scenario="sine", t_final=1.0, law_dir=str(rig_law_dir), integrator="rk4",
+                      hold=True, delay=1, model={"J_ratio": 0.5}, sensors="encoders",
+                      estimator="observer", estimator_settings={"motor_lag": 0.08},
+                      motor_lag=0.08, plant_rig=load_rig(plant, base_rig("lab")), dt_out=1e-3)
+    a, c = run(opts), run(opts.replace(backend="c"))
+    assert np.max(np.abs(a.u - a.u_written)) > 1e-3      # the lag and the gains act
+    for name in ("x", "u", "u_written", "xc"):
+        np.testing.assert_allclose(getattr(c, name), getattr(a, name), rtol=0, atol=1e-12,
+                                   err_msg=name)
+    assert sorted(p.name for p in rig_law_dir.rglob("*")) == before

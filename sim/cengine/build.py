@@ -1,5 +1,10 @@
-"""Builds the C backend's shared library: the engine (``loop.c``, ``law.c``) and the
-generated C it calls, with gcc, into a per-user cache keyed by the sources and flags.
+"""Builds the C backend's shared library: the engine (``loop.c``, ``law.c``, ``rig.c``)
+and the generated C it calls, with gcc, into a per-user cache keyed by the sources and flags.
+
+The generated C is the package's (``generated/c``, prefix ``heli3dof``) or that of a law
+folder emitted with ``python -m derive --out DIR`` (``DIR/c``, its prefix read from its
+``<prefix>_f32.h``): the engine is compiled with ``-DSIM_PFX=<prefix>``, and with
+``-DSIM_NO_<LAW>`` for each comparison law the folder does not emit.
 
 The cache is ``$HELI3DOF_CACHE`` (else ``$XDG_CACHE_HOME/heli3dof``, else
 ``~/.cache/heli3dof``), folder ``csim-<hash>``: the hash covers the text of every
@@ -20,10 +25,14 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 GEN_C = HERE.parents[1] / "generated" / "c"
-ENGINE = ("loop.c", "metrics.c", "law.c", "trig.c")
-LAWS = ("controller", "printed_controller", "baseline", "dynext_controller", "dynext_init",
-        "integral_controller", "integral_antiwindup")
-DOUBLE_ONLY = ("plant", "thrusts", "inputs_from_thrusts", "flat_outputs")
+ENGINE = ("loop.c", "metrics.c", "law.c", "rig.c", "trig.c")
+#: The laws' functions (double and float), and the macro that leaves a missing one out.
+LAWS = {"controller": None, "baseline": None, "printed_controller": "SIM_NO_PRINTED",
+        "dynext_controller": "SIM_NO_DYNEXT", "dynext_init": "SIM_NO_DYNEXT",
+        "integral_controller": "SIM_NO_INTEGRAL", "integral_antiwindup": "SIM_NO_INTEGRAL"}
+DOUBLE_ONLY = ("plant", "thrusts", "inputs_from_thrusts", "voltages", "inputs_from_voltages",
+               "flat_outputs", "estimator_init", "estimator_update", "differentiator_init",
+               "differentiator_update", "lag_command")
 #: No contraction to fused multiply-add: the loop's arithmetic is the NumPy engine's.
 #: trig.h (forced in) routes the double code's sin, cos through one sincos per state.
 #: Hidden symbols (but sim_advance): the library's calls are direct, not through its PLT.
@@ -36,14 +45,37 @@ class BuildError(ValueError):
     """The library cannot be built (one line: no compiler, no generated C, gcc failed)."""
 
 
-def sources() -> list[Path]:
-    """The C files of the library: the engine's, and the generated double and float ones."""
-    gen = [f"heli3dof_{n}.c" for n in LAWS + DOUBLE_ONLY] + [f"heli3dof_f32_{n}.c" for n in LAWS]
-    return [HERE / n for n in ENGINE] + [GEN_C / n for n in gen]
+class Generated:
+    """The generated C a library is built on: its folder and prefix, and which laws it has."""
 
+    def __init__(self, folder: str | Path | None = None):
+        if folder is None:
+            self.c, self.prefix = GEN_C, "heli3dof"
+        else:
+            self.c = Path(folder) / "c"
+            found = sorted(self.c.glob("*_f32.h"))
+            if len(found) != 1:
+                raise BuildError(f"--backend c: {self.c} holds no emitted C of one prefix "
+                                 f"(found {len(found)} *_f32.h; emit the folder with "
+                                 f"heli3dof-derive --out)")
+            self.prefix = found[0].name[:-len("_f32.h")]
+        self.missing = sorted({m for n, m in LAWS.items()
+                               if m is not None and not (self.c / f"{self.prefix}_{n}.c").is_file()})
 
-def headers() -> list[Path]:
-    return [HERE / "sim_engine.h", HERE / "trig.h", GEN_C / "heli3dof.h", GEN_C / "heli3dof_f32.h"]
+    def sources(self) -> list[Path]:
+        """The C files of the library: the engine's, and the generated double and float ones."""
+        laws = [n for n, m in LAWS.items() if m not in self.missing]
+        gen = [f"{self.prefix}_{n}.c" for n in laws + list(DOUBLE_ONLY)]
+        gen += [f"{self.prefix}_f32_{n}.c" for n in laws]
+        return [HERE / n for n in ENGINE] + [self.c / n for n in gen]
+
+    def headers(self) -> list[Path]:
+        return [HERE / "sim_engine.h", HERE / "trig.h", self.c / f"{self.prefix}.h",
+                self.c / f"{self.prefix}_f32.h"]
+
+    def defines(self) -> list[str]:
+        return [f"-DSIM_PFX={self.prefix}", f'-DSIM_HEADER="{self.prefix}.h"',
+                f'-DSIM_HEADER_F32="{self.prefix}_f32.h"'] + [f"-D{m}" for m in self.missing]
 
 
 def cache_root() -> Path:
@@ -61,29 +93,33 @@ def _compiler() -> str:
     return cc
 
 
-def _key(cc: str, files: list[Path]) -> str:
+def _key(cc: str, files: list[Path], flags: list[str]) -> str:
     digest = hashlib.sha256()
     version = subprocess.run([cc, "-dumpfullversion"], capture_output=True, text=True).stdout
-    for part in (cc, version, " ".join(CFLAGS)):
+    for part in (cc, version, " ".join(CFLAGS + tuple(flags))):
         digest.update(part.encode() + b"\0")
     for f in files:
         digest.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
     return digest.hexdigest()[:16]
 
 
-def library() -> Path:
-    """The path of the built library, building it when its sources changed.
+def library(law_dir: str | Path | None = None) -> Path:
+    """The path of the built library on the package's generated C, or on the C of the law
+    folder ``law_dir``; built when its sources changed.
 
     Raises:
         BuildError: gcc missing or failing, or the generated C not found.
     """
     cc = _compiler()
-    files = sources() + headers()
+    gen = Generated(law_dir)
+    files = gen.sources() + gen.headers()
     missing = [str(f) for f in files if not f.is_file()]
     if missing:
+        where = "from a checkout with generated/c" if law_dir is None else \
+            f"with a folder emitted by this version (heli3dof-derive --out {law_dir})"
         raise BuildError(f"--backend c: the C sources are not there ({missing[0]}); it runs "
-                         f"from a checkout with generated/c")
-    folder = cache_root() / f"csim-{_key(cc, files)}"
+                         f"{where}")
+    folder = cache_root() / f"csim-{_key(cc, files, gen.defines())}"
     lib = folder / LIBRARY
     if lib.is_file():
         return lib
@@ -94,7 +130,8 @@ def library() -> Path:
                          f"{exc.strerror}") from None
     fd, tmp = tempfile.mkstemp(prefix=".build-", suffix=".so", dir=folder)
     os.close(fd)
-    cmd = [cc, *CFLAGS, f"-I{HERE}", f"-I{GEN_C}", *map(str, sources()), "-o", tmp, "-lm"]
+    cmd = [cc, *CFLAGS, *gen.defines(), f"-I{HERE}", f"-I{gen.c}", *map(str, gen.sources()),
+           "-o", tmp, "-lm"]
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
         os.unlink(tmp)

@@ -1,15 +1,17 @@
 /* The simulator's C backend: one call of a control law of the generated C, in double
-   (heli3dof_*) or in the target's float code (heli3dof_f32_*, arguments rounded to
+   (prefix_*) or in the target's float code (prefix_f32_*, arguments rounded to
    float and results widened back), with the NumPy engine's convention for a row the
-   generated function rejects (sim.model.laws.guarded): its outputs are NaN. */
+   generated function rejects (sim.model.laws.guarded): its outputs are NaN. A law the
+   folder does not emit (SIM_NO_<LAW>) is never asked for: sim/cengine/engine.py runs
+   only the folder's laws. */
 #include <math.h>
 #include <stddef.h>
 
-#include "heli3dof.h"
-#include "heli3dof_f32.h"
 #include "sim_engine.h"
+#include SIM_HEADER
+#include SIM_HEADER_F32
 
-#define BAD (HELI3DOF_E_NONFINITE | HELI3DOF_E_PARAM | HELI3DOF_E_OVERFLOW)
+#define BAD (SIM_E_NONFINITE | SIM_E_PARAM | SIM_E_OVERFLOW)
 
 static void narrow(const double *a, float *b, int n)
 {
@@ -30,12 +32,21 @@ static void set_nan(double *v, int n)
 static int law_double(int law, const double *x, const double *s, const double *c,
                       const double *p, double *u, double *sd)
 {
+  (void)s;
+  (void)sd;
   switch (law) {
-  case SIM_LAW_TWO_TIMESCALE: return heli3dof_controller(x, c, p, u);
-  case SIM_LAW_PRINTED: return heli3dof_printed_controller(x, c, p, u);
-  case SIM_LAW_BASELINE: return heli3dof_baseline(x, c, p, u);
-  case SIM_LAW_DYNEXT: return heli3dof_dynext_controller(x, s, c, p, u, sd);
-  default: return heli3dof_integral_controller(x, s, c, p, u, sd);
+  case SIM_LAW_TWO_TIMESCALE: return SIM_FN(controller)(x, c, p, u);
+#ifndef SIM_NO_PRINTED
+  case SIM_LAW_PRINTED: return SIM_FN(printed_controller)(x, c, p, u);
+#endif
+  case SIM_LAW_BASELINE: return SIM_FN(baseline)(x, c, p, u);
+#ifndef SIM_NO_DYNEXT
+  case SIM_LAW_DYNEXT: return SIM_FN(dynext_controller)(x, s, c, p, u, sd);
+#endif
+#ifndef SIM_NO_INTEGRAL
+  case SIM_LAW_INTEGRAL: return SIM_FN(integral_controller)(x, s, c, p, u, sd);
+#endif
+  default: return SIM_E_PARAM;
   }
 }
 
@@ -44,17 +55,24 @@ static int law_float(int law, const double *x, const double *s, const double *c,
                      const double *p, int nc, int np, double *u, double *sd)
 {
   float xf[6], sf[2] = {0.0f, 0.0f}, cf[10], pf[SIM_MAX_P], uf[2], sdf[2];
-  int st;
+  int st = SIM_E_PARAM;
   narrow(x, xf, 6);
   narrow(c, cf, nc);
   narrow(p, pf, np);
   if (law >= SIM_LAW_DYNEXT) narrow(s, sf, 2);
   switch (law) {
-  case SIM_LAW_TWO_TIMESCALE: st = heli3dof_f32_controller(xf, cf, pf, uf); break;
-  case SIM_LAW_PRINTED: st = heli3dof_f32_printed_controller(xf, cf, pf, uf); break;
-  case SIM_LAW_BASELINE: st = heli3dof_f32_baseline(xf, cf, pf, uf); break;
-  case SIM_LAW_DYNEXT: st = heli3dof_f32_dynext_controller(xf, sf, cf, pf, uf, sdf); break;
-  default: st = heli3dof_f32_integral_controller(xf, sf, cf, pf, uf, sdf); break;
+  case SIM_LAW_TWO_TIMESCALE: st = SIM_FN(f32_controller)(xf, cf, pf, uf); break;
+#ifndef SIM_NO_PRINTED
+  case SIM_LAW_PRINTED: st = SIM_FN(f32_printed_controller)(xf, cf, pf, uf); break;
+#endif
+  case SIM_LAW_BASELINE: st = SIM_FN(f32_baseline)(xf, cf, pf, uf); break;
+#ifndef SIM_NO_DYNEXT
+  case SIM_LAW_DYNEXT: st = SIM_FN(f32_dynext_controller)(xf, sf, cf, pf, uf, sdf); break;
+#endif
+#ifndef SIM_NO_INTEGRAL
+  case SIM_LAW_INTEGRAL: st = SIM_FN(f32_integral_controller)(xf, sf, cf, pf, uf, sdf); break;
+#endif
+  default: break;
   }
   widen(uf, u, 2);
   if (law >= SIM_LAW_DYNEXT) widen(sdf, sd, 2);
@@ -76,6 +94,10 @@ int sim_law(const SimSetup *m, const double *x, const double *s, const double *c
 void sim_antiwindup(const SimSetup *m, const double *x, const double *s, const double *c,
                     const double *p, const double *ua, double *sd)
 {
+#ifdef SIM_NO_INTEGRAL
+  (void)m, (void)x, (void)s, (void)c, (void)p, (void)ua;
+  set_nan(sd, 2);
+#else
   int st;
   if (m->f32) {
     float xf[6], sf[2], cf[10], pf[SIM_MAX_P], uaf[2], sdf[2];
@@ -84,31 +106,36 @@ void sim_antiwindup(const SimSetup *m, const double *x, const double *s, const d
     narrow(c, cf, 10);
     narrow(p, pf, m->n_p);
     narrow(ua, uaf, 2);
-    st = heli3dof_f32_integral_antiwindup(xf, sf, cf, pf, uaf, sdf);
+    st = SIM_FN(f32_integral_antiwindup)(xf, sf, cf, pf, uaf, sdf);
     widen(sdf, sd, 2);
   } else {
-    st = heli3dof_integral_antiwindup(x, s, c, p, ua, sd);
+    st = SIM_FN(integral_antiwindup)(x, s, c, p, ua, sd);
   }
   if (st & BAD) set_nan(sd, 2);
+#endif
 }
 
 void sim_start(const SimSetup *m, const double *x, const double *c, const double *p, double *s)
 {
-  int st;
+  int st = SIM_E_PARAM;
   if (m->law != SIM_LAW_DYNEXT) {
     for (int i = 0; i < m->n_state; ++i) s[i] = 0.0;
     return;
   }
+#ifdef SIM_NO_DYNEXT
+  (void)x, (void)c, (void)p;
+#else
   if (m->f32) {
     float xf[6], cf[10], pf[SIM_MAX_P], sf[2];
     narrow(x, xf, 6);
     narrow(c, cf, 10);
     narrow(p, pf, m->n_p);
-    st = heli3dof_f32_dynext_init(xf, cf, pf, sf);
+    st = SIM_FN(f32_dynext_init)(xf, cf, pf, sf);
     widen(sf, s, 2);
   } else {
-    st = heli3dof_dynext_init(x, c, p, s);
+    st = SIM_FN(dynext_init)(x, c, p, s);
   }
+#endif
   if (st & BAD) set_nan(s, 2);
 }
 

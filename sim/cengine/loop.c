@@ -3,20 +3,22 @@
    gives the NumPy engine's numbers in double. Steps are the outer loop and runs the
    inner one; each thread takes a share of the runs (they are independent), and the
    batch ends at the step at which the NumPy engine's ends (every run frozen; with
-   stop_when_lost, every run lost: then in one thread, checked at every step). */
+   stop_when_lost, every run lost: then in one thread, checked at every step). Under
+   sampled control the rig loop of rig.c stands between the plant and the law, and a
+   rotor lag is integrated with the plant (engine._rk4_lagged). */
 #include <math.h>
 #include <pthread.h>
 #include <stddef.h>
 #include <stdlib.h>
 
-#include "heli3dof.h"
 #include "sim_engine.h"
+#include SIM_HEADER
 
 #define SIM_MAX_THREADS 64
 
 /* Where the records of the error samples go: (samples, r, 6), (., r, 2), (., r, n_state). */
 typedef struct {
-  double *x, *u, *s;  /* NULL: no records */
+  double *x, *u, *w, *s;  /* NULL: no records */
   long long *status;
   long long j0;       /* the sample index of the first record */
 } Out;
@@ -36,24 +38,29 @@ typedef struct {
 /* The plant x' = f(x, u); NaN where the generated plant rejects the row. */
 static void plant(const SimRun *m, long long r, const double *x, const double *u, double *xd)
 {
-  if (sim_bad(heli3dof_plant(x, u, m->p_plant + 9 * r, xd)))
+  if (sim_bad(SIM_FN(plant)(x, u, m->p_plant + m->n_pp * r, xd)))
     for (int i = 0; i < 6; ++i) xd[i] = NAN;
 }
 
-/* sim.run.engine.limited_control: the input as the rotors deliver it, and s_dot. */
+/* sim.run.engine.limited_control: the input as the rotors deliver it, and s_dot; under
+   sampled control the rig loop's lag compensation comes before the limits (thrusts, or
+   the amplifier's voltages). */
 static int control(const SimRun *m, long long r, const double *x, const double *s,
                    const double *c, double *u, double *sd)
 {
   const double *p = m->p_law + m->n_p * r;
   int st = sim_law(m, x, s, c, p, u, sd);
+  if (m->hold) sim_command(m, r, u);
   if (m->rig != NULL) {
     const double *rig = m->rig + 9 * r;   /* physical: 9 entries (l1 .. V_max) */
     double f[2], ua[2];
-    int ts = heli3dof_thrusts(u, rig, f);
+    int ts = m->volts ? SIM_FN(voltages)(u, rig, f) : SIM_FN(thrusts)(u, rig, f);
     if (sim_bad(ts)) f[0] = f[1] = NAN;
-    if (sim_bad(heli3dof_inputs_from_thrusts(f, rig, ua))) ua[0] = ua[1] = NAN;
+    if (sim_bad(m->volts ? SIM_FN(inputs_from_voltages)(f, rig, ua)
+                         : SIM_FN(inputs_from_thrusts)(f, rig, ua)))
+      ua[0] = ua[1] = NAN;
     if (m->antiwindup)
-      sim_antiwindup(m, x, s, c, p, (ts & HELI3DOF_E_THRUST_LIMIT) ? ua : u, sd);
+      sim_antiwindup(m, x, s, c, p, (ts & SIM_E_THRUST_LIMIT) ? ua : u, sd);
     u[0] = ua[0];
     u[1] = ua[1];
   }
@@ -72,6 +79,33 @@ static void rk4_held(const SimRun *m, long long r, double *x, const double *u, d
   for (int i = 0; i < 6; ++i) y[i] = x[i] + h * k3[i];
   plant(m, r, y, u, k4);
   for (int i = 0; i < 6; ++i) x[i] = x[i] + h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+}
+
+/* One RK4 step of the plant and the rotor lag, ud' = (u - ud) / tau (engine._rk4_lagged). */
+static void rk4_lagged(const SimRun *m, long long r, double *x, double *ud, const double *u,
+                       double h)
+{
+  const double tau = m->tau[r];
+  double k[4][8], z[8];
+  for (int i = 0; i < 6; ++i) z[i] = x[i];
+  for (int i = 0; i < 2; ++i) z[6 + i] = ud[i];
+  for (int j = 0; j < 4; ++j) {
+    plant(m, r, z, z + 6, k[j]);
+    for (int i = 0; i < 2; ++i) k[j][6 + i] = (u[i] - z[6 + i]) / tau;
+    if (j == 3) break;
+    const double a = j < 2 ? h / 2 : h;
+    for (int i = 0; i < 6; ++i) z[i] = x[i] + a * k[j][i];
+    for (int i = 0; i < 2; ++i) z[6 + i] = ud[i] + a * k[j][6 + i];
+  }
+  for (int i = 0; i < 6; ++i) x[i] = x[i] + h / 6 * (k[0][i] + 2 * k[1][i] + 2 * k[2][i] + k[3][i]);
+  for (int i = 0; i < 2; ++i)
+    ud[i] = ud[i] + h / 6 * (k[0][6 + i] + 2 * k[1][6 + i] + 2 * k[2][6 + i] + k[3][6 + i]);
+}
+
+/* Whether run r's rotors lag (ud is then integrated; else it is ui). */
+static int lags(const SimRun *m, long long r)
+{
+  return m->tau != NULL && m->tau[r] > 0.0;
 }
 
 /* The stages of one RK4 step of a run: k1..k4, l1..l4, and the stage's state y, z. */
@@ -128,6 +162,7 @@ static int top(SimRun *m, long long r, long long k, const double *noise, Stage *
   double *x = m->x + 6 * r, *s = m->s + ns * r, xm[6];
   int st;
   for (int i = 0; i < 6; ++i) xm[i] = m->hold ? x[i] + (noise ? noise[6 * r + i] : 0.0) : x[i];
+  if (m->hold && m->est != SIM_EST_NONE) sim_sees(m, r, k, xm);
   if (k == 0) sim_start(m, xm, c0, p, s);
   sim_singular(m, r, (double)k * m->h);
   if (m->hold) {
@@ -137,11 +172,17 @@ static int top(SimRun *m, long long r, long long k, const double *noise, Stage *
     back = back > 0 ? back : 0;
     m->u0[2 * r] = m->buf[2 * (m->buf_len * r + back % m->buf_len)];
     m->u0[2 * r + 1] = m->buf[2 * (m->buf_len * r + back % m->buf_len) + 1];
+    m->ui[2 * r] = m->u0[2 * r] * m->gain_s;   /* RigLoop.delivers */
+    m->ui[2 * r + 1] = m->u0[2 * r + 1] * m->gain_d;
   } else {
     st = control(m, r, x, s, c0, m->u0 + 2 * r, m->sd + 2 * r);
+    m->ui[2 * r] = m->u0[2 * r];
+    m->ui[2 * r + 1] = m->u0[2 * r + 1];
     plant(m, r, x, m->u0 + 2 * r, g->k[0]);
   }
-  sim_peaks(m, r, m->u0 + 2 * r);
+  if (!lags(m, r) || k == 0)
+    for (int i = 0; i < 2; ++i) m->ud[2 * r + i] = m->ui[2 * r + i];
+  sim_peaks(m, r, m->ud + 2 * r);
   return st;
 }
 
@@ -155,7 +196,8 @@ static void integrate(SimRun *m, long long r0, long long r1, long long k, Stage 
     for (long long r = r0; r < r1; ++r) {
       double *x = m->x + 6 * r, *s = m->s + ns * r;
       for (long long j = 0; j < m->sub; ++j) {
-        rk4_held(m, r, x, m->u0 + 2 * r, hs);
+        if (lags(m, r)) rk4_lagged(m, r, x, m->ud + 2 * r, m->ui + 2 * r, hs);
+        else rk4_held(m, r, x, m->ui + 2 * r, hs);
         sim_check(m, r, x, (double)(k + 1) * m->h, k + 1);
       }
       for (int i = 0; i < ns; ++i) s[i] = s[i] + m->h * m->sd[2 * r + i];
@@ -187,7 +229,8 @@ static void record(SimRun *m, long long r, long long j, long long k, int st, con
   if (o->x == NULL) return;
   j -= o->j0;
   for (int i = 0; i < 6; ++i) o->x[6 * (R * j + r) + i] = m->x[6 * r + i];
-  for (int i = 0; i < 2; ++i) o->u[2 * (R * j + r) + i] = m->u0[2 * r + i];
+  for (int i = 0; i < 2; ++i) o->u[2 * (R * j + r) + i] = m->ud[2 * r + i];
+  for (int i = 0; i < 2; ++i) o->w[2 * (R * j + r) + i] = m->u0[2 * r + i];
   for (int i = 0; i < ns; ++i) o->s[ns * (R * j + r) + i] = m->s[ns * r + i];
   o->status[R * j + r] = st;
 }
@@ -224,11 +267,11 @@ static long long serial_advance(SimRun *m, const Part *p)
 }
 
 long long sim_advance(SimRun *m, long long k0, long long k1, const double *noise,
-                      const long long *slot, long long j0, double *rec_x, double *rec_u, double *rec_s,
-                      long long *rec_status)
+                      const long long *slot, long long j0, double *rec_x, double *rec_u,
+                      double *rec_w, double *rec_s, long long *rec_status)
 {
   const long long R = m->r;
-  const Out out = {rec_x, rec_u, rec_s, rec_status, j0};
+  const Out out = {rec_x, rec_u, rec_w, rec_s, rec_status, j0};
   Part parts[SIM_MAX_THREADS];
   pthread_t ids[SIM_MAX_THREADS];
   long long T = m->threads < 1 ? 1 : m->threads > SIM_MAX_THREADS ? SIM_MAX_THREADS : m->threads;

@@ -4,8 +4,8 @@
 #include <math.h>
 #include <stddef.h>
 
-#include "heli3dof.h"
 #include "sim_engine.h"
+#include SIM_HEADER
 
 #define HALF_PI (0.5 * 3.14159265358979323846)
 
@@ -71,7 +71,7 @@ void sim_sample(SimRun *m, long long r, long long j, long long k, int st)
   if (m->dead_from[r] <= k) {
     e[0] = e[1] = e[2] = e[3] = NAN;
   } else {
-    if (sim_bad(heli3dof_flat_outputs(x, m->p_flat + 9 * r, y))) y[0] = y[2] = NAN;
+    if (sim_bad(SIM_FN(flat_outputs)(x, m->p_flat + m->n_pp * r, y))) y[0] = y[2] = NAN;
     e[0] = y[0] - ref[0];
     e[1] = y[2] - ref[5];
     e[2] = x[0] - cmd[0];

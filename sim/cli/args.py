@@ -232,7 +232,7 @@ def run_options(args: argparse.Namespace, parser: argparse.ArgumentParser) -> Ru
         from sim.run.rig_options import check_rig
 
         opts.law_obj, opts.controller_params, opts.plant_values
-        check_backend(opts.backend, opts.law, opts.law_dir, opts.integrator, rig_io(opts))
+        check_backend(opts.backend, opts.law, opts.integrator, rig_io(opts))
         check_rig(opts)
         opts.limits_range, opts.scenario_obj
     except ValueError as exc:

@@ -83,7 +83,7 @@ def run(opts: RunOptions, rtol: float = 1e-10, atol: float = 1e-12, progress=Non
         raise ValueError("--delay and --noise act on sampled control: add --hold")
     if opts.law == "baseline" and opts.controller_params.epsilon == 0.0:
         raise ValueError("the baseline of Eq. 5 divides by epsilon; it needs epsilon != 0")
-    backends.check(opts.backend, opts.law, opts.law_dir, opts.integrator)
+    backends.check(opts.backend, opts.law, opts.integrator)
     law, commands, batch, metrics = build(opts, {}, 1)
     sc = opts.scenario_obj
     start = time.perf_counter()

@@ -95,7 +95,7 @@ def chunks(opts: RunOptions, table: dict[str, np.ndarray], batch: int):
 def simulate_chunk(opts: RunOptions, over: dict[str, np.ndarray], rows: np.ndarray,
                    progress: Callable[[int], None] | None = None) -> dict[str, np.ndarray]:
     """The figures of merit of one batch (every key of ``Metrics.summary``)."""
-    backends.check(opts.backend, opts.law, opts.law_dir, "rk4")
+    backends.check(opts.backend, opts.law, "rk4")
     law, commands, batch, metrics = build(opts, over, len(rows), seeds=opts.seed + rows)
     t_final = opts.scenario_obj.t_final
     backends.run_batch(opts.backend, law, commands, batch, metrics, t_final, opts.rate,
