@@ -17,9 +17,11 @@
 # LAW_DIR=DIR builds the loop for the law `heli3dof-derive [--plant P] [--prefix PFX] --out
 # DIR` emitted (its C in DIR/c, its prefix and p), RIG=FILE.toml with a rig file's model,
 # physical set and rotor lag (rig_params.py); by default the package's law and the lab rig.
-# Give BUILD a folder of its own for each pair.
+# REFERENCE=NAME=VALUE,... sets the command generator's settings (for the excitation
+# schedule: f_psib=2,f_thb=2,rate_psib=1,rate_thb=1). Give BUILD a folder of its own for each.
 LAW_DIR ?=
 RIG   ?=
+REFERENCE ?=
 GEN   ?= $(if $(LAW_DIR),$(LAW_DIR)/c,../generated/c)
 PFX   := $(patsubst %_f32.h,%,$(notdir $(firstword $(wildcard $(GEN)/*_f32.h))))
 BUILD ?= build
@@ -31,8 +33,8 @@ STD   ?= c11
 
 LOOP   := estimator_init estimator_update reference_update controller voltages \
           inputs_from_voltages lag_command flat_outputs params_check
-SRC    := rig_protocol.c rig_loop.c rig_encoder.c
-HDR    := rig_protocol.h rig_loop.h rig_encoder.h rig_config.h $(BUILD)/rig_params.h
+SRC    := rig_protocol.c rig_loop.c rig_encoder.c rig_excitation.c
+HDR    := rig_protocol.h rig_loop.h rig_encoder.h rig_config.h rig_excitation.h $(BUILD)/rig_params.h
 # the law's prefix and size of p come first (rig_params.h), before rig_loop.h needs them
 LAW_INC := -include $(BUILD)/rig_params.h
 F32    := $(LOOP:%=$(GEN)/$(PFX)_f32_%.c)
@@ -51,7 +53,8 @@ rig-board-arm: $(BUILD)/rig_board_arm.o
 
 $(BUILD)/rig_params.h: rig_params.py $(RIG) $(if $(LAW_DIR),$(LAW_DIR)/__init__.py)
 	@mkdir -p $(@D)
-	$(PY) rig_params.py --out $@ $(if $(LAW_DIR),--law-dir $(LAW_DIR)) $(if $(RIG),--rig $(RIG))
+	$(PY) rig_params.py --out $@ $(if $(LAW_DIR),--law-dir $(LAW_DIR)) $(if $(RIG),--rig $(RIG)) \
+	    $(if $(REFERENCE),--reference $(REFERENCE))
 
 $(BUILD)/rig_replay: rig_replay.c $(SRC) $(F32) $(HDR)
 	$(CC) -std=$(STD) -O2 $(WARN) $(RIG_CFLAGS) $(LAW_INC) -I. -I$(BUILD) -I$(GEN) $(filter %.c,$^) -lm -o $@

@@ -100,17 +100,25 @@ def _rk4(x: np.ndarray, u: np.ndarray, dt: float) -> np.ndarray:
     return x + dt / 6.0 * (k1 + 2.0 * (k2 + k3) + k4)
 
 
-def fly(argv: list[str], sc: Scenario, cfg: dict) -> Flight:
-    """One scenario through the program ``argv``."""
+def _lab_step(x: np.ndarray, volts: np.ndarray, dt: float) -> np.ndarray:
+    """One tick of the simulator's plant (``generated.plant``, the lab set) under held volts."""
+    return _rk4(x, generated.inputs_from_voltages(volts, generated.LAB_PHYSICAL), dt)
+
+
+def fly(argv: list[str], sc: Scenario, cfg: dict, step=_lab_step, z0=None) -> Flight:
+    """One scenario through the program ``argv``; the plant is ``step(z, volts, dt) -> z``
+    (the volts in the law's order), ``z`` its state from ``z0`` (the angles and rates
+    first; default the lab plant from rest)."""
     dt = 1.0 / cfg["rate_hz"]
     n = round(sc.t_final / dt)
     enc = Encoders(cfg, sc.offset)
-    x = np.zeros(6)
-    x[2] = cfg["theta_rest"]
+    z = np.zeros(6) if z0 is None else np.array(z0, float)
+    z[2] += cfg["theta_rest"]
+    x = z[:6]
     rows, xs = [], []
     link, fault = Link(argv), sc.fault()
     for k in range(n + 1):
-        raw, sp = fault(k, enc.raw(x), setpoint(k))
+        raw, sp = fault(k, enc.raw(x), (sc.schedule or setpoint)(k))
         if k == 0 and sc.start_raw is not None:
             raw = sc.start_raw(raw)
         if k == sc.rearm_tick:
@@ -126,11 +134,23 @@ def fly(argv: list[str], sc: Scenario, cfg: dict) -> Flight:
                      float(ans[5])))
         xs.append(x.copy())
         if sc.rearm_tick is None or k >= sc.rearm_tick:   # before it, on its stop at rest
-            x = _rk4(x, generated.inputs_from_voltages(V_law, generated.LAB_PHYSICAL), dt)
+            z = step(z, V_law, dt)
+            x = z[:6]
     final = link.close()
     a = np.array(rows)
     return Flight(a[:, 0], np.array(xs), a[:, 1:3], a[:, 3].astype(int), a[:, 4].astype(int),
                   a[:, 5:7], final, link.transcript)
+
+
+def excitation(build: Path, t_final: float, rate: float) -> Scenario:
+    """The identification flight: the set-points of the loop's own excitation schedule
+    (``rig_replay --print-excitation``, rig_excitation.h), no fault."""
+    n = round(t_final * rate) + 1
+    out = subprocess.run([str(build / "rig_replay"), "--print-excitation", str(n)],
+                         capture_output=True, text=True, check=True).stdout
+    sp = np.loadtxt(out.splitlines(), ndmin=2)
+    return Scenario("excitation", "the excitation set-point schedule", t_final=t_final,
+                    schedule=lambda k: (float(sp[k, 0]), float(sp[k, 1])))
 
 
 def write_lines(f: Flight, stem: Path) -> None:

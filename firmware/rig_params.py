@@ -4,13 +4,16 @@ generator's settings at the configured rate, each an initializer of ``rig_real``
 (``RIG_REAL``, rig_loop.h).
 
 Usage: python firmware/rig_params.py --out FILE.h [--rate HZ] [--law-dir DIR] [--rig FILE.toml]
+                                    [--reference NAME=VALUE,...]
 
 Without ``--law-dir`` the law is the package's (prefix ``heli3dof``); with it, the one
 ``heli3dof-derive --out DIR`` emitted (its prefix, its ``P_NAMES``). The values are the
 ``--rig`` file's (its ``[model]``, ``[physical]`` and ``motor_lag``, which the estimator
 predicts through and the voltage path compensates), else the package's lab set; the gains
 are the package's (``heli3dof.LAB_P``), ``heli3dof.estimator_settings(dt=1/HZ)`` and
-``heli3dof.reference_settings(dt=1/HZ)`` the settings. The header defines ``RIG_LAW``,
+``heli3dof.reference_settings(dt=1/HZ)`` the settings (``--reference`` gives the command
+generator's by name: ``f_psib=2,f_thb=2,rate_psib=1,rate_thb=1`` passes the excitation
+schedule, rig_excitation.h, nearly as it is). The header defines ``RIG_LAW``,
 ``RIG_LAW_UP``, ``RIG_NP`` and ``RIG_LAW_HEADER`` unless the build does (the makefile
 includes it before every source). Exit 2 with one line for a folder or rig file it
 cannot use.
@@ -74,8 +77,35 @@ def values(names: tuple[str, ...], rig_file: Path | None):
     return p, rig.physical, rig.motor_lag or 0.0
 
 
-def header(rate_hz: float, law_dir: Path | None = None, rig_file: Path | None = None) -> str:
-    """The header text for the law and rig at ``rate_hz``."""
+def reference_q(dt: float, given: str = "") -> list[float]:
+    """The command generator's settings at ``dt``, with ``given`` ("NAME=VALUE,...") over
+    the defaults.
+
+    Raises:
+        ValueError: One line: an entry that is not NAME=VALUE, an unknown name, or a value
+            ``reference_settings`` refuses.
+    """
+    import heli3dof
+    from heli3dof import generated
+
+    over = {}
+    for item in filter(None, (i.strip() for i in given.split(","))):
+        name, eq, text = item.partition("=")
+        names = [n for n in generated.REFERENCE_Q_NAMES if n != "dt"]
+        if not eq or name not in names:
+            raise ValueError(f"--reference: expected NAME=VALUE with NAME one of {names}, "
+                             f"got {item!r}")
+        try:
+            over[name] = float(text)
+        except ValueError:
+            raise ValueError(f"--reference: {name} needs a number, got {text!r}") from None
+    return list(heli3dof.reference_settings(dt=dt, **over))
+
+
+def header(rate_hz: float, law_dir: Path | None = None, rig_file: Path | None = None,
+           reference: str = "") -> str:
+    """The header text for the law and rig at ``rate_hz`` (``reference``: see
+    :func:`reference_q`)."""
     import heli3dof
     from heli3dof import generated
 
@@ -89,7 +119,7 @@ def header(rate_hz: float, law_dir: Path | None = None, rig_file: Path | None = 
              "F_max, K_f, V_min, V_max"),
             ("RIG_QE_INIT", heli3dof.estimator_settings(dt=dt, motor_lag=lag),
              ", ".join(generated.ESTIMATOR_Q_NAMES)),
-            ("RIG_QR_INIT", heli3dof.reference_settings(dt=dt), ", ".join(generated.REFERENCE_Q_NAMES)))
+            ("RIG_QR_INIT", reference_q(dt, reference), ", ".join(generated.REFERENCE_Q_NAMES)))
     lines = [f"/* Written by firmware/rig_params.py ({law}, {source}); do not edit. */",
              "#ifndef RIG_PARAMS_H", "#define RIG_PARAMS_H", "", "#ifndef RIG_LAW",
              f"#define RIG_LAW {prefix}", f"#define RIG_LAW_UP {prefix.upper()}",
@@ -107,9 +137,12 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--rate", type=float, default=1000.0)
     ap.add_argument("--law-dir", type=Path, default=None)
     ap.add_argument("--rig", type=Path, default=None)
+    ap.add_argument("--reference", default="", metavar="NAME=VALUE,...",
+                    help="the command generator's settings (f_psib, f_thb, rate_psib, "
+                         "rate_thb, thb_min, thb_max)")
     args = ap.parse_args(argv)
     try:
-        text = header(args.rate, args.law_dir, args.rig)
+        text = header(args.rate, args.law_dir, args.rig, args.reference)
     except ValueError as exc:
         print(f"rig_params.py: {exc}", file=sys.stderr)
         return 2

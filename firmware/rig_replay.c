@@ -4,9 +4,13 @@
  *
  * Usage: rig_replay            the loop
  *        rig_replay --print-config
+ *        rig_replay --print-excitation N   the excitation schedule's set-points at ticks
+ *                                          0..N-1, "PSIB THB" a line (rig_excitation.h)
  * Exit status: 0 at "quit" or the end of the input, 2 for a bad argument. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include "rig_excitation.h"
 #include "rig_protocol.h"
 
 static void direct(rig_app *app) { rig_app_tick(app); }
@@ -20,9 +24,24 @@ int main(int argc, char **argv)
         fputs(out, stdout);
         return 0;
     }
+    if ((argc == 3) && (strcmp(argv[1], "--print-excitation") == 0)) {
+        char *end = NULL;
+        const unsigned long n = strtoul(argv[2], &end, 10);
+        rig_real sp[2];
+        if ((end == argv[2]) || (*end != '\0') || (argv[2][0] == '-') || (n > 0xFFFFFFFFUL)) {
+            fprintf(stderr, "rig_replay: --print-excitation needs a tick count, got %s\n",
+                    argv[2]);
+            return 2;
+        }
+        for (unsigned long k = 0UL; k < n; ++k) {
+            rig_excitation_setpoint((uint32_t)k, sp);
+            printf("%.17g %.17g\n", (double)sp[0], (double)sp[1]);
+        }
+        return 0;
+    }
     if (argc != 1) {
-        fprintf(stderr, "rig_replay: unknown argument %s (usage: rig_replay [--print-config])\n",
-                argv[1]);
+        fprintf(stderr, "rig_replay: unknown argument %s (usage: rig_replay [--print-config] "
+                "[--print-excitation N])\n", argv[1]);
         return 2;
     }
     while (fgets(line, sizeof line, stdin) != NULL) {

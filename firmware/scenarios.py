@@ -60,6 +60,8 @@ class Scenario:
     trip_at: float | None = T_FAULT  # expect "trip": when the rejected readings begin (s;
                                      # None: at the first rejected reading after T_FAULT)
     expect: str = "run"          # run | same (as nominal) | trip | start-refused
+    schedule: Callable[[int], tuple[float, float]] | None = None  # set-point of each tick
+                                                                    # (None: setpoint())
 
 
 _ONE_TICK = (T_FAULT, T_FAULT + 0.001)

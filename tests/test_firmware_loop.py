@@ -258,3 +258,56 @@ def test_a_logged_run_replays_answer_for_answer(build, tmp_path):
                             capture_output=True, text=True, check=True).stdout
     assert replay == (tmp_path / "glitch.out").read_text()
     assert len(replay.splitlines()) == len(flight.t) + 1          # every tick and quit
+
+
+#: The command generator's settings that pass the excitation schedule nearly as it is (its
+#: elevation reaches 0.65 rad, beyond the default thb_max).
+EXCITATION_REFERENCE = "f_psib=2,f_thb=2,rate_psib=1,rate_thb=1,thb_max=0.7"
+
+
+def test_the_excitation_schedule_is_the_simulators_excitation(build):
+    """rig_excitation.c's set-points are the simulator's `excitation` flat commands
+    (sim/model/scenarios.py, a separate implementation): to 1e-12 rad in double, 1e-6 in
+    float, over the 90 s flight."""
+    from heli3dof.models import PlantParams
+    from sim.model.scenarios import get_scenario
+
+    n = 90001
+    ref = get_scenario("excitation").reference(np.arange(n) / 1000.0, PlantParams("lab", 0.0, 1.0))
+    for program, tol in (("rig_replay_double", 1e-12), ("rig_replay", 1e-6)):
+        out = subprocess.run([str(build / program), "--print-excitation", str(n)],
+                             capture_output=True, text=True, check=True).stdout
+        sp = np.loadtxt(out.splitlines())
+        assert np.max(np.abs(sp[:, 0] - ref[:, 0])) < tol and np.max(np.abs(sp[:, 1] - ref[:, 5])) < tol
+    bad = subprocess.run([str(build / "rig_replay"), "--print-excitation", "x"],
+                         capture_output=True, text=True)
+    assert bad.returncode == 2 and len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_the_firmware_flies_the_excitation_and_its_log_identifies_the_rig(tmp_path):
+    """The float loop, built with EXCITATION_REFERENCE, flies the schedule for 60 s on the
+    identification issue's rig (studies.reference.rig_flight: its friction, pendulum, rotor
+    lag and gains; an independent simulation): RUN at every tick, within the voltage limits;
+    heli3dof-identify on its log (encoder counts and the voltages the loop wrote) recovers
+    the rig within the identification goals."""
+    from heli3dof.logfile import write_log
+    from identify.cli import main as identify
+    from studies.reference import rig_flight
+    import tomllib
+
+    build = tmp_path / "exc"
+    _make(build, "rig-replay", REFERENCE=EXCITATION_REFERENCE)
+    cfg = lockstep.config(build)
+    sc = lockstep.excitation(build, 60.0, cfg["rate_hz"])
+    f = lockstep.fly([str(build / "rig_replay")], sc, cfg, step=rig_flight.rig_step(),
+                     z0=np.zeros(8))
+    assert set(f.state.tolist()) == {0} and not np.any(f.status & 1024)
+    assert np.all((f.V > cfg["v_min"]) & (f.V < cfg["v_max"]))
+    steps = np.array([2 * math.pi / cfg[f"counts_{a}"] for a in ("psi", "theta", "phi")])
+    write_log(tmp_path / "log.csv", f.t, np.round(f.x[:, 0::2] / steps).astype(np.int64), f.V)
+    assert identify([str(tmp_path / "log.csv"), "--out", str(tmp_path / "rig.toml")]) == 0
+    with open(tmp_path / "rig.toml", "rb") as fh:
+        fit = tomllib.load(fh)["fit"]
+    goals = {"epsilon": 0.05, "c_theta": 0.02, "motor_lag": 0.02}   # the others: 1 %
+    for name, true in rig_flight.TRUE.items():
+        assert abs(fit[name][0] / true - 1) <= goals.get(name, 0.01), (name, fit[name], true)

@@ -34,12 +34,9 @@ def commands(t: float) -> np.ndarray:
     return EXCITATION.reference(t, PlantParams("lab", 0.0, 1.0))[0]
 
 
-def fly(t_final: float, rig: dict = TRUE, dt: float = 1e-3, eps1: float = 0.5):
-    """``(t, counts (N, 3), volts (N, 2), x (N, 6))`` of one flight from rest at the origin."""
-    p_law = np.array([generated.LAB_HELICOPTER["epsilon"], generated.LAB_HELICOPTER["Omega2"],
-                      eps1, 1.0, 2.0, 1.0, 4.0, 6.0, 4.0])
-    physical = np.asarray(generated.LAB_PHYSICAL, float)
-    steps = np.array([2 * math.pi / c for c in COUNTS])
+def rig_step(rig: dict = TRUE):
+    """``step(z, volts, dt) -> z``: one RK4 tick of the rig under held voltages, ``z`` the
+    angles and rates (6) and the two rotors' states ``w`` (V); at rest, rotors off, z = 0."""
     a, b, tau = rig["a"], rig["b"], rig["motor_lag"]
     model = (rig["epsilon"], rig["Omega2"], rig["J_ratio"], rig["nu"], rig["c_theta"],
              rig["c_psi"], rig["omega2"])
@@ -50,6 +47,19 @@ def fly(t_final: float, rig: dict = TRUE, dt: float = 1e-3, eps1: float = 0.5):
         return np.concatenate([rig_field(z[:6], u, *model[:3], nu=model[3], c_theta=model[4],
                                          c_psi=model[5], roll2=model[6]), (volts - w) / tau])
 
+    def step(z, v, dt):
+        k1 = f(z, v); k2 = f(z + dt / 2 * k1, v); k3 = f(z + dt / 2 * k2, v); k4 = f(z + dt * k3, v)
+        return z + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return step
+
+
+def fly(t_final: float, rig: dict = TRUE, dt: float = 1e-3, eps1: float = 0.5):
+    """``(t, counts (N, 3), volts (N, 2), x (N, 6))`` of one flight from rest at the origin."""
+    p_law = np.array([generated.LAB_HELICOPTER["epsilon"], generated.LAB_HELICOPTER["Omega2"],
+                      eps1, 1.0, 2.0, 1.0, 4.0, 6.0, 4.0])
+    physical = np.asarray(generated.LAB_PHYSICAL, float)
+    steps = np.array([2 * math.pi / c for c in COUNTS])
+    step = rig_step(rig)
     n = int(round(t_final / dt))
     z = np.zeros(8)                                       # at rest, rotors off
     t = np.arange(n) * dt
@@ -60,6 +70,5 @@ def fly(t_final: float, rig: dict = TRUE, dt: float = 1e-3, eps1: float = 0.5):
         u = generated.controller(x, commands(t[k]), p_law)
         v = generated.voltages(u, physical)
         volts[k], xs[k] = v, x
-        k1 = f(z, v); k2 = f(z + dt / 2 * k1, v); k3 = f(z + dt / 2 * k2, v); k4 = f(z + dt * k3, v)
-        z = z + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        z = step(z, v, dt)
     return t, counts, volts, xs
