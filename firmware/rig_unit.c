@@ -1,6 +1,6 @@
 /* Unit checks of the rig loop's fault state where the line protocol cannot reach it: the
  * overrun run that starts the ramp, the watchdog hook, re-arming, the encoder extension
- * at a 32-bit and a 16-bit wrap. `make -C firmware rig-unit` builds it with a 32-bit travel
+ * at a 32-bit and a 16-bit wrap, the plausibility of each entry of the estimate. `make -C firmware rig-unit` builds it with a 32-bit travel
  * counter and RIG_WATCHDOG_KICK counting the kicks here; tests/test_firmware_loop.py runs it. Prints "rig-unit: ok" or one line per
  * failed check; exit status 0 or 1. */
 #include <stdio.h>
@@ -95,6 +95,28 @@ static void bad_start(void)
           "bad parameters refused");
 }
 
+/* An estimator state that has left the plausible range in one entry (the readings stay
+ * good): the tick is held with RIG_E_IMPLAUSIBLE, whichever angle or rate it is. The
+ * limits are rig_config.h's defaults (travel 50, elevation 1.2, roll 1.4 rad; rates 1e6). */
+static void implausible(void)
+{
+    static const uint32_t raw[3] = {30000u, 30000u, 30000u};
+    static const rig_real sp[2] = {RIG_REAL(0.0), RIG_REAL(0.0)};
+    static const struct { int entry; double value; const char *what; } bad[] = {
+        {0, 60.0, "travel 60 rad"}, {2, 1.5, "elevation 1.5 rad"}, {4, 1.6, "roll 1.6 rad"},
+        {1, 1e8, "travel rate 1e8"}, {3, 1e8, "elevation rate 1e8"}, {5, 1e8, "roll rate 1e8"}};
+    char what[96];
+    for (unsigned i = 0u; i < sizeof bad / sizeof bad[0]; ++i) {
+        static rig_loop loop;
+        rig_real V[2];
+        check(rig_start(&loop, P, PHYS, QE, QR, raw) == 0u, "a good start");
+        loop.s[bad[i].entry] = (rig_real)bad[i].value;
+        const uint32_t st = rig_tick(&loop, raw, sp, V);
+        snprintf(what, sizeof what, "an estimate with %s is implausible: HOLD", bad[i].what);
+        check((st & RIG_E_IMPLAUSIBLE) != 0u && loop.state == RIG_HOLD, what);
+    }
+}
+
 static void extension(void)
 {
     rig_encoder enc;
@@ -113,6 +135,7 @@ int main(void)
           "the loop's names of the generated statuses are the header's");
     overruns();
     bad_start();
+    implausible();
     extension();
     printf(failures == 0 ? "rig-unit: ok\n" : "rig-unit: %d failure(s)\n", failures);
     return failures == 0 ? 0 : 1;

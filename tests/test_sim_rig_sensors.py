@@ -33,6 +33,21 @@ def test_encoder_angles_are_whole_counts_of_two_pi_over_counts():
     np.testing.assert_array_equal(seen[0, 1::2], 0.0)  # zero rates at the start
 
 
+def test_the_runs_encoders_read_the_lab_counts_per_revolution():
+    """The rig loop a run builds (--sensors encoders, the default counts) reads whole counts
+    of 2 pi / 8192 and 2 pi / 4096 rad (by hand above), as does its summary line; an encoder
+    step of pi / counts (twice the resolution) fails here."""
+    from sim.run.rig_options import rig_line, rig_loop
+
+    opts = RunOptions(scenario="sine", integrator="rk4", hold=True, sensors="encoders",
+                      estimator="differentiator")
+    loop = rig_loop(opts, {}, 1, np.array([heli3dof.LAB_P]))
+    x = np.array([[0.001, 0.0, 0.002, 0.0, -0.0031, 0.0]])
+    np.testing.assert_allclose(loop.sees(x, None)[0, 0::2], [STEP_PSI, STEP_TH, -2 * STEP_TH],
+                               rtol=1e-12)
+    assert "(0.000767, 0.00153, 0.00153 rad a count" in rig_line(opts)
+
+
 def test_a_slow_ramp_is_seen_in_steps_of_one_count():
     loop = _loop()
     ramp = np.linspace(0.0, 0.02, 2001)
