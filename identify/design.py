@@ -17,7 +17,8 @@ import math
 import numpy as np
 from scipy.signal import savgol_coeffs
 
-from identify.fit import Z95, row_step, smoothed_rows, weighted
+from identify.fit import Z95
+from identify.rows import row_step, smoothed_rows, weighted
 from identify.model import PARAMETERS, fit_model
 from identify.signals import ORDER, window_ticks
 from identify.validate import field

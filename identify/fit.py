@@ -1,9 +1,6 @@
 """Weighted least squares of the parameter groups, the rotor-lag search, the parameters.
 
-Per log: angles -> smoothed ``q, q', q''`` over a short window (the ``Signals``'
-``window``, :func:`identify.signals.derivatives`), the lagged voltages smoothed by the same
-kernel -> regressor rows -> both sides of every equation smoothed by one longer kernel
-(``window`` of the fit) and taken every ``window / 10``. Each equation is weighted by its
+The rows of each log are :mod:`identify.rows`'. Each equation is weighted by its
 residual variance (two passes), and the groups' covariance is inflated by the residuals'
 remaining correlation (``1 + 2 sum rho_k`` over the lags where it is positive). The lag minimises the
 weighted residual over ``[0, TAU_MAX]``; its variance comes from the curvature of that
@@ -18,20 +15,12 @@ import numpy as np
 from scipy.optimize import least_squares, minimize_scalar
 
 from identify.model import PARAMETERS, fit_model
-from identify.signals import derivatives, lagged, smooth
+from identify.rows import Rows, Signals, rows_of, stack, weighted
 
 TAU_MAX = 1.0           # s, the longest rotor lag searched
 #: A fit whose column-scaled regressor has a larger condition number is refused.
 CONDITION_MAX = 1e4
 Z95 = 1.959963984540054  # two-sided 95 % of the normal distribution
-
-
-@dataclass(frozen=True)
-class Rows:
-    """Stacked regressor rows of the logs: ``A`` (n, 3, G), ``y`` (n, 3)."""
-
-    A: np.ndarray
-    y: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -66,58 +55,6 @@ class Fit:
             i = PARAMETERS.index(name)
             v, sd = float(self.params[i]), float(np.sqrt(self.param_cov[i, i]))
         return v, v - Z95 * sd, v + Z95 * sd
-
-
-@dataclass(frozen=True)
-class Signals:
-    """One log's smoothed state and accelerations (``window``: the smoothing, s) and its
-    voltages, per tick."""
-
-    dt: float
-    window: float
-    x: np.ndarray
-    qdd: np.ndarray
-    volts: np.ndarray
-    stop: int | None = None   # rows from here on are not fitted (held out)
-
-
-def prepare(q: np.ndarray, volts: np.ndarray, dt: float, window: float) -> Signals:
-    """Smoothed state ``(psi, psi', theta, theta', phi, phi')`` and ``q''`` of angles ``q``."""
-    s, sd, sdd = derivatives(q, dt, window)
-    x = np.stack([s[:, 0], sd[:, 0], s[:, 1], sd[:, 1], s[:, 2], sd[:, 2]], axis=1)
-    return Signals(dt, window, x, sdd, np.asarray(volts, float))
-
-
-def row_step(dt: float, window: float) -> int:
-    """Ticks between the rows the fit keeps: ``window / 10``."""
-    return max(1, int(round(window / (10 * dt))))
-
-
-def smoothed_rows(m: np.ndarray, dt: float, window: float, stop: int | None = None) -> Rows:
-    """Regressor matrices ``m`` (N, 3, G + 1) per tick, both sides smoothed by the fit's
-    kernel, without the ends (one-sided fits) and the held-out part from ``stop``, every
-    ``window / 10``."""
-    m = smooth(m, dt, window)
-    n = len(m) if stop is None else stop
-    edge = int(round(window / dt))
-    keep = slice(edge, n - edge, row_step(dt, window))
-    return Rows(m[keep, :, :-1], m[keep, :, -1])
-
-
-def rows_of(sig: Signals, tau: float, window: float) -> Rows:
-    """The regressor rows of one log at lag ``tau``, both sides smoothed, thinned."""
-    w = smooth(lagged(sig.volts, sig.dt, tau), sig.dt, sig.window)   # the angles' kernel
-    return smoothed_rows(fit_model().regressor(sig.x, sig.qdd, w), sig.dt, window, sig.stop)
-
-
-def _stack(parts: list[Rows]) -> Rows:
-    return Rows(np.concatenate([p.A for p in parts]), np.concatenate([p.y for p in parts]))
-
-
-def weighted(rows: Rows, sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The stacked equations, each divided by its residual sigma: ``A`` (3 n, G), ``y``."""
-    return ((rows.A / sigma[None, :, None]).reshape(-1, rows.A.shape[2]),
-            (rows.y / sigma[None, :]).ravel())
 
 
 def _solve(rows: Rows, sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
@@ -156,7 +93,7 @@ def _inflation(res: np.ndarray) -> float:
 
 def groups_at(signals: list[Signals], tau: float, window: float, sigma: np.ndarray | None = None):
     """Groups, covariance, residual sigma per equation, cost, rows at lag ``tau``."""
-    rows = _stack([rows_of(s, tau, window) for s in signals])
+    rows = stack([rows_of(s, tau, window) for s in signals])
     if sigma is None:
         g, _, _ = _solve(rows, np.ones(3))
         res = _residuals(rows, g)

@@ -6,7 +6,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from identify.fit import Fit, fit, prepare
+from identify.fit import Fit, fit
+from identify.rows import prepare
 from identify.log import LAB_COUNTS, Log
 from identify.model import PARAMETERS
 from identify.validate import Validation, free_runs
