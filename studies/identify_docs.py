@@ -5,7 +5,8 @@ The log comes from the independent rig simulation of :mod:`studies.reference.rig
 nu 0.9, pendulum 1.25 rad/s^2, rotor lag 1/6 s, lab encoders, 1 kHz). The study runs the
 command on it as a user would, times it (wall clock: the page names the machine), and
 keeps the identified values with their intervals, the true ones, the held-out validation
-and the lab model's validation on the same windows, and the figure.
+and the lab model's validation on the same windows, and the figure; then the rigs of
+:mod:`studies.identify_rigs`, identified and flown.
 
 ``python -m studies.identify_docs`` (``make identify-docs``) measures and fills the page's
 blocks; ``--render`` fills them from the results file alone.
@@ -28,8 +29,8 @@ from studies.pages import add_force_option, fill_study
 PAGE = Path(__file__).resolve().parents[1] / "docs" / "identification.md"
 FIGURE = PAGE.parent / "figures" / "identification_validation.png"
 NAME = "identify-docs"
-TABLE = "identify-table"
-RENDERED = (TABLE,)
+TABLE, RIGS = "identify-table", "identify-rigs"
+RENDERED = (TABLE, RIGS)
 T_LOG = 60.0
 
 
@@ -46,8 +47,9 @@ def _validation_of(params: list[float], tau: float, flight) -> list[float]:
 
 
 def measure() -> dict:
-    """Fly, identify, validate (the results file's content without its run record)."""
+    """Fly, identify, validate; the rigs (the results file's content without its run record)."""
     from heli3dof import generated
+    from studies import identify_rigs
     from identify.cli import main
     from heli3dof.logfile import write_log
     from identify.model import PARAMETERS, nominal
@@ -73,12 +75,13 @@ def measure() -> dict:
             "validation": {"identified": _validation_of([fit[n][0] for n in PARAMETERS],
                                                         fit["motor_lag"][0], flight),
                            "lab": _validation_of([lab[n] for n in PARAMETERS], 0.0, flight)},
-            "figure": str(FIGURE.relative_to(PAGE.parent))}
+            "figure": str(FIGURE.relative_to(PAGE.parent)), "rigs": identify_rigs.measure()}
 
 
 def render_blocks(data: dict) -> dict[str, str]:
-    """The table, the validation lines, the time and the footer."""
+    """The table, the validation lines and the time; the rigs' tables and the footer."""
     from studies.footer import footer_lines
+    from studies.identify_rigs import render
 
     lines = ["| parameter | rig | identified | 95 % interval | error |", "|---|---:|---:|---:|---:|"]
     for name, (v, lo, hi) in data["fit"].items():
@@ -98,7 +101,10 @@ def render_blocks(data: dict) -> dict[str, str]:
               "", f"![held-out validation]({data['figure']})", "",
               f"The command took {data['seconds']:.1f} s for the {data['t_log']:g} s log "
               "(60 000 rows) on the machine below."]
-    return {TABLE: "\n".join(lines + footer_lines(data["run"])).rstrip()}
+    if "rigs" not in data:   # results written before the rigs' table: the page as it was
+        return {TABLE: "\n".join(lines + footer_lines(data["run"])).rstrip(), RIGS: ""}
+    return {TABLE: "\n".join(lines).rstrip(),
+            RIGS: "\n".join([render(data["rigs"])] + footer_lines(data["run"])).rstrip()}
 
 
 def write(args) -> Path:
