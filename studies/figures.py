@@ -13,6 +13,7 @@ from typing import Sequence
 from heli3dof.cli import Parser
 from heli3dof.outdir import OutputDir, OutputError
 from sim.run.plots import plot_baseline_comparison, plot_remark3, plot_run
+from studies.footer import check_source
 from studies.pages import add_force_option
 from sim.run.integrate import SimResult, simulate
 from heli3dof.models import PLANAR_VTOL, PlantParams, get_params
@@ -125,6 +126,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         ap.error("--workers must be >= 1")
     folder = OutputDir(args.out, args.force, "figures", shared=True)
     try:
+        check_source(args.out, args.allow_dirty)
         folder.prepare()
         folder.claim(FIGURES)
     except OutputError as exc:

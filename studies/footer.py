@@ -11,6 +11,8 @@ import platform
 import subprocess
 from pathlib import Path
 
+REPO = Path(__file__).resolve().parents[1]   # the checkout whose pages the studies write
+
 
 def first_line(cmd: list[str]) -> str:
     """First line of a command's output, or '?' when it cannot run."""
@@ -36,6 +38,25 @@ def machine() -> str:
 def revision() -> str:
     """``git describe --always --dirty`` of the checkout, or '?' outside one."""
     return first_line(["git", "describe", "--always", "--dirty"])
+
+
+def check_source(out: Path | str, allow_dirty: bool = False) -> None:
+    """Refuses to measure for a page of the project (``out`` inside :data:`REPO`) from a
+    checkout with uncommitted changes: a page names the commit its figures come from, and a
+    dirty one cannot be checked out. A page written elsewhere (a trial run) is not refused.
+
+    Raises:
+        OutputError: One line naming the revision, unless ``allow_dirty``.
+    """
+    from heli3dof.outdir import OutputError
+
+    if allow_dirty or not Path(out).resolve().is_relative_to(REPO):
+        return
+    rev = revision()
+    if rev.endswith("-dirty"):
+        raise OutputError(f"the checkout has uncommitted changes ({rev}): a page names the "
+                          f"commit it was measured from; commit first, or pass --allow-dirty "
+                          f"(the footer then says {rev})")
 
 
 def run_record(command: str, seconds: float | None = None, extra: list[str] = ()) -> dict:

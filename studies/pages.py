@@ -64,12 +64,15 @@ class Page:
 
 
 def add_force_option(parser) -> None:
-    """``--force`` on a study's command line."""
+    """``--force`` and ``--allow-dirty`` on a study's command line."""
     parser.add_argument("--force", action="store_true",
                         help="write into docs/ and docs/figures/ without this study's "
                              "manifests (.heli3dof-manifest-STUDY); a page or figure they "
                              "do not list is still never replaced, nothing it did not write "
                              "ever deleted")
+    parser.add_argument("--allow-dirty", action="store_true",
+                        help="measure from a checkout with uncommitted changes (refused "
+                             "otherwise: a page names the commit it comes from)")
 
 
 def page_main(parser, argv, name: str, sections: int, write) -> int:
@@ -98,7 +101,7 @@ def page_main(parser, argv, name: str, sections: int, write) -> int:
 
 
 def write_study(out: Path | str, name: str, collect, render, figures=None, force: bool = False,
-                render_only: bool = False) -> Path:
+                render_only: bool = False, allow_dirty: bool = False) -> Path:
     """Measures, saves the results file beside the page and renders page and figures from it.
 
     Args:
@@ -109,11 +112,13 @@ def write_study(out: Path | str, name: str, collect, render, figures=None, force
         figures: ``figures(results, folder) -> names`` draws the page's figures, or None.
         force: See :class:`Page`.
         render_only: Render again from the existing results file, without measuring.
+        allow_dirty: Measure from a checkout with uncommitted changes.
 
     Raises:
-        OutputError: Before any run, for an output the study may not write.
+        OutputError: Before any run, for an output the study may not write or a dirty
+            checkout (:func:`studies.footer.check_source`).
     """
-    from studies.footer import footer_lines, run_record
+    from studies.footer import check_source, footer_lines, run_record
     from studies.results import dumps, load, results_path
 
     import time
@@ -125,6 +130,7 @@ def write_study(out: Path | str, name: str, collect, render, figures=None, force
         data = load(results_path(out))
         page.keep_extra()
     else:
+        check_source(out, allow_dirty)
         start = time.perf_counter()
         data = collect()
         data["run"] = run_record(f"make {name}", time.perf_counter() - start)
@@ -177,7 +183,7 @@ def marked_page(page: Path, names) -> str:
 
 
 def fill_study(page: Path | str, name: str, names, measure, render_blocks, force: bool = False,
-               render_only: bool = False) -> Path:
+               render_only: bool = False, allow_dirty: bool = False) -> Path:
     """Fills the measured blocks of a hand-written page from its results file.
 
     Args:
@@ -187,13 +193,14 @@ def fill_study(page: Path | str, name: str, names, measure, render_blocks, force
         names: The blocks the study fills; the page must hold them all.
         measure: ``measure() -> dict``, the results (with their ``run`` record).
         render_blocks: ``render_blocks(results) -> {block: body}``.
-        force, render_only: As for :func:`write_study`.
+        force, render_only, allow_dirty: As for :func:`write_study`.
 
     Raises:
         OutputError: Before any run: a page without the blocks, a results file the
             manifest does not list (without ``force``); with ``render_only``, a results
             file that cannot be read or is not this study's.
     """
+    from studies.footer import check_source
     from studies.results import dumps, fill, load, results_path
 
     page = Path(page)
@@ -210,6 +217,7 @@ def fill_study(page: Path | str, name: str, names, measure, render_blocks, force
                               f"({type(exc).__name__}: {exc}): run without --render") from None
         folder.record([res.name])
     else:
+        check_source(page, allow_dirty)
         data = measure()
         bodies = render_blocks(data)
         folder.write_files({res.name: dumps(data)})

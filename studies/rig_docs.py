@@ -108,7 +108,8 @@ def write(args) -> Path:
         data["run"] = run_record(command, time.perf_counter() - start)
         return data
 
-    return fill_study(args.out, NAME, RENDERED, measured, render_blocks, args.force, args.render)
+    return fill_study(args.out, NAME, RENDERED, measured, render_blocks, args.force, args.render,
+                      args.allow_dirty)
 
 
 def main(argv: list[str] | None = None) -> int:

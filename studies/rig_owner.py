@@ -132,7 +132,8 @@ def write(args, job):
                                  [f"2 worker processes; load average at the start {load[0]:.2f}"])
         return data
 
-    return fill_study(args.out, NAME, RENDER, measure, render_blocks, args.force, args.render)
+    return fill_study(args.out, NAME, RENDER, measure, render_blocks, args.force, args.render,
+                      args.allow_dirty)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -50,7 +50,8 @@ def write(args, job) -> Path:
                                   f"{load_avg[0]:.2f}"])
         return data
 
-    return fill_study(args.out, NAME, RENDER, measure, render_blocks, args.force, args.render)
+    return fill_study(args.out, NAME, RENDER, measure, render_blocks, args.force, args.render,
+                      args.allow_dirty)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -24,7 +24,7 @@ from pathlib import Path
 from heli3dof.cli import Parser
 from heli3dof.outdir import OutputDir, OutputError
 from studies.bench import callgrind, cbuild, ctime, m4count, page, pytime, report
-from studies.footer import run_record
+from studies.footer import check_source, run_record
 from studies.pages import add_force_option
 from studies.results import dumps, load, results_path
 
@@ -56,6 +56,8 @@ def _args(argv: list[str] | None) -> argparse.Namespace:
         ap.error(f"--calls must be a positive multiple of {cbuild.TABLE_ROWS}")
     ns.folder = OutputDir(ns.out.parent, ns.force, "bench", shared=True)
     try:
+        if not ns.render:
+            check_source(ns.out, ns.allow_dirty)
         ns.folder.prepare()
         ns.folder.claim([ns.out.name, results_path(ns.out).name])
     except OutputError as exc:

@@ -17,7 +17,7 @@ def main(argv: list[str] | None = None) -> int:
                     help="instruction counts from python -m studies.bench.comparison --json FILE")
     return page_main(ap, argv, "comparison", 2, lambda a, job: write_study(
         a.out, "comparison", lambda: collect(a.cost, a.size, a.unclamped, job), render,
-        force=a.force, render_only=a.render))
+        force=a.force, render_only=a.render, allow_dirty=a.allow_dirty))
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = study_parser("python -m studies.robustness", __doc__, "docs/robustness.md")
     return page_main(ap, argv, "robustness", 1, lambda a, job: write_study(
         a.out, "robustness", lambda: collect(a.size, a.unclamped, job), render, figures,
-        force=a.force, render_only=a.render))
+        force=a.force, render_only=a.render, allow_dirty=a.allow_dirty))
 
 
 if __name__ == "__main__":

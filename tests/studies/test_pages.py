@@ -59,3 +59,42 @@ def test_the_study_still_writes_its_files_at_reduced_size(name, tmp_path):
     assert main(["--render", "--out", str(out)]) == 0  # the page again from the file alone
     assert out.read_text() == text
     assert load(results_path(out)) == small  # kept: a run that only reads it
+
+
+def test_a_study_refuses_a_dirty_checkout_before_it_measures(tmp_path, monkeypatch, capsys):
+    """A page names the commit it was measured from: from a checkout with uncommitted
+    changes a study stops with one line before measuring a page of the project (nothing
+    written), unless --allow-dirty; a page written elsewhere is a trial, not refused."""
+    import studies.footer
+    from heli3dof.outdir import OutputError
+    from studies.identify_docs import main as identify_docs
+    from studies.pages import fill_study
+
+    monkeypatch.setattr(studies.footer, "revision", lambda: "abc1234-dirty")
+    monkeypatch.setattr(studies.footer, "REPO", tmp_path / "repo")
+    (tmp_path / "repo").mkdir()
+    page = tmp_path / "repo" / "page.md"
+    text = "# t\n<!-- results blk: x -->\nold\n<!-- /results blk -->\n"
+    page.write_text(text)
+    calls = []
+
+    def measure():
+        calls.append(1)
+        return {"run": studies.footer.run_record("make t"), "v": 1}
+
+    with pytest.raises(OutputError, match=r"uncommitted changes \(abc1234-dirty\)"):
+        fill_study(page, "t", ("blk",), measure, lambda d: {"blk": str(d["v"])}, True)
+    assert not calls and page.read_text() == text
+    fill_study(page, "t", ("blk",), measure, lambda d: {"blk": str(d["v"])}, True,
+               allow_dirty=True)
+    assert calls and "\n1\n" in page.read_text()
+    other = tmp_path / "repo" / "other.md"
+    other.write_text("".join(f"<!-- results {b}: x -->\n<!-- /results {b} -->\n"
+                             for b in ("identify-table", "identify-rigs")))
+    with pytest.raises(SystemExit) as exc:
+        identify_docs(["--out", str(other), "--force"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert exc.value.code == 2 and len(err) == 1 and "--allow-dirty" in err[0]
+    trial = tmp_path / "trial.md"                     # outside the checkout: a trial
+    trial.write_text(text)
+    fill_study(trial, "t", ("blk",), measure, lambda d: {"blk": str(d["v"])}, True)
