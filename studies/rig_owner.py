@@ -1,6 +1,7 @@
 """``python -m studies.rig_owner`` (``make rig-owner``): the measured blocks of docs/rig-owner.md.
 
-The lab sine at 1 kHz as the firmware sees it (``python -m sim sweep`` options: RK4 plant,
+Each row runs its printed command (:func:`sweep_of`: the simulator's own parser), so the
+page's commands reproduce its table. The lab sine at 1 kHz as the firmware sees it (``python -m sim sweep`` options: RK4 plant,
 zero-order hold, one sample of delay, the default encoders, the emitted estimators), with
 and without a rotor lag of 1/6 s, and the set-point scenario from rest to (1.0, 0.3) rad
 through ``reference_update`` with the lab's +-24 V. Saved in docs/rig-owner.results.json;
@@ -10,12 +11,11 @@ the page's ``<!-- results NAME -->`` blocks are rendered from it (:func:`render_
 from __future__ import annotations
 
 import os
+import shlex
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from typing import Sequence
-
-import numpy as np
 
 from studies.pages import fill_study, page_main, study_parser
 
@@ -27,40 +27,46 @@ ROWS = (("full", "ideal", "none"), ("differentiator", "encoders", "differentiato
 KEYS = ("max_err_psib", "max_err_thb", "lost_control", "max_abs_phi_deg", "min_F1", "max_F1",
         "min_F2", "max_F2")
 COMMAND = ("python -m sim sweep --scenario {scenario} --integrator rk4 --hold --delay 1 "
-           "--sensors {sensors} --estimator {estimator}{extra} --grid motor_lag=0,{lag:.5g}")
+           "--sensors {sensors} --estimator {estimator}{extra} --grid motor_lag=0,{lag!r}")
 
 
-def _job(job: tuple) -> dict:
-    """One batch (no lag, lag) of a row: the sweep's figures of merit."""
-    from sim.run.options import RunOptions
+def sweep_of(command: str):
+    """``(opts, table)`` of a printed ``python -m sim sweep ...`` command, by the simulator's
+    own parser: what the command runs."""
+    from sim.cli.args import run_options
+    from sim.cli.main import _parser
+    from sim.sweeps.runner import design
+
+    parser = _parser()
+    args = parser.parse_args(shlex.split(command)[3:])
+    sub = parser._subparsers._group_actions[0].choices[args.command]
+    return run_options(args, sub), design(args.grid, args.vary, args.runs, args.seed)
+
+
+def _job(command: str) -> dict:
+    """One batch (no lag, lag) of a row, run as its printed command: the figures of merit."""
     from sim.sweeps.runner import run_sweep
 
-    scenario, sensors, estimator, t_final = job
-    extra = {"voltage_limits": (-24.0, 24.0)} if scenario == "setpoint" else {}
-    opts = RunOptions(scenario=scenario, integrator="rk4", hold=True, delay=1, t_final=t_final,
-                      sensors=sensors, estimator=estimator, dt_out=1e-3, **extra)
-    res = run_sweep(opts, {"motor_lag": np.array([0.0, LAG])})
+    res = run_sweep(*sweep_of(command))
     return {k: [float(v) for v in res[k]] for k in KEYS}
 
 
 def collect(size: str, on_done=None) -> dict:
     """Every batch, on two worker processes."""
     t_sine, t_sp = (40.0, 20.0) if size == "full" else (0.5, 0.5)
-    jobs = [("sine", s, e, t_sine) for _, s, e in ROWS] + [("setpoint", "encoders", "observer", t_sp)]
+    commands = [COMMAND.format(scenario="sine", sensors=s, estimator=e, extra="", lag=LAG)
+                + f" --t-final {t_sine:g}" for _, s, e in ROWS]
+    commands.append(COMMAND.format(scenario="setpoint", sensors="encoders", estimator="observer",
+                                   lag=LAG, extra=" --voltage-limits -24,24")
+                    + f" --t-final {t_sp:g}")
     start = time.perf_counter()
     with ProcessPoolExecutor(2) as pool:
-        out = list(pool.map(_job, jobs))
+        out = list(pool.map(_job, commands))
     if on_done is not None:
         on_done("the lab sine and the set-point run", time.perf_counter() - start)
-    data = {"size": size, "t_sine": t_sine, "t_setpoint": t_sp, "lag": LAG,
-            "sine": {name: r for (name, _, _), r in zip(ROWS, out)}, "setpoint": out[-1]}
-    data["commands"] = [COMMAND.format(scenario="sine", sensors=s, estimator=e, extra="",
-                                       lag=LAG) + f" --t-final {t_sine:g}" for _, s, e in ROWS]
-    data["commands"].append(COMMAND.format(scenario="setpoint", sensors="encoders",
-                                           estimator="observer", lag=LAG,
-                                           extra=" --voltage-limits -24,24")
-                            + f" --t-final {t_sp:g}")
-    return data
+    return {"size": size, "t_sine": t_sine, "t_setpoint": t_sp, "lag": LAG,
+            "sine": {name: r for (name, _, _), r in zip(ROWS, out)}, "setpoint": out[-1],
+            "commands": commands}
 
 
 def _table(res: dict) -> str:
