@@ -101,8 +101,6 @@ def render_blocks(data: dict) -> dict[str, str]:
               "", f"![held-out validation]({data['figure']})", "",
               f"The command took {data['seconds']:.1f} s for the {data['t_log']:g} s log "
               "(60 000 rows) on the machine below."]
-    if "rigs" not in data:   # results written before the rigs' table: the page as it was
-        return {TABLE: "\n".join(lines + footer_lines(data["run"])).rstrip(), RIGS: ""}
     return {TABLE: "\n".join(lines).rstrip(),
             RIGS: "\n".join([render(data["rigs"])] + footer_lines(data["run"])).rstrip()}
 
