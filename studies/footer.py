@@ -35,9 +35,24 @@ def machine() -> str:
     return f"{cpu}{platform.machine()}, {platform.system()} {platform.release()}"
 
 
+def _is_output(path: str) -> bool:
+    """A file the studies write (the pages, their results files and figures), which a
+    measurement does not depend on."""
+    return path.startswith("docs/") or (path.startswith("firmware/")
+                                        and path.endswith((".md", ".results.json")))
+
+
 def revision() -> str:
-    """``git describe --always --dirty`` of the checkout, or '?' outside one."""
-    return first_line(["git", "describe", "--always", "--dirty"])
+    """``git describe --always`` of the checkout, with ``-dirty`` when a tracked file other
+    than the studies' outputs has uncommitted changes (so that ``make docs`` runs one study
+    after the other from one commit); '?' outside a checkout."""
+    head = first_line(["git", "-C", str(REPO), "describe", "--always"])
+    if head == "?":
+        return head
+    res = subprocess.run(["git", "-C", str(REPO), "status", "--porcelain", "--untracked-files=no"],
+                         capture_output=True, text=True, check=False)
+    changed = [line[3:].split(" -> ")[-1] for line in res.stdout.splitlines()]
+    return head + ("-dirty" if any(not _is_output(p) for p in changed) else "")
 
 
 def check_source(out: Path | str, allow_dirty: bool = False) -> None:

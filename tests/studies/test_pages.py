@@ -98,3 +98,28 @@ def test_a_study_refuses_a_dirty_checkout_before_it_measures(tmp_path, monkeypat
     trial = tmp_path / "trial.md"                     # outside the checkout: a trial
     trial.write_text(text)
     fill_study(trial, "t", ("blk",), measure, lambda d: {"blk": str(d["v"])}, True)
+
+
+def test_a_page_written_by_a_study_does_not_make_the_checkout_dirty(tmp_path, monkeypatch):
+    """The revision a footer names is -dirty when code has uncommitted changes, not when
+    only the studies' own outputs (docs/, firmware's pages and results) do: make docs runs
+    its studies one after the other from one commit."""
+    import subprocess
+
+    import studies.footer
+
+    repo = tmp_path / "repo"
+    (repo / "docs").mkdir(parents=True)
+    (repo / "code.py").write_text("x = 1\n")
+    (repo / "docs" / "page.md").write_text("old\n")
+    git = ["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t"]
+    subprocess.run([*git, "init", "-q"], check=True)
+    subprocess.run([*git, "add", "."], check=True)
+    subprocess.run([*git, "commit", "-qm", "start"], check=True)
+    monkeypatch.setattr(studies.footer, "REPO", repo)
+    clean = studies.footer.revision()
+    assert clean != "?" and not clean.endswith("-dirty")
+    (repo / "docs" / "page.md").write_text("new\n")
+    assert studies.footer.revision() == clean
+    (repo / "code.py").write_text("x = 2\n")
+    assert studies.footer.revision() == clean + "-dirty"
