@@ -186,3 +186,41 @@ def test_a_plant_rig_is_the_plant_and_its_rotors(tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main(["simulate", "--scenario", "sine", "--t-final", "0.05", "--plant-rig", str(plant)])
     assert exc.value.code == 2 and "--plant-rig" in capsys.readouterr().err
+
+
+def test_the_plot_names_the_rig_loop_it_flew(tmp_path, monkeypatch):
+    """--plot of a run through the rig loop: the title's caption names the encoders, the
+    estimator, the rotor lag and the voltage limits (as the summary's rig line does)."""
+    import matplotlib.figure
+
+    titles = []
+    monkeypatch.setattr(matplotlib.figure.Figure, "suptitle",
+                        lambda self, t, **kw: titles.append(t))
+    assert main(["simulate", "--scenario", "sine", "--integrator", "rk4", "--hold",
+                 "--t-final", "0.05", "--sensors", "encoders", "--estimator", "observer",
+                 "--motor-lag", "0.1", "--voltage-limits", "-24,24", "--params", "lab",
+                 "--plot", str(tmp_path / "run.png"), "--track-tol", "10"]) == 0
+    (title,) = titles
+    caption = " ".join(title.splitlines()[1:])
+    for words in ("encoders 8192, 4096, 4096 counts/rev", "observer (dt = 0.001",
+                  "rotor lag 0.1 s", "voltages clamped to [-24, 24] V"):
+        assert words in caption, (words, title)
+
+
+def test_the_sweep_figures_name_the_rig_loop_they_flew(tmp_path, monkeypatch, capsys):
+    """A sweep's summary and figures carry the rig line: encoders, estimator, and the lag
+    named as each run's where it is swept."""
+    import matplotlib.figure
+
+    titles = []
+    monkeypatch.setattr(matplotlib.figure.Figure, "suptitle",
+                        lambda self, t, **kw: titles.append(t))
+    assert main(["sweep", "--scenario", "sine", "--hold", "--t-final", "0.05", "--sensors",
+                 "encoders", "--estimator", "differentiator", "--grid", "motor_lag=0,0.05",
+                 "--out", str(tmp_path / "sw")]) == 0
+    (title,) = titles                                     # curves.png
+    caption = " ".join(title.splitlines())
+    assert "rig loop: encoders" in capsys.readouterr().out
+    for words in ("encoders 8192, 4096, 4096 counts/rev", "differentiator (dt = 0.001",
+                  "rotor lag per run (motor_lag)"):
+        assert words in caption, (words, title)

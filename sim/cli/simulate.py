@@ -74,8 +74,10 @@ def simulate_command(opts: RunOptions, plot: str | None, out: str | None,
     print("\n".join(summary_lines(r, opts)))
     if plot:
         from sim.run.plots import plot_run
+        from sim.run.rig_options import rig_line
 
-        print(f"wrote {written('--plot', plot, lambda: plot_run(r, plot))}")
+        caption = rig_line(opts)
+        print(f"wrote {written('--plot', plot, lambda: plot_run(r, plot, caption=caption))}")
     if out:
         print(f"wrote {written('--out', out, lambda: write_run(r, out))}")
     if log_out:

@@ -84,6 +84,11 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser,
     print(f"{r} runs of {opts.scenario} / {law} / {opts.controller_params.description}, rk4, "
           f"{wall:.1f} s wall ({'dask ' + args.dask if args.dask else 'in process'}"
           f"{', ' + opts.backend + ' backend' if opts.backend != 'numpy' else ''})")
+    from sim.run.rig_options import rig_line
+
+    rig = rig_line(opts, set(table))
+    if rig:
+        print(rig)
     print(f"lost control: {int(lost.sum())} of {r}; tracked to {tol:g} rad over the last "
           f"quarter: {int(results['tracked'].sum())} of {r}")
     for key in ("max_err_psib", "max_err_thb"):
@@ -98,7 +103,7 @@ def sweep_command(opts: RunOptions, args: argparse.Namespace, parser,
         ranges = dict(parse_assignment(v, ":") for v in args.vary)
         vary = list(ranges)
         for path in written("--out", args.out,
-                            lambda: write_outputs(results, grid, vary, args.out, ranges)):
+                            lambda: write_outputs(results, grid, vary, args.out, ranges, rig)):
             folder.record([path.name])
             print(f"wrote {path}")
         for stale in written("--out", args.out, folder.finish):

@@ -1,6 +1,7 @@
 """Matplotlib figures of closed-loop runs (angles in degrees, commands dashed)."""
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 from typing import Sequence
 
@@ -27,13 +28,16 @@ def _finish(fig: plt.Figure, path: str | Path) -> Path:
     return path
 
 
-def plot_run(r: SimResult, path: str | Path, title: str | None = None) -> Path:
+def plot_run(r: SimResult, path: str | Path, title: str | None = None,
+             caption: str | None = None) -> Path:
     """Four panels: flat outputs vs commands, roll, tracking errors, inputs.
 
     Args:
         r: A two-timescale (or baseline) run.
         path: PNG file to write.
         title: Figure title; default names scenario, law and parameters.
+        caption: More lines under the title (the rig loop the run flew: sensors,
+            estimator, lag, limits), wrapped to the figure's width.
     """
     fig, ax = plt.subplots(2, 2, figsize=FIGSIZE, sharex=True)
     flat = r.law == "two-timescale"  # plot flat outputs psib, thb (Eqs. 11-12)
@@ -67,8 +71,12 @@ def plot_run(r: SimResult, path: str | Path, title: str | None = None) -> Path:
     a.legend(fontsize=8)
     for a in ax.flat:
         a.grid(True, alpha=0.3)
-    fig.suptitle(title or f"{r.scenario.name}: {r.law_label}"
-                 + (" law" if r.law_dir is None else "") + f", {r.plant.description}")
+    head = title or (f"{r.scenario.name}: {r.law_label}" + (" law" if r.law_dir is None else "")
+                     + f", {r.plant.description}")
+    if caption:
+        fig.suptitle(head + "\n" + "\n".join(textwrap.wrap(caption, 130)), fontsize=9)
+    else:
+        fig.suptitle(head)
     return _finish(fig, path)
 
 

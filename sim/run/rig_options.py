@@ -112,10 +112,12 @@ def rig_loop(opts, over: dict, r: int, p_ctrl: np.ndarray) -> RigLoop | None:
     return RigLoop(steps, opts.estimator, q, p_ctrl.copy(), lag, module, gain)
 
 
-def rig_line(opts) -> str | None:
-    """The summary's line on sensors, estimator, lag and voltage limits (None: none used)."""
+def rig_line(opts, swept: set[str] = frozenset()) -> str | None:
+    """The summary's line on sensors, estimator, lag and voltage limits (None: none used);
+    ``swept``: the sweep's names, whose values are each run's (named as such)."""
+    swept = set(swept) & set(RIG_SWEEP_NAMES)
     if opts.sensors == "ideal" and opts.estimator == "none" and not opts.motor_lag \
-            and opts.voltage_limits is None and opts.plant_rig is None:
+            and opts.voltage_limits is None and opts.plant_rig is None and not swept:
         return None
     if opts.sensors == "encoders":
         c = opts.encoder_counts
@@ -131,9 +133,13 @@ def rig_line(opts) -> str | None:
         est = f"{opts.estimator} (" + ", ".join(
             f"{n} = {v:g}" for n, v in zip(generated.ESTIMATOR_Q_NAMES, q)) + ")"
     lag = f"rotor lag {opts.motor_lag:g} s" if opts.motor_lag else "no rotor lag"
+    if "motor_lag" in swept:
+        lag = "rotor lag per run (motor_lag)"
     volts = "no voltage limits" if opts.voltage_limits is None else (
         f"voltages clamped to [{opts.voltage_limits[0]:g}, {opts.voltage_limits[1]:g}] V")
     line = f"rig loop: {sensors}; {est}; {lag}; {volts}"
+    if swept - {"motor_lag"}:
+        line += "; per run: " + ", ".join(sorted(swept - {"motor_lag"}))
     if opts.plant_rig is not None:
         gs, gd = opts.input_gains
         line += (f"; the plant is rig {opts.plant_rig.name} (the rotors deliver {gs:.4g}, "

@@ -16,6 +16,7 @@ and histograms.
 """
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -41,7 +42,8 @@ def _cell(results, mask, key, how):
     return how(v) if v.size else np.nan
 
 
-def heat_maps(results: dict[str, np.ndarray], x: str, y: str, path: Path) -> Path:
+def heat_maps(results: dict[str, np.ndarray], x: str, y: str, path: Path,
+              caption: str | None = None) -> Path:
     """|final error| (worst over the other names, log10) and share of lost runs over (x, y)."""
     xs, ys = np.unique(results[x]), np.unique(results[y])
     panels = (("max_err_psib", r"log10 worst max $|\bar\psi$ error|, last quarter [rad]"),
@@ -65,10 +67,11 @@ def heat_maps(results: dict[str, np.ndarray], x: str, y: str, path: Path) -> Pat
         a.set_yticks(range(len(ys)), [f"{v:g}" for v in ys])
         a.set(xlabel=x, ylabel=y, title=title)
         fig.colorbar(im, ax=a)
-    return _save(fig, path)
+    return _save(fig, path, None, caption)
 
 
-def curves(results: dict[str, np.ndarray], x: str, path: Path) -> Path:
+def curves(results: dict[str, np.ndarray], x: str, path: Path,
+           caption: str | None = None) -> Path:
     xs = np.unique(results[x])
     fig, ax = plt.subplots(1, 2, figsize=(11.0, 4.0))
     for key, label in (("max_err_psib", r"$\bar\psi$"), ("max_err_thb", r"$\bar\theta$")):
@@ -78,10 +81,10 @@ def curves(results: dict[str, np.ndarray], x: str, path: Path) -> Path:
     ax[0].legend()
     ax[1].plot(xs, [np.mean(results["lost_control"][results[x] == v]) for v in xs], "o-")
     ax[1].set(xlabel=x, ylabel="share of runs that lost control", ylim=(-0.05, 1.05))
-    return _save(fig, path)
+    return _save(fig, path, None, caption)
 
 
-def histograms(results: dict[str, np.ndarray], path: Path) -> Path:
+def histograms(results: dict[str, np.ndarray], path: Path, caption: str | None = None) -> Path:
     lost = results["lost_control"].astype(bool)
     fig, ax = plt.subplots(1, 3, figsize=(15.0, 4.0))
     for a, key in zip(ax[:2], ("max_err_psib", "max_err_thb")):
@@ -91,11 +94,11 @@ def histograms(results: dict[str, np.ndarray], path: Path) -> Path:
     ax[2].hist(results["max_abs_phi_deg"][np.isfinite(results["max_abs_phi_deg"])].clip(0, 180),
                bins=36, range=(0, 180))
     ax[2].set(xlabel="max |phi| [deg] (clipped at 180)", ylabel="runs")
-    fig.suptitle(f"{len(lost)} runs, {int(lost.sum())} lost control")
-    return _save(fig, path)
+    return _save(fig, path, f"{len(lost)} runs, {int(lost.sum())} lost control", caption)
 
 
-def scatter(results: dict[str, np.ndarray], varied: dict[str, tuple], path: Path) -> Path:
+def scatter(results: dict[str, np.ndarray], varied: dict[str, tuple], path: Path,
+            caption: str | None = None) -> Path:
     """Each metric against each varied name (one panel each); ``varied``: name -> (lo, hi)."""
     keys = (("max_err_psib", r"max $|\bar\psi$ error|, last quarter [rad]"),
             ("max_err_thb", r"max $|\bar\theta$ error|, last quarter [rad]"),
@@ -114,8 +117,7 @@ def scatter(results: dict[str, np.ndarray], varied: dict[str, tuple], path: Path
                        "rx", ms=5, label="lost control")
             a.set(xlabel=name, ylabel=label)
     ax[0, 0].legend()
-    fig.suptitle(scatter_title(varied, len(lost), int(lost.sum())))
-    return _save(fig, path)
+    return _save(fig, path, scatter_title(varied, len(lost), int(lost.sum())), caption)
 
 
 def scatter_title(varied: dict[str, tuple], runs: int, lost: int) -> str:
@@ -124,7 +126,12 @@ def scatter_title(varied: dict[str, tuple], runs: int, lost: int) -> str:
     return f"{runs} runs, uniform draws of {ranges}; {lost} lost control"
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig, path: Path, title: str | None = None, caption: str | None = None) -> Path:
+    """Writes the figure; ``title`` and ``caption`` (the rig loop the runs flew, wrapped)
+    above it."""
+    lines = ([title] if title else []) + (textwrap.wrap(caption, 150) if caption else [])
+    if lines:
+        fig.suptitle("\n".join(lines), **({"fontsize": 9} if caption else {}))
     for a in fig.axes:
         a.grid(True, alpha=0.3)
     fig.tight_layout()
@@ -138,19 +145,22 @@ OUTPUT_NAMES = ("results.csv", "heatmap.png", "curves.png", "scatter.png", "hist
 
 
 def write_outputs(results, grid_names: list[str], vary_names: list[str], out: str,
-                  ranges: dict[str, tuple] | None = None) -> list[Path]:
+                  ranges: dict[str, tuple] | None = None,
+                  caption: str | None = None) -> list[Path]:
     """Writes ``results.csv`` and the figures into ``out``; returns the paths
-    (``ranges``: the ``--vary`` name -> (lo, hi), default the drawn values' span)."""
+    (``ranges``: the ``--vary`` name -> (lo, hi), default the drawn values' span;
+    ``caption``: a line under each figure's title, the rig loop the runs flew)."""
     d = Path(out)
     d.mkdir(parents=True, exist_ok=True)
     paths = [write_results(results, grid_names + vary_names, d / "results.csv")]
     if len(grid_names) >= 2:
-        paths.append(heat_maps(results, grid_names[0], grid_names[1], d / "heatmap.png"))
+        paths.append(heat_maps(results, grid_names[0], grid_names[1], d / "heatmap.png", caption))
     elif len(grid_names) == 1:
-        paths.append(curves(results, grid_names[0], d / "curves.png"))
+        paths.append(curves(results, grid_names[0], d / "curves.png", caption))
     if vary_names:
         ranges = ranges or {n: (float(np.min(results[n])), float(np.max(results[n])))
                             for n in vary_names}
-        paths.append(scatter(results, {n: ranges[n] for n in vary_names}, d / "scatter.png"))
-        paths.append(histograms(results, d / "histograms.png"))
+        paths.append(scatter(results, {n: ranges[n] for n in vary_names}, d / "scatter.png",
+                             caption))
+        paths.append(histograms(results, d / "histograms.png", caption))
     return paths
