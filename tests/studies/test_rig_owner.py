@@ -55,3 +55,18 @@ def test_smoke_run_fills_only_the_blocks_and_render_restores(tmp_path):
     shutil.copy(results_path(PAGE), results_path(page))
     assert rig_owner.main(["--out", str(page), "--render"]) == 0
     assert page.read_text() == PAGE.read_text()
+
+
+def test_each_printed_command_runs_what_its_row_ran():
+    """The page's commands, parsed by the simulator's own parser, are the runs of the table:
+    the lag of 1/6 s exactly (not a rounded 0.16667), one sample of delay at 1 kHz, the
+    row's sensors and estimator, the sine's 40 s; each printed command reproduces its row."""
+    from studies.rig_owner import LAG, ROWS, sweep_of
+
+    data = load(results_path(PAGE))
+    for (_, sensors, estimator), command in zip(ROWS, data["commands"]):
+        opts, table = sweep_of(command)
+        assert list(table) == ["motor_lag"] and list(table["motor_lag"]) == [0.0, LAG]
+        assert (opts.sensors, opts.estimator, opts.delay, opts.rate, opts.hold) == \
+            (sensors, estimator, 1, 1000.0, True)
+        assert opts.scenario_obj.t_final == data["t_sine"]
