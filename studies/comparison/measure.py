@@ -23,7 +23,9 @@ NOISE_SEED = 1000  # the noise runs of a design use seeds NOISE_SEED + i (a job 
 THRUST_FACTORS = (0.95, 1.0, 1.05, 1.2, 1.5, 2.0, 4.0, 8.0)  # x hover
 REPO = Path(__file__).resolve().parents[2]
 #: Durations (s) of the full study and of its reduced size (the test's)
-SIZES = {"full": {"step": 20.0, "sine": 40.0, "sweep": 20.0, "roll": 5.0},
+#: (the sine and its sweeps run 40 s, so that their window, 30-40 s, starts after the start-up
+#: transient has decayed: over 15-20 s it still dominates the yaw error at high rates)
+SIZES = {"full": {"step": 20.0, "sine": 40.0, "sweep": 40.0, "roll": 5.0},
          "smoke": {"step": 1.0, "sine": 1.0, "sweep": 1.0, "roll": 1.0}}
 #: Hz: RK4 of the initial-roll runs; near |phi| = 90 deg a coarser step decides the loss
 #: (the unclamped integral law from 88 deg: lost at 100 and 200 Hz, kept at 1 kHz)

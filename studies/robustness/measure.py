@@ -18,7 +18,8 @@ RATE = 100.0  # Hz, RK4 step of the continuous-control runs (200 Hz agrees to 1e
 NOISE_RATE = 200.0  # Hz, sample rate of the noise runs
 SEEDS = 20
 NOISE_SEED = 1000  # noise runs use seeds NOISE_SEED + i, i = 0, 1, ... (their own jobs)
-SIZES = {"full": {"sine": 40.0, "short": 20.0, "roll": 5.0, "runs": 200, "seeds": SEEDS},
+#: (the sweeps run 40 s, so that their window, 30-40 s, starts after the start-up transient)
+SIZES = {"full": {"sine": 40.0, "short": 40.0, "roll": 5.0, "runs": 200, "seeds": SEEDS},
          "smoke": {"sine": 1.0, "short": 1.0, "roll": 1.0, "runs": 4, "seeds": 3}}
 ROLL_RATE = 1000.0  # Hz: RK4 near |phi| = 90 deg, where a coarser step decides the loss
 EDGE = "phi0_deg=-89.95,-89.9,-89.5,-89,-88,88,89,89.5,89.9,89.95"
