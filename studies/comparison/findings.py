@@ -68,15 +68,10 @@ def lines(d: dict) -> list[str]:
                + "; ".join(f"{lb} {num(at(d, 'mismatch', 'Omega2_scale', 1.2, lb, 'max_err_psib'))} / "
                            f"{num(at(d, 'mismatch', 'Omega2_scale', 1.2, lb, 'max_err_thb'))} rad"
                            for lb in mm["designs"]) + "." + _integral_verdict(d))
-    if d["durations"]["sweep"] >= 40.0:   # 40 s runs: the delay that tracks
-        out.append("- **Delay at 50 Hz**, largest delay (samples) that still tracks (control "
-                   "kept is not enough: a loop on its way out keeps |phi| under 90 deg for a "
-                   "while): " + _each(d, "delay", (TT, TAB, IO, IAB, DO, DS, LQR), lambda lb: _x(
-                       limit(d["sweeps"]["delay"], "delay", lb, "up"))) + ".")
-    else:                                  # results of 20 s runs, written before
-        out.append("- **Delay at 50 Hz**, largest delay (samples) with control kept: "
-                   + _each(d, "delay", (TT, TAB, IO, IAB, DO, DS, LQR), lambda lb: _x(
-                       limit(d["sweeps"]["delay"], "delay", lb, "up", "kept"))) + ".")
+    out.append("- **Delay at 50 Hz**, largest delay (samples) that still tracks (control "
+               "kept is not enough: a loop on its way out keeps |phi| under 90 deg for a "
+               "while): " + _each(d, "delay", (TT, TAB, IO, IAB, DO, DS, LQR), lambda lb: _x(
+                   limit(d["sweeps"]["delay"], "delay", lb, "up"))) + ".")
     out.append("- **Sample rate**, lowest rate (Hz) down to which every rate tracks: "
                + _each(d, "sampling", (TT, IO, IS, DO, DS, LQR),
                        lambda lb: _x(limit(d["sweeps"]["sampling"], "rate", lb, "down"))) + ".")

@@ -52,7 +52,7 @@ def sweep_block(d: dict, name: str, axis: str) -> str:
 
 def render(d: dict, footer: list[str]) -> str:
     """The page. ``footer``: the lines that say what wrote it (command, date, machine)."""
-    parts = [text.INTRO.format(rate=d["rate"], window_note=text.window_note(d)), block("designs", text.designs(d), SOURCE),
+    parts = [text.INTRO.format(rate=d["rate"]), block("designs", text.designs(d), SOURCE),
              "## Order and cost", "", block("cost", cost(d), SOURCE), "", text.COST_NOTE,
              "## Tracking from rest", "", text.TRACK_NOTE,
              "### The paper's step ({step}; window {w_step})".format(**text.durations(d)), "",

@@ -21,16 +21,6 @@ SWEEPS = (("mismatch", "Omega2_scale", "Model mismatch: plant Omega2 / the contr
           ("roll", "phi0_deg", "Initial roll near 90 deg (step from rest, {roll}, RK4 at {roll_rate}; window {w_roll})"))
 
 
-WINDOW_NOTE = (" The sine and its sweeps run 40 s, so that the window (30-40 s) starts after "
-               "the start-up transient has decayed; over a 20 s run's 15-20 s it still "
-               "dominates the yaw error at the higher rates.")
-
-
-def window_note(d: dict) -> str:
-    """How the window is chosen (results of 20 s sweeps, written before it was: none)."""
-    return WINDOW_NOTE if d["durations"]["sweep"] >= 40.0 else ""
-
-
 def durations(d: dict) -> dict[str, str]:
     """Template values: each duration and its window."""
     out = {k: f"{v:g} s" for k, v in d["durations"].items()}
@@ -46,7 +36,7 @@ Written by `make comparison` (`python -m studies.comparison`) from
 file alone, and `make test` renders it again and compares. Lab set (the 3DOF
 helicopter), RK4 at {rate:g} Hz (held inputs: plant steps of at most 5 ms). Every
 error is a flat-output error (rad) over a stated window, the last quarter of the
-run: its largest absolute value (`max`) and, under noise, its RMS.{window_note} A run is
+run: its largest absolute value (`max`) and, under noise, its RMS. The sine and its sweeps run 40 s, so that the window (30-40 s) starts after the start-up transient has decayed; over a 20 s run's 15-20 s it still dominates the yaw error at the higher rates. A run is
 *lost* when `|phi|` or `|theta|` reaches 90 deg, the state blows up or a
 controller is singular, and *tracked* when it is not lost and both largest
 errors over the window stay within 1e-2 rad (`simulate`'s exit status 0).

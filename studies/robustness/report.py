@@ -19,7 +19,7 @@ rendered from that file alone, and `make test` renders the page again and
 compares. Default gains (eps1 = 0.2, k1 = 1, k2 = 2, slow poles at -1 rad/s), RK4
 at {rate:g} Hz (held inputs: plant steps of at most 5 ms). Errors are flat output
 minus command (rad, the controller's epsilon) over a stated window, the last
-quarter of each run: `max` is the largest absolute value there, `RMS` its RMS.{window_note}
+quarter of each run: `max` is the largest absolute value there, `RMS` its RMS. The sine sweeps run 40 s, so that the window (30-40 s) starts after the start-up transient has decayed.
 A run is *lost* when `|phi|` or `|theta|` reaches 90 deg or the state blows up,
 and *tracked* when it is not lost and both `max` errors stay within 1e-2 rad
 (`simulate`'s exit status 0). Each section gives the command of its sweep.
@@ -159,9 +159,7 @@ def render(d: dict, footer: list[str]) -> str:
     from studies.robustness.findings import lines
 
     noise_lab, noise_vtol = noise(d, "lab"), noise(d, "vtol")
-    parts = [INTRO.format(rate=d["rate"], window_note=(
-                 " The sine sweeps run 40 s, so that the window (30-40 s) starts after the "
-                 "start-up transient has decayed." if d["durations"]["short"] >= 40.0 else "")), "## What to conclude", "",
+    parts = [INTRO.format(rate=d["rate"]), "## What to conclude", "",
              block("findings", "\n".join(lines(d, noise_lab[1], noise_vtol[1])), SOURCE), ""]
     long, short = (f"{d['durations'][k]:g} s" for k in ("sine", "short"))
     for title, name, body in (
