@@ -131,7 +131,7 @@ def ablations(d: dict) -> str:
     for lb in (TT, TAB, IO, IAB):
         if not has(d, "tracking_step", lb):
             continue
-        delay = limit(d["sweeps"]["delay"], "delay", lb, "up", "kept") if has(d, "delay", lb) else None
+        delay = limit(d["sweeps"]["delay"], "delay", lb, "up") if has(d, "delay", lb) else None
         thrust = (limit(d["sweeps"]["thrust"], "thrust_max", lb, "down", "kept") / d["hover"]
                   if has(d, "thrust", lb) else None)
         rows.append([lb, num(one(d, "tracking_step", lb, "max_abs_u_s"), ".3g"),
@@ -140,7 +140,8 @@ def ablations(d: dict) -> str:
     return ("Each law with its own pitch gains `k1, k2` and with the other's (the other gains "
             "kept).\n\n"
             + table(["design", "max abs u_s, step", "max abs u_s, sine",
-                     "largest delay kept (samples at 50 Hz)", "lowest thrust_max kept (x hover)"], rows))
+                     "largest delay that tracks (samples at 50 Hz)",
+                     "lowest thrust_max kept (x hover)"], rows))
 
 
 def _reach(v, fmt: str) -> str:
