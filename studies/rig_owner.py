@@ -11,6 +11,7 @@ the page's ``<!-- results NAME -->`` blocks are rendered from it (:func:`render_
 from __future__ import annotations
 
 import os
+import re
 import shlex
 import sys
 import time
@@ -28,6 +29,9 @@ KEYS = ("max_err_psib", "max_err_thb", "lost_control", "max_abs_phi_deg", "min_F
         "min_F2", "max_F2")
 COMMAND = ("python -m sim sweep --scenario {scenario} --integrator rk4 --hold --delay 1 "
            "--sensors {sensors} --estimator {estimator}{extra} --grid motor_lag=0,{lag!r}")
+#: Each estimator's bandwidths swept alike (Hz, every axis), through the encoders.
+BANDWIDTHS = (("differentiator", (5.0, 10.0, 20.0, 50.0, 100.0, 200.0)),
+              ("observer", (0.5, 1.0, 2.0, 5.0, 10.0)))
 
 
 def sweep_of(command: str):
@@ -59,14 +63,21 @@ def collect(size: str, on_done=None) -> dict:
     commands.append(COMMAND.format(scenario="setpoint", sensors="encoders", estimator="observer",
                                    lag=LAG, extra=" --voltage-limits -24,24")
                     + f" --t-final {t_sp:g}")
+    swept = [(e, f, COMMAND.format(
+        scenario="sine", sensors="encoders", estimator=e, lag=LAG,
+        extra=f" --estimator-settings f_psi={f:g},f_theta={f:g},f_phi={f:g} --backend c")
+        + f" --t-final {t_sine:g}") for e, fs in BANDWIDTHS for f in fs]
     start = time.perf_counter()
     with ProcessPoolExecutor(2) as pool:
-        out = list(pool.map(_job, commands))
+        out = list(pool.map(_job, commands + [c for _, _, c in swept]))
     if on_done is not None:
         on_done("the lab sine and the set-point run", time.perf_counter() - start)
+    n = len(commands)
     return {"size": size, "t_sine": t_sine, "t_setpoint": t_sp, "lag": LAG,
-            "sine": {name: r for (name, _, _), r in zip(ROWS, out)}, "setpoint": out[-1],
-            "commands": commands}
+            "sine": {name: r for (name, _, _), r in zip(ROWS, out)}, "setpoint": out[n - 1],
+            "commands": commands,
+            "bandwidths": [{"estimator": e, "f": f, "command": c, **r}
+                           for (e, f, c), r in zip(swept, out[n:])]}
 
 
 def _table(res: dict) -> str:
@@ -107,6 +118,35 @@ def _setpoint(res: dict) -> str:
     return "\n".join(head + lines)
 
 
+def _bandwidths(res: dict) -> str:
+    """Each estimator's bandwidth sweep, and the best of each (lowest yaw without a lag)."""
+    if "bandwidths" not in res:      # results written before the sweep (until make rig-owner)
+        return ""
+    rows = res["bandwidths"]
+    template = re.sub(r"f_psi=\S+,f_theta=\S+,f_phi=\S+", "f_psi=F,f_theta=F,f_phi=F",
+                      rows[0]["command"]).replace(f"--estimator {rows[0]['estimator']}",
+                                                  "--estimator EST")
+    lines = ["```sh", template, "```", "",
+             "| estimator | bandwidth (Hz) | yaw `psib` (rad) | pitch `thb` (rad) | yaw, rotor "
+             "lag 1/6 s | pitch, rotor lag 1/6 s |", "|---|---|---|---|---|---|"]
+    for r in rows:
+        cells = [f"{r[k][i]:.2e}" + (" (lost)" if r["lost_control"][i] else "")
+                 for i in (0, 1) for k in ("max_err_psib", "max_err_thb")]
+        lines.append(f"| {r['estimator']} | {r['f']:g} | " + " | ".join(cells) + " |")
+    best = {}
+    for r in rows:
+        if not r["lost_control"][0] and (r["estimator"] not in best or r["max_err_psib"][0]
+                                         < best[r["estimator"]]["max_err_psib"][0]):
+            best[r["estimator"]] = r
+    lines += ["", "Tuned, each at its best bandwidth for the yaw without a lag: " + "; ".join(
+        f"the {e} at {b['f']:g} Hz, yaw {b['max_err_psib'][0]:.2e} rad "
+        f"({b['max_err_psib'][1]:.2e} with the lag)" for e, b in best.items()) + "."]
+    if {"differentiator", "observer"} <= set(best):
+        d, o = best["differentiator"]["max_err_psib"][0], best["observer"]["max_err_psib"][0]
+        lines[-1] += f" The tuned differentiator's yaw error is {d / o:.2g} times the tuned observer's."
+    return "\n".join(lines)
+
+
 def _commands(res: dict) -> str:
     return "```sh\n" + "\n".join(res["commands"]) + "\n```"
 
@@ -118,7 +158,7 @@ def _footer(res: dict) -> str:
 
 
 RENDER = {"rig-commands": _commands, "rig-table": _table, "rig-goals": _goals,
-          "rig-setpoint": _setpoint, "rig-footer": _footer}
+          "rig-bandwidths": _bandwidths, "rig-setpoint": _setpoint, "rig-footer": _footer}
 
 
 def render_blocks(results: dict) -> dict[str, str]:

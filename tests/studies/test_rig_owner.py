@@ -5,6 +5,8 @@ import copy
 import shutil
 from pathlib import Path
 
+import pytest
+
 from studies import rig_owner
 from studies.results import blocks, fill, load, results_path
 
@@ -70,3 +72,19 @@ def test_each_printed_command_runs_what_its_row_ran():
         assert (opts.sensors, opts.estimator, opts.delay, opts.rate, opts.hold) == \
             (sensors, estimator, 1, 1000.0, True)
         assert opts.scenario_obj.t_final == data["t_sine"]
+
+
+def test_each_bandwidth_row_runs_its_command():
+    """The bandwidth sweep's rows: each command sets every axis of its estimator to the
+    row's bandwidth, on the C backend, the lag of 1/6 s exactly."""
+    from studies.rig_owner import BANDWIDTHS, LAG, sweep_of
+
+    rows = load(results_path(PAGE)).get("bandwidths")
+    if rows is None:
+        pytest.skip("the committed results predate the bandwidth sweep (make rig-owner)")
+    assert [(r["estimator"], r["f"]) for r in rows] == [(e, f) for e, fs in BANDWIDTHS for f in fs]
+    for r in rows:
+        opts, table = sweep_of(r["command"])
+        assert opts.estimator == r["estimator"] and opts.backend == "c"
+        assert opts.estimator_settings == {"f_psi": r["f"], "f_theta": r["f"], "f_phi": r["f"]}
+        assert list(table["motor_lag"]) == [0.0, LAG]
