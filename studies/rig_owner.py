@@ -10,6 +10,7 @@ the page's ``<!-- results NAME -->`` blocks are rendered from it (:func:`render_
 """
 from __future__ import annotations
 
+import math
 import os
 import re
 import shlex
@@ -52,7 +53,7 @@ def _job(command: str) -> dict:
     from sim.sweeps.runner import run_sweep
 
     res = run_sweep(*sweep_of(command))
-    return {k: [float(v) for v in res[k]] for k in KEYS}
+    return {k: [float(v) if math.isfinite(v) else None for v in res[k]] for k in KEYS}
 
 
 def collect(size: str, on_done=None) -> dict:
@@ -130,17 +131,24 @@ def _bandwidths(res: dict) -> str:
              "| estimator | bandwidth (Hz) | yaw `psib` (rad) | pitch `thb` (rad) | yaw, rotor "
              "lag 1/6 s | pitch, rotor lag 1/6 s |", "|---|---|---|---|---|---|"]
     for r in rows:
-        cells = [f"{r[k][i]:.2e}" + (" (lost)" if r["lost_control"][i] else "")
+        cells = ["lost" if r["lost_control"][i] or r[k][i] is None else f"{r[k][i]:.2e}"
                  for i in (0, 1) for k in ("max_err_psib", "max_err_thb")]
         lines.append(f"| {r['estimator']} | {r['f']:g} | " + " | ".join(cells) + " |")
     best = {}
     for r in rows:
-        if not r["lost_control"][0] and (r["estimator"] not in best or r["max_err_psib"][0]
-                                         < best[r["estimator"]]["max_err_psib"][0]):
-            best[r["estimator"]] = r
+        e = r["estimator"]
+        if r["lost_control"][0] or r["max_err_psib"][0] is None:
+            continue
+        if e not in best or r["max_err_psib"][0] < best[e]["max_err_psib"][0]:
+            best[e] = r
+
+    def lagged(b: dict) -> str:
+        v = b["max_err_psib"][1]
+        return "lost with the lag" if b["lost_control"][1] or v is None else f"{v:.2e} with the lag"
+
     lines += ["", "Tuned, each at its best bandwidth for the yaw without a lag: " + "; ".join(
-        f"the {e} at {b['f']:g} Hz, yaw {b['max_err_psib'][0]:.2e} rad "
-        f"({b['max_err_psib'][1]:.2e} with the lag)" for e, b in best.items()) + "."]
+        f"the {e} at {b['f']:g} Hz, yaw {b['max_err_psib'][0]:.2e} rad ({lagged(b)})"
+        for e, b in best.items()) + "."]
     if {"differentiator", "observer"} <= set(best):
         d, o = best["differentiator"]["max_err_psib"][0], best["observer"]["max_err_psib"][0]
         lines[-1] += f" The tuned differentiator's yaw error is {d / o:.2g} times the tuned observer's."
