@@ -119,10 +119,15 @@ def _setpoint(res: dict) -> str:
     return "\n".join(head + lines)
 
 
+def _ratio_at(rows: list, f_diff: float, f_obs: float) -> float:
+    """The differentiator's yaw error at ``f_diff`` over the observer's at ``f_obs`` (the
+    larger of the two runs each)."""
+    at = {(r["estimator"], r["f"]): r["max_err_psib"] for r in rows}
+    return max(at[("differentiator", f_diff)]) / max(at[("observer", f_obs)])
+
+
 def _bandwidths(res: dict) -> str:
     """Each estimator's bandwidth sweep, and the best of each (lowest yaw without a lag)."""
-    if "bandwidths" not in res:      # results written before the sweep (until make rig-owner)
-        return ""
     rows = res["bandwidths"]
     template = re.sub(r"f_psi=\S+,f_theta=\S+,f_phi=\S+", "f_psi=F,f_theta=F,f_phi=F",
                       rows[0]["command"]).replace(f"--estimator {rows[0]['estimator']}",
@@ -134,24 +139,25 @@ def _bandwidths(res: dict) -> str:
         cells = ["lost" if r["lost_control"][i] or r[k][i] is None else f"{r[k][i]:.2e}"
                  for i in (0, 1) for k in ("max_err_psib", "max_err_thb")]
         lines.append(f"| {r['estimator']} | {r['f']:g} | " + " | ".join(cells) + " |")
+    def worst(r: dict) -> float | None:
+        """The larger yaw error of the two runs (without and with the lag), None if lost."""
+        v = r["max_err_psib"]
+        return None if any(r["lost_control"]) or None in v else max(v)
+
     best = {}
     for r in rows:
-        e = r["estimator"]
-        if r["lost_control"][0] or r["max_err_psib"][0] is None:
-            continue
-        if e not in best or r["max_err_psib"][0] < best[e]["max_err_psib"][0]:
+        e, w = r["estimator"], worst(r)
+        if w is not None and (e not in best or w < worst(best[e])):
             best[e] = r
-
-    def lagged(b: dict) -> str:
-        v = b["max_err_psib"][1]
-        return "lost with the lag" if b["lost_control"][1] or v is None else f"{v:.2e} with the lag"
-
-    lines += ["", "Tuned, each at its best bandwidth for the yaw without a lag: " + "; ".join(
-        f"the {e} at {b['f']:g} Hz, yaw {b['max_err_psib'][0]:.2e} rad ({lagged(b)})"
-        for e, b in best.items()) + "."]
+    lines += ["", "Tuned, each at the bandwidth whose larger yaw error of the two runs (without "
+              "and with the lag) is the lowest: " + "; ".join(
+                  f"the {e} at {b['f']:g} Hz, yaw {b['max_err_psib'][0]:.2e} and "
+                  f"{b['max_err_psib'][1]:.2e} rad" for e, b in best.items()) + "."]
     if {"differentiator", "observer"} <= set(best):
-        d, o = best["differentiator"]["max_err_psib"][0], best["observer"]["max_err_psib"][0]
-        lines[-1] += f" The tuned differentiator's yaw error is {d / o:.2g} times the tuned observer's."
+        ratio = worst(best["differentiator"]) / worst(best["observer"])
+        lines[-1] += (f" The tuned differentiator's yaw error is {ratio:.2g} times the tuned "
+                      "observer's; at their defaults (20 and 2 Hz) the ratio is "
+                      f"{_ratio_at(rows, 20.0, 2.0):.2g}.")
     return "\n".join(lines)
 
 

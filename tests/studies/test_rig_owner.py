@@ -5,8 +5,6 @@ import copy
 import shutil
 from pathlib import Path
 
-import pytest
-
 from studies import rig_owner
 from studies.results import blocks, fill, load, results_path
 
@@ -79,9 +77,7 @@ def test_each_bandwidth_row_runs_its_command():
     row's bandwidth, on the C backend, the lag of 1/6 s exactly."""
     from studies.rig_owner import BANDWIDTHS, LAG, sweep_of
 
-    rows = load(results_path(PAGE)).get("bandwidths")
-    if rows is None:
-        pytest.skip("the committed results predate the bandwidth sweep (make rig-owner)")
+    rows = load(results_path(PAGE))["bandwidths"]
     assert [(r["estimator"], r["f"]) for r in rows] == [(e, f) for e, fs in BANDWIDTHS for f in fs]
     for r in rows:
         opts, table = sweep_of(r["command"])
