@@ -3,9 +3,9 @@
 Usage: python firmware/misra.py [--gen DIR] [--write]
 
 Runs ``cppcheck --addon=misra`` on the generated float files (``generated/c/*_f32_*.c``)
-and on the rig loop (``rig_loop.c``, ``rig_encoder.c``, ``board/rig_board.c``), counts
-the findings per group and rule, and compares them with firmware/misra-record.json:
-every finding must be recorded with its rule, count and reason. Exit 0 when the counts
+and on the rig loop (``rig_loop.c``, ``rig_encoder.c``, ``rig_excitation.c``,
+``board/rig_board.c``), counts the findings per group and rule, and compares them with
+firmware/misra-record.json: every finding must be recorded with its rule, count and reason. Exit 0 when the counts
 are the record's, 1 otherwise (each difference one line), 2 without cppcheck.
 ``--write`` rewrites the record's counts (a new rule gets an empty reason, which the
 check refuses until one is written) and firmware/README.md's deviation table.
@@ -45,7 +45,8 @@ REQUIRED = {"1.3", "2.1", "2.2", "3.1", "3.2", "4.1", "5.1", "5.2", "5.3", "5.4"
 
 def groups(gen: Path) -> dict[str, tuple[list[Path], list[Path]]]:
     """``{group: (sources, include dirs)}``."""
-    rig = [FW / "rig_loop.c", FW / "rig_encoder.c", FW / "board" / "rig_board.c"]
+    rig = [FW / "rig_loop.c", FW / "rig_encoder.c", FW / "rig_excitation.c",
+           FW / "board" / "rig_board.c"]
     return {"generated": (sorted(gen.glob("*_f32_*.c")), [gen]),
             "rig": (rig, [FW, FW / "board", FW / "board" / "host", gen])}
 
