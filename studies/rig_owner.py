@@ -38,14 +38,11 @@ BANDWIDTHS = (("differentiator", (5.0, 10.0, 20.0, 50.0, 100.0, 200.0)),
 def sweep_of(command: str):
     """``(opts, table)`` of a printed ``python -m sim sweep ...`` command, by the simulator's
     own parser: what the command runs."""
-    from sim.cli.args import run_options
-    from sim.cli.main import _parser
+    from sim.cli.main import parse
     from sim.sweeps.runner import design
 
-    parser = _parser()
-    args = parser.parse_args(shlex.split(command)[3:])
-    sub = parser._subparsers._group_actions[0].choices[args.command]
-    return run_options(args, sub), design(args.grid, args.vary, args.runs, args.seed)
+    args, _, opts = parse(shlex.split(command)[3:])
+    return opts, design(args.grid, args.vary, args.runs, args.seed)
 
 
 def _job(command: str) -> dict:

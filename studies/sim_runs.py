@@ -23,12 +23,9 @@ SETTLE_TOLS = (1e-3, 1e-6)  # rad, the two levels of the timescale sentence
 
 def cli_options(argv: list[str]):
     """The :class:`sim.run.options.RunOptions` of ``python -m sim simulate ARGV``."""
-    from sim.cli.args import run_options
-    from sim.cli.main import _parser
+    from sim.cli.main import parse
 
-    parser = _parser("python -m sim")
-    args = parser.parse_args(["simulate", *argv])
-    return run_options(args, parser._subparsers._group_actions[0].choices["simulate"])
+    return parse(["simulate", *argv], "python -m sim")[2]
 
 
 def command(argv: list[str]) -> str:

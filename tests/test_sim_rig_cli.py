@@ -243,13 +243,10 @@ def test_rig_file_motor_entries_are_optional(tmp_path):
 def test_rig_file_motor_lag_is_the_runs_unless_given(tmp_path):
     """[physical] motor_lag (heli3dof-identify writes it) is the run's rotor lag; --motor-lag
     replaces it; without either, none."""
-    from sim.cli.args import run_options
-    from sim.cli.main import _parser
+    from sim.cli.main import parse
 
     def parse_simulate(argv):
-        parser = _parser()
-        args = parser.parse_args(["simulate", *argv])
-        return run_options(args, parser._subparsers._group_actions[0].choices["simulate"])
+        return parse(["simulate", *argv])[2]
 
     six = "[physical]\nl1 = 0.5\nd = 0.1\nI_thetatheta = 1\nI_phiphi = 1\nF_min = 0\nF_max = 2\n"
     path = tmp_path / "lag.toml"

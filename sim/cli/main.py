@@ -68,6 +68,16 @@ def _parser(prog: str | None = None) -> Parser:
     return parser
 
 
+def parse(argv: Sequence[str] | None = None, prog: str | None = None):
+    """``(args, subparser, opts)`` of a command line: the parsed arguments, the parser of
+    its command (``simulate`` or ``sweep``: its usage errors exit 2) and the run the
+    options describe (:func:`sim.cli.args.run_options`)."""
+    parser = _parser(prog)
+    args = parser.parse_args(argv)
+    sub = parser._subparsers._group_actions[0].choices[args.command]
+    return args, sub, run_options(args, sub)
+
+
 def main(argv: Sequence[str] | None = None, prog: str | None = None) -> int:
     """Entry point; returns the process exit status (usage errors exit 2 via SystemExit).
 
@@ -76,10 +86,7 @@ def main(argv: Sequence[str] | None = None, prog: str | None = None) -> int:
         prog: The program name of the messages (default: ``heli3dof-sim`` when run as
             the console script, else ``python -m sim``).
     """
-    parser = _parser(prog)
-    args = parser.parse_args(argv)
-    sub = parser._subparsers._group_actions[0].choices[args.command]
-    opts = run_options(args, sub)
+    args, sub, opts = parse(argv, prog)
     try:
         if args.command == "simulate":
             from sim.cli.simulate import simulate_command
