@@ -19,13 +19,13 @@ def _num(v: float) -> str:
     return repr(float(v))
 
 
-def physical_of(fit: Fit, base: tuple) -> dict[str, float]:
-    """The base physical set with the inertias of the identified gains, and ``motor_lag``."""
+def physical_of(base: tuple, a: float, b: float, motor_lag: float) -> dict[str, float]:
+    """The base physical set with the inertias of the input gains ``a``, ``b``, and
+    ``motor_lag``."""
     out = dict(zip(PHYSICAL_NAMES, map(float, base)))
-    a, b = (float(fit.params[PARAMETERS.index(n)]) for n in ("a", "b"))
     out["I_thetatheta"] = out["l1"] * out["K_f"] / a
     out["I_phiphi"] = out["d"] * out["K_f"] / b
-    out["motor_lag"] = fit.tau
+    out["motor_lag"] = motor_lag
     return out
 
 
@@ -35,7 +35,8 @@ def rig_text(fit: Fit, base: tuple, name: str, logs: list[str]) -> str:
              f'{", ".join(logs)}"', "", "[model]"]
     lines += [f"{n} = {_num(fit.params[PARAMETERS.index(n)])}" for n in MODEL_NAMES]
     lines += ["", "[physical]"]
-    lines += [f"{k} = {_num(v)}" for k, v in physical_of(fit, base).items()]
+    a, b = (float(fit.params[PARAMETERS.index(n)]) for n in ("a", "b"))
+    lines += [f"{k} = {_num(v)}" for k, v in physical_of(base, a, b, fit.tau).items()]
     lines += ["", "[fit]", "# identified value, low and high ends of its 95 % interval"]
     for n in PARAMETERS + ("motor_lag",):
         v, lo, hi = fit.interval(n)

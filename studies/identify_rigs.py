@@ -45,17 +45,14 @@ FLY_GOALS = {"psib": 7.7e-4, "thb": 5e-4}
 
 def rig_text(name: str, rig: dict) -> str:
     """The rig file of a rig: its [model], and the lab geometry, K_f and limits with the
-    inertias that give its input gains (``a = l1 K_f / I_thth``, ``b = d K_f / I_phph``)."""
+    inertias that give its input gains (:func:`identify.rigfile.physical_of`)."""
     from heli3dof import generated
     from identify.model import MODEL_NAMES
+    from identify.rigfile import physical_of
 
-    l1, d, _, _, f_min, f_max, k_f, v_min, v_max = generated.LAB_PHYSICAL
+    physical = physical_of(generated.LAB_PHYSICAL, rig["a"], rig["b"], rig["motor_lag"])
     lines = [f'name = "{name}"', "[model]"] + [f"{n} = {rig[n]!r}" for n in MODEL_NAMES]
-    lines += ["[physical]", f"l1 = {l1!r}", f"d = {d!r}", f"I_thetatheta = {l1 * k_f / rig['a']!r}",
-              f"I_phiphi = {d * k_f / rig['b']!r}", f"F_min = {f_min!r}", f"F_max = {f_max!r}",
-              f"K_f = {k_f!r}", f"V_min = {v_min!r}", f"V_max = {v_max!r}"]
-    if rig.get("motor_lag"):
-        lines.append(f"motor_lag = {rig['motor_lag']!r}")
+    lines += ["[physical]"] + [f"{k} = {v!r}" for k, v in physical.items()]
     return "\n".join(lines) + "\n"
 
 
