@@ -43,13 +43,13 @@ def law_of(law_dir: Path | None):
 
     if law_dir is None:
         return "heli3dof", tuple(generated.P_NAMES)
-    from sim.model.folder_laws import load_folder_law
+    from sim.model.folder_laws import c_prefix, load_folder_law
 
     names = tuple(load_folder_law(str(law_dir)).plant_p_names)
-    heads = sorted((law_dir / "c").glob("*_f32.h"))
-    if len(heads) != 1:
-        raise ValueError(f"--law-dir {law_dir}: no emitted C header c/PFX_f32.h in it")
-    prefix = heads[0].name[:-len("_f32.h")]
+    try:
+        prefix = c_prefix(law_dir)
+    except ValueError as exc:
+        raise ValueError(f"--law-dir {law_dir}: {exc}") from None
     if prefix.upper() == "RIG":
         raise ValueError(f"--law-dir {law_dir}: its prefix {prefix} clashes with the loop's own "
                          f"RIG_ names; emit the law with another --prefix")
@@ -85,20 +85,20 @@ def reference_q(dt: float, given: str = "") -> list[float]:
         ValueError: One line: an entry that is not NAME=VALUE, an unknown name, or a value
             ``reference_settings`` refuses.
     """
+    import argparse
+
     import heli3dof
     from heli3dof import generated
+    from sim.cli.args import model_assignments
 
-    over = {}
-    for item in filter(None, (i.strip() for i in given.split(","))):
-        name, eq, text = item.partition("=")
-        names = [n for n in generated.REFERENCE_Q_NAMES if n != "dt"]
-        if not eq or name not in names:
-            raise ValueError(f"--reference: expected NAME=VALUE with NAME one of {names}, "
-                             f"got {item!r}")
-        try:
-            over[name] = float(text)
-        except ValueError:
-            raise ValueError(f"--reference: {name} needs a number, got {text!r}") from None
+    try:
+        over = model_assignments(given) if given.strip() else {}
+    except argparse.ArgumentTypeError as exc:
+        raise ValueError(f"--reference: {exc}") from None
+    names = [n for n in generated.REFERENCE_Q_NAMES if n != "dt"]
+    unknown = [n for n in over if n not in names]
+    if unknown:
+        raise ValueError(f"--reference: unknown name(s) {unknown}; it has {names}")
     return list(heli3dof.reference_settings(dt=dt, **over))
 
 

@@ -52,13 +52,13 @@ class Generated:
         if folder is None:
             self.c, self.prefix = GEN_C, "heli3dof"
         else:
+            from sim.model.folder_laws import c_prefix
+
             self.c = Path(folder) / "c"
-            found = sorted(self.c.glob("*_f32.h"))
-            if len(found) != 1:
-                raise BuildError(f"--backend c: {self.c} holds no emitted C of one prefix "
-                                 f"(found {len(found)} *_f32.h; emit the folder with "
-                                 f"heli3dof-derive --out)")
-            self.prefix = found[0].name[:-len("_f32.h")]
+            try:
+                self.prefix = c_prefix(folder)
+            except ValueError as exc:
+                raise BuildError(f"--backend c: {exc}") from None
         self.missing = sorted({m for n, m in LAWS.items()
                                if m is not None and not (self.c / f"{self.prefix}_{n}.c").is_file()})
 

@@ -47,6 +47,20 @@ def _module(folder: str) -> ModuleType:
     return module
 
 
+def c_prefix(folder: str | Path) -> str:
+    """The C prefix of a law folder: ``PFX`` of its one ``c/PFX_f32.h``.
+
+    Raises:
+        ValueError: The folder's ``c/`` holds no such header, or more than one.
+    """
+    heads = sorted((Path(folder) / "c").glob("*_f32.h"))
+    if len(heads) != 1:
+        raise ValueError(f"{Path(folder) / 'c'} holds no emitted C of one prefix (found "
+                         f"{len(heads)} *_f32.h headers; emit the folder with "
+                         f"heli3dof-derive --out)")
+    return heads[0].name[:-len("_f32.h")]
+
+
 def folder_laws(folder: str) -> tuple[str, ...]:
     """The names of the laws the folder emits, in the order of ``LAWS``.
 
